@@ -1,0 +1,39 @@
+// isubd: the command-line tool. Each subcommand lives in its own file; this one parses,
+// dispatches, and turns every failure into one line on stderr and a non-zero exit.
+
+#include "commands.h"
+
+#include <iostream>
+#include <vector>
+
+int main(int argc, char** argv) {
+    CLI::App app{"isubd: interpolatory subdivision (Lagrange n-ary schemes, Kobbelt) as "
+                 "OpenSubdiv stencil tables"};
+    app.require_subcommand(1);
+    const std::vector<isubd::cli::Command> commands = {
+        isubd::cli::AddMaskCommand(app),
+        isubd::cli::AddCurveCommand(app),
+    };
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "isubd: error: " << e.what() << " (see isubd --help)\n";
+        return 2;
+    }
+    for (const isubd::cli::Command& command : commands) {
+        if (command.app->parsed()) {
+            try {
+                return command.run();
+            } catch (const std::exception& e) {
+                std::cerr << "isubd " << command.app->get_name() << ": error: " << e.what() << "\n";
+                return 1;
+            }
+        }
+    }
+    return 2;
+}

@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit tests of the library.
+add_executable(isubd_tests
+    rationalTest.cpp
+    lagrangeMaskTest.cpp
+    errataTest.cpp
+    curveTest.cpp)
+target_link_libraries(isubd_tests PRIVATE isubd GTest::gtest_main)
+isubd_set_warnings(isubd_tests)
+gtest_discover_tests(isubd_tests DISCOVERY_TIMEOUT 60)
+
+# Tests of the isubd command line: they run the real binary.
+add_executable(isubd_cli_tests cliTest.cpp)
+target_link_libraries(isubd_cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(isubd_cli_tests PRIVATE
+    ISUBD_CLI="$<TARGET_FILE:isubd_cli>"
+    ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+add_dependencies(isubd_cli_tests isubd_cli)
+isubd_set_warnings(isubd_cli_tests)
+gtest_discover_tests(isubd_cli_tests DISCOVERY_TIMEOUT 60)
+
+# A consumer project built against the installed package. Sanitized builds are skipped:
+# the consumer is not built with the sanitizer runtime.
+if(NOT ISUBD_SANITIZE)
+    add_test(NAME InstalledPackage.FindPackageAndBuildConsumer
+             COMMAND ${CMAKE_COMMAND}
+                 -DISUBD_BUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+    set_tests_properties(InstalledPackage.FindPackageAndBuildConsumer PROPERTIES TIMEOUT 300)
+endif()
