@@ -1,1 +1,236 @@
+// The isubd command line, run as a user runs it: exit codes, one-line errors, no partial
+// output files, and the documented text and JSON output.
+
+#include <nlohmann/json.hpp>
+
 #include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+struct Result {
+    int exitCode;
+    std::string out;
+    std::string err;
+};
+
+std::string Slurp(const std::string& path) {
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+bool Exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
+
+std::string Dir() {
+    static const std::string dir = [] {
+        std::string d = ::testing::TempDir() + "isubd-cli-" + std::to_string(getpid());
+        std::string cmd = "mkdir -p '" + d + "'";
+        EXPECT_EQ(std::system(cmd.c_str()), 0);
+        return d;
+    }();
+    return dir;
+}
+
+std::string Temp(const std::string& name) { return Dir() + "/" + name; }
+
+std::string Asset(const std::string& name) { return std::string(ISUBD_ASSETS) + "/" + name; }
+
+Result RunIsubd(const std::string& args) {
+    const std::string out = Temp("stdout.txt"), err = Temp("stderr.txt");
+    std::string cmd = std::string(ISUBD_CLI) + " " + args + " >'" + out + "' 2>'" + err + "'";
+    int status = std::system(cmd.c_str());
+    int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    return {code, Slurp(out), Slurp(err)};
+}
+
+int CountLines(const std::string& s) {
+    int n = 0;
+    for (char c : s) {
+        n += c == '\n';
+    }
+    return n;
+}
+
+std::string Write(const std::string& name, const std::string& text) {
+    std::string path = Temp(name);
+    std::ofstream(path) << text;
+    return path;
+}
+
+// A failure: non-zero exit, exactly one line on stderr containing `needle`, and no output.
+void ExpectCleanFailure(const std::string& args, const std::string& needle,
+                        const std::string& output = "") {
+    if (!output.empty()) {
+        std::remove(output.c_str());
+    }
+    Result r = RunIsubd(args);
+    EXPECT_NE(r.exitCode, 0) << args;
+    EXPECT_EQ(CountLines(r.err), 1) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << args << "\n" << r.err;
+    if (!output.empty()) {
+        EXPECT_FALSE(Exists(output)) << output;
+        // Nor is any temporary file left beside it.
+        for (const auto& entry : std::filesystem::directory_iterator(Dir())) {
+            EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+        }
+    }
+}
+
+std::vector<std::string> ReadPolyline(const std::string& path, int& numVertices, bool& closed) {
+    std::ifstream in(path);
+    std::string line;
+    std::vector<std::string> lLines;
+    numVertices = 0;
+    while (std::getline(in, line)) {
+        if (line.rfind("v ", 0) == 0) {
+            ++numVertices;
+        } else if (line.rfind("l ", 0) == 0) {
+            lLines.push_back(line);
+        }
+    }
+    closed = !lLines.empty() && lLines[0].substr(lLines[0].rfind(' ')) == " 1";
+    return lLines;
+}
+
+} // namespace
+
+TEST(Cli, HelpExitsZero) {
+    for (const char* args : {"--help", "mask --help", "curve --help"}) {
+        Result r = RunIsubd(args);
+        EXPECT_EQ(r.exitCode, 0) << args;
+        EXPECT_NE(r.out.find("Usage"), std::string::npos) << args;
+    }
+}
+
+TEST(Cli, MaskTextShowsTheTernaryRules) {
+    Result r = RunIsubd("mask --arity 3 --points 4");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.out.find("shift 1: -5/81 20/27 10/27 -4/81   = (-5 60 30 -4)/81"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("shift 2: -4/81 10/27 20/27 -5/81"), std::string::npos);
+    EXPECT_NE(r.out.find("reproduction degree: 3"), std::string::npos);
+}
+
+TEST(Cli, MaskJsonFollowsTheContract) {
+    Result r = RunIsubd("mask --arity 2 --points 6 --format json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["arity"], 2);
+    EXPECT_EQ(j["points"], 6);
+    ASSERT_EQ(j["rules"].size(), 2u);
+    const nlohmann::json& rule = j["rules"][1];
+    EXPECT_EQ(rule["shift"], 1);
+    EXPECT_EQ(rule["nodes"], nlohmann::json({-2, -1, 0, 1, 2, 3}));
+    EXPECT_EQ(rule["weights"], nlohmann::json({"3/256", "-25/256", "75/128", "75/128",
+                                               "-25/256", "3/256"}));
+    EXPECT_EQ(j["rules"][0]["weights"], nlohmann::json({"0", "0", "1", "0", "0", "0"}));
+}
+
+TEST(Cli, MaskWithTensions) {
+    Result r = RunIsubd("mask --arity 2 --tension=-1/32 --format json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["rules"][1]["weights"], nlohmann::json({"-1/32", "17/32", "17/32", "-1/32"}));
+    // A_1:B_1 with B_1 = A_2 is accepted.
+    r = RunIsubd("mask --arity 3 --tension -0.1:-1/20 --tension -0.05 --format json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["rules"][1]["weights"], nlohmann::json({"-1/10", "49/60", "1/3", "-1/20"}));
+}
+
+TEST(Cli, MaskRefusesBadParameters) {
+    ExpectCleanFailure("mask --arity 1", "arity 1");
+    ExpectCleanFailure("mask --arity 2 --points 5", "points 5 is not of the form 2N+4");
+    ExpectCleanFailure("mask --points 2", "points 2");
+    ExpectCleanFailure("mask --arity x", "--arity");
+    ExpectCleanFailure("mask --arity 3 --tension 1/10", "takes 2 tension");
+    ExpectCleanFailure("mask --arity 3 --tension 1/8:1/4 --tension 1/5", "symmetry");
+    ExpectCleanFailure("mask --tension abc", "--tension: 'abc' is not a number");
+    ExpectCleanFailure("mask --format xml", "--format");
+    ExpectCleanFailure("", "subcommand");
+}
+
+TEST(Cli, CurveRefinesOpenAndClosedPolylines) {
+    const std::string out = Temp("wave.obj");
+    Result r = RunIsubd("curve " + Asset("wave-open.obj") +
+                   " --arity 3 --points 6 --levels 2 -o '" + out + "'");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    int n = 0;
+    bool closed = true;
+    std::vector<std::string> l = ReadPolyline(out, n, closed);
+    EXPECT_EQ(n, 9 * 9 - 8); // 9 points, two ternary levels: 3^2 (9 - 1) + 1
+    EXPECT_EQ(l.size(), 1u);
+    EXPECT_FALSE(closed);
+
+    const std::string star = Temp("star.obj");
+    r = RunIsubd("curve " + Asset("star-closed.obj") + " --levels 3 --ends polynomial -o " + star);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    ReadPolyline(star, n, closed);
+    EXPECT_EQ(n, 10 * 8);
+    EXPECT_TRUE(closed);
+}
+
+TEST(Cli, CurveKeepsTheControlPoints) {
+    const std::string in = Write("square.obj", "v 0 0 0\nv 2 0 0\nv 2 2 1\nv 0 2 1\nl 1 2 3 4\n");
+    const std::string out = Temp("square-out.obj");
+    Result r = RunIsubd("curve '" + in + "' --levels 1 -o '" + out + "'");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream f(out);
+    std::string line;
+    std::vector<std::string> v;
+    while (std::getline(f, line)) {
+        if (line.rfind("v ", 0) == 0) {
+            v.push_back(line);
+        }
+    }
+    ASSERT_EQ(v.size(), 7u);
+    EXPECT_EQ(v[0], "v 0 0 0");
+    EXPECT_EQ(v[2], "v 2 0 0");
+    EXPECT_EQ(v[4], "v 2 2 1");
+    EXPECT_EQ(v[6], "v 0 2 1");
+    // First new point of an open 4-point curve, paper ends: f_-1 = 2 f_0 - f_1 = (-2,0,0):
+    // (-1 (-2,0,0) + 9 (0,0,0) + 9 (2,0,0) - (2,2,1)) / 16 = (18/16, -2/16, -1/16).
+    EXPECT_EQ(v[1], "v 1.125 -0.125 -0.0625");
+}
+
+TEST(Cli, CurveRefusesBadInput) {
+    const std::string out = Temp("never.obj");
+    const std::string wave = Asset("wave-open.obj");
+    ExpectCleanFailure("curve " + Temp("missing.obj") + " -o " + out, "missing.obj", out);
+    ExpectCleanFailure("curve " + wave + " --arity 1 -o " + out, "arity 1", out);
+    ExpectCleanFailure("curve " + wave + " --points 7 -o " + out, "points 7", out);
+    ExpectCleanFailure("curve " + wave + " --arity 3 --tension 1/2 -o " + out, "tension", out);
+    ExpectCleanFailure("curve " + wave + " --arity 3 --tension 1/8:1/4 --tension 1/5 -o " + out,
+                       "symmetry", out);
+    ExpectCleanFailure("curve " + wave + " --ends spline -o " + out, "--ends", out);
+    ExpectCleanFailure("curve " + wave + " --levels -1 -o " + out, "negative", out);
+    ExpectCleanFailure("curve " + wave + " --levels 40 -o " + out, "limit", out);
+    const std::string bad = Write("bad.obj", "v 0 0 0\nv 1 zero 0\nl 1 2\n");
+    ExpectCleanFailure("curve " + bad + " -o " + out, "bad.obj:2: bad coordinate 'zero'", out);
+    const std::string range = Write("range.obj", "v 0 0 0\nv 1 0 0\nl 1 2 3\n");
+    ExpectCleanFailure("curve " + range + " -o " + out, "range.obj:3: vertex index 3", out);
+    const std::string nan = Write("nan.obj", "v 0 0 0\nv nan 0 0\n");
+    ExpectCleanFailure("curve " + nan + " -o " + out, "nan.obj:2", out);
+    const std::string twoLines = Write("two.obj", "v 0 0 0\nv 1 0 0\nl 1 2\nl 2 1\n");
+    ExpectCleanFailure("curve " + twoLines + " -o " + out, "two.obj:4: a second 'l' line", out);
+    // Too few points for the 8-point scheme's polynomial ends (needs 2N+2 = 6).
+    const std::string shortLine =
+        Write("short.obj", "v 0 0 0\nv 1 0 0\nv 2 1 0\nv 3 0 0\nv 4 1 0\nl 1 2 3 4 5\n");
+    ExpectCleanFailure("curve " + shortLine + " --points 8 --ends polynomial -o " + out,
+                       "needs at least 6", out);
+    // A failure leaves an existing output file untouched.
+    const std::string keep = Write("keep.obj", "keep me\n");
+    Result r = RunIsubd("curve " + bad + " -o " + keep);
+    EXPECT_NE(r.exitCode, 0);
+    EXPECT_EQ(Slurp(keep), "keep me\n");
+}

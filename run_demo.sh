@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# isubd's main job on a Debian 12 machine, as root: installs the dependencies, builds the
+# isubd tool, prints the masks of the seed paper's examples and refines a bundled polygon.
+# Everything it writes goes to out/.
+set -euo pipefail
+cd "$(dirname "$0")"
+mkdir -p build out
+
+scripts/install-deps.sh
+scripts/build.sh release
+isubd=build/release/isubd
+
+echo
+echo "== The paper's example masks (exact) =="
+for scheme in "2 4" "2 6" "3 4" "4 4"; do
+    set -- $scheme
+    echo
+    "$isubd" mask --arity "$1" --points "$2"
+done
+echo
+echo "== Kobbelt's tension omega = 2 on the binary 4-point rule, (3.13) =="
+"$isubd" mask --arity 2 --points 4 --tension=-2/16
+
+echo
+echo "== Refining the bundled open polygon assets/wave-open.obj =="
+"$isubd" curve assets/wave-open.obj --arity 3 --points 6 --ends polynomial --levels 3 \
+    -o out/wave-ternary-6pt.obj
+"$isubd" curve assets/wave-open.obj --arity 2 --points 4 --levels 4 -o out/wave-binary-4pt.obj
+echo
+echo "run_demo: wrote out/wave-ternary-6pt.obj and out/wave-binary-4pt.obj"
