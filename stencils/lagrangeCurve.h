@@ -52,6 +52,20 @@ public:
         return closed ? _arity * numPoints : _arity * (numPoints - 1) + 1;
     }
 
+    /// Offset of each rule's first coarse point (-N-1).
+    int GetFirstNode() const { return _first; }
+    /// The rule of a shift: weights on the coarse points GetFirstNode() + j.
+    const std::vector<REAL>& GetRule(int shift) const { return _rules[shift]; }
+    /// The auxiliary point m (1-based) beyond an end, as weights on the points f_0, f_1, ...
+    /// counted from that end.
+    const std::vector<REAL>& GetAuxiliary(int m) const { return _aux[m - 1]; }
+    /// How many auxiliary points the rules reach (N+1).
+    int GetNumAuxiliary() const { return static_cast<int>(_aux.size()); }
+    /// How many points beyond an end each auxiliary point may use.
+    int GetNumAuxiliarySources() const {
+        return _aux.empty() ? 0 : static_cast<int>(_aux.front().size());
+    }
+
     /// One level: dst[n i + s] is the new point at parameter i + s/n.
     /// dst must hold GetNumRefinedPoints(numPoints, closed) elements.
     template <class T>

@@ -28,7 +28,9 @@ std::string Slurp(const std::string& path) {
     return s.str();
 }
 
-bool Exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
+bool Exists(const std::string& path) {
+    return access(path.c_str(), F_OK) == 0;
+}
 
 std::string Dir() {
     static const std::string dir = [] {
@@ -40,9 +42,13 @@ std::string Dir() {
     return dir;
 }
 
-std::string Temp(const std::string& name) { return Dir() + "/" + name; }
+std::string Temp(const std::string& name) {
+    return Dir() + "/" + name;
+}
 
-std::string Asset(const std::string& name) { return std::string(ISUBD_ASSETS) + "/" + name; }
+std::string Asset(const std::string& name) {
+    return std::string(ISUBD_ASSETS) + "/" + name;
+}
 
 Result RunIsubd(const std::string& args) {
     const std::string out = Temp("stdout.txt"), err = Temp("stderr.txt");
@@ -131,8 +137,8 @@ TEST(Cli, MaskJsonFollowsTheContract) {
     const nlohmann::json& rule = j["rules"][1];
     EXPECT_EQ(rule["shift"], 1);
     EXPECT_EQ(rule["nodes"], nlohmann::json({-2, -1, 0, 1, 2, 3}));
-    EXPECT_EQ(rule["weights"], nlohmann::json({"3/256", "-25/256", "75/128", "75/128",
-                                               "-25/256", "3/256"}));
+    EXPECT_EQ(rule["weights"],
+              nlohmann::json({"3/256", "-25/256", "75/128", "75/128", "-25/256", "3/256"}));
     EXPECT_EQ(j["rules"][0]["weights"], nlohmann::json({"0", "0", "1", "0", "0", "0"}));
 }
 
@@ -163,7 +169,7 @@ TEST(Cli, MaskRefusesBadParameters) {
 TEST(Cli, CurveRefinesOpenAndClosedPolylines) {
     const std::string out = Temp("wave.obj");
     Result r = RunIsubd("curve " + Asset("wave-open.obj") +
-                   " --arity 3 --points 6 --levels 2 -o '" + out + "'");
+                        " --arity 3 --points 6 --levels 2 -o '" + out + "'");
     ASSERT_EQ(r.exitCode, 0) << r.err;
     int n = 0;
     bool closed = true;

@@ -21,28 +21,7 @@ void MaskOptions::AddTo(CLI::App& app) {
 }
 
 mask::LagrangeMask MaskOptions::CreateMask() const {
-    std::vector<mask::Rational> resolved;
-    if (!tensions.empty()) {
-        std::vector<std::vector<mask::Rational>> perShift;
-        for (const std::string& t : tensions) {
-            std::vector<mask::Rational> values;
-            std::size_t colon = t.find(':');
-            try {
-                values.push_back(mask::ParseRational(t.substr(0, colon)));
-                if (colon != std::string::npos) {
-                    values.push_back(mask::ParseRational(t.substr(colon + 1)));
-                }
-            } catch (const std::invalid_argument& e) {
-                throw std::invalid_argument(std::string("--tension: ") + e.what());
-            }
-            perShift.push_back(values);
-        }
-        if (arity < 2) {
-            throw std::invalid_argument("arity " + std::to_string(arity) +
-                                        " is not supported (need n >= 2)");
-        }
-        resolved = mask::ResolveTensions(arity, perShift);
-    }
+    std::vector<mask::Rational> resolved = mask::ParseTensions(arity, tensions);
     return mask::LagrangeMask(arity, points, resolved, mask::ParseRational(vertexParameter));
 }
 
