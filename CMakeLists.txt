@@ -19,6 +19,8 @@ include(GNUInstallDirs)
 find_package(OpenSubdiv 3.4 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+find_package(OpenMesh CONFIG REQUIRED) # no version file is shipped: no version argument
+find_package(OpenMP REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 
@@ -51,9 +53,14 @@ target_include_directories(isubd PUBLIC
     "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>"
     "$<BUILD_INTERFACE:${ISUBD_GENERATED_INCLUDE}>"
     "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
-target_link_libraries(isubd PUBLIC OpenSubdiv::osdCPU PkgConfig::GMPXX)
+target_link_libraries(isubd PUBLIC OpenSubdiv::osdCPU PkgConfig::GMPXX
+                            PRIVATE OpenMeshCore)
 set_target_properties(isubd PROPERTIES POSITION_INDEPENDENT_CODE ON)
 isubd_set_warnings(isubd)
+# OpenMesh's PropertyT::push_back appends a deliberately uninitialised VectorT, which GCC 12
+# flags when inlined into our code; the warning is about OpenMesh, not isubd.
+set_source_files_properties(src/isubd/io/meshIO.cpp PROPERTIES
+    COMPILE_OPTIONS -Wno-maybe-uninitialized)
 
 file(GLOB ISUBD_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp")
 add_executable(isubd_cli ${ISUBD_CLI_SOURCES})

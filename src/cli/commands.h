@@ -2,6 +2,7 @@
 #define ISUBD_CLI_COMMANDS_H
 
 #include "isubd/mask/lagrangeMask.h"
+#include "isubd/stencils/scheme.h"
 
 #include <CLI/CLI.hpp>
 
@@ -24,6 +25,21 @@ struct MaskOptions {
     mask::LagrangeMask CreateMask() const;
 };
 
+/// The options that choose a surface scheme: --scheme, --arity NxM, --points PxQ,
+/// --tension, --tension-v, --ends, --omega.
+struct SchemeCliOptions {
+    std::string scheme = "lagrange";
+    std::string arity = "2";
+    std::string points = "4";
+    std::vector<std::string> tensions, tensionsV;
+    std::string ends = "paper";
+    std::string omega = "1";
+
+    void AddTo(CLI::App& app);
+    /// Throws std::invalid_argument with a one-line reason.
+    stencils::SchemeOptions Get() const;
+};
+
 /// A registered subcommand and the function that runs it after parsing; the function
 /// returns the exit code and throws std::exception on failure.
 struct Command {
@@ -33,6 +49,7 @@ struct Command {
 
 Command AddMaskCommand(CLI::App& app);
 Command AddCurveCommand(CLI::App& app);
+Command AddRefineCommand(CLI::App& app);
 
 } // namespace cli
 } // namespace isubd

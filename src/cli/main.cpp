@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
     const std::vector<isubd::cli::Command> commands = {
         isubd::cli::AddMaskCommand(app),
         isubd::cli::AddCurveCommand(app),
+        isubd::cli::AddRefineCommand(app),
     };
 
     try {

@@ -2,6 +2,7 @@
 #define ISUBD_FAR_SPARSE_STENCIL_H
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -31,32 +32,80 @@ public:
 
     void Clear() { _entries.clear(); }
 
-    /// this += weight * src. Entries are merged by Finalize(); callers that compose
-    /// levels finalize each level before it is used as a source.
+    /// this += weight * src, merging by control index so that the entries stay sorted and
+    /// unique (composition never holds more entries than the result has).
     void AddWithWeight(const SparseStencil& src, REAL weight) {
-        for (const Entry& e : src._entries) {
-            _entries.emplace_back(e.first, e.second * weight);
+        if (_entries.empty()) {
+            _entries.reserve(src._entries.size());
+            for (const Entry& e : src._entries) {
+                _entries.emplace_back(e.first, e.second * weight);
+            }
+            return;
         }
+        if (src._entries.size() == 1 && _entries.back().first < src._entries[0].first) {
+            _entries.emplace_back(src._entries[0].first, src._entries[0].second * weight);
+            return;
+        }
+        std::vector<Entry>& merged = Scratch();
+        merged.clear();
+        merged.reserve(_entries.size() + src._entries.size());
+        auto a = _entries.begin(), aEnd = _entries.end();
+        auto b = src._entries.begin(), bEnd = src._entries.end();
+        while (a != aEnd && b != bEnd) {
+            if (a->first < b->first) {
+                merged.push_back(*a++);
+            } else if (b->first < a->first) {
+                merged.emplace_back(b->first, b->second * weight);
+                ++b;
+            } else {
+                merged.emplace_back(a->first, a->second + b->second * weight);
+                ++a;
+                ++b;
+            }
+        }
+        merged.insert(merged.end(), a, aEnd);
+        for (; b != bEnd; ++b) {
+            merged.emplace_back(b->first, b->second * weight);
+        }
+        _entries.assign(merged.begin(), merged.end());
     }
 
-    /// Sorts by control index, merges duplicates and drops exact zeros.
+    /// Drops exact zeros (entries are always sorted and unique).
     void Finalize() {
-        std::sort(_entries.begin(), _entries.end(),
-                  [](const Entry& a, const Entry& b) { return a.first < b.first; });
-        std::size_t out = 0;
-        for (std::size_t i = 0; i < _entries.size();) {
-            Entry merged = _entries[i];
-            for (++i; i < _entries.size() && _entries[i].first == merged.first; ++i) {
-                merged.second += _entries[i].second;
+        _entries.erase(std::remove_if(_entries.begin(), _entries.end(),
+                                      [](const Entry& e) { return e.second == REAL(0); }),
+                       _entries.end());
+    }
+
+    /// Drops weights of magnitude below `tolerance` and adds what they weighed to the
+    /// largest weight, so that the row sum is kept (affine invariance survives).
+    void DropBelow(REAL tolerance) {
+        if (_entries.empty()) {
+            return;
+        }
+        std::size_t largest = 0;
+        for (std::size_t i = 1; i < _entries.size(); ++i) {
+            if (std::abs(_entries[i].second) > std::abs(_entries[largest].second)) {
+                largest = i;
             }
-            if (merged.second != REAL(0)) {
-                _entries[out++] = merged;
+        }
+        REAL dropped(0);
+        std::size_t out = 0, kept = 0;
+        for (std::size_t i = 0; i < _entries.size(); ++i) {
+            if (i != largest && std::abs(_entries[i].second) < tolerance) {
+                dropped += _entries[i].second;
+                continue;
             }
+            if (i == largest) {
+                kept = out;
+            }
+            _entries[out++] = _entries[i];
         }
         _entries.resize(out);
+        _entries[kept].second += dropped;
     }
 
-    /// The entries; sorted and unique after Finalize().
+    /// The entries, sorted by control index and unique.
     const std::vector<Entry>& GetEntries() const { return _entries; }
 
     /// The weight of control vertex `index` (linear search; for tests and tools).
@@ -71,6 +120,11 @@ public:
     }
 
 private:
+    static std::vector<Entry>& Scratch() {
+        thread_local std::vector<Entry> scratch;
+        return scratch;
+    }
+
     std::vector<Entry> _entries;
 };
 

@@ -1,0 +1,61 @@
+#include "commands.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace isubd {
+namespace cli {
+
+namespace {
+
+// "3" -> {3, 3}; "2x3" -> {2, 3}.
+void ParsePair(const std::string& option, const std::string& text, int out[2]) {
+    int a = 0, b = 0;
+    char tail = 0;
+    const int read = std::sscanf(text.c_str(), "%dx%d%c", &a, &b, &tail);
+    if (read == 1 && text.find('x') == std::string::npos) {
+        out[0] = out[1] = a;
+    } else if (read == 2) {
+        out[0] = a;
+        out[1] = b;
+    } else {
+        throw std::invalid_argument(option + " '" + text + "': expected N or NxM");
+    }
+}
+
+} // namespace
+
+void SchemeCliOptions::AddTo(CLI::App& app) {
+    app.add_option("--scheme", scheme, "lagrange (tensor product, regular grids)")
+        ->check(CLI::IsMember(stencils::GetSchemeNames()))
+        ->capture_default_str();
+    app.add_option("--arity", arity,
+                   "lagrange: n or nxm (the first along edge 0 of face 0, the second across)")
+        ->capture_default_str();
+    app.add_option("--points", points, "lagrange: 2N+4 or PxQ points per rule")
+        ->capture_default_str();
+    app.add_option("--tension", tensions,
+                   "lagrange: A_s for s = 1..n-1 along the first direction (repeat the option); "
+                   "also the second's when it has the same arity and points")
+        ->take_all();
+    app.add_option("--tension-v", tensionsV, "lagrange: A_s along the second direction")
+        ->take_all();
+    app.add_option("--ends", ends, "lagrange: open boundaries, paper or polynomial")
+        ->check(CLI::IsMember({"paper", "polynomial"}))
+        ->capture_default_str();
+}
+
+stencils::SchemeOptions SchemeCliOptions::Get() const {
+    stencils::SchemeOptions o;
+    o.name = scheme;
+    ParsePair("--arity", arity, o.arity);
+    ParsePair("--points", points, o.points);
+    o.tensions[0] = tensions;
+    o.tensions[1] = tensionsV;
+    o.ends = ends;
+    o.omega = omega;
+    return o;
+}
+
+} // namespace cli
+} // namespace isubd

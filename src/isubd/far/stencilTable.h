@@ -1,0 +1,69 @@
+#ifndef ISUBD_FAR_STENCIL_TABLE_H
+#define ISUBD_FAR_STENCIL_TABLE_H
+
+#include <opensubdiv/far/stencilTable.h>
+
+#include <type_traits>
+#include <vector>
+
+namespace isubd {
+namespace far {
+
+/// How a table's stencils map onto the refined vertices.
+struct StencilLayout {
+    int numControlVertices = 0;
+    /// The table starts with one identity stencil per control vertex.
+    bool controlVertexStencils = false;
+    /// Every stencil is over the control vertices (else, per level: level k's stencils are
+    /// over the vertex buffer [control | level 1 | ... | level k-1]).
+    bool factorized = true;
+    /// First level held (1 unless intermediate levels are left out) and the last.
+    int firstLevel = 1, lastLevel = 1;
+    /// levelBegin[i] .. levelBegin[i+1]: the stencils of level firstLevel + i.
+    std::vector<int> levelBegin;
+};
+
+namespace internal {
+template <class REAL>
+using StencilTableBase =
+    typename std::conditional<std::is_same<REAL, float>::value, OpenSubdiv::Far::StencilTable,
+                              OpenSubdiv::Far::StencilTableReal<REAL>>::type;
+} // namespace internal
+
+/// \brief A stencil table built by isubd: a real OpenSubdiv Far::StencilTable (for float;
+/// Far::StencilTableReal<double> for double), so that Osd's evaluators and Far's
+/// UpdateValues apply it unchanged, plus its layout over the refinement levels.
+template <class REAL>
+class StencilTableReal : public internal::StencilTableBase<REAL> {
+public:
+    /// Takes one offset, size and the sources and weights of every stencil, as Far's
+    /// protected data constructor does.
+    StencilTableReal(int numControlVerts, const std::vector<int>& offsets,
+                     const std::vector<int>& sizes, const std::vector<int>& sources,
+                     const std::vector<REAL>& weights, StencilLayout layout)
+        : internal::StencilTableBase<REAL>(numControlVerts, offsets, sizes, sources, weights, false,
+                                           0)
+        , _layout(std::move(layout)) {}
+
+    const StencilLayout& GetLayout() const { return _layout; }
+
+    /// The number of weights in use (Far's GetWeights() may hold more).
+    std::size_t GetNumWeights() const { return this->GetControlIndices().size(); }
+
+    /// Bytes of the stencil data (sizes, offsets, indices, weights).
+    std::size_t GetNumBytes() const {
+        return this->GetNumStencils() * 2 * sizeof(int) +
+               GetNumWeights() * (sizeof(int) + sizeof(REAL));
+    }
+
+private:
+    StencilLayout _layout;
+};
+
+using StencilTable = StencilTableReal<float>;
+using StencilTableDouble = StencilTableReal<double>;
+
+} // namespace far
+} // namespace isubd
+
+#endif // ISUBD_FAR_STENCIL_TABLE_H

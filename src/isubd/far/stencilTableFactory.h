@@ -1,0 +1,63 @@
+#ifndef ISUBD_FAR_STENCIL_TABLE_FACTORY_H
+#define ISUBD_FAR_STENCIL_TABLE_FACTORY_H
+
+#include "isubd/far/refiner.h"
+#include "isubd/far/stencilTable.h"
+
+#include <cstdint>
+#include <memory>
+
+namespace isubd {
+namespace far {
+
+/// \brief Builds the stencil tables of a scheme: the counterpart of
+/// Far::StencilTableFactory for isubd's schemes.
+///
+/// Stencils are composed level by level in double precision, sparsely, by running the
+/// scheme's rules on sparse stencils; the float table is rounded from them at the end.
+class StencilTableFactory {
+public:
+    /// Modelled on Far::StencilTableFactory::Options.
+    struct Options {
+        /// Number of refinement levels.
+        int maxLevel = 1;
+        /// Stencils for every level 1..maxLevel, or only for the last one.
+        bool generateIntermediateLevels = true;
+        /// With intermediate levels: every stencil over the control vertices (true), or
+        /// each level over the one before it, "cascading" (false). Ignored without
+        /// intermediate levels (the last level is then always factorized).
+        bool factorizeIntermediateLevels = true;
+        /// Start the table with an identity stencil per control vertex.
+        bool generateControlVerts = false;
+        /// Weights of magnitude below this are dropped, their sum added to the largest
+        /// weight of the stencil so that it still sums to 1. 0 keeps every weight.
+        double weightTolerance = 0.0;
+        /// Refuse (std::length_error, before any work) a request estimated to need more.
+        std::uint64_t memoryLimit = std::uint64_t(4) << 30;
+    };
+
+    struct Result {
+        std::unique_ptr<StencilTable> table;             ///< float, for Osd and Far
+        std::unique_ptr<StencilTableDouble> tableDouble; ///< the same in double
+    };
+
+    /// Refines `refiner` to options.maxLevel if needed and builds the tables.
+    static Result Create(Refiner& refiner, const Options& options);
+
+    /// The memory estimate Create() checks against options.memoryLimit, in bytes: topology
+    /// of every level, composition, and both tables. Throws std::length_error with the
+    /// estimate and the limit in the message when it exceeds the limit.
+    static std::uint64_t EstimateMemory(const stencils::Scheme& scheme,
+                                        const topology::QuadTopology& level0,
+                                        const Options& options);
+    static void CheckMemory(const stencils::Scheme& scheme, const topology::QuadTopology& level0,
+                            const Options& options);
+};
+
+/// Formats a byte count, e.g. "1.5 GiB".
+std::string FormatBytes(std::uint64_t bytes);
+
+} // namespace far
+} // namespace isubd
+
+#endif // ISUBD_FAR_STENCIL_TABLE_FACTORY_H

@@ -1,0 +1,152 @@
+#include "isubd/io/meshIO.h"
+
+#include "isubd/io/atomicFile.h"
+#include "isubd/io/objReader.h"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <limits>
+#include <stdexcept>
+
+#include <unistd.h>
+
+namespace isubd {
+namespace io {
+
+namespace {
+
+using OmMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
+
+std::string Extension(const std::string& path) {
+    const std::size_t dot = path.rfind('.');
+    const std::size_t slash = path.rfind('/');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) {
+        return "";
+    }
+    std::string ext = path.substr(dot + 1);
+    for (char& c : ext) {
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+    return ext;
+}
+
+// OpenMesh reports problems on its own streams; isubd reports them itself, in one line.
+void SilenceOpenMesh() {
+    omerr().disable();
+    omlog().disable();
+    omout().disable();
+}
+
+topology::PolygonMesh ReadWithOpenMesh(const std::string& path) {
+    SilenceOpenMesh();
+    if (access(path.c_str(), R_OK) != 0) {
+        throw std::runtime_error(path + ": cannot open file");
+    }
+    OmMesh om;
+    OpenMesh::IO::Options options;
+    if (!OpenMesh::IO::read_mesh(om, path, options)) {
+        throw std::runtime_error(path + ": OpenMesh could not read it as ." + Extension(path));
+    }
+    topology::PolygonMesh mesh;
+    for (const auto& v : om.vertices()) {
+        const OmMesh::Point& p = om.point(v);
+        for (int i = 0; i < 3; ++i) {
+            if (!std::isfinite(p[i])) {
+                throw std::runtime_error(path + ": vertex " + std::to_string(v.idx()) +
+                                         " has a coordinate that is not finite");
+            }
+        }
+        mesh.points.push_back({{p[0], p[1], p[2]}});
+    }
+    for (const auto& f : om.faces()) {
+        int size = 0;
+        for (auto v : om.fv_range(f)) {
+            mesh.faceVertices.push_back(v.idx());
+            ++size;
+        }
+        mesh.faceSizes.push_back(size);
+    }
+    return mesh;
+}
+
+void WriteObj(std::ostream& out, const topology::PolygonMesh& mesh) {
+    out << "# written by isubd: " << mesh.points.size() << " vertices, " << mesh.GetNumFaces()
+        << " faces\n";
+    out << std::setprecision(std::numeric_limits<double>::max_digits10);
+    for (const far::Point3d& p : mesh.points) {
+        out << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
+    }
+    std::size_t k = 0;
+    for (int size : mesh.faceSizes) {
+        out << 'f';
+        for (int i = 0; i < size; ++i) {
+            out << ' ' << mesh.faceVertices[k++] + 1;
+        }
+        out << '\n';
+    }
+}
+
+} // namespace
+
+topology::PolygonMesh ReadMesh(const std::string& path) {
+    topology::PolygonMesh mesh;
+    try {
+        if (topology::CreateFromSpec(path, mesh)) {
+            return mesh;
+        }
+    } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(e.what());
+    }
+    if (Extension(path) == "obj") {
+        ObjData obj = ReadObj(path);
+        mesh.points = std::move(obj.vertices);
+        mesh.faceSizes = std::move(obj.faceSizes);
+        mesh.faceVertices = std::move(obj.faceVertices);
+    } else {
+        mesh = ReadWithOpenMesh(path);
+    }
+    if (mesh.faceSizes.empty()) {
+        throw std::runtime_error(path + ": the mesh has no faces");
+    }
+    return mesh;
+}
+
+void WriteMesh(const std::string& path, const topology::PolygonMesh& mesh) {
+    const std::string ext = Extension(path);
+    if (ext == "obj" || ext.empty()) {
+        WriteFileAtomically(path, [&](std::ostream& out) { WriteObj(out, mesh); });
+        return;
+    }
+    SilenceOpenMesh();
+    OmMesh om;
+    std::vector<OmMesh::VertexHandle> handles;
+    for (const far::Point3d& p : mesh.points) {
+        handles.push_back(om.add_vertex(OmMesh::Point(float(p[0]), float(p[1]), float(p[2]))));
+    }
+    std::size_t k = 0;
+    for (int size : mesh.faceSizes) {
+        std::vector<OmMesh::VertexHandle> face;
+        for (int i = 0; i < size; ++i) {
+            face.push_back(handles[mesh.faceVertices[k++]]);
+        }
+        om.add_face(face);
+    }
+    // The temporary name keeps the extension: OpenMesh picks the writer by it.
+    const std::string temp =
+        path + ".tmp." + std::to_string(static_cast<long>(getpid())) + "." + ext;
+    if (!OpenMesh::IO::write_mesh(om, temp)) {
+        std::remove(temp.c_str());
+        throw std::runtime_error(path + ": OpenMesh cannot write ." + ext + " files here");
+    }
+    if (std::rename(temp.c_str(), path.c_str()) != 0) {
+        std::remove(temp.c_str());
+        throw std::runtime_error(path + ": cannot rename temporary file");
+    }
+}
+
+} // namespace io
+} // namespace isubd

@@ -1,0 +1,35 @@
+#ifndef ISUBD_IO_OBJ_READER_H
+#define ISUBD_IO_OBJ_READER_H
+
+#include "isubd/far/point.h"
+
+#include <string>
+#include <vector>
+
+namespace isubd {
+namespace io {
+
+/// What isubd reads of an OBJ file: positions, faces, polylines and OpenSubdiv's `t` tag
+/// lines (which OpenMesh ignores). Indices are 0-based; each element keeps its line number
+/// for error messages.
+struct ObjData {
+    std::vector<far::Point3d> vertices;
+    std::vector<int> faceSizes;
+    std::vector<int> faceVertices;
+    std::vector<int> faceLines;
+    std::vector<std::vector<int>> polylines;
+    std::vector<int> polylineLines;
+    std::vector<std::string> tags; ///< the text after "t ", one per tag line
+    std::vector<int> tagLines;
+};
+
+/// Reads `v`, `f`, `l` and `t` lines (`v/vt/vn` index forms and negative, relative indices
+/// accepted); other statements are ignored. Throws std::runtime_error with
+/// "file:line: reason" for a missing file, a malformed line, a non-finite coordinate, an
+/// index out of range, or a face with fewer than three vertices.
+ObjData ReadObj(const std::string& path);
+
+} // namespace io
+} // namespace isubd
+
+#endif // ISUBD_IO_OBJ_READER_H

@@ -1,0 +1,140 @@
+#include "isubd/osd/evaluator.h"
+
+#include <opensubdiv/osd/bufferDescriptor.h>
+#include <opensubdiv/osd/cpuEvaluator.h>
+#include <opensubdiv/osd/cpuVertexBuffer.h>
+#include <opensubdiv/osd/ompEvaluator.h>
+
+#include <memory>
+#include <stdexcept>
+
+namespace isubd {
+namespace osd {
+
+namespace {
+
+using OpenSubdiv::Osd::BufferDescriptor;
+using OpenSubdiv::Osd::CpuVertexBuffer;
+
+// dim floats per vertex, seen through the point facade that Far's UpdateValues expects.
+class PrimvarArray {
+public:
+    struct Ref {
+        float* p;
+        int dim;
+        void Clear() {
+            for (int i = 0; i < dim; ++i) {
+                p[i] = 0;
+            }
+        }
+        void AddWithWeight(const Ref& src, float w) {
+            for (int i = 0; i < dim; ++i) {
+                p[i] += w * src.p[i];
+            }
+        }
+    };
+    PrimvarArray(float* base, int dim)
+        : _base(base)
+        , _dim(dim) {}
+    Ref operator[](int i) const { return Ref{_base + static_cast<std::ptrdiff_t>(i) * _dim, _dim}; }
+
+private:
+    float* _base;
+    int _dim;
+};
+
+void EvalRange(const far::StencilTable& table, EvaluatorKind kind, CpuVertexBuffer* buffer,
+               const BufferDescriptor& src, int dstBase, int dim, int begin, int end) {
+    // Osd writes stencil `begin` to the descriptor's offset: shift it there ourselves.
+    const BufferDescriptor dst(dstBase * dim + begin * dim, dim, dim);
+    float* data = buffer->BindCpuBuffer();
+    const bool whole = begin == 0 && end == table.GetNumStencils();
+    switch (kind) {
+    case EvaluatorKind::OsdCpu:
+        if (whole) {
+            OpenSubdiv::Osd::CpuEvaluator::EvalStencils(buffer, src, buffer, dst, &table);
+        } else {
+            OpenSubdiv::Osd::CpuEvaluator::EvalStencils(
+                data, src, data, dst, &table.GetSizes()[0], &table.GetOffsets()[0],
+                &table.GetControlIndices()[0], &table.GetWeights()[0], begin, end);
+        }
+        break;
+    case EvaluatorKind::OsdOmp:
+        if (whole) {
+            OpenSubdiv::Osd::OmpEvaluator::EvalStencils(buffer, src, buffer, dst, &table);
+        } else {
+            OpenSubdiv::Osd::OmpEvaluator::EvalStencils(
+                data, src, data, dst, &table.GetSizes()[0], &table.GetOffsets()[0],
+                &table.GetControlIndices()[0], &table.GetWeights()[0], begin, end);
+        }
+        break;
+    case EvaluatorKind::FarUpdateValues: {
+        PrimvarArray srcValues(data + src.offset, dim);
+        PrimvarArray dstValues(data + dstBase * dim, dim);
+        table.UpdateValues(srcValues, dstValues, begin, end);
+        break;
+    }
+    }
+}
+
+} // namespace
+
+const char* GetEvaluatorName(EvaluatorKind kind) {
+    switch (kind) {
+    case EvaluatorKind::OsdCpu:
+        return "osd-cpu";
+    case EvaluatorKind::OsdOmp:
+        return "osd-omp";
+    case EvaluatorKind::FarUpdateValues:
+        return "far";
+    }
+    return "?";
+}
+
+EvaluatorKind ParseEvaluator(const std::string& name) {
+    for (EvaluatorKind k :
+         {EvaluatorKind::OsdCpu, EvaluatorKind::OsdOmp, EvaluatorKind::FarUpdateValues}) {
+        if (name == GetEvaluatorName(k)) {
+            return k;
+        }
+    }
+    throw std::invalid_argument("unknown evaluator '" + name +
+                                "' (expected osd-cpu, osd-omp or far)");
+}
+
+std::vector<float> EvaluateStencils(const far::StencilTable& table, EvaluatorKind kind,
+                                    const std::vector<float>& controlPoints, int dim) {
+    const far::StencilLayout& layout = table.GetLayout();
+    const int numControl = table.GetNumControlVertices();
+    const int numStencils = table.GetNumStencils();
+    if (controlPoints.size() != static_cast<std::size_t>(numControl) * dim) {
+        throw std::invalid_argument("the table needs " + std::to_string(numControl) +
+                                    " control points, got " +
+                                    std::to_string(controlPoints.size() / dim));
+    }
+    // One buffer: the control points, then the table's output.
+    std::unique_ptr<CpuVertexBuffer> buffer(CpuVertexBuffer::Create(dim, numControl + numStencils));
+    buffer->UpdateData(controlPoints.data(), 0, numControl);
+    const BufferDescriptor src(0, dim, dim);
+    // Where the table's stencil 0 lands in the buffer. A cascading table with control-vertex
+    // stencils maps stencil i onto buffer vertex i (its identity stencils rewrite the control
+    // points in place, which is harmless); every other table writes after the control points.
+    const int dstBase = (!layout.factorized && layout.controlVertexStencils) ? 0 : numControl;
+    if (layout.factorized) {
+        EvalRange(table, kind, buffer.get(), src, dstBase, dim, 0, numStencils);
+    } else {
+        // Cascading: level k reads levels < k of the same buffer, so levels go in order.
+        if (layout.controlVertexStencils) {
+            EvalRange(table, kind, buffer.get(), src, dstBase, dim, 0, numControl);
+        }
+        for (std::size_t i = 0; i + 1 < layout.levelBegin.size(); ++i) {
+            EvalRange(table, kind, buffer.get(), src, dstBase, dim, layout.levelBegin[i],
+                      layout.levelBegin[i + 1]);
+        }
+    }
+    const float* data = buffer->BindCpuBuffer() + static_cast<std::size_t>(dstBase) * dim;
+    return std::vector<float>(data, data + static_cast<std::size_t>(numStencils) * dim);
+}
+
+} // namespace osd
+} // namespace isubd

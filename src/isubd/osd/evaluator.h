@@ -1,0 +1,36 @@
+#ifndef ISUBD_OSD_EVALUATOR_H
+#define ISUBD_OSD_EVALUATOR_H
+
+#include "isubd/far/stencilTable.h"
+
+#include <string>
+#include <vector>
+
+namespace isubd {
+namespace osd {
+
+/// The evaluators that apply a stencil table.
+enum class EvaluatorKind {
+    OsdCpu,          ///< OpenSubdiv::Osd::CpuEvaluator on Osd::CpuVertexBuffer
+    OsdOmp,          ///< OpenSubdiv::Osd::OmpEvaluator on Osd::CpuVertexBuffer
+    FarUpdateValues, ///< Far::StencilTable::UpdateValues
+};
+
+const char* GetEvaluatorName(EvaluatorKind kind);
+/// "osd-cpu", "osd-omp" or "far"; throws std::invalid_argument otherwise.
+EvaluatorKind ParseEvaluator(const std::string& name);
+
+/// \brief Applies a table to control points of `dim` floats each, through the chosen
+/// evaluator, and returns the points of every vertex the table holds, in table order
+/// (control-vertex stencils included when the table has them).
+///
+/// A per-level (cascading) table is evaluated level by level into one buffer that holds
+/// the control points and every level, as such tables require; the result is then the
+/// part after the control points.
+std::vector<float> EvaluateStencils(const far::StencilTable& table, EvaluatorKind kind,
+                                    const std::vector<float>& controlPoints, int dim = 3);
+
+} // namespace osd
+} // namespace isubd
+
+#endif // ISUBD_OSD_EVALUATOR_H

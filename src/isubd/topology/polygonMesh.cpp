@@ -1,0 +1,84 @@
+#include "isubd/topology/polygonMesh.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace isubd {
+namespace topology {
+
+QuadTopology ToQuadTopology(const PolygonMesh& mesh, const std::string& why) {
+    for (int f = 0; f < mesh.GetNumFaces(); ++f) {
+        if (mesh.faceSizes[f] != 4) {
+            throw std::invalid_argument("face " + std::to_string(f) + " has " +
+                                        std::to_string(mesh.faceSizes[f]) + " vertices: " + why +
+                                        " needs quads");
+        }
+    }
+    return QuadTopology::Create(static_cast<int>(mesh.points.size()), mesh.faceVertices);
+}
+
+PolygonMesh CreateGrid(int nu, int nv) {
+    PolygonMesh mesh;
+    for (int j = 0; j <= nv; ++j) {
+        for (int i = 0; i <= nu; ++i) {
+            mesh.points.push_back({{double(i), double(j), 0.1 * std::sin(i) * std::cos(j)}});
+        }
+    }
+    for (int j = 0; j < nv; ++j) {
+        for (int i = 0; i < nu; ++i) {
+            const int v = j * (nu + 1) + i;
+            mesh.faceSizes.push_back(4);
+            mesh.faceVertices.insert(mesh.faceVertices.end(), {v, v + 1, v + nu + 2, v + nu + 1});
+        }
+    }
+    return mesh;
+}
+
+PolygonMesh CreateTorus(int nu, int nv) {
+    PolygonMesh mesh;
+    const double pi = std::acos(-1.0);
+    for (int j = 0; j < nv; ++j) {
+        for (int i = 0; i < nu; ++i) {
+            const double u = 2 * pi * i / nu, v = 2 * pi * j / nv;
+            const double r = 1.0 + 0.4 * std::cos(v);
+            mesh.points.push_back({{r * std::cos(u), r * std::sin(u), 0.4 * std::sin(v)}});
+        }
+    }
+    for (int j = 0; j < nv; ++j) {
+        for (int i = 0; i < nu; ++i) {
+            const int i1 = (i + 1) % nu, j1 = (j + 1) % nv;
+            mesh.faceSizes.push_back(4);
+            mesh.faceVertices.insert(mesh.faceVertices.end(),
+                                     {j * nu + i, j * nu + i1, j1 * nu + i1, j1 * nu + i});
+        }
+    }
+    return mesh;
+}
+
+bool CreateFromSpec(const std::string& spec, PolygonMesh& mesh) {
+    const std::size_t colon = spec.find(':');
+    if (colon == std::string::npos) {
+        return false;
+    }
+    const std::string kind = spec.substr(0, colon);
+    if (kind != "grid" && kind != "torus") {
+        return false;
+    }
+    int nu = 0, nv = 0;
+    char tail = 0;
+    if (std::sscanf(spec.c_str() + colon + 1, "%dx%d%c", &nu, &nv, &tail) != 2) {
+        throw std::invalid_argument("'" + spec + "': expected " + kind + ":NUxNV, e.g. " + kind +
+                                    ":8x8");
+    }
+    const int minimum = kind == "grid" ? 1 : 3;
+    if (nu < minimum || nv < minimum || static_cast<long long>(nu) * nv > 50000000LL) {
+        throw std::invalid_argument("'" + spec + "': sizes must be at least " +
+                                    std::to_string(minimum) + " and at most 5e7 faces in all");
+    }
+    mesh = kind == "grid" ? CreateGrid(nu, nv) : CreateTorus(nu, nv);
+    return true;
+}
+
+} // namespace topology
+} // namespace isubd

@@ -1,0 +1,240 @@
+#include "isubd/topology/quadRefinement.h"
+
+#include <stdexcept>
+
+namespace isubd {
+namespace topology {
+
+namespace {
+
+// Interior segment indices of a face's grid. For 2 x 2 they follow Far's order: the
+// segments from the face point to the edge points of local edges 0, 1, 2, 3.
+int HorizontalInterior(int na, int nb, int a, int b) {
+    if (na == 2 && nb == 2) {
+        return a == 0 ? 3 : 1;
+    }
+    return (b - 1) * na + a;
+}
+
+int VerticalInterior(int na, int nb, int a, int b) {
+    if (na == 2 && nb == 2) {
+        return b == 0 ? 0 : 2;
+    }
+    return (nb - 1) * na + (a - 1) * nb + b;
+}
+
+} // namespace
+
+RefinedCounts CountRefined(const QuadTopology& parent, int arity0, int arity1) {
+    const int arity[2] = {arity0, arity1};
+    RefinedCounts c{parent.GetNumVertices(), 0, 0};
+    for (int f = 0; f < parent.GetNumFaces(); ++f) {
+        const long long na = arity[parent.GetEdgeDirection(parent.GetFaceEdges(f)[0])];
+        const long long nb = arity[parent.GetEdgeDirection(parent.GetFaceEdges(f)[1])];
+        c.vertices += (na - 1) * (nb - 1);
+        c.faces += na * nb;
+        c.edges += (na - 1) * nb + (nb - 1) * na;
+    }
+    for (int e = 0; e < parent.GetNumEdges(); ++e) {
+        const long long k = arity[parent.GetEdgeDirection(e)];
+        c.vertices += k - 1;
+        c.edges += k;
+    }
+    return c;
+}
+
+int QuadRefinement::GetFaceArityA(int face) const {
+    return _arity[_parent->GetEdgeDirection(_parent->GetFaceEdges(face)[0])];
+}
+
+int QuadRefinement::GetFaceArityB(int face) const {
+    return _arity[_parent->GetEdgeDirection(_parent->GetFaceEdges(face)[1])];
+}
+
+int QuadRefinement::EdgeChildVertex(int face, int localEdge, int param) const {
+    const int e = _parent->GetFaceEdges(face)[localEdge];
+    const int k = _arity[_parent->GetEdgeDirection(e)];
+    const bool forward =
+        _parent->GetEdgeVertices(e)[0] == _parent->GetFaceVertices(face)[localEdge];
+    return _edgeChildVertexOffsets[e] + (forward ? param : k - param) - 1;
+}
+
+int QuadRefinement::EdgeChildSegment(int face, int localEdge, int segmentFromCorner) const {
+    const int e = _parent->GetFaceEdges(face)[localEdge];
+    const int k = _arity[_parent->GetEdgeDirection(e)];
+    const bool forward =
+        _parent->GetEdgeVertices(e)[0] == _parent->GetFaceVertices(face)[localEdge];
+    return _edgeChildEdgeOffsets[e] + (forward ? segmentFromCorner : k - 1 - segmentFromCorner);
+}
+
+int QuadRefinement::GetGridVertex(int face, int a, int b) const {
+    const int na = GetFaceArityA(face), nb = GetFaceArityB(face);
+    const int* fv = _parent->GetFaceVertices(face);
+    if (b == 0) {
+        return a == 0 ? fv[0] : a == na ? fv[1] : EdgeChildVertex(face, 0, a);
+    }
+    if (b == nb) {
+        return a == 0 ? fv[3] : a == na ? fv[2] : EdgeChildVertex(face, 2, na - a);
+    }
+    if (a == na) {
+        return EdgeChildVertex(face, 1, b);
+    }
+    if (a == 0) {
+        return EdgeChildVertex(face, 3, nb - b);
+    }
+    return _faceChildVertexOffsets[face] + (b - 1) * (na - 1) + (a - 1);
+}
+
+QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity1)
+    : _parent(&parent)
+    , _arity{arity0, arity1} {
+    if (arity0 < 2 || arity1 < 2) {
+        throw std::invalid_argument("refinement arity must be at least 2");
+    }
+    const int numFaces = parent.GetNumFaces(), numEdges = parent.GetNumEdges();
+    const int numVertices = parent.GetNumVertices();
+
+    // Offsets of each component's children.
+    _faceChildVertexOffsets.resize(numFaces);
+    _faceChildEdgeOffsets.resize(numFaces);
+    int nextVertex = numVertices, nextEdge = 0, numChildFaces = 0;
+    for (int f = 0; f < numFaces; ++f) {
+        const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
+        _faceChildVertexOffsets[f] = nextVertex;
+        _faceChildEdgeOffsets[f] = nextEdge;
+        nextVertex += (na - 1) * (nb - 1);
+        nextEdge += (na - 1) * nb + (nb - 1) * na;
+        numChildFaces += na * nb;
+    }
+    _firstFromEdges = nextVertex;
+    _edgeChildVertexOffsets.resize(numEdges);
+    _edgeChildEdgeOffsets.resize(numEdges);
+    for (int e = 0; e < numEdges; ++e) {
+        const int k = _arity[parent.GetEdgeDirection(e)];
+        _edgeChildVertexOffsets[e] = nextVertex;
+        _edgeChildEdgeOffsets[e] = nextEdge;
+        nextVertex += k - 1;
+        nextEdge += k;
+    }
+    const int numChildVertices = nextVertex, numChildEdges = nextEdge;
+
+    // Homes of the child vertices: where the rules evaluate them.
+    _homes.assign(numChildVertices, Home{-1, 0, 0});
+    for (int v = 0; v < numVertices; ++v) {
+        if (parent.GetNumVertexFaces(v) > 0) {
+            const int f = parent.GetVertexFace(v, 0), c = parent.GetVertexFaceCorner(v, 0);
+            const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
+            const int a[4] = {0, na, na, 0}, b[4] = {0, 0, nb, nb};
+            _homes[v] = Home{f, a[c], b[c]};
+        }
+    }
+    for (int f = 0; f < numFaces; ++f) {
+        const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
+        for (int b = 1; b < nb; ++b) {
+            for (int a = 1; a < na; ++a) {
+                _homes[GetGridVertex(f, a, b)] = Home{f, a, b};
+            }
+        }
+    }
+    for (int e = 0; e < numEdges; ++e) {
+        const int f = parent.GetEdgeFaces(e)[0];
+        int le = 0;
+        while (parent.GetFaceEdges(f)[le] != e) {
+            ++le;
+        }
+        const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
+        const int k = _arity[parent.GetEdgeDirection(e)];
+        for (int p = 1; p < k; ++p) {
+            const int a[4] = {p, na, na - p, 0}, b[4] = {0, p, nb, nb - p};
+            _homes[EdgeChildVertex(f, le, p)] = Home{f, a[le], b[le]};
+        }
+    }
+
+    // Child edges: interior segments of faces, then segments of edges.
+    std::vector<int> edgeVerts(2 * numChildEdges);
+    std::vector<unsigned char> edgeDirs(numChildEdges);
+    for (int f = 0; f < numFaces; ++f) {
+        const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
+        const int* fe = parent.GetFaceEdges(f);
+        const bool farOrder = na == 2 && nb == 2;
+        auto set = [&](int index, int v0, int v1, int dir) {
+            const int e = _faceChildEdgeOffsets[f] + index;
+            edgeVerts[2 * e] = v0;
+            edgeVerts[2 * e + 1] = v1;
+            edgeDirs[e] = static_cast<unsigned char>(dir);
+        };
+        for (int b = 1; b < nb; ++b) {
+            for (int a = 0; a < na; ++a) {
+                const int p = GetGridVertex(f, a, b), q = GetGridVertex(f, a + 1, b);
+                // Far orients its face edges from the face point outwards.
+                const bool fromCentre = !farOrder || a == 1;
+                set(HorizontalInterior(na, nb, a, b), fromCentre ? p : q, fromCentre ? q : p,
+                    parent.GetEdgeDirection(fe[0]));
+            }
+        }
+        for (int a = 1; a < na; ++a) {
+            for (int b = 0; b < nb; ++b) {
+                const int p = GetGridVertex(f, a, b), q = GetGridVertex(f, a, b + 1);
+                const bool fromCentre = !farOrder || b == 1;
+                set(VerticalInterior(na, nb, a, b), fromCentre ? p : q, fromCentre ? q : p,
+                    parent.GetEdgeDirection(fe[1]));
+            }
+        }
+    }
+    for (int e = 0; e < numEdges; ++e) {
+        const int k = _arity[parent.GetEdgeDirection(e)];
+        const auto ev = parent.GetEdgeVertices(e);
+        for (int t = 0; t < k; ++t) {
+            const int c = _edgeChildEdgeOffsets[e] + t;
+            const int p = t == 0 ? ev[0] : _edgeChildVertexOffsets[e] + t - 1;
+            const int q = t == k - 1 ? ev[1] : _edgeChildVertexOffsets[e] + t;
+            // Far orients both halves of a split edge from the edge point outwards.
+            const bool farOrder = k == 2;
+            edgeVerts[2 * c] = farOrder && t == 0 ? q : p;
+            edgeVerts[2 * c + 1] = farOrder && t == 0 ? p : q;
+            edgeDirs[c] = static_cast<unsigned char>(parent.GetEdgeDirection(e));
+        }
+    }
+
+    // Child faces, cell by cell.
+    std::vector<int> faceVerts, faceEdges;
+    faceVerts.reserve(4 * static_cast<std::size_t>(numChildFaces));
+    faceEdges.reserve(4 * static_cast<std::size_t>(numChildFaces));
+    for (int f = 0; f < numFaces; ++f) {
+        const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
+        auto horizontal = [&](int a, int b) { // segment (a, b) - (a + 1, b)
+            if (b == 0) {
+                return EdgeChildSegment(f, 0, a);
+            }
+            if (b == nb) {
+                return EdgeChildSegment(f, 2, na - a - 1);
+            }
+            return _faceChildEdgeOffsets[f] + HorizontalInterior(na, nb, a, b);
+        };
+        auto vertical = [&](int a, int b) { // segment (a, b) - (a, b + 1)
+            if (a == 0) {
+                return EdgeChildSegment(f, 3, nb - b - 1);
+            }
+            if (a == na) {
+                return EdgeChildSegment(f, 1, b);
+            }
+            return _faceChildEdgeOffsets[f] + VerticalInterior(na, nb, a, b);
+        };
+        for (int b = 0; b < nb; ++b) {
+            for (int i = 0; i < na; ++i) {
+                const int a = (b % 2 == 0) ? i : na - 1 - i;
+                faceVerts.insert(faceVerts.end(),
+                                 {GetGridVertex(f, a, b), GetGridVertex(f, a + 1, b),
+                                  GetGridVertex(f, a + 1, b + 1), GetGridVertex(f, a, b + 1)});
+                faceEdges.insert(faceEdges.end(), {horizontal(a, b), vertical(a + 1, b),
+                                                   horizontal(a, b + 1), vertical(a, b)});
+            }
+        }
+    }
+    _child =
+        QuadTopology::CreateWithEdges(numChildVertices, std::move(faceVerts), std::move(faceEdges),
+                                      std::move(edgeVerts), std::move(edgeDirs));
+}
+
+} // namespace topology
+} // namespace isubd

@@ -1,0 +1,82 @@
+#ifndef ISUBD_TOPOLOGY_QUAD_REFINEMENT_H
+#define ISUBD_TOPOLOGY_QUAD_REFINEMENT_H
+
+#include "isubd/topology/quadTopology.h"
+
+#include <vector>
+
+namespace isubd {
+namespace topology {
+
+/// \brief n x m topological refinement of a quad mesh: every quad becomes n*m quads.
+///
+/// The arity of an edge is given by its direction class (QuadTopology::GetEdgeDirection):
+/// arity[0] along class-0 edges, arity[1] along class-1 edges. A face has na x nb cells,
+/// na the arity of its local edge 0, nb that of its local edge 1; its local grid point
+/// (a, b), 0 <= a <= na, 0 <= b <= nb, is corner0 + a/na (corner1 - corner0) +
+/// b/nb (corner3 - corner0).
+///
+/// Numbering, in the groups of Far's uniform refinement (vertices first):
+/// - child vertices: one per parent vertex (same index); then, per parent face, its
+///   (na-1)(nb-1) interior points, b outer and a inner; then, per parent edge, its k-1
+///   interior points (k its arity) from its first vertex to its second;
+/// - child faces: per parent face, its na*nb cells in boustrophedon order (row b = 0 with a
+///   rising, row 1 with a falling, ...), each cell's vertices counter-clockwise from its
+///   (a, b) corner;
+/// - child edges: per parent face its interior segments, then per parent edge its k
+///   segments from its first vertex to its second.
+/// For n = m = 2 this is exactly Far::TopologyRefiner's uniform refinement (tested against
+/// the Bilinear scheme): faces, face-vertices and vertex order, and edge order.
+class QuadRefinement {
+public:
+    /// Where a child vertex lies: a parent face (-1 for the child of an isolated vertex)
+    /// and the point (a, b) of its local grid.
+    struct Home {
+        int face;
+        int a, b;
+    };
+
+    QuadRefinement(const QuadTopology& parent, int arity0, int arity1);
+
+    const QuadTopology& GetParent() const { return *_parent; }
+    const QuadTopology& GetChild() const { return _child; }
+    QuadTopology&& TakeChild() { return std::move(_child); }
+
+    int GetArity(int directionClass) const { return _arity[directionClass]; }
+    /// na, nb of a parent face.
+    int GetFaceArityA(int face) const;
+    int GetFaceArityB(int face) const;
+
+    int GetNumChildVertices() const { return _child.GetNumVertices(); }
+    int GetFirstChildVertexFromFaces() const { return _parent->GetNumVertices(); }
+    int GetFirstChildVertexFromEdges() const { return _firstFromEdges; }
+    const Home& GetChildVertexHome(int childVertex) const { return _homes[childVertex]; }
+
+    /// The child vertex at local grid point (a, b) of a parent face.
+    int GetGridVertex(int face, int a, int b) const;
+
+private:
+    int EdgeChildVertex(int face, int localEdge, int param) const;
+    int EdgeChildSegment(int face, int localEdge, int segmentFromCorner) const;
+
+    const QuadTopology* _parent;
+    int _arity[2];
+    std::vector<int> _faceChildVertexOffsets; // first interior child vertex of each face
+    std::vector<int> _faceChildEdgeOffsets;   // first interior child edge of each face
+    std::vector<int> _edgeChildVertexOffsets; // first child vertex of each edge
+    std::vector<int> _edgeChildEdgeOffsets;   // first child edge of each edge
+    int _firstFromEdges = 0;
+    std::vector<Home> _homes;
+    QuadTopology _child;
+};
+
+/// Number of child vertices, faces and edges of an n x m refinement, without building it.
+struct RefinedCounts {
+    long long vertices, faces, edges;
+};
+RefinedCounts CountRefined(const QuadTopology& parent, int arity0, int arity1);
+
+} // namespace topology
+} // namespace isubd
+
+#endif // ISUBD_TOPOLOGY_QUAD_REFINEMENT_H

@@ -1,0 +1,240 @@
+#include "isubd/topology/quadTopology.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace isubd {
+namespace topology {
+
+namespace {
+
+std::string EdgeName(int a, int b) {
+    return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+}
+
+} // namespace
+
+QuadTopology QuadTopology::Create(int numVertices, const std::vector<int>& faceVertices) {
+    if (faceVertices.size() % 4 != 0) {
+        throw std::invalid_argument("quad topology needs four vertices per face");
+    }
+    const int numFaces = static_cast<int>(faceVertices.size() / 4);
+    std::vector<std::vector<int>> vertexEdges(numVertices);
+    std::vector<int> faceEdges(faceVertices.size());
+    std::vector<int> edgeVertices;
+    for (int f = 0; f < numFaces; ++f) {
+        const int* fv = &faceVertices[4 * f];
+        for (int k = 0; k < 4; ++k) {
+            if (fv[k] < 0 || fv[k] >= numVertices) {
+                throw std::invalid_argument("face " + std::to_string(f) + ": vertex index " +
+                                            std::to_string(fv[k]) + " is out of range (" +
+                                            std::to_string(numVertices) + " vertices)");
+            }
+            for (int j = 0; j < k; ++j) {
+                if (fv[j] == fv[k]) {
+                    throw std::invalid_argument("face " + std::to_string(f) + " repeats vertex " +
+                                                std::to_string(fv[k]));
+                }
+            }
+        }
+        for (int k = 0; k < 4; ++k) {
+            const int v0 = fv[k], v1 = fv[(k + 1) % 4];
+            int edge = -1;
+            for (int e : vertexEdges[v0]) {
+                if (edgeVertices[2 * e] == v1 || edgeVertices[2 * e + 1] == v1) {
+                    edge = e;
+                    break;
+                }
+            }
+            if (edge < 0) {
+                edge = static_cast<int>(edgeVertices.size() / 2);
+                edgeVertices.push_back(v0);
+                edgeVertices.push_back(v1);
+                vertexEdges[v0].push_back(edge);
+                vertexEdges[v1].push_back(edge);
+            }
+            faceEdges[4 * f + k] = edge;
+        }
+    }
+    return CreateWithEdges(numVertices, faceVertices, std::move(faceEdges), std::move(edgeVertices),
+                           {});
+}
+
+QuadTopology QuadTopology::CreateWithEdges(int numVertices, std::vector<int> faceVertices,
+                                           std::vector<int> faceEdges,
+                                           std::vector<int> edgeVertices,
+                                           std::vector<unsigned char> edgeDirections) {
+    QuadTopology t;
+    t._numVertices = numVertices;
+    t._faceVerts = std::move(faceVertices);
+    t._faceEdges = std::move(faceEdges);
+    t._edgeVerts = std::move(edgeVertices);
+    t._edgeDirections = std::move(edgeDirections);
+    t._edgeDirections.resize(t._edgeVerts.size() / 2, 0);
+    t.BuildDerived();
+    return t;
+}
+
+void QuadTopology::BuildDerived() {
+    const int numFaces = GetNumFaces();
+    const int numEdges = GetNumEdges();
+
+    // Edge-faces, checking that each edge has at most two faces, traversed oppositely.
+    _edgeFaces.assign(2 * numEdges, -1);
+    for (int f = 0; f < numFaces; ++f) {
+        for (int k = 0; k < 4; ++k) {
+            const int e = _faceEdges[4 * f + k];
+            const int a = _edgeVerts[2 * e], b = _edgeVerts[2 * e + 1];
+            if (_edgeFaces[2 * e] < 0) {
+                _edgeFaces[2 * e] = f;
+            } else if (_edgeFaces[2 * e + 1] < 0) {
+                const int other = _edgeFaces[2 * e];
+                const int* ov = &_faceVerts[4 * other];
+                const int* fv = &_faceVerts[4 * f];
+                int ok = 0;
+                for (int j = 0; j < 4; ++j) {
+                    // The second face must traverse the edge against the first one.
+                    ok += (ov[j] == a && ov[(j + 1) % 4] == b && fv[k] == b) ||
+                          (ov[j] == b && ov[(j + 1) % 4] == a && fv[k] == a);
+                }
+                if (!ok) {
+                    throw std::invalid_argument(
+                        "faces " + std::to_string(other) + " and " + std::to_string(f) +
+                        " traverse " + EdgeName(a, b) +
+                        " in the same direction (inconsistent orientation)");
+                }
+                _edgeFaces[2 * e + 1] = f;
+            } else {
+                throw std::invalid_argument("non-manifold " + EdgeName(a, b) + ": faces " +
+                                            std::to_string(_edgeFaces[2 * e]) + ", " +
+                                            std::to_string(_edgeFaces[2 * e + 1]) + " and " +
+                                            std::to_string(f) + " share it");
+            }
+        }
+    }
+
+    // Face adjacency across each local edge.
+    _faceAdjacency.assign(4 * numFaces, -1);
+    for (int f = 0; f < numFaces; ++f) {
+        for (int k = 0; k < 4; ++k) {
+            const int e = _faceEdges[4 * f + k];
+            const int g = _edgeFaces[2 * e] == f ? _edgeFaces[2 * e + 1] : _edgeFaces[2 * e];
+            if (g < 0) {
+                continue;
+            }
+            for (int j = 0; j < 4; ++j) {
+                if (_faceEdges[4 * g + j] == e) {
+                    _faceAdjacency[4 * f + k] = 4 * g + j;
+                }
+            }
+        }
+    }
+
+    // Vertex-face incidences, then each vertex's fan ordered counter-clockwise.
+    std::vector<int> count(_numVertices + 1, 0);
+    for (int v : _faceVerts) {
+        ++count[v + 1];
+    }
+    for (int v = 0; v < _numVertices; ++v) {
+        count[v + 1] += count[v];
+    }
+    std::vector<int> incident(_faceVerts.size());
+    {
+        std::vector<int> fill(count.begin(), count.end() - 1);
+        for (int i = 0; i < static_cast<int>(_faceVerts.size()); ++i) {
+            incident[fill[_faceVerts[i]]++] = i; // 4 * face + corner
+        }
+    }
+    _vertFaceOffsets = count;
+    _vertFaces.resize(_faceVerts.size());
+    _vertFaceCorners.resize(_faceVerts.size());
+    _vertEdgeOffsets.assign(_numVertices + 1, 0);
+    _vertEdges.clear();
+    _vertEdges.reserve(_faceVerts.size() + 64);
+    _vertBoundary.assign(_numVertices, 0);
+    for (int v = 0; v < _numVertices; ++v) {
+        const int begin = count[v], end = count[v + 1];
+        _vertEdgeOffsets[v] = static_cast<int>(_vertEdges.size());
+        if (begin == end) {
+            continue; // isolated vertex
+        }
+        // Start where the clockwise neighbour is missing (a boundary), else at the first.
+        int start = incident[begin];
+        for (int i = begin; i < end; ++i) {
+            if (!HasFaceNeighbor(incident[i] >> 2, incident[i] & 3)) {
+                start = incident[i];
+                _vertBoundary[v] = 1;
+                break;
+            }
+        }
+        int walked = 0;
+        int current = start;
+        bool boundaryReached = false;
+        while (true) {
+            const int f = current >> 2, c = current & 3;
+            _vertFaces[begin + walked] = f;
+            _vertFaceCorners[begin + walked] = c;
+            _vertEdges.push_back(_faceEdges[4 * f + c]);
+            ++walked;
+            const int incoming = (c + 3) % 4;
+            if (!HasFaceNeighbor(f, incoming)) {
+                _vertEdges.push_back(_faceEdges[4 * f + incoming]);
+                boundaryReached = true;
+                break;
+            }
+            const int g = GetFaceNeighbor(f, incoming);
+            const int gEdge = GetFaceNeighborEdge(f, incoming);
+            const int next = 4 * g + gEdge; // v is the start of g's shared edge
+            if (next == start || walked > end - begin) {
+                break;
+            }
+            current = next;
+        }
+        if (walked != end - begin || (boundaryReached != (_vertBoundary[v] != 0))) {
+            throw std::invalid_argument("non-manifold vertex " + std::to_string(v) +
+                                        ": its faces form more than one fan");
+        }
+    }
+    _vertEdgeOffsets[_numVertices] = static_cast<int>(_vertEdges.size());
+}
+
+bool QuadTopology::AssignDirections(int* clashFace) {
+    const int numFaces = GetNumFaces();
+    std::vector<signed char> faceClass(numFaces, -1); // class of local edge 0
+    std::vector<int> stack;
+    bool consistent = true;
+    for (int seed = 0; seed < numFaces; ++seed) {
+        if (faceClass[seed] >= 0) {
+            continue;
+        }
+        faceClass[seed] = 0;
+        stack.push_back(seed);
+        while (!stack.empty()) {
+            const int f = stack.back();
+            stack.pop_back();
+            for (int k = 0; k < 4; ++k) {
+                _edgeDirections[_faceEdges[4 * f + k]] =
+                    static_cast<unsigned char>((faceClass[f] + k) % 2);
+                if (!HasFaceNeighbor(f, k)) {
+                    continue;
+                }
+                const int g = GetFaceNeighbor(f, k);
+                const int expected = ((faceClass[f] + k) % 2 + GetFaceNeighborEdge(f, k)) % 2;
+                if (faceClass[g] < 0) {
+                    faceClass[g] = static_cast<signed char>(expected);
+                    stack.push_back(g);
+                } else if (faceClass[g] != expected && consistent) {
+                    consistent = false;
+                    if (clashFace) {
+                        *clashFace = g;
+                    }
+                }
+            }
+        }
+    }
+    return consistent;
+}
+
+} // namespace topology
+} // namespace isubd

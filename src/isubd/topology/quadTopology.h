@@ -1,0 +1,103 @@
+#ifndef ISUBD_TOPOLOGY_QUAD_TOPOLOGY_H
+#define ISUBD_TOPOLOGY_QUAD_TOPOLOGY_H
+
+#include <array>
+#include <vector>
+
+namespace isubd {
+namespace topology {
+
+/// \brief Compact topology of a manifold, consistently oriented all-quad mesh.
+///
+/// Faces have four vertices, counter-clockwise; local edge k of a face joins its corners k
+/// and k+1. Edges are numbered in the order Far's Vtr::Level creates them from face-vertices
+/// (first appearance, iterating faces and their edges), so that an isubd level 0 lines up
+/// with a Far::TopologyRefiner built from the same faces. One-rings are ordered
+/// counter-clockwise, starting, at a boundary vertex, from the face whose outgoing edge is
+/// on the boundary.
+///
+/// Each edge also carries a direction class (0 or 1): opposite edges of a face share it,
+/// adjacent edges differ. Tensor-product schemes with different rules along the two
+/// directions use it; see AssignDirections().
+class QuadTopology {
+public:
+    QuadTopology() = default;
+
+    /// Builds from four vertex indices per face. Throws std::invalid_argument with a
+    /// one-line message naming the element for: an index out of range, a face that repeats
+    /// a vertex, an edge with more than two faces, two faces that traverse an edge in the
+    /// same direction, and a vertex whose faces form more than one fan. Vertices with no
+    /// face are allowed (isolated).
+    static QuadTopology Create(int numVertices, const std::vector<int>& faceVertices);
+
+    /// Builds with the edges given (e.g. by a refinement, to keep Far's child-edge order):
+    /// faceEdges holds four edge indices per face, edgeVertices two vertices per edge.
+    static QuadTopology CreateWithEdges(int numVertices, std::vector<int> faceVertices,
+                                        std::vector<int> faceEdges, std::vector<int> edgeVertices,
+                                        std::vector<unsigned char> edgeDirections);
+
+    int GetNumVertices() const { return _numVertices; }
+    int GetNumFaces() const { return static_cast<int>(_faceVerts.size() / 4); }
+    int GetNumEdges() const { return static_cast<int>(_edgeVerts.size() / 2); }
+
+    const int* GetFaceVertices(int face) const { return &_faceVerts[4 * face]; }
+    const int* GetFaceEdges(int face) const { return &_faceEdges[4 * face]; }
+    const std::vector<int>& GetFaceVertexIndices() const { return _faceVerts; }
+    std::array<int, 2> GetEdgeVertices(int edge) const {
+        return {_edgeVerts[2 * edge], _edgeVerts[2 * edge + 1]};
+    }
+    /// The faces of an edge: the second is -1 on a boundary edge.
+    std::array<int, 2> GetEdgeFaces(int edge) const {
+        return {_edgeFaces[2 * edge], _edgeFaces[2 * edge + 1]};
+    }
+    bool IsEdgeBoundary(int edge) const { return _edgeFaces[2 * edge + 1] < 0; }
+
+    /// The face across local edge k of a face (-1 on a boundary), and that edge's local
+    /// index in it.
+    int GetFaceNeighbor(int face, int k) const { return _faceAdjacency[4 * face + k] >> 2; }
+    int GetFaceNeighborEdge(int face, int k) const { return _faceAdjacency[4 * face + k] & 3; }
+    bool HasFaceNeighbor(int face, int k) const { return _faceAdjacency[4 * face + k] >= 0; }
+
+    /// Faces around a vertex, counter-clockwise, with the vertex's corner in each.
+    int GetNumVertexFaces(int vertex) const {
+        return _vertFaceOffsets[vertex + 1] - _vertFaceOffsets[vertex];
+    }
+    int GetVertexFace(int vertex, int i) const { return _vertFaces[_vertFaceOffsets[vertex] + i]; }
+    int GetVertexFaceCorner(int vertex, int i) const {
+        return _vertFaceCorners[_vertFaceOffsets[vertex] + i];
+    }
+    /// Edges around a vertex, counter-clockwise: the valence.
+    int GetNumVertexEdges(int vertex) const {
+        return _vertEdgeOffsets[vertex + 1] - _vertEdgeOffsets[vertex];
+    }
+    int GetVertexEdge(int vertex, int i) const { return _vertEdges[_vertEdgeOffsets[vertex] + i]; }
+    bool IsVertexBoundary(int vertex) const { return _vertBoundary[vertex] != 0; }
+
+    /// Direction class of an edge (0 or 1).
+    int GetEdgeDirection(int edge) const { return _edgeDirections[edge]; }
+    const std::vector<unsigned char>& GetEdgeDirections() const { return _edgeDirections; }
+
+    /// Labels the edges with direction classes: edge 0 of face 0 gets 0, and labels spread
+    /// across faces. Returns false, with the first face where the labels clash, when no
+    /// consistent labelling exists (the directions are then left as far as they got).
+    bool AssignDirections(int* clashFace = nullptr);
+
+private:
+    void BuildDerived(); // edge-faces, adjacency and one-rings from faces and edges
+
+    int _numVertices = 0;
+    std::vector<int> _faceVerts;
+    std::vector<int> _faceEdges;
+    std::vector<int> _edgeVerts;
+    std::vector<int> _edgeFaces;
+    std::vector<int> _faceAdjacency; // 4 * neighbour + local edge, or -1
+    std::vector<int> _vertFaceOffsets, _vertFaces, _vertFaceCorners;
+    std::vector<int> _vertEdgeOffsets, _vertEdges;
+    std::vector<unsigned char> _vertBoundary;
+    std::vector<unsigned char> _edgeDirections;
+};
+
+} // namespace topology
+} // namespace isubd
+
+#endif // ISUBD_TOPOLOGY_QUAD_TOPOLOGY_H

@@ -1,0 +1,73 @@
+#ifndef ISUBD_STENCILS_SCHEME_H
+#define ISUBD_STENCILS_SCHEME_H
+
+#include "isubd/far/point.h"
+#include "isubd/far/sparseStencil.h"
+#include "isubd/topology/quadRefinement.h"
+#include "isubd/topology/quadTopology.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace isubd {
+namespace stencils {
+
+/// \brief A subdivision scheme for quad meshes: the rules of one refinement step.
+///
+/// A scheme writes its rules once, as a template over the point facade, and exposes them
+/// through the two instantiations below: on positions (direct refinement) and on sparse
+/// stencils (stencil tables). The factory and the tools only see this interface, so adding
+/// a scheme means adding a file in stencils/ and registering its name in CreateScheme().
+class Scheme {
+public:
+    virtual ~Scheme() = default;
+
+    /// The scheme's name with its parameters, e.g. "lagrange-3ary-4pt".
+    virtual std::string GetName() const = 0;
+
+    /// Checks that the scheme can refine this level-0 mesh, and prepares it (e.g. labels
+    /// edge directions). Throws std::invalid_argument naming the first offending vertex or
+    /// face and saying why.
+    virtual void Prepare(topology::QuadTopology& level0) const = 0;
+
+    /// The arity along edges of direction class 0 and 1.
+    virtual int GetArity(int directionClass) const = 0;
+
+    /// Upper bound on the entries of a per-level stencil (for memory estimates).
+    virtual int GetMaxLevelStencilSize() const = 0;
+    /// Typical number of control points one factorized stencil reaches, per direction
+    /// (for memory estimates).
+    virtual double GetFactorizedReach(int directionClass) const = 0;
+
+    /// One level of rules: dst[c] for every child vertex c of the refinement, from src
+    /// over the parent's vertices.
+    virtual void Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,
+                        far::Point3d* dst) const = 0;
+    virtual void Refine(const topology::QuadRefinement& refinement,
+                        const far::internal::SparseStencil<double>* src,
+                        far::internal::SparseStencil<double>* dst) const = 0;
+};
+
+/// What the command line (or a caller) says about a scheme. Parameters a scheme does not
+/// use are ignored by it.
+struct SchemeOptions {
+    std::string name = "lagrange";
+    int arity[2] = {2, 2};                ///< lagrange: n, m
+    int points[2] = {4, 4};               ///< lagrange: 2N+4, 2M+4
+    std::vector<std::string> tensions[2]; ///< lagrange: A_s per direction (empty: default)
+    std::string ends = "paper";           ///< lagrange: paper or polynomial
+    std::string omega = "1";              ///< kobbelt
+};
+
+/// The names CreateScheme() knows.
+std::vector<std::string> GetSchemeNames();
+
+/// Creates a registered scheme. Throws std::invalid_argument for an unknown name or bad
+/// parameters, with a one-line reason.
+std::unique_ptr<Scheme> CreateScheme(const SchemeOptions& options);
+
+} // namespace stencils
+} // namespace isubd
+
+#endif // ISUBD_STENCILS_SCHEME_H
