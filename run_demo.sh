@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # isubd's main job on a Debian 12 machine, as root: installs the dependencies, builds the
-# isubd tool, prints the masks of the seed paper's examples and refines a bundled polygon.
+# isubd tool, prints the masks of the seed paper's examples, refines a bundled polygon and
+# refines a bundled open quad grid with the ternary 4-point tensor-product scheme.
 # Everything it writes goes to out/.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -26,5 +27,11 @@ echo "== Refining the bundled open polygon assets/wave-open.obj =="
 "$isubd" curve assets/wave-open.obj --arity 3 --points 6 --ends polynomial --levels 3 \
     -o out/wave-ternary-6pt.obj
 "$isubd" curve assets/wave-open.obj --arity 2 --points 4 --levels 4 -o out/wave-binary-4pt.obj
+
 echo
-echo "run_demo: wrote out/wave-ternary-6pt.obj and out/wave-binary-4pt.obj"
+echo "== Refining the bundled open grid assets/grid-open.obj (ternary 4-point, tensor product) =="
+"$isubd" refine assets/grid-open.obj --scheme lagrange --arity 3 --points 4 --levels 2 \
+    -o out/grid-ternary-4pt.obj
+echo
+echo "run_demo: wrote out/wave-ternary-6pt.obj, out/wave-binary-4pt.obj (curves) and"
+echo "          out/grid-ternary-4pt.obj (the refined grid, with its faces)"

@@ -6,7 +6,9 @@ add_executable(isubd_tests
     rationalTest.cpp
     lagrangeMaskTest.cpp
     errataTest.cpp
-    curveTest.cpp)
+    curveTest.cpp
+    topologyTest.cpp
+    lagrangeSurfaceTest.cpp)
 target_link_libraries(isubd_tests PRIVATE isubd GTest::gtest_main)
 isubd_set_warnings(isubd_tests)
 gtest_discover_tests(isubd_tests DISCOVERY_TIMEOUT 60)

@@ -240,3 +240,53 @@ TEST(Cli, CurveRefusesBadInput) {
     EXPECT_NE(r.exitCode, 0);
     EXPECT_EQ(Slurp(keep), "keep me\n");
 }
+
+TEST(Cli, RefineWritesTheRefinedMeshWithFaces) {
+    const std::string out = Temp("grid-ternary.obj");
+    Result r = RunIsubd("refine " + Asset("grid-open.obj") +
+                        " --scheme lagrange --arity 3 --points 4 --levels 2 -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream in(out);
+    std::string line;
+    int v = 0, f = 0;
+    while (std::getline(in, line)) {
+        v += line.rfind("v ", 0) == 0;
+        f += line.rfind("f ", 0) == 0;
+    }
+    EXPECT_EQ(v, (8 * 9 + 1) * (6 * 9 + 1));
+    EXPECT_EQ(f, 48 * 81);
+    // Generators, PLY output, a mixed-arity scheme and the other evaluators.
+    const std::string ply = Temp("torus.ply");
+    r = RunIsubd("refine torus:8x6 --arity 2x3 --points 4x6 --levels 1 --evaluator osd-omp -o " +
+                 ply);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(Exists(ply));
+    r = RunIsubd("refine grid:4x4 --ends polynomial --points 6 --evaluator far -o " +
+                 Temp("g.off"));
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+}
+
+TEST(Cli, RefineRefusesBadInput) {
+    const std::string out = Temp("never.obj");
+    const std::string grid = Asset("grid-open.obj");
+    ExpectCleanFailure("refine " + Temp("missing.obj") + " -o " + out, "missing.obj", out);
+    const std::string cube = Write("cube.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
+                                               "v 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
+                                               "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\n"
+                                               "f 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
+    ExpectCleanFailure("refine " + cube + " -o " + out, "vertex 0 is irregular", out);
+    const std::string tri = Write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    ExpectCleanFailure("refine " + tri + " -o " + out, "face 0 has 3 vertices", out);
+    const std::string badFace = Write("badface.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 9\n");
+    ExpectCleanFailure("refine " + badFace + " -o " + out, "badface.obj:4: vertex index 9", out);
+    ExpectCleanFailure("refine " + grid + " --arity 2y3 -o " + out, "--arity '2y3'", out);
+    ExpectCleanFailure("refine " + grid + " --points 5 -o " + out, "points 5", out);
+    ExpectCleanFailure("refine " + grid + " --scheme loop -o " + out, "--scheme", out);
+    ExpectCleanFailure("refine " + grid + " --evaluator gpu -o " + out, "unknown evaluator", out);
+    ExpectCleanFailure("refine " + grid + " --levels 0 -o " + out, "--levels 0", out);
+    ExpectCleanFailure("refine grid:64x64 --levels 6 --memory-limit 1 -o " + out,
+                       "over the memory limit of 1.0 GiB", out);
+    ExpectCleanFailure("refine grid:0x4 -o " + out, "grid:0x4", out);
+    ExpectCleanFailure("refine grid:2x8 --points 8 --ends polynomial -o " + out,
+                       "open direction has only 3 points", out);
+}

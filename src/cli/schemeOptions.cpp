@@ -1,6 +1,6 @@
 #include "commands.h"
 
-#include <cstdio>
+#include <regex>
 #include <stdexcept>
 
 namespace isubd {
@@ -10,17 +10,13 @@ namespace {
 
 // "3" -> {3, 3}; "2x3" -> {2, 3}.
 void ParsePair(const std::string& option, const std::string& text, int out[2]) {
-    int a = 0, b = 0;
-    char tail = 0;
-    const int read = std::sscanf(text.c_str(), "%dx%d%c", &a, &b, &tail);
-    if (read == 1 && text.find('x') == std::string::npos) {
-        out[0] = out[1] = a;
-    } else if (read == 2) {
-        out[0] = a;
-        out[1] = b;
-    } else {
+    static const std::regex form("([0-9]{1,4})(?:x([0-9]{1,4}))?");
+    std::smatch match;
+    if (!std::regex_match(text, match, form)) {
         throw std::invalid_argument(option + " '" + text + "': expected N or NxM");
     }
+    out[0] = std::stoi(match[1]);
+    out[1] = match[2].matched ? std::stoi(match[2]) : out[0];
 }
 
 } // namespace

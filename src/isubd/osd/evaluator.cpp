@@ -117,16 +117,15 @@ std::vector<float> EvaluateStencils(const far::StencilTable& table, EvaluatorKin
     buffer->UpdateData(controlPoints.data(), 0, numControl);
     const BufferDescriptor src(0, dim, dim);
     // Where the table's stencil 0 lands in the buffer. A cascading table with control-vertex
-    // stencils maps stencil i onto buffer vertex i (its identity stencils rewrite the control
-    // points in place, which is harmless); every other table writes after the control points.
+    // stencils maps stencil i onto buffer vertex i, so its identity stencils would rewrite
+    // the control points in place (which Far's UpdateValues cannot do: it clears the
+    // destination first); the buffer already holds them, so they are skipped. Every other
+    // table writes after the control points.
     const int dstBase = (!layout.factorized && layout.controlVertexStencils) ? 0 : numControl;
     if (layout.factorized) {
         EvalRange(table, kind, buffer.get(), src, dstBase, dim, 0, numStencils);
     } else {
         // Cascading: level k reads levels < k of the same buffer, so levels go in order.
-        if (layout.controlVertexStencils) {
-            EvalRange(table, kind, buffer.get(), src, dstBase, dim, 0, numControl);
-        }
         for (std::size_t i = 0; i + 1 < layout.levelBegin.size(); ++i) {
             EvalRange(table, kind, buffer.get(), src, dstBase, dim, layout.levelBegin[i],
                       layout.levelBegin[i + 1]);
