@@ -10,6 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(ISUBD_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ISUBD_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
 option(ISUBD_WERROR "Treat warnings in isubd's own code as errors" ON)
 set(ISUBD_SANITIZE "" CACHE STRING "Sanitizers for the whole build, e.g. address,undefined")
 
@@ -54,7 +55,7 @@ target_include_directories(isubd PUBLIC
     "$<BUILD_INTERFACE:${ISUBD_GENERATED_INCLUDE}>"
     "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_link_libraries(isubd PUBLIC OpenSubdiv::osdCPU PkgConfig::GMPXX
-                            PRIVATE OpenMeshCore)
+                            PRIVATE OpenMeshCore OpenMP::OpenMP_CXX)
 set_target_properties(isubd PROPERTIES POSITION_INDEPENDENT_CODE ON)
 isubd_set_warnings(isubd)
 # OpenMesh's PropertyT::push_back appends a deliberately uninitialised VectorT, which GCC 12
@@ -92,4 +93,7 @@ install(FILES "${CMAKE_CURRENT_BINARY_DIR}/isubdConfig.cmake"
 if(ISUBD_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)
+endif()
+if(ISUBD_BUILD_BENCHMARKS)
+    add_subdirectory(bench)
 endif()

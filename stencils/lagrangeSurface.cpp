@@ -1,5 +1,6 @@
 #include "isubd/stencils/lagrangeSurface.h"
 
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -167,6 +168,39 @@ void Resolve(const LagrangeCurve<REAL>& curve, int x, const GridPatch& patch, in
     }
 }
 
+// The children evaluated in face f: each is sum_mu sum_nu w_mu w'_nu over the grid around f.
+template <class REAL, class T>
+void RefineFace(const LagrangeCurve<REAL>& curveU, const LagrangeCurve<REAL>& curveV,
+                const QuadRefinement& refinement, int f, const int* children, int numChildren,
+                GridPatch& patch, std::vector<REAL>& scratch, std::vector<std::pair<int, REAL>>& wu,
+                std::vector<std::pair<int, REAL>>& wv, const T* src, T* dst) {
+    const QuadTopology& parent = refinement.GetParent();
+    patch.Build(parent, f);
+    const bool rotated = parent.GetEdgeDirection(parent.GetFaceEdges(f)[0]) != 0;
+    const int na = refinement.GetFaceArityA(f);
+    for (int k = 0; k < numChildren; ++k) {
+        const int c = children[k];
+        const QuadRefinement::Home& home = refinement.GetChildVertexHome(c);
+        // Local grid point (a, b) in the face's frame (x along class 0, y along class 1).
+        const int x = rotated ? home.b : home.a;
+        const int y = rotated ? na - home.a : home.b;
+        Resolve(curveU, x, patch, 0, f, scratch, wu);
+        Resolve(curveV, y, patch, 1, f, scratch, wv);
+        T& out = dst[c];
+        out.Clear();
+        for (const auto& v : wv) {
+            for (const auto& u : wu) {
+                const int vertex = patch.At(u.first, v.first);
+                if (vertex < 0) {
+                    throw std::invalid_argument("face " + std::to_string(f) +
+                                                ": the mesh around it is not a grid");
+                }
+                out.AddWithWeight(src[vertex], u.second * v.second);
+            }
+        }
+    }
+}
+
 } // namespace
 
 template <class REAL, class T>
@@ -197,37 +231,32 @@ void LagrangeSurface::RefineLevel(const std::array<const LagrangeCurve<REAL>*, 2
 
     const int reach[2] = {2 * curves[0]->GetNumAuxiliary() - 1,
                           2 * curves[1]->GetNumAuxiliary() - 1};
-    GridPatch patch(reach[0], reach[1]);
-    std::vector<REAL> scratch;
-    std::vector<std::pair<int, REAL>> wu, wv;
-    for (int f = 0; f < numFaces; ++f) {
-        if (offsets[f] == offsets[f + 1]) {
-            continue;
-        }
-        patch.Build(parent, f);
-        const bool rotated = parent.GetEdgeDirection(parent.GetFaceEdges(f)[0]) != 0;
-        const int na = refinement.GetFaceArityA(f);
-        for (int k = offsets[f]; k < offsets[f + 1]; ++k) {
-            const int c = order[k];
-            const QuadRefinement::Home& home = refinement.GetChildVertexHome(c);
-            // Local grid point (a, b) in the face's frame (x along class 0, y along class 1).
-            const int x = rotated ? home.b : home.a;
-            const int y = rotated ? na - home.a : home.b;
-            Resolve(*curves[0], x, patch, 0, f, scratch, wu);
-            Resolve(*curves[1], y, patch, 1, f, scratch, wv);
-            T& out = dst[c];
-            out.Clear();
-            for (const auto& v : wv) {
-                for (const auto& u : wu) {
-                    const int vertex = patch.At(u.first, v.first);
-                    if (vertex < 0) {
-                        throw std::invalid_argument("face " + std::to_string(f) +
-                                                    ": the mesh around it is not a grid");
-                    }
-                    out.AddWithWeight(src[vertex], u.second * v.second);
+    // Faces are independent (each child is written once), so they run in parallel; an
+    // error is carried out of the parallel region and rethrown.
+    std::exception_ptr error;
+#pragma omp parallel
+    {
+        GridPatch patch(reach[0], reach[1]);
+        std::vector<REAL> scratch;
+        std::vector<std::pair<int, REAL>> wu, wv;
+#pragma omp for schedule(dynamic, 256)
+        for (int f = 0; f < numFaces; ++f) {
+            if (offsets[f] == offsets[f + 1]) {
+                continue;
+            }
+            try {
+                RefineFace(*curves[0], *curves[1], refinement, f, order.data() + offsets[f],
+                           offsets[f + 1] - offsets[f], patch, scratch, wu, wv, src, dst);
+            } catch (...) {
+#pragma omp critical
+                if (!error) {
+                    error = std::current_exception();
                 }
             }
         }
+    }
+    if (error) {
+        std::rethrow_exception(error);
     }
 }
 

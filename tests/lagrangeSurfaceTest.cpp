@@ -58,6 +58,7 @@ StencilTableFactory::Options LastLevel(int levels) {
     StencilTableFactory::Options o;
     o.maxLevel = levels;
     o.generateIntermediateLevels = false;
+    o.generateDoubleTable = true;
     return o;
 }
 

@@ -19,8 +19,9 @@ public:
     /// naming the offending vertex or face if the scheme cannot refine it.
     Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0);
 
-    /// Refines to maxLevel (adds the missing levels).
-    void RefineUniform(int maxLevel);
+    /// Refines to maxLevel (adds the missing levels). As in Far, the last level gets only
+    /// faces and edges unless fullTopologyInLastLevel; refining further completes it.
+    void RefineUniform(int maxLevel, bool fullTopologyInLastLevel = false);
 
     const stencils::Scheme& GetScheme() const { return *_scheme; }
     int GetMaxLevel() const { return static_cast<int>(_refinements.size()); }

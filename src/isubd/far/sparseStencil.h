@@ -42,8 +42,16 @@ public:
             }
             return;
         }
-        if (src._entries.size() == 1 && _entries.back().first < src._entries[0].first) {
-            _entries.emplace_back(src._entries[0].first, src._entries[0].second * weight);
+        if (src._entries.size() == 1) {
+            // One source entry (a per-level stencil): insert it in place.
+            const Entry& e = src._entries[0];
+            auto at = std::lower_bound(_entries.begin(), _entries.end(), e.first,
+                                       [](const Entry& x, int index) { return x.first < index; });
+            if (at != _entries.end() && at->first == e.first) {
+                at->second += e.second * weight;
+            } else {
+                _entries.insert(at, Entry(e.first, e.second * weight));
+            }
             return;
         }
         std::vector<Entry>& merged = Scratch();

@@ -36,14 +36,17 @@ using StencilTableBase =
 template <class REAL>
 class StencilTableReal : public internal::StencilTableBase<REAL> {
 public:
-    /// Takes one offset, size and the sources and weights of every stencil, as Far's
-    /// protected data constructor does.
-    StencilTableReal(int numControlVerts, const std::vector<int>& offsets,
-                     const std::vector<int>& sizes, const std::vector<int>& sources,
-                     const std::vector<REAL>& weights, StencilLayout layout)
-        : internal::StencilTableBase<REAL>(numControlVerts, offsets, sizes, sources, weights, false,
-                                           0)
-        , _layout(std::move(layout)) {}
+    /// Takes the arrays of every stencil (one size and offset per stencil, then the
+    /// sources and weights), moving them into the Far table without a copy.
+    StencilTableReal(int numControlVerts, std::vector<int> sizes, std::vector<int> offsets,
+                     std::vector<int> sources, std::vector<REAL> weights, StencilLayout layout)
+        : internal::StencilTableBase<REAL>(numControlVerts)
+        , _layout(std::move(layout)) {
+        this->_sizes.swap(sizes);
+        this->_offsets.swap(offsets);
+        this->_indices.swap(sources);
+        this->_weights.swap(weights);
+    }
 
     const StencilLayout& GetLayout() const { return _layout; }
 

@@ -2,9 +2,17 @@
 
 #include "isubd/far/sparseStencil.h"
 
+#include <omp.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <stdexcept>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 namespace isubd {
 namespace far {
@@ -13,42 +21,257 @@ namespace {
 
 using Stencil = internal::SparseStencil<double>;
 
-// Appends stencils to the flat arrays of a table, sources shifted by `sourceBase`.
-struct TableData {
-    std::vector<int> offsets, sizes, sources;
+// Sizes a large array that is about to be written in full. On Linux, asks for transparent
+// huge pages first: page faults are most of the cost of first touching hundreds of
+// megabytes (measured: a third of a level-4 build), and huge pages make them 512 times
+// fewer. Elsewhere, and when the kernel says no, it is a plain resize.
+template <class T>
+void ReserveLarge(std::vector<T>& v, std::size_t n) {
+    v.reserve(n);
+#ifdef __linux__
+    const std::size_t bytes = v.capacity() * sizeof(T);
+    const std::uintptr_t huge = std::uintptr_t(2) << 20;
+    if (bytes >= 4 * huge) {
+        const std::uintptr_t begin =
+            (reinterpret_cast<std::uintptr_t>(v.data()) + huge - 1) & ~(huge - 1);
+        const std::uintptr_t end =
+            (reinterpret_cast<std::uintptr_t>(v.data()) + bytes) & ~(huge - 1);
+        if (end > begin) {
+            madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+        }
+    }
+#endif
+}
+
+template <class T>
+void ResizeLarge(std::vector<T>& v, std::size_t n) {
+    v.clear();
+    ReserveLarge(v, n);
+    v.resize(n);
+}
+
+// Stencils in compressed rows: row r is indices/weights[offsets[r] .. offsets[r+1]).
+struct Rows {
+    std::vector<int> offsets{0};
+    std::vector<int> indices;
     std::vector<double> weights;
 
-    void Append(const std::vector<Stencil>& stencils, int sourceBase, double tolerance) {
-        for (Stencil s : stencils) {
-            if (tolerance > 0) {
-                s.DropBelow(tolerance);
-            }
-            offsets.push_back(static_cast<int>(sources.size()));
-            sizes.push_back(static_cast<int>(s.GetEntries().size()));
-            for (const auto& e : s.GetEntries()) {
-                sources.push_back(e.first + sourceBase);
-                weights.push_back(e.second);
+    int GetNumRows() const { return static_cast<int>(offsets.size()) - 1; }
+    std::size_t GetNumEntries() const { return indices.size(); }
+    void EndRow() { offsets.push_back(static_cast<int>(indices.size())); }
+};
+
+// The level's own stencils, over the previous level's vertices: the scheme's rules run on
+// identity stencils (the point facade).
+Rows LevelRows(const Refiner& refiner, int level) {
+    const int numParents = refiner.GetLevel(level - 1).GetNumVertices();
+    std::vector<Stencil> parents(numParents), children(refiner.GetLevel(level).GetNumVertices());
+    for (int i = 0; i < numParents; ++i) {
+        parents[i] = Stencil::Control(i);
+    }
+    refiner.Interpolate(level, parents.data(), children.data());
+    parents = std::vector<Stencil>();
+    Rows rows;
+    const int numChildren = static_cast<int>(children.size());
+    rows.offsets.assign(numChildren + 1, 0);
+#pragma omp parallel for schedule(static)
+    for (int c = 0; c < numChildren; ++c) {
+        children[c].Finalize();
+        rows.offsets[c + 1] = static_cast<int>(children[c].GetEntries().size());
+    }
+    for (int c = 0; c < numChildren; ++c) {
+        rows.offsets[c + 1] += rows.offsets[c];
+    }
+    ResizeLarge(rows.indices, rows.offsets.back());
+    ResizeLarge(rows.weights, rows.offsets.back());
+#pragma omp parallel for schedule(static)
+    for (int c = 0; c < numChildren; ++c) {
+        int k = rows.offsets[c];
+        for (const auto& e : children[c].GetEntries()) {
+            rows.indices[k] = e.first;
+            rows.weights[k++] = e.second;
+        }
+        children[c] = Stencil(); // release as we go
+    }
+    return rows;
+}
+
+// Rows written in fixed-capacity chunks, so that nothing is ever reallocated (growing one
+// large vector moves and re-faults it repeatedly).
+class ChunkedRows {
+public:
+    // Room for at least `entries` more entries in the current chunk.
+    void Reserve(std::size_t entries) {
+        if (_chunks.empty() ||
+            _chunks.back().indices.size() + entries > _chunks.back().indices.capacity()) {
+            _chunks.emplace_back();
+            const std::size_t capacity = std::max<std::size_t>(entries, std::size_t(1) << 20);
+            ReserveLarge(_chunks.back().indices, capacity);
+            ReserveLarge(_chunks.back().weights, capacity);
+        }
+    }
+    void Push(int index, double weight) {
+        _chunks.back().indices.push_back(index);
+        _chunks.back().weights.push_back(weight);
+    }
+    // Copies everything to out[first ...] and frees the chunks.
+    void MoveTo(std::vector<int>& indices, std::vector<double>& weights, std::size_t first) {
+        for (Chunk& c : _chunks) {
+            std::copy(c.indices.begin(), c.indices.end(), indices.begin() + first);
+            std::copy(c.weights.begin(), c.weights.end(), weights.begin() + first);
+            first += c.indices.size();
+            c = Chunk();
+        }
+        _chunks.clear();
+    }
+
+private:
+    struct Chunk {
+        std::vector<int> indices;
+        std::vector<double> weights;
+    };
+    std::vector<Chunk> _chunks;
+};
+
+// level * previous: the stencils of `level` over whatever `previous` is over (the control
+// vertices). Each thread merges a contiguous block of rows through a dense accumulator
+// indexed by control vertex, into its own chunks; the blocks are then copied into place
+// in parallel. The result does not depend on the number of threads.
+Rows Compose(const Rows& level, const Rows& previous, int numControl) {
+    const int numRows = level.GetNumRows();
+    Rows out;
+    out.offsets.assign(numRows + 1, 0);
+    std::vector<int> blockBegin;
+#pragma omp parallel
+    {
+        const int numThreads = omp_get_num_threads(), thread = omp_get_thread_num();
+#pragma omp single
+        {
+            blockBegin.resize(numThreads + 1);
+            for (int t = 0; t <= numThreads; ++t) {
+                blockBegin[t] = static_cast<int>(static_cast<long long>(numRows) * t / numThreads);
             }
         }
+        ChunkedRows block;
+        std::vector<double> accumulator(numControl, 0.0);
+        std::vector<int> stamp(numControl, -1), touched;
+        for (int r = blockBegin[thread]; r < blockBegin[thread + 1]; ++r) {
+            touched.clear();
+            for (int k = level.offsets[r]; k < level.offsets[r + 1]; ++k) {
+                const int p = level.indices[k];
+                const double w = level.weights[k];
+                for (int j = previous.offsets[p]; j < previous.offsets[p + 1]; ++j) {
+                    const int c = previous.indices[j];
+                    if (stamp[c] != r) {
+                        stamp[c] = r;
+                        accumulator[c] = w * previous.weights[j];
+                        touched.push_back(c);
+                    } else {
+                        accumulator[c] += w * previous.weights[j];
+                    }
+                }
+            }
+            block.Reserve(touched.size());
+            int size = 0;
+            for (int c : touched) {
+                if (accumulator[c] != 0.0) {
+                    block.Push(c, accumulator[c]);
+                    ++size;
+                }
+            }
+            out.offsets[r + 1] = size;
+        }
+#pragma omp barrier
+#pragma omp single
+        {
+            for (int r = 0; r < numRows; ++r) {
+                out.offsets[r + 1] += out.offsets[r];
+            }
+            ResizeLarge(out.indices, out.offsets.back());
+            ResizeLarge(out.weights, out.offsets.back());
+        }
+        block.MoveTo(out.indices, out.weights, out.offsets[blockBegin[thread]]);
+    }
+    return out;
+}
+
+// Drops weights below the tolerance, adding their sum to the row's largest weight.
+void DropBelow(Rows& rows, double tolerance) {
+    std::size_t out = 0;
+    int begin = 0;
+    for (int r = 0; r < rows.GetNumRows(); ++r) {
+        const int end = rows.offsets[r + 1];
+        int largest = begin;
+        for (int k = begin; k < end; ++k) {
+            if (std::abs(rows.weights[k]) > std::abs(rows.weights[largest])) {
+                largest = k;
+            }
+        }
+        double dropped = 0;
+        std::size_t kept = out;
+        for (int k = begin; k < end; ++k) {
+            if (k != largest && std::abs(rows.weights[k]) < tolerance) {
+                dropped += rows.weights[k];
+                continue;
+            }
+            if (k == largest) {
+                kept = out;
+            }
+            rows.indices[out] = rows.indices[k];
+            rows.weights[out] = rows.weights[k];
+            ++out;
+        }
+        if (end > begin) {
+            rows.weights[kept] += dropped;
+        }
+        begin = end;
+        rows.offsets[r + 1] = static_cast<int>(out);
+    }
+    rows.indices.resize(out);
+    rows.weights.resize(out);
+}
+
+// The table being assembled: Far's arrays, weights in double.
+struct TableData {
+    std::vector<int> sizes, offsets, sources;
+    std::vector<double> weights;
+
+    void Append(Rows&& rows, int sourceBase) {
+        const int numRows = rows.GetNumRows();
+        if (sources.empty() && sourceBase == 0) {
+            // The usual case, the last level alone: move the arrays instead of copying.
+            sizes.resize(numRows);
+            for (int r = 0; r < numRows; ++r) {
+                sizes[r] = rows.offsets[r + 1] - rows.offsets[r];
+            }
+            rows.offsets.pop_back();
+            offsets = std::move(rows.offsets);
+            sources = std::move(rows.indices);
+            weights = std::move(rows.weights);
+            return;
+        }
+        const int base = static_cast<int>(sources.size());
+        for (int r = 0; r < numRows; ++r) {
+            offsets.push_back(base + rows.offsets[r]);
+            sizes.push_back(rows.offsets[r + 1] - rows.offsets[r]);
+        }
+        for (int i : rows.indices) {
+            sources.push_back(i + sourceBase);
+        }
+        weights.insert(weights.end(), rows.weights.begin(), rows.weights.end());
+        rows = Rows();
     }
 
     void AppendIdentity(int count) {
+        Rows identity;
         for (int i = 0; i < count; ++i) {
-            offsets.push_back(static_cast<int>(sources.size()));
-            sizes.push_back(1);
-            sources.push_back(i);
-            weights.push_back(1.0);
+            identity.indices.push_back(i);
+            identity.weights.push_back(1.0);
+            identity.EndRow();
         }
+        Append(std::move(identity), 0);
     }
 };
-
-std::vector<Stencil> Identity(int count) {
-    std::vector<Stencil> s(count);
-    for (int i = 0; i < count; ++i) {
-        s[i] = Stencil::Control(i);
-    }
-    return s;
-}
 
 // Counts of vertices, faces and edges of each direction class, level by level.
 struct Counts {
@@ -80,10 +303,14 @@ std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme
     for (int e = 0; e < level0.GetNumEdges(); ++e) {
         c.edges[level0.GetEdgeDirection(e)] += 1;
     }
+    // Entries per stencil: a factorized stencil reaches about reach0 x reach1 control
+    // points (vertex and edge points fewer); a level's own stencil at most the rule size.
     const double factorized = scheme.GetFactorizedReach(0) * scheme.GetFactorizedReach(1);
     const double perLevel = scheme.GetMaxLevelStencilSize();
-    double topologyBytes = c.faces * 4 * 2 * sizeof(int) * 2 + c.vertices * 16;
-    double entries = 0, stencils = 0, compose = 0;
+    const bool cascade = o.generateIntermediateLevels && !o.factorizeIntermediateLevels;
+    const double rowBytes = sizeof(int) + sizeof(double);
+    double topologyBytes = 0, tableEntries = 0, stencils = 0, peakWork = 0;
+    double previousEntries = 0;
     for (int level = 1; level <= o.maxLevel; ++level) {
         Counts next;
         next.vertices =
@@ -91,29 +318,31 @@ std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme
         next.faces = c.faces * n * m;
         next.edges[0] = c.edges[0] * n + c.faces * n * (m - 1);
         next.edges[1] = c.edges[1] * m + c.faces * m * (n - 1);
-        c = next;
-        // Faces: vertices, edges, adjacency, one-rings; the refinement's vertex homes.
-        topologyBytes += c.faces * 4 * sizeof(int) * 5 + c.vertices * sizeof(int) * 6;
-        const double size = (o.generateIntermediateLevels && !o.factorizeIntermediateLevels)
-                                ? perLevel
-                                : factorized;
-        const double levelEntries = c.vertices * size;
+        // The child topology: faces (vertices, edges, adjacency, vertex-face incidences),
+        // edges, vertex rings, and the refinement's vertex homes and offsets.
+        topologyBytes += next.faces * 4 * sizeof(int) * 5 + next.edges[0] * 16 +
+                         next.edges[1] * 16 + next.vertices * sizeof(int) * 8;
+        const double levelEntries = next.vertices * perLevel * 0.5;
+        const double entries = next.vertices * (cascade ? perLevel * 0.5 : factorized);
+        // Working set while composing this level: the level's own stencils (as sparse
+        // stencils, then rows), the previous level's rows, and this level's rows.
+        peakWork = std::max(peakWork, levelEntries * (16 + rowBytes) + next.vertices * 24 +
+                                          previousEntries * rowBytes + entries * rowBytes);
         if (level == o.maxLevel || o.generateIntermediateLevels) {
-            entries += levelEntries;
-            stencils += c.vertices;
+            tableEntries += entries;
+            stencils += next.vertices;
         }
-        // Composition holds this level's and the previous level's sparse stencils.
-        compose = std::max(compose, levelEntries * 2.0 * sizeof(std::pair<int, double>) +
-                                        c.vertices * 2 * sizeof(Stencil));
+        previousEntries = entries;
+        c = next;
     }
     if (o.generateControlVerts) {
-        entries += level0.GetNumVertices();
+        tableEntries += level0.GetNumVertices();
         stencils += level0.GetNumVertices();
     }
-    // Flat arrays in double while assembling, then the float and the double table.
-    const double tables = entries * (sizeof(int) + sizeof(double)) * 2 +
-                          entries * (sizeof(int) + sizeof(float)) + stencils * 2 * sizeof(int) * 3;
-    return static_cast<std::uint64_t>(topologyBytes + compose + tables);
+    // Assembled arrays in double, then the float table (and the double one, moved).
+    const double tables = tableEntries * rowBytes + tableEntries * (sizeof(int) + sizeof(float)) +
+                          stencils * 2 * sizeof(int) * 2;
+    return static_cast<std::uint64_t>(topologyBytes + peakWork + tables);
 }
 
 void StencilTableFactory::CheckMemory(const stencils::Scheme& scheme,
@@ -147,32 +376,50 @@ StencilTableFactory::Result StencilTableFactory::Create(Refiner& refiner, const 
     if (o.generateControlVerts) {
         data.AppendIdentity(numControl);
     }
-    std::vector<Stencil> previous = Identity(numControl), current;
-    int levelBase = 0; // index of the previous level's first vertex in the cascaded buffer
+    Rows factorized;   // the previous level over the control vertices
+    int levelBase = 0; // the previous level's first vertex in a cascading table's buffer
     for (int level = 1; level <= o.maxLevel; ++level) {
-        const int count = refiner.GetLevel(level).GetNumVertices();
-        current.assign(count, Stencil());
-        if (cascade && level > 1) {
-            previous = Identity(refiner.GetLevel(level - 1).GetNumVertices());
+        Rows rows = LevelRows(refiner, level);
+        if (!cascade) {
+            rows = level == 1 ? std::move(rows) : Compose(rows, factorized, numControl);
         }
-        refiner.Interpolate(level, previous.data(), current.data());
         if (level == o.maxLevel || o.generateIntermediateLevels) {
             layout.levelBegin.push_back(static_cast<int>(data.sizes.size()));
-            data.Append(current, cascade ? levelBase : 0, o.weightTolerance);
+            const int base = cascade ? levelBase : 0;
+            if (level == o.maxLevel) {
+                // Not composed further: drop in place and hand the arrays over.
+                if (o.weightTolerance > 0) {
+                    DropBelow(rows, o.weightTolerance);
+                }
+                data.Append(std::move(rows), base);
+            } else if (o.weightTolerance > 0) {
+                // Later levels compose from the full weights.
+                Rows dropped = rows;
+                DropBelow(dropped, o.weightTolerance);
+                data.Append(std::move(dropped), base);
+            } else {
+                data.Append(Rows(rows), base);
+            }
         }
-        if (cascade) {
-            levelBase += refiner.GetLevel(level - 1).GetNumVertices();
-        }
-        previous.swap(current);
+        levelBase += refiner.GetLevel(level - 1).GetNumVertices();
+        factorized = std::move(rows);
     }
     layout.levelBegin.push_back(static_cast<int>(data.sizes.size()));
+    factorized = Rows();
 
-    std::vector<float> weightsFloat(data.weights.begin(), data.weights.end());
     Result result;
-    result.table = std::make_unique<StencilTable>(numControl, data.offsets, data.sizes,
-                                                  data.sources, weightsFloat, layout);
-    result.tableDouble = std::make_unique<StencilTableDouble>(numControl, data.offsets, data.sizes,
-                                                              data.sources, data.weights, layout);
+    std::vector<float> weightsFloat;
+    ResizeLarge(weightsFloat, data.weights.size());
+    std::copy(data.weights.begin(), data.weights.end(), weightsFloat.begin());
+    if (o.generateDoubleTable) {
+        result.tableDouble = std::make_unique<StencilTableDouble>(
+            numControl, data.sizes, data.offsets, data.sources, std::move(data.weights), layout);
+    } else {
+        data.weights = std::vector<double>();
+    }
+    result.table = std::make_unique<StencilTable>(numControl, std::move(data.sizes),
+                                                  std::move(data.offsets), std::move(data.sources),
+                                                  std::move(weightsFloat), std::move(layout));
     return result;
 }
 

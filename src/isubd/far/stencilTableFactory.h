@@ -13,8 +13,9 @@ namespace far {
 /// \brief Builds the stencil tables of a scheme: the counterpart of
 /// Far::StencilTableFactory for isubd's schemes.
 ///
-/// Stencils are composed level by level in double precision, sparsely, by running the
-/// scheme's rules on sparse stencils; the float table is rounded from them at the end.
+/// Each level's own stencils come from running the scheme's rules on sparse stencils (the
+/// point facade); factorized tables compose them level by level, sparsely, in double
+/// precision. The float table is rounded from the double weights at the end.
 class StencilTableFactory {
 public:
     /// Modelled on Far::StencilTableFactory::Options.
@@ -32,13 +33,15 @@ public:
         /// Weights of magnitude below this are dropped, their sum added to the largest
         /// weight of the stencil so that it still sums to 1. 0 keeps every weight.
         double weightTolerance = 0.0;
+        /// Also build the table in double precision (Result::tableDouble), e.g. for export.
+        bool generateDoubleTable = false;
         /// Refuse (std::length_error, before any work) a request estimated to need more.
         std::uint64_t memoryLimit = std::uint64_t(4) << 30;
     };
 
     struct Result {
         std::unique_ptr<StencilTable> table;             ///< float, for Osd and Far
-        std::unique_ptr<StencilTableDouble> tableDouble; ///< the same in double
+        std::unique_ptr<StencilTableDouble> tableDouble; ///< the same in double, if asked
     };
 
     /// Refines `refiner` to options.maxLevel if needed and builds the tables.

@@ -85,11 +85,15 @@ int QuadRefinement::GetGridVertex(int face, int a, int b) const {
     return _faceChildVertexOffsets[face] + (b - 1) * (na - 1) + (a - 1);
 }
 
-QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity1)
+QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity1,
+                               bool fullChildTopology)
     : _parent(&parent)
     , _arity{arity0, arity1} {
     if (arity0 < 2 || arity1 < 2) {
         throw std::invalid_argument("refinement arity must be at least 2");
+    }
+    if (!parent.IsComplete()) {
+        throw std::logic_error("QuadRefinement needs a complete parent topology");
     }
     const int numFaces = parent.GetNumFaces(), numEdges = parent.GetNumEdges();
     const int numVertices = parent.GetNumVertices();
@@ -128,6 +132,7 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
             _homes[v] = Home{f, a[c], b[c]};
         }
     }
+#pragma omp parallel for schedule(static)
     for (int f = 0; f < numFaces; ++f) {
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
         for (int b = 1; b < nb; ++b) {
@@ -153,6 +158,7 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
     // Child edges: interior segments of faces, then segments of edges.
     std::vector<int> edgeVerts(2 * numChildEdges);
     std::vector<unsigned char> edgeDirs(numChildEdges);
+#pragma omp parallel for schedule(static)
     for (int f = 0; f < numFaces; ++f) {
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
         const int* fe = parent.GetFaceEdges(f);
@@ -196,10 +202,14 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
         }
     }
 
-    // Child faces, cell by cell.
-    std::vector<int> faceVerts, faceEdges;
-    faceVerts.reserve(4 * static_cast<std::size_t>(numChildFaces));
-    faceEdges.reserve(4 * static_cast<std::size_t>(numChildFaces));
+    // Child faces, cell by cell; faces are independent, so they run in parallel.
+    std::vector<int> childFaceOffsets(numFaces + 1, 0);
+    for (int f = 0; f < numFaces; ++f) {
+        childFaceOffsets[f + 1] = childFaceOffsets[f] + GetFaceArityA(f) * GetFaceArityB(f);
+    }
+    std::vector<int> faceVerts(4 * static_cast<std::size_t>(numChildFaces));
+    std::vector<int> faceEdges(4 * static_cast<std::size_t>(numChildFaces));
+#pragma omp parallel for schedule(static)
     for (int f = 0; f < numFaces; ++f) {
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
         auto horizontal = [&](int a, int b) { // segment (a, b) - (a + 1, b)
@@ -220,20 +230,25 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
             }
             return _faceChildEdgeOffsets[f] + VerticalInterior(na, nb, a, b);
         };
+        std::size_t out = 4 * static_cast<std::size_t>(childFaceOffsets[f]);
         for (int b = 0; b < nb; ++b) {
             for (int i = 0; i < na; ++i) {
                 const int a = (b % 2 == 0) ? i : na - 1 - i;
-                faceVerts.insert(faceVerts.end(),
-                                 {GetGridVertex(f, a, b), GetGridVertex(f, a + 1, b),
-                                  GetGridVertex(f, a + 1, b + 1), GetGridVertex(f, a, b + 1)});
-                faceEdges.insert(faceEdges.end(), {horizontal(a, b), vertical(a + 1, b),
-                                                   horizontal(a, b + 1), vertical(a, b)});
+                const int v[4] = {GetGridVertex(f, a, b), GetGridVertex(f, a + 1, b),
+                                  GetGridVertex(f, a + 1, b + 1), GetGridVertex(f, a, b + 1)};
+                const int e[4] = {horizontal(a, b), vertical(a + 1, b), horizontal(a, b + 1),
+                                  vertical(a, b)};
+                for (int k = 0; k < 4; ++k) {
+                    faceVerts[out + k] = v[k];
+                    faceEdges[out + k] = e[k];
+                }
+                out += 4;
             }
         }
     }
     _child =
         QuadTopology::CreateWithEdges(numChildVertices, std::move(faceVerts), std::move(faceEdges),
-                                      std::move(edgeVerts), std::move(edgeDirs));
+                                      std::move(edgeVerts), std::move(edgeDirs), fullChildTopology);
 }
 
 } // namespace topology

@@ -36,11 +36,15 @@ public:
         int a, b;
     };
 
-    QuadRefinement(const QuadTopology& parent, int arity0, int arity1);
+    /// The parent must be complete (QuadTopology::IsComplete). With fullChildTopology =
+    /// false the child keeps only faces and edges until QuadTopology::Complete().
+    QuadRefinement(const QuadTopology& parent, int arity0, int arity1,
+                   bool fullChildTopology = true);
 
     const QuadTopology& GetParent() const { return *_parent; }
     const QuadTopology& GetChild() const { return _child; }
-    QuadTopology&& TakeChild() { return std::move(_child); }
+    /// Derives the rest of the child's topology, to refine it further.
+    void CompleteChild() { _child.Complete(); }
 
     int GetArity(int directionClass) const { return _arity[directionClass]; }
     /// na, nb of a parent face.

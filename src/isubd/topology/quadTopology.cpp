@@ -64,7 +64,8 @@ QuadTopology QuadTopology::Create(int numVertices, const std::vector<int>& faceV
 QuadTopology QuadTopology::CreateWithEdges(int numVertices, std::vector<int> faceVertices,
                                            std::vector<int> faceEdges,
                                            std::vector<int> edgeVertices,
-                                           std::vector<unsigned char> edgeDirections) {
+                                           std::vector<unsigned char> edgeDirections,
+                                           bool complete) {
     QuadTopology t;
     t._numVertices = numVertices;
     t._faceVerts = std::move(faceVertices);
@@ -72,8 +73,17 @@ QuadTopology QuadTopology::CreateWithEdges(int numVertices, std::vector<int> fac
     t._edgeVerts = std::move(edgeVertices);
     t._edgeDirections = std::move(edgeDirections);
     t._edgeDirections.resize(t._edgeVerts.size() / 2, 0);
-    t.BuildDerived();
+    if (complete) {
+        t.Complete();
+    }
     return t;
+}
+
+void QuadTopology::Complete() {
+    if (!_complete) {
+        BuildDerived();
+        _complete = true;
+    }
 }
 
 void QuadTopology::BuildDerived() {

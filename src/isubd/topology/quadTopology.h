@@ -32,9 +32,17 @@ public:
 
     /// Builds with the edges given (e.g. by a refinement, to keep Far's child-edge order):
     /// faceEdges holds four edge indices per face, edgeVertices two vertices per edge.
+    /// With complete = false only faces, edges and directions are kept (what the last
+    /// level of a refinement needs, as Far's minimal topology); Complete() derives the rest.
     static QuadTopology CreateWithEdges(int numVertices, std::vector<int> faceVertices,
                                         std::vector<int> faceEdges, std::vector<int> edgeVertices,
-                                        std::vector<unsigned char> edgeDirections);
+                                        std::vector<unsigned char> edgeDirections,
+                                        bool complete = true);
+
+    /// Whether edge-faces, adjacency and one-rings are available.
+    bool IsComplete() const { return _complete; }
+    /// Derives edge-faces, adjacency and one-rings if they are missing.
+    void Complete();
 
     int GetNumVertices() const { return _numVertices; }
     int GetNumFaces() const { return static_cast<int>(_faceVerts.size() / 4); }
@@ -86,6 +94,7 @@ private:
     void BuildDerived(); // edge-faces, adjacency and one-rings from faces and edges
 
     int _numVertices = 0;
+    bool _complete = false;
     std::vector<int> _faceVerts;
     std::vector<int> _faceEdges;
     std::vector<int> _edgeVerts;

@@ -1,0 +1,12 @@
+find_package(benchmark REQUIRED)
+
+add_executable(isubd_bench stencilBench.cpp)
+target_link_libraries(isubd_bench PRIVATE isubd benchmark::benchmark)
+isubd_set_warnings(isubd_bench)
+
+# Keeps the benchmark program working; it asserts nothing about time.
+if(ISUBD_BUILD_TESTS)
+    add_test(NAME Benchmarks.SmokeRun
+             COMMAND isubd_bench --benchmark_filter=lagrange-3ary-4pt/2/
+                     --benchmark_min_time=0.01)
+endif()

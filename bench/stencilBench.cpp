@@ -1,0 +1,159 @@
+// Stencil table build and evaluation: isubd's schemes against OpenSubdiv's Catmull-Clark
+// tables, on the same 64 x 64 open grid, in the same run. Report ratios, not seconds
+// (docs/performance.md).
+//
+//   BM_Build/<scheme>/<level>             table build, topology refinement included
+//   BM_Eval/<evaluator>/<scheme>/<level>  one evaluation of xyz positions
+
+#include "isubd/far/refiner.h"
+#include "isubd/far/stencilTableFactory.h"
+#include "isubd/stencils/scheme.h"
+#include "isubd/topology/polygonMesh.h"
+
+#include <opensubdiv/far/stencilTableFactory.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+#include <opensubdiv/osd/cpuEvaluator.h>
+#include <opensubdiv/osd/cpuVertexBuffer.h>
+#include <opensubdiv/osd/ompEvaluator.h>
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <memory>
+#include <string>
+
+namespace Far = OpenSubdiv::Far;
+namespace Osd = OpenSubdiv::Osd;
+
+namespace {
+
+const isubd::topology::PolygonMesh& Grid() {
+    static const isubd::topology::PolygonMesh mesh = isubd::topology::CreateGrid(64, 64);
+    return mesh;
+}
+
+// Any table Osd evaluates: isubd's subclass or OpenSubdiv's own.
+using TablePtr = std::shared_ptr<const Far::StencilTable>;
+
+std::shared_ptr<const Far::StencilTable> BuildCatmark(int level) {
+    const auto& mesh = Grid();
+    Far::TopologyDescriptor desc;
+    desc.numVertices = static_cast<int>(mesh.points.size());
+    desc.numFaces = mesh.GetNumFaces();
+    desc.numVertsPerFace = mesh.faceSizes.data();
+    desc.vertIndicesPerFace = mesh.faceVertices.data();
+    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+    OpenSubdiv::Sdc::Options sdc;
+    sdc.SetVtxBoundaryInterpolation(OpenSubdiv::Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+    std::unique_ptr<Far::TopologyRefiner> refiner(
+        Factory::Create(desc, Factory::Options(OpenSubdiv::Sdc::SCHEME_CATMARK, sdc)));
+    refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(level));
+    Far::StencilTableFactory::Options options;
+    options.generateIntermediateLevels = false;
+    options.factorizeIntermediateLevels = true;
+    options.generateOffsets = true;
+    return TablePtr(Far::StencilTableFactory::Create(*refiner, options));
+}
+
+std::shared_ptr<const Far::StencilTable> BuildLagrange(int arity, int level) {
+    isubd::stencils::SchemeOptions o;
+    o.arity[0] = o.arity[1] = arity;
+    std::unique_ptr<isubd::stencils::Scheme> scheme = isubd::stencils::CreateScheme(o);
+    isubd::far::Refiner refiner(*scheme, isubd::topology::ToQuadTopology(Grid(), "the benchmark"));
+    isubd::far::StencilTableFactory::Options options;
+    options.maxLevel = level;
+    options.generateIntermediateLevels = false;
+    auto result = isubd::far::StencilTableFactory::Create(refiner, options);
+    return TablePtr(std::move(result.table));
+}
+
+std::shared_ptr<const Far::StencilTable> Build(const std::string& scheme, int level) {
+    if (scheme == "catmark") {
+        return BuildCatmark(level);
+    }
+    return BuildLagrange(scheme == "lagrange-3ary-4pt" ? 3 : 2, level);
+}
+
+// Tables are built once per (scheme, level) for the evaluation benchmarks.
+TablePtr CachedTable(const std::string& scheme, int level) {
+    static std::map<std::pair<std::string, int>, TablePtr> cache;
+    TablePtr& t = cache[{scheme, level}];
+    if (!t) {
+        t = Build(scheme, level);
+    }
+    return t;
+}
+
+void SetCounters(benchmark::State& state, const Far::StencilTable& table) {
+    const double weights = static_cast<double>(table.GetControlIndices().size());
+    state.counters["stencils"] = table.GetNumStencils();
+    state.counters["weights"] = weights;
+    state.counters["table_bytes"] = table.GetNumStencils() * 8.0 + weights * 8.0;
+}
+
+void BM_Build(benchmark::State& state, std::string scheme, int level) {
+    TablePtr table;
+    for (auto _ : state) {
+        table = Build(scheme, level);
+        benchmark::DoNotOptimize(table.get());
+    }
+    SetCounters(state, *table);
+}
+
+void BM_Eval(benchmark::State& state, std::string evaluator, std::string scheme, int level) {
+    TablePtr table = CachedTable(scheme, level);
+    const int numControl = table->GetNumControlVertices();
+    std::unique_ptr<Osd::CpuVertexBuffer> src(Osd::CpuVertexBuffer::Create(3, numControl));
+    std::unique_ptr<Osd::CpuVertexBuffer> dst(
+        Osd::CpuVertexBuffer::Create(3, table->GetNumStencils()));
+    std::vector<float> control;
+    for (const auto& p : Grid().points) {
+        control.insert(control.end(), {float(p[0]), float(p[1]), float(p[2])});
+    }
+    src->UpdateData(control.data(), 0, numControl);
+    const Osd::BufferDescriptor desc(0, 3, 3);
+    for (auto _ : state) {
+        if (evaluator == "osd-omp") {
+            Osd::OmpEvaluator::EvalStencils(src.get(), desc, dst.get(), desc, table.get());
+        } else {
+            Osd::CpuEvaluator::EvalStencils(src.get(), desc, dst.get(), desc, table.get());
+        }
+        benchmark::DoNotOptimize(dst->BindCpuBuffer());
+        benchmark::ClobberMemory();
+    }
+    SetCounters(state, *table);
+    // Bytes an evaluation moves at least: the table once, the output once.
+    const double bytes = state.counters["table_bytes"] + table->GetNumStencils() * 12.0;
+    state.SetBytesProcessed(static_cast<int64_t>(bytes) * state.iterations());
+}
+
+void RegisterAll() {
+    const std::pair<const char*, std::vector<int>> schemes[] = {
+        {"lagrange-2ary-4pt", {3, 4}}, {"lagrange-3ary-4pt", {2, 3}}, {"catmark", {3, 4}}};
+    for (const auto& [scheme, levels] : schemes) {
+        for (int level : levels) {
+            const std::string s = scheme, l = std::to_string(level);
+            benchmark::RegisterBenchmark(("BM_Build/" + s + "/" + l).c_str(), BM_Build, s, level)
+                ->Unit(benchmark::kMillisecond)
+                ->MinTime(0.5);
+            for (const char* evaluator : {"osd-cpu", "osd-omp"}) {
+                benchmark::RegisterBenchmark(
+                    ("BM_Eval/" + std::string(evaluator) + "/" + s + "/" + l).c_str(), BM_Eval,
+                    std::string(evaluator), s, level)
+                    ->Unit(benchmark::kMillisecond)
+                    ->MinTime(0.5);
+            }
+        }
+    }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    RegisterAll();
+    benchmark::Initialize(&argc, argv);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
