@@ -19,6 +19,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <map>
 #include <memory>
 #include <string>
@@ -95,6 +97,13 @@ void SetCounters(benchmark::State& state, const Far::StencilTable& table) {
 void BM_Build(benchmark::State& state, std::string scheme, int level) {
     TablePtr table;
     for (auto _ : state) {
+        // Every build starts from the same heap state: memory freed by earlier benchmarks
+        // goes back to the system first. Otherwise whichever build runs later reuses warm
+        // pages (first touches of fresh pages are a large part of building big tables).
+        state.PauseTiming();
+        table.reset();
+        malloc_trim(0);
+        state.ResumeTiming();
         table = Build(scheme, level);
         benchmark::DoNotOptimize(table.get());
     }

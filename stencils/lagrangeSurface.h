@@ -31,6 +31,7 @@ public:
     int GetArity(int directionClass) const override { return _arity[directionClass]; }
     int GetMaxLevelStencilSize() const override;
     double GetFactorizedReach(int directionClass) const override;
+    double GetFactorizedStencilSize(int level) const override;
 
     void Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,
                 far::Point3d* dst) const override;

@@ -96,66 +96,22 @@ Rows LevelRows(const Refiner& refiner, int level) {
     return rows;
 }
 
-// Rows written in fixed-capacity chunks, so that nothing is ever reallocated (growing one
-// large vector moves and re-faults it repeatedly).
-class ChunkedRows {
-public:
-    // Room for at least `entries` more entries in the current chunk.
-    void Reserve(std::size_t entries) {
-        if (_chunks.empty() ||
-            _chunks.back().indices.size() + entries > _chunks.back().indices.capacity()) {
-            _chunks.emplace_back();
-            const std::size_t capacity = std::max<std::size_t>(entries, std::size_t(1) << 20);
-            ReserveLarge(_chunks.back().indices, capacity);
-            ReserveLarge(_chunks.back().weights, capacity);
-        }
-    }
-    void Push(int index, double weight) {
-        _chunks.back().indices.push_back(index);
-        _chunks.back().weights.push_back(weight);
-    }
-    // Copies everything to out[first ...] and frees the chunks.
-    void MoveTo(std::vector<int>& indices, std::vector<double>& weights, std::size_t first) {
-        for (Chunk& c : _chunks) {
-            std::copy(c.indices.begin(), c.indices.end(), indices.begin() + first);
-            std::copy(c.weights.begin(), c.weights.end(), weights.begin() + first);
-            first += c.indices.size();
-            c = Chunk();
-        }
-        _chunks.clear();
-    }
-
-private:
-    struct Chunk {
-        std::vector<int> indices;
-        std::vector<double> weights;
-    };
-    std::vector<Chunk> _chunks;
-};
-
 // level * previous: the stencils of `level` over whatever `previous` is over (the control
-// vertices). Each thread merges a contiguous block of rows through a dense accumulator
-// indexed by control vertex, into its own chunks; the blocks are then copied into place
-// in parallel. The result does not depend on the number of threads.
-Rows Compose(const Rows& level, const Rows& previous, int numControl) {
+// vertices), with weights of type REAL. Rows are merged through a dense accumulator indexed
+// by control vertex, one per thread. A first pass sizes the rows, so that the second
+// writes them in place: this touches the (large) output once, which costs less than
+// growing or copying it, since first touches of fresh memory dominate here. The result
+// does not depend on the number of threads.
+template <class REAL>
+void Compose(const Rows& level, const Rows& previous, int numControl, std::vector<int>& offsets,
+             std::vector<int>& indices, std::vector<REAL>& weights) {
     const int numRows = level.GetNumRows();
-    Rows out;
-    out.offsets.assign(numRows + 1, 0);
-    std::vector<int> blockBegin;
+    offsets.assign(numRows + 1, 0);
 #pragma omp parallel
     {
-        const int numThreads = omp_get_num_threads(), thread = omp_get_thread_num();
-#pragma omp single
-        {
-            blockBegin.resize(numThreads + 1);
-            for (int t = 0; t <= numThreads; ++t) {
-                blockBegin[t] = static_cast<int>(static_cast<long long>(numRows) * t / numThreads);
-            }
-        }
-        ChunkedRows block;
         std::vector<double> accumulator(numControl, 0.0);
         std::vector<int> stamp(numControl, -1), touched;
-        for (int r = blockBegin[thread]; r < blockBegin[thread + 1]; ++r) {
+        auto gather = [&](int r) {
             touched.clear();
             for (int k = level.offsets[r]; k < level.offsets[r + 1]; ++k) {
                 const int p = level.indices[k];
@@ -171,27 +127,42 @@ Rows Compose(const Rows& level, const Rows& previous, int numControl) {
                     }
                 }
             }
-            block.Reserve(touched.size());
+        };
+#pragma omp for schedule(static)
+        for (int r = 0; r < numRows; ++r) {
+            gather(r);
             int size = 0;
             for (int c : touched) {
-                if (accumulator[c] != 0.0) {
-                    block.Push(c, accumulator[c]);
-                    ++size;
-                }
+                size += accumulator[c] != 0.0;
             }
-            out.offsets[r + 1] = size;
+            offsets[r + 1] = size;
         }
-#pragma omp barrier
 #pragma omp single
         {
             for (int r = 0; r < numRows; ++r) {
-                out.offsets[r + 1] += out.offsets[r];
+                offsets[r + 1] += offsets[r];
             }
-            ResizeLarge(out.indices, out.offsets.back());
-            ResizeLarge(out.weights, out.offsets.back());
+            ResizeLarge(indices, offsets.back());
+            ResizeLarge(weights, offsets.back());
         }
-        block.MoveTo(out.indices, out.weights, out.offsets[blockBegin[thread]]);
+        std::fill(stamp.begin(), stamp.end(), -1);
+#pragma omp for schedule(static)
+        for (int r = 0; r < numRows; ++r) {
+            gather(r);
+            int k = offsets[r];
+            for (int c : touched) {
+                if (accumulator[c] != 0.0) {
+                    indices[k] = c;
+                    weights[k++] = static_cast<REAL>(accumulator[c]);
+                }
+            }
+        }
     }
+}
+
+Rows Compose(const Rows& level, const Rows& previous, int numControl) {
+    Rows out;
+    Compose(level, previous, numControl, out.offsets, out.indices, out.weights);
     return out;
 }
 
@@ -303,14 +274,15 @@ std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme
     for (int e = 0; e < level0.GetNumEdges(); ++e) {
         c.edges[level0.GetEdgeDirection(e)] += 1;
     }
-    // Entries per stencil: a factorized stencil reaches about reach0 x reach1 control
-    // points (vertex and edge points fewer); a level's own stencil at most the rule size.
-    const double factorized = scheme.GetFactorizedReach(0) * scheme.GetFactorizedReach(1);
-    const double perLevel = scheme.GetMaxLevelStencilSize();
     const bool cascade = o.generateIntermediateLevels && !o.factorizeIntermediateLevels;
+    // Bytes per stored entry: an index and a double weight in rows; index and float in
+    // the float table; a sparse stencil entry while a level's own rules run.
     const double rowBytes = sizeof(int) + sizeof(double);
-    double topologyBytes = 0, tableEntries = 0, stencils = 0, peakWork = 0;
-    double previousEntries = 0;
+    const double floatBytes = sizeof(int) + sizeof(float);
+    const double stencilBytes = sizeof(std::pair<int, double>);
+    // A level's own stencils: vertex points have one entry, the others at most the rule's.
+    const double levelSize = 1 + 0.5 * scheme.GetMaxLevelStencilSize();
+    double topologyBytes = 0, tableEntries = 0, stencils = 0, peak = 0, previous = 0;
     for (int level = 1; level <= o.maxLevel; ++level) {
         Counts next;
         next.vertices =
@@ -318,31 +290,32 @@ std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme
         next.faces = c.faces * n * m;
         next.edges[0] = c.edges[0] * n + c.faces * n * (m - 1);
         next.edges[1] = c.edges[1] * m + c.faces * m * (n - 1);
-        // The child topology: faces (vertices, edges, adjacency, vertex-face incidences),
-        // edges, vertex rings, and the refinement's vertex homes and offsets.
-        topologyBytes += next.faces * 4 * sizeof(int) * 5 + next.edges[0] * 16 +
-                         next.edges[1] * 16 + next.vertices * sizeof(int) * 8;
-        const double levelEntries = next.vertices * perLevel * 0.5;
-        const double entries = next.vertices * (cascade ? perLevel * 0.5 : factorized);
-        // Working set while composing this level: the level's own stencils (as sparse
-        // stencils, then rows), the previous level's rows, and this level's rows.
-        peakWork = std::max(peakWork, levelEntries * (16 + rowBytes) + next.vertices * 24 +
-                                          previousEntries * rowBytes + entries * rowBytes);
+        // The child topology (faces, edges, adjacency, one-rings) and the refinement's
+        // vertex homes and offsets.
+        topologyBytes += next.faces * 4 * sizeof(int) * 5 + (next.edges[0] + next.edges[1]) * 16 +
+                         next.vertices * sizeof(int) * 8;
+        const double own = next.vertices * levelSize;
+        const double entries =
+            cascade ? own : next.vertices * scheme.GetFactorizedStencilSize(level);
+        // Composing this level holds its own stencils (as sparse stencils, then rows), the
+        // previous level's rows, and this level's rows twice (in chunks, then in place).
+        peak =
+            std::max(peak, tableEntries * rowBytes + own * (stencilBytes + rowBytes) +
+                               next.vertices * 24 + previous * rowBytes + 2 * entries * rowBytes);
         if (level == o.maxLevel || o.generateIntermediateLevels) {
             tableEntries += entries;
             stencils += next.vertices;
         }
-        previousEntries = entries;
+        previous = entries;
         c = next;
     }
     if (o.generateControlVerts) {
         tableEntries += level0.GetNumVertices();
         stencils += level0.GetNumVertices();
     }
-    // Assembled arrays in double, then the float table (and the double one, moved).
-    const double tables = tableEntries * rowBytes + tableEntries * (sizeof(int) + sizeof(float)) +
-                          stencils * 2 * sizeof(int) * 2;
-    return static_cast<std::uint64_t>(topologyBytes + peakWork + tables);
+    // At the end: the assembled rows (kept as the double table, if asked) and the float table.
+    const double tables = tableEntries * (rowBytes + floatBytes) + stencils * 4 * sizeof(int);
+    return static_cast<std::uint64_t>(topologyBytes + std::max(peak, tables));
 }
 
 void StencilTableFactory::CheckMemory(const stencils::Scheme& scheme,
@@ -372,6 +345,11 @@ StencilTableFactory::Result StencilTableFactory::Create(Refiner& refiner, const 
     layout.firstLevel = o.generateIntermediateLevels ? 1 : o.maxLevel;
     layout.lastLevel = o.maxLevel;
 
+    // The common request, the last level alone in float: compose it straight into the
+    // table's arrays, with float weights (half the memory touched).
+    const bool direct = !o.generateIntermediateLevels && !o.generateDoubleTable &&
+                        !o.generateControlVerts && o.weightTolerance <= 0 && o.maxLevel >= 2;
+
     TableData data;
     if (o.generateControlVerts) {
         data.AppendIdentity(numControl);
@@ -380,6 +358,23 @@ StencilTableFactory::Result StencilTableFactory::Create(Refiner& refiner, const 
     int levelBase = 0; // the previous level's first vertex in a cascading table's buffer
     for (int level = 1; level <= o.maxLevel; ++level) {
         Rows rows = LevelRows(refiner, level);
+        if (direct && level == o.maxLevel) {
+            std::vector<int> offsets, sources, sizes(rows.GetNumRows());
+            std::vector<float> weights;
+            Compose(rows, factorized, numControl, offsets, sources, weights);
+            rows = Rows();
+            factorized = Rows();
+            for (std::size_t r = 0; r < sizes.size(); ++r) {
+                sizes[r] = offsets[r + 1] - offsets[r];
+            }
+            offsets.pop_back();
+            layout.levelBegin = {0, static_cast<int>(sizes.size())};
+            Result result;
+            result.table = std::make_unique<StencilTable>(numControl, std::move(sizes),
+                                                          std::move(offsets), std::move(sources),
+                                                          std::move(weights), std::move(layout));
+            return result;
+        }
         if (!cascade) {
             rows = level == 1 ? std::move(rows) : Compose(rows, factorized, numControl);
         }
