@@ -82,8 +82,13 @@ Rows LevelRows(const Refiner& refiner, int level) {
     for (int c = 0; c < numChildren; ++c) {
         rows.offsets[c + 1] += rows.offsets[c];
     }
-    ResizeLarge(rows.indices, rows.offsets.back());
-    ResizeLarge(rows.weights, rows.offsets.back());
+#pragma omp parallel sections
+    {
+#pragma omp section
+        ResizeLarge(rows.indices, rows.offsets.back());
+#pragma omp section
+        ResizeLarge(rows.weights, rows.offsets.back());
+    }
 #pragma omp parallel for schedule(static)
     for (int c = 0; c < numChildren; ++c) {
         int k = rows.offsets[c];
@@ -138,11 +143,15 @@ void Compose(const Rows& level, const Rows& previous, int numControl, std::vecto
             offsets[r + 1] = size;
         }
 #pragma omp single
+        for (int r = 0; r < numRows; ++r) {
+            offsets[r + 1] += offsets[r];
+        }
+        // First touches of the output cost most (page faults): one array per thread.
+#pragma omp sections
         {
-            for (int r = 0; r < numRows; ++r) {
-                offsets[r + 1] += offsets[r];
-            }
+#pragma omp section
             ResizeLarge(indices, offsets.back());
+#pragma omp section
             ResizeLarge(weights, offsets.back());
         }
         std::fill(stamp.begin(), stamp.end(), -1);

@@ -1,0 +1,47 @@
+#!/usr/bin/env python3
+"""Markdown tables from isubd_bench's JSON output (--benchmark_out=FILE --benchmark_out_format=json).
+
+Usage: scripts/bench_report.py bench.json
+Every ratio is taken between benchmarks of the same run.
+"""
+import json
+import sys
+
+
+def main(path):
+    with open(path) as f:
+        data = json.load(f)
+    runs = {}
+    for b in data["benchmarks"]:
+        name = b["name"].replace("/min_time:0.500", "")
+        runs[name] = b
+
+    def ms(name):
+        b = runs.get(name)
+        return None if b is None else b["real_time"] if b["time_unit"] == "ms" else None
+
+    ctx = data["context"]
+    print(f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz; "
+          f"run {ctx.get('date')}.\n")
+    print("| scheme | level | stencils | weights | table MB | build ms | build / catmark |"
+          " eval osd-cpu ms | eval osd-omp ms | osd-cpu / catmark osd-cpu |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for scheme, levels in (("lagrange-2ary-4pt", (3, 4)), ("lagrange-3ary-4pt", (2, 3)),
+                           ("catmark", (3, 4))):
+        for level in levels:
+            build = runs.get(f"BM_Build/{scheme}/{level}")
+            if build is None:
+                continue
+            cat_build = ms(f"BM_Build/catmark/{level}")
+            cpu = ms(f"BM_Eval/osd-cpu/{scheme}/{level}")
+            omp = ms(f"BM_Eval/osd-omp/{scheme}/{level}")
+            cat_cpu = ms(f"BM_Eval/osd-cpu/catmark/{level}")
+            ratio = lambda a, b: f"{a / b:.2f}" if a and b else "-"
+            print(f"| {scheme} | {level} | {build['stencils']:,.0f} | {build['weights']:,.0f} | "
+                  f"{build['table_bytes'] / 1e6:.1f} | {build['real_time']:.0f} | "
+                  f"{ratio(build['real_time'], cat_build)} | {cpu:.1f} | {omp:.1f} | "
+                  f"{ratio(cpu, cat_cpu)} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "bench.json")
