@@ -24,8 +24,8 @@ def main(path):
     print(f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz; "
           f"run {ctx.get('date')}.\n")
     print("| scheme | level | stencils | weights | table MB | build ms | build / catmark |"
-          " eval osd-cpu ms | eval osd-omp ms | osd-cpu / catmark osd-cpu |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          " build ns/weight | osd-cpu ms | osd-omp ms | osd-cpu / catmark | osd-cpu GB/s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for scheme, levels in (("lagrange-2ary-4pt", (3, 4)), ("lagrange-3ary-4pt", (2, 3)),
                            ("catmark", (3, 4))):
         for level in levels:
@@ -36,11 +36,16 @@ def main(path):
             cpu = ms(f"BM_Eval/osd-cpu/{scheme}/{level}")
             omp = ms(f"BM_Eval/osd-omp/{scheme}/{level}")
             cat_cpu = ms(f"BM_Eval/osd-cpu/catmark/{level}")
-            ratio = lambda a, b: f"{a / b:.2f}" if a and b else "-"
+            # Ratios only between tables of the same refined mesh (same stencil count).
+            cat = runs.get(f"BM_Build/catmark/{level}")
+            same = cat is not None and cat["stencils"] == build["stencils"]
+            ratio = lambda a, b: f"{a / b:.2f}" if same and a and b else "-"
+            gbs = runs[f"BM_Eval/osd-cpu/{scheme}/{level}"]["bytes_per_second"] / 1e9
             print(f"| {scheme} | {level} | {build['stencils']:,.0f} | {build['weights']:,.0f} | "
                   f"{build['table_bytes'] / 1e6:.1f} | {build['real_time']:.0f} | "
-                  f"{ratio(build['real_time'], cat_build)} | {cpu:.1f} | {omp:.1f} | "
-                  f"{ratio(cpu, cat_cpu)} |")
+                  f"{ratio(build['real_time'], cat_build)} | "
+                  f"{build['real_time'] * 1e6 / build['weights']:.0f} | {cpu:.1f} | {omp:.1f} | "
+                  f"{ratio(cpu, cat_cpu)} | {gbs:.2f} |")
 
 
 if __name__ == "__main__":
