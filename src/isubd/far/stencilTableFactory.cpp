@@ -258,6 +258,12 @@ struct Counts {
     double vertices, faces, edges[2];
 };
 
+// Whether Create() composes the last level straight into the float table.
+bool IsDirect(const StencilTableFactory::Options& o) {
+    return !o.generateIntermediateLevels && !o.generateDoubleTable && !o.generateControlVerts &&
+           o.weightTolerance <= 0 && o.maxLevel >= 2;
+}
+
 } // namespace
 
 std::string FormatBytes(std::uint64_t bytes) {
@@ -307,10 +313,11 @@ std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme
         const double entries =
             cascade ? own : next.vertices * scheme.GetFactorizedStencilSize(level);
         // Composing this level holds its own stencils (as sparse stencils, then rows), the
-        // previous level's rows, and this level's rows twice (in chunks, then in place).
-        peak =
-            std::max(peak, tableEntries * rowBytes + own * (stencilBytes + rowBytes) +
-                               next.vertices * 24 + previous * rowBytes + 2 * entries * rowBytes);
+        // previous level's rows, and this level's rows (straight in float for the last
+        // level of a direct build, else in double and then copied into the table).
+        const double outBytes = (IsDirect(o) && level == o.maxLevel) ? floatBytes : 2 * rowBytes;
+        peak = std::max(peak, tableEntries * rowBytes + own * (stencilBytes + rowBytes) +
+                                  next.vertices * 24 + previous * rowBytes + entries * outBytes);
         if (level == o.maxLevel || o.generateIntermediateLevels) {
             tableEntries += entries;
             stencils += next.vertices;
@@ -322,8 +329,10 @@ std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme
         tableEntries += level0.GetNumVertices();
         stencils += level0.GetNumVertices();
     }
-    // At the end: the assembled rows (kept as the double table, if asked) and the float table.
-    const double tables = tableEntries * (rowBytes + floatBytes) + stencils * 4 * sizeof(int);
+    // At the end: the assembled rows (kept as the double table, if asked) and the float
+    // table; a direct build holds only the float table.
+    const double tables = tableEntries * (IsDirect(o) ? floatBytes : rowBytes + floatBytes) +
+                          stencils * 4 * sizeof(int);
     return static_cast<std::uint64_t>(topologyBytes + std::max(peak, tables));
 }
 
@@ -356,8 +365,7 @@ StencilTableFactory::Result StencilTableFactory::Create(Refiner& refiner, const 
 
     // The common request, the last level alone in float: compose it straight into the
     // table's arrays, with float weights (half the memory touched).
-    const bool direct = !o.generateIntermediateLevels && !o.generateDoubleTable &&
-                        !o.generateControlVerts && o.weightTolerance <= 0 && o.maxLevel >= 2;
+    const bool direct = IsDirect(o);
 
     TableData data;
     if (o.generateControlVerts) {
