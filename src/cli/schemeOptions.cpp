@@ -1,6 +1,5 @@
 #include "commands.h"
 
-#include <regex>
 #include <stdexcept>
 
 namespace isubd {
@@ -8,15 +7,24 @@ namespace cli {
 
 namespace {
 
+bool ParseCount(const std::string& text, int& out) {
+    if (text.empty() || text.size() > 4 ||
+        text.find_first_not_of("0123456789") != std::string::npos) {
+        return false;
+    }
+    out = std::stoi(text);
+    return true;
+}
+
 // "3" -> {3, 3}; "2x3" -> {2, 3}.
 void ParsePair(const std::string& option, const std::string& text, int out[2]) {
-    static const std::regex form("([0-9]{1,4})(?:x([0-9]{1,4}))?");
-    std::smatch match;
-    if (!std::regex_match(text, match, form)) {
+    const std::size_t x = text.find('x');
+    const bool ok = x == std::string::npos ? ParseCount(text, out[0]) && ParseCount(text, out[1])
+                                           : ParseCount(text.substr(0, x), out[0]) &&
+                                                 ParseCount(text.substr(x + 1), out[1]);
+    if (!ok) {
         throw std::invalid_argument(option + " '" + text + "': expected N or NxM");
     }
-    out[0] = std::stoi(match[1]);
-    out[1] = match[2].matched ? std::stoi(match[2]) : out[0];
 }
 
 } // namespace

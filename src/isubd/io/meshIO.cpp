@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -92,7 +93,81 @@ void WriteObj(std::ostream& out, const topology::PolygonMesh& mesh) {
 
 } // namespace
 
-topology::PolygonMesh ReadMesh(const std::string& path) {
+topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::vector<int>& lines,
+                             int numVertices, const std::string& path,
+                             std::vector<std::string>* warnings) {
+    topology::MeshTags out;
+    auto warn = [&](int line, const std::string& text) {
+        if (warnings) {
+            warnings->push_back(path + ":" + std::to_string(line) + ": " + text);
+        }
+    };
+    for (std::size_t t = 0; t < tags.size(); ++t) {
+        const int line = lines[t];
+        auto fail = [&](const std::string& why) {
+            throw std::runtime_error(path + ":" + std::to_string(line) + ": " + why);
+        };
+        std::istringstream words(tags[t]);
+        std::string name, counts;
+        words >> name >> counts;
+        if (name != "crease" && name != "corner") {
+            warn(line, "tag '" + name + "' is ignored (isubd models crease and corner)");
+            continue;
+        }
+        int numInts = -1, numFloats = -1, numStrings = -1;
+        char s1 = 0, s2 = 0, tail = 0;
+        if (std::sscanf(counts.c_str(), "%d%c%d%c%d%c", &numInts, &s1, &numFloats, &s2, &numStrings,
+                        &tail) != 5 ||
+            s1 != '/' || s2 != '/' || numInts < 0 || numFloats < 0 || numStrings != 0) {
+            fail("tag '" + name + "' needs counts of the form ints/floats/0, got '" + counts + "'");
+        }
+        const int perItem = name == "crease" ? 2 : 1;
+        const int numItems = numInts / perItem;
+        if (numInts % perItem != 0 || numInts == 0 || (numFloats != 1 && numFloats != numItems)) {
+            fail("tag '" + name + " " + counts + "': expected " +
+                 (perItem == 2 ? "2k/1/0 or 2k/k/0 (k edges as vertex pairs)" : "k/1/0 or k/k/0"));
+        }
+        std::vector<long> ints(numInts);
+        for (long& v : ints) {
+            std::string token;
+            char* end = nullptr;
+            if (!(words >> token) || (v = std::strtol(token.c_str(), &end, 10), *end != '\0')) {
+                fail("tag '" + name + "': bad or missing vertex index");
+            }
+            if (v < 0 || v >= numVertices) {
+                fail("tag '" + name + "' names vertex " + std::to_string(v) + ", out of range (" +
+                     std::to_string(numVertices) + " vertices; tags are 0-based)");
+            }
+        }
+        std::vector<double> sharpness(numFloats);
+        for (double& x : sharpness) {
+            std::string token;
+            char* end = nullptr;
+            if (!(words >> token) || (x = std::strtod(token.c_str(), &end), *end != '\0')) {
+                fail("tag '" + name + "': bad or missing sharpness");
+            }
+            if (std::isnan(x)) {
+                fail("tag '" + name + "': sharpness is NaN");
+            }
+            if (x < 0) {
+                warn(line, "negative sharpness " + token + " counts as 0");
+                x = 0;
+            }
+        }
+        for (int i = 0; i < numItems; ++i) {
+            const double s = sharpness[numFloats == 1 ? 0 : i];
+            if (perItem == 2) {
+                out.creases.push_back(
+                    topology::CreaseTag{int(ints[2 * i]), int(ints[2 * i + 1]), s, line});
+            } else {
+                out.corners.push_back(topology::CornerTag{int(ints[i]), s, line});
+            }
+        }
+    }
+    return out;
+}
+
+topology::PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>* warnings) {
     topology::PolygonMesh mesh;
     try {
         if (topology::CreateFromSpec(path, mesh)) {
@@ -106,6 +181,8 @@ topology::PolygonMesh ReadMesh(const std::string& path) {
         mesh.points = std::move(obj.vertices);
         mesh.faceSizes = std::move(obj.faceSizes);
         mesh.faceVertices = std::move(obj.faceVertices);
+        mesh.tags =
+            ParseTags(obj.tags, obj.tagLines, static_cast<int>(mesh.points.size()), path, warnings);
     } else {
         mesh = ReadWithOpenMesh(path);
     }

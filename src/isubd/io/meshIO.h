@@ -4,14 +4,27 @@
 #include "isubd/topology/polygonMesh.h"
 
 #include <string>
+#include <vector>
 
 namespace isubd {
 namespace io {
 
-/// Reads a polygon mesh: OBJ with isubd's own reader (which names the line of any error),
-/// PLY, OFF, STL and OM through OpenMesh, or a generator spec ("grid:8x8", "torus:16x8").
-/// Throws std::runtime_error naming the file and, where known, the line.
-topology::PolygonMesh ReadMesh(const std::string& path);
+/// Reads a polygon mesh: OBJ with isubd's own reader (which names the line of any error,
+/// and reads OpenSubdiv's `t crease` / `t corner` tags that OpenMesh ignores), PLY, OFF,
+/// STL and OM through OpenMesh, or a generator spec ("grid:8x8", "torus:16x8").
+/// Throws std::runtime_error naming the file and, where known, the line. Warnings (tags
+/// that are ignored, negative sharpness) are appended to `warnings` if given.
+topology::PolygonMesh ReadMesh(const std::string& path,
+                               std::vector<std::string>* warnings = nullptr);
+
+/// Parses the text of OBJ `t` lines (after the "t "): `crease 2k/1/0 a1 b1 .. ak bk s` or
+/// `2k/k/0` with one sharpness per edge, and `corner k/1/0 v1 .. vk s` (0-based
+/// vertices). Other tags are ignored with a warning each; negative sharpness counts as 0
+/// with a warning; NaN sharpness, malformed tags and vertex indices out of range throw
+/// std::runtime_error with "file:line: reason".
+topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::vector<int>& lines,
+                             int numVertices, const std::string& path,
+                             std::vector<std::string>* warnings);
 
 /// Writes positions and faces; the format follows the extension (OBJ written by isubd,
 /// others through OpenMesh). Written to a temporary file and renamed, so that a failure

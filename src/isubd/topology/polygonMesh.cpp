@@ -1,11 +1,226 @@
 #include "isubd/topology/polygonMesh.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace isubd {
 namespace topology {
+
+bool PolygonMesh::IsAllQuads() const {
+    for (int size : faceSizes) {
+        if (size != 4) {
+            return false;
+        }
+    }
+    return true;
+}
+
+namespace {
+
+std::uint64_t EdgeKey(int a, int b) {
+    const std::uint32_t lo = static_cast<std::uint32_t>(std::min(a, b));
+    const std::uint32_t hi = static_cast<std::uint32_t>(std::max(a, b));
+    return (std::uint64_t(hi) << 32) | lo;
+}
+
+int Find(std::vector<int>& parent, int x) {
+    while (parent[x] != x) {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    return x;
+}
+
+} // namespace
+
+std::vector<std::string> ValidatePolygonMesh(const PolygonMesh& mesh) {
+    const int numVertices = static_cast<int>(mesh.points.size());
+    for (int v = 0; v < numVertices; ++v) {
+        for (int i = 0; i < 3; ++i) {
+            if (!std::isfinite(mesh.points[v][i])) {
+                throw std::invalid_argument("vertex " + std::to_string(v) +
+                                            " has a coordinate that is not finite");
+            }
+        }
+    }
+    // Each face corner is a node; corners at one vertex that share an edge are joined, so a
+    // manifold vertex has a single group.
+    std::vector<int> cornerParent(mesh.faceVertices.size());
+    for (std::size_t i = 0; i < cornerParent.size(); ++i) {
+        cornerParent[i] = static_cast<int>(i);
+    }
+    struct EdgeUse {
+        int face, from, cornerFrom, cornerTo;
+    };
+    std::unordered_map<std::uint64_t, std::vector<EdgeUse>> edges;
+    std::vector<char> used(numVertices, 0);
+    int offset = 0;
+    for (int f = 0; f < mesh.GetNumFaces(); ++f) {
+        const int size = mesh.faceSizes[f];
+        const int* fv = &mesh.faceVertices[offset];
+        for (int k = 0; k < size; ++k) {
+            if (fv[k] < 0 || fv[k] >= numVertices) {
+                throw std::invalid_argument("face " + std::to_string(f) + ": vertex index " +
+                                            std::to_string(fv[k]) + " is out of range (" +
+                                            std::to_string(numVertices) + " vertices)");
+            }
+            for (int j = 0; j < k; ++j) {
+                if (fv[j] == fv[k]) {
+                    throw std::invalid_argument("face " + std::to_string(f) + " repeats vertex " +
+                                                std::to_string(fv[k]));
+                }
+            }
+            used[fv[k]] = 1;
+        }
+        for (int k = 0; k < size; ++k) {
+            const int a = fv[k], b = fv[(k + 1) % size];
+            std::vector<EdgeUse>& uses = edges[EdgeKey(a, b)];
+            const std::string name = "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+            if (uses.size() == 2) {
+                throw std::invalid_argument(
+                    "non-manifold " + name + ": faces " + std::to_string(uses[0].face) + ", " +
+                    std::to_string(uses[1].face) + " and " + std::to_string(f) + " share it");
+            }
+            if (uses.size() == 1 && uses[0].from == a) {
+                throw std::invalid_argument("faces " + std::to_string(uses[0].face) + " and " +
+                                            std::to_string(f) + " traverse " + name +
+                                            " in the same direction (inconsistent orientation)");
+            }
+            uses.push_back(EdgeUse{f, a, offset + k, offset + (k + 1) % size});
+        }
+        offset += size;
+    }
+    for (const auto& entry : edges) {
+        const std::vector<EdgeUse>& uses = entry.second;
+        if (uses.size() == 2) {
+            // The second face runs b -> a: its corner at a is cornerTo.
+            cornerParent[Find(cornerParent, uses[0].cornerFrom)] =
+                Find(cornerParent, uses[1].cornerTo);
+            cornerParent[Find(cornerParent, uses[0].cornerTo)] =
+                Find(cornerParent, uses[1].cornerFrom);
+        }
+    }
+    std::vector<int> group(numVertices, -1);
+    for (std::size_t i = 0; i < mesh.faceVertices.size(); ++i) {
+        const int v = mesh.faceVertices[i];
+        const int root = Find(cornerParent, static_cast<int>(i));
+        if (group[v] < 0) {
+            group[v] = root;
+        } else if (group[v] != root) {
+            throw std::invalid_argument("non-manifold vertex " + std::to_string(v) +
+                                        ": its faces form more than one fan");
+        }
+    }
+    std::vector<std::string> warnings;
+    for (int v = 0; v < numVertices; ++v) {
+        if (!used[v]) {
+            warnings.push_back("vertex " + std::to_string(v) +
+                               " belongs to no face; it is kept as it is");
+        }
+    }
+    return warnings;
+}
+
+SplitMesh SplitLinear(const PolygonMesh& mesh) {
+    SplitMesh split;
+    const int numVertices = static_cast<int>(mesh.points.size());
+    const int numFaces = mesh.GetNumFaces();
+    PolygonMesh& out = split.mesh;
+    out.points = mesh.points;
+    auto addRow = [&](const std::vector<int>& sources) {
+        const double w = 1.0 / static_cast<double>(sources.size());
+        far::Point3d p;
+        p.Clear();
+        for (int s : sources) {
+            split.controlIndices.push_back(s);
+            split.controlWeights.push_back(w);
+            p.AddWithWeight(mesh.points[s], w);
+        }
+        split.offsets.push_back(static_cast<int>(split.controlIndices.size()));
+        out.points.push_back(p);
+    };
+    for (int v = 0; v < numVertices; ++v) {
+        out.points.pop_back();
+        addRow({v});
+    }
+    // Centroids, then midpoints in the order edges first appear.
+    std::vector<int> faceOffsets(numFaces + 1, 0);
+    for (int f = 0; f < numFaces; ++f) {
+        faceOffsets[f + 1] = faceOffsets[f] + mesh.faceSizes[f];
+        addRow(std::vector<int>(mesh.faceVertices.begin() + faceOffsets[f],
+                                mesh.faceVertices.begin() + faceOffsets[f + 1]));
+    }
+    std::unordered_map<std::uint64_t, int> midpoints;
+    std::vector<int> faceEdgeMid(mesh.faceVertices.size());
+    for (int f = 0; f < numFaces; ++f) {
+        const int size = mesh.faceSizes[f];
+        for (int k = 0; k < size; ++k) {
+            const int a = mesh.faceVertices[faceOffsets[f] + k];
+            const int b = mesh.faceVertices[faceOffsets[f] + (k + 1) % size];
+            auto inserted = midpoints.emplace(EdgeKey(a, b), static_cast<int>(out.points.size()));
+            if (inserted.second) {
+                addRow({a, b});
+            }
+            faceEdgeMid[faceOffsets[f] + k] = inserted.first->second;
+        }
+    }
+    for (int f = 0; f < numFaces; ++f) {
+        const int size = mesh.faceSizes[f];
+        const int centroid = numVertices + f;
+        for (int k = 0; k < size; ++k) {
+            out.faceSizes.push_back(4);
+            out.faceVertices.insert(out.faceVertices.end(),
+                                    {mesh.faceVertices[faceOffsets[f] + k],
+                                     faceEdgeMid[faceOffsets[f] + k], centroid,
+                                     faceEdgeMid[faceOffsets[f] + (k + size - 1) % size]});
+        }
+    }
+    // Tags: a sharp edge is sharp in both halves; corners stay.
+    for (const CreaseTag& t : mesh.tags.creases) {
+        auto it = midpoints.find(EdgeKey(t.a, t.b));
+        if (it == midpoints.end()) {
+            out.tags.creases.push_back(t); // not an edge: left for validation to report
+            continue;
+        }
+        out.tags.creases.push_back(CreaseTag{t.a, it->second, t.sharpness, t.line});
+        out.tags.creases.push_back(CreaseTag{it->second, t.b, t.sharpness, t.line});
+    }
+    out.tags.corners = mesh.tags.corners;
+    return split;
+}
+
+std::vector<std::string> ApplyTags(const MeshTags& tags, QuadTopology& topology) {
+    std::vector<std::string> warnings;
+    for (const CreaseTag& t : tags.creases) {
+        const int e = topology.FindEdge(t.a, t.b);
+        if (e < 0) {
+            throw std::invalid_argument("line " + std::to_string(t.line) + ": t crease names " +
+                                        std::to_string(t.a) + " and " + std::to_string(t.b) +
+                                        ", which share no edge");
+        }
+        topology.SetEdgeSharp(e, t.sharpness > 0);
+    }
+    for (const CornerTag& t : tags.corners) {
+        topology.SetVertexCorner(t.vertex, t.sharpness > 0);
+    }
+    for (const CornerTag& t : tags.corners) {
+        bool onCurve = false;
+        for (int i = 0; i < topology.GetNumVertexEdges(t.vertex); ++i) {
+            const int e = topology.GetVertexEdge(t.vertex, i);
+            onCurve = onCurve || topology.IsEdgeSharp(e) || topology.IsEdgeBoundary(e);
+        }
+        if (!onCurve && t.sharpness > 0) {
+            warnings.push_back("line " + std::to_string(t.line) + ": t corner on vertex " +
+                               std::to_string(t.vertex) +
+                               ", which has no sharp or boundary edge, has no effect");
+        }
+    }
+    return warnings;
+}
 
 QuadTopology ToQuadTopology(const PolygonMesh& mesh, const std::string& why) {
     for (int f = 0; f < mesh.GetNumFaces(); ++f) {

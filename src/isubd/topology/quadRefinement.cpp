@@ -249,6 +249,25 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
     _child =
         QuadTopology::CreateWithEdges(numChildVertices, std::move(faceVerts), std::move(faceEdges),
                                       std::move(edgeVerts), std::move(edgeDirs), fullChildTopology);
+    // Sharp edges stay sharp in every segment; corners stay corners. Interior segments of
+    // faces are smooth.
+    if (parent.HasSharpEdges()) {
+        for (int e = 0; e < numEdges; ++e) {
+            if (parent.IsEdgeSharp(e)) {
+                const int k = _arity[parent.GetEdgeDirection(e)];
+                for (int t = 0; t < k; ++t) {
+                    _child.SetEdgeSharp(_edgeChildEdgeOffsets[e] + t, true);
+                }
+            }
+        }
+    }
+    if (parent.HasCornerVertices()) {
+        for (int v = 0; v < numVertices; ++v) {
+            if (parent.IsVertexCorner(v)) {
+                _child.SetVertexCorner(v, true);
+            }
+        }
+    }
 }
 
 } // namespace topology

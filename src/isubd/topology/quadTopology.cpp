@@ -209,6 +209,36 @@ void QuadTopology::BuildDerived() {
     _vertEdgeOffsets[_numVertices] = static_cast<int>(_vertEdges.size());
 }
 
+int QuadTopology::FindEdge(int a, int b) const {
+    for (int i = 0; i < GetNumVertexEdges(a); ++i) {
+        const int e = GetVertexEdge(a, i);
+        if (_edgeVerts[2 * e] == b || _edgeVerts[2 * e + 1] == b) {
+            return e;
+        }
+    }
+    return -1;
+}
+
+void QuadTopology::SetEdgeSharp(int edge, bool sharp) {
+    if (_edgeSharp.empty()) {
+        if (!sharp) {
+            return;
+        }
+        _edgeSharp.assign(GetNumEdges(), 0);
+    }
+    _edgeSharp[edge] = sharp ? 1 : 0;
+}
+
+void QuadTopology::SetVertexCorner(int vertex, bool corner) {
+    if (_vertexCorner.empty()) {
+        if (!corner) {
+            return;
+        }
+        _vertexCorner.assign(_numVertices, 0);
+    }
+    _vertexCorner[vertex] = corner ? 1 : 0;
+}
+
 bool QuadTopology::AssignDirections(int* clashFace) {
     const int numFaces = GetNumFaces();
     std::vector<signed char> faceClass(numFaces, -1); // class of local edge 0

@@ -80,6 +80,19 @@ public:
     }
     int GetVertexEdge(int vertex, int i) const { return _vertEdges[_vertEdgeOffsets[vertex] + i]; }
     bool IsVertexBoundary(int vertex) const { return _vertBoundary[vertex] != 0; }
+    /// The edge joining two vertices, or -1.
+    int FindEdge(int a, int b) const;
+
+    /// Sharp edges (creases) and corner vertices, as OpenSubdiv's OBJ tags `t crease` and
+    /// `t corner` mark them; schemes that model them read these, refinement passes them on.
+    bool IsEdgeSharp(int edge) const { return !_edgeSharp.empty() && _edgeSharp[edge] != 0; }
+    void SetEdgeSharp(int edge, bool sharp);
+    bool IsVertexCorner(int vertex) const {
+        return !_vertexCorner.empty() && _vertexCorner[vertex] != 0;
+    }
+    void SetVertexCorner(int vertex, bool corner);
+    bool HasSharpEdges() const { return !_edgeSharp.empty(); }
+    bool HasCornerVertices() const { return !_vertexCorner.empty(); }
 
     /// Direction class of an edge (0 or 1).
     int GetEdgeDirection(int edge) const { return _edgeDirections[edge]; }
@@ -104,6 +117,7 @@ private:
     std::vector<int> _vertEdgeOffsets, _vertEdges;
     std::vector<unsigned char> _vertBoundary;
     std::vector<unsigned char> _edgeDirections;
+    std::vector<unsigned char> _edgeSharp, _vertexCorner; // empty: none
 };
 
 } // namespace topology
