@@ -1,5 +1,9 @@
 #include "lagrangeCurve.h"
 
+#include "isubd/far/sparseStencil.h"
+
+#include <cmath>
+
 namespace isubd {
 namespace stencils {
 
@@ -31,6 +35,31 @@ std::vector<std::vector<mask::Rational>> GetAuxiliaryWeights(int halfWidth, EndM
         }
     }
     return aux;
+}
+
+double GetAverageStencilSize(const LagrangeCurve<double>& curve, int level) {
+    // Long enough not to wrap: the support radius of the basis is (n(N+2) - 1)/(n - 1).
+    const double n = curve.GetArity(), halfWidth = curve.GetNumAuxiliary() - 1;
+    const int numPoints = 2 * static_cast<int>(std::ceil((n * (halfWidth + 2) - 1) / (n - 1))) + 3;
+    using Stencil = far::internal::SparseStencil<double>;
+    std::vector<Stencil> stencils(numPoints);
+    for (int i = 0; i < numPoints; ++i) {
+        stencils[i] = Stencil::Control(i);
+    }
+    for (int l = 0; l < level && stencils.size() * curve.GetArity() <= 200000; ++l) {
+        const int count = static_cast<int>(stencils.size());
+        std::vector<Stencil> next(curve.GetNumRefinedPoints(count, true));
+        curve.Refine(stencils.data(), count, true, next.data());
+        for (Stencil& s : next) {
+            s.Finalize();
+        }
+        stencils.swap(next);
+    }
+    double total = 0;
+    for (const Stencil& s : stencils) {
+        total += static_cast<double>(s.GetEntries().size());
+    }
+    return total / static_cast<double>(stencils.size());
 }
 
 template <class REAL>

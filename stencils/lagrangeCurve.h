@@ -82,6 +82,12 @@ private:
     std::vector<std::vector<REAL>> _aux;   // [m - 1][k]
 };
 
+/// The average number of entries of the factorized stencils after `level` levels of a
+/// curve scheme on a closed polygon, composed as stencil tables are (for memory
+/// estimates). Sizes settle after a few levels, so deep levels reuse the deepest one that
+/// stays small.
+double GetAverageStencilSize(const LagrangeCurve<double>& curve, int level);
+
 /// Exact weights to REAL, each correctly rounded (kept exact for REAL = mask::Rational).
 template <class REAL>
 std::vector<REAL> ConvertWeights(const std::vector<mask::Rational>& weights);

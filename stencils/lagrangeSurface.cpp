@@ -326,40 +326,9 @@ double LagrangeSurface::GetFactorizedReach(int directionClass) const {
     return 2.0 * (n * (m.GetHalfWidth() + 2) - 1) / (n - 1);
 }
 
-namespace {
-
-// The average size of the factorized stencils of a closed polygon after `level` levels of
-// a curve scheme, composed exactly as the tables are (on a polygon long enough not to
-// wrap). Sizes settle after a few levels, so deep levels reuse the deepest affordable one.
-double AverageCurveStencilSize(const LagrangeCurve<double>& curve, double reach, int level) {
-    const int numPoints = 2 * static_cast<int>(std::ceil(reach)) + 3;
-    std::vector<far::internal::SparseStencil<double>> stencils(numPoints);
-    for (int i = 0; i < numPoints; ++i) {
-        stencils[i] = far::internal::SparseStencil<double>::Control(i);
-    }
-    for (int l = 0; l < level && stencils.size() * curve.GetArity() <= 200000; ++l) {
-        const int count = static_cast<int>(stencils.size());
-        std::vector<far::internal::SparseStencil<double>> next(
-            curve.GetNumRefinedPoints(count, true));
-        curve.Refine(stencils.data(), count, true, next.data());
-        for (auto& s : next) {
-            s.Finalize();
-        }
-        stencils.swap(next);
-    }
-    double total = 0;
-    for (const auto& s : stencils) {
-        total += static_cast<double>(s.GetEntries().size());
-    }
-    return total / static_cast<double>(stencils.size());
-}
-
-} // namespace
-
 double LagrangeSurface::GetFactorizedStencilSize(int level) const {
     // A tensor-product stencil is the product of the two curve stencils.
-    return AverageCurveStencilSize(_curveU, GetFactorizedReach(0), level) *
-           AverageCurveStencilSize(_curveV, GetFactorizedReach(1), level);
+    return GetAverageStencilSize(_curveU, level) * GetAverageStencilSize(_curveV, level);
 }
 
 void LagrangeSurface::Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,

@@ -31,6 +31,14 @@ public:
     /// face and saying why.
     virtual void Prepare(topology::QuadTopology& level0) const = 0;
 
+    /// Whether the scheme refines meshes with faces other than quads (after a linear split).
+    virtual bool AcceptsAnyPolygons() const { return false; }
+    /// Whether the scheme models sharp edges and corners (OBJ `t crease`, `t corner`).
+    virtual bool ModelsTags() const { return false; }
+    /// Warnings about this mesh that do not stop refinement (e.g. a parameter outside the
+    /// range where smoothness is proven for the mesh's valences).
+    virtual std::vector<std::string> GetWarnings(const topology::QuadTopology&) const { return {}; }
+
     /// The arity along edges of direction class 0 and 1.
     virtual int GetArity(int directionClass) const = 0;
 

@@ -1,5 +1,6 @@
 // The scheme catalogue: every scheme in stencils/ is registered here by name.
 
+#include "isubd/stencils/kobbelt.h"
 #include "isubd/stencils/lagrangeSurface.h"
 #include "isubd/stencils/scheme.h"
 
@@ -26,14 +27,23 @@ std::unique_ptr<Scheme> CreateLagrange(const SchemeOptions& o) {
 } // namespace
 
 std::vector<std::string> GetSchemeNames() {
-    return {"lagrange"};
+    return {"lagrange", "kobbelt"};
 }
 
 std::unique_ptr<Scheme> CreateScheme(const SchemeOptions& options) {
     if (options.name == "lagrange") {
         return CreateLagrange(options);
     }
-    throw std::invalid_argument("unknown scheme '" + options.name + "' (known: lagrange)");
+    if (options.name == "kobbelt") {
+        double omega = 0;
+        try {
+            omega = mask::RoundTo<double>(mask::ParseRational(options.omega));
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(std::string("--omega: ") + e.what());
+        }
+        return std::make_unique<Kobbelt>(omega);
+    }
+    throw std::invalid_argument("unknown scheme '" + options.name + "' (known: lagrange, kobbelt)");
 }
 
 } // namespace stencils

@@ -27,8 +27,13 @@ int RunRefine(const RefineOptions& o) {
     }
     const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
     std::unique_ptr<stencils::Scheme> scheme = stencils::CreateScheme(o.scheme.Get());
-    const topology::PolygonMesh mesh = io::ReadMesh(o.input);
-    far::Refiner refiner(*scheme, topology::ToQuadTopology(mesh, "--scheme " + o.scheme.scheme));
+    std::vector<std::string> warnings;
+    const topology::PolygonMesh mesh = io::ReadMesh(o.input, &warnings);
+    std::unique_ptr<far::Refiner> refinerPtr = far::Refiner::Create(*scheme, mesh, &warnings);
+    far::Refiner& refiner = *refinerPtr;
+    for (const std::string& w : warnings) {
+        std::cerr << "isubd refine: warning: " << w << "\n";
+    }
 
     far::StencilTableFactory::Options options;
     options.maxLevel = o.levels;

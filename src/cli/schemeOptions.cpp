@@ -30,7 +30,9 @@ void ParsePair(const std::string& option, const std::string& text, int out[2]) {
 } // namespace
 
 void SchemeCliOptions::AddTo(CLI::App& app) {
-    app.add_option("--scheme", scheme, "lagrange (tensor product, regular grids)")
+    app.add_option("--scheme", scheme,
+                   "lagrange (tensor product, regular grids) or kobbelt (any quad mesh; other "
+                   "polygons are split first)")
         ->check(CLI::IsMember(stencils::GetSchemeNames()))
         ->capture_default_str();
     app.add_option("--arity", arity,
@@ -46,6 +48,10 @@ void SchemeCliOptions::AddTo(CLI::App& app) {
         ->take_all();
     app.add_option("--ends", ends, "lagrange: open boundaries, paper or polynomial")
         ->check(CLI::IsMember({"paper", "polynomial"}))
+        ->capture_default_str();
+    app.add_option("--omega", omega,
+                   "kobbelt: tension omega of the 4-point rule (-omega, 8+omega, 8+omega, "
+                   "-omega)/16; C^1 for 0 < omega < 2(sqrt5-1)")
         ->capture_default_str();
 }
 

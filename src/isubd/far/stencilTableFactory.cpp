@@ -354,7 +354,8 @@ StencilTableFactory::Result StencilTableFactory::Create(Refiner& refiner, const 
     CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), o);
     refiner.RefineUniform(o.maxLevel);
 
-    const int numControl = refiner.GetLevel(0).GetNumVertices();
+    const int numControl = refiner.GetNumControlVertices();
+    const ControlMap& map = refiner.GetControlMap();
     const bool cascade = o.generateIntermediateLevels && !o.factorizeIntermediateLevels;
     StencilLayout layout;
     layout.numControlVertices = numControl;
@@ -371,11 +372,28 @@ StencilTableFactory::Result StencilTableFactory::Create(Refiner& refiner, const 
     if (o.generateControlVerts) {
         data.AppendIdentity(numControl);
     }
-    Rows factorized;   // the previous level over the control vertices
+    Rows factorized; // the previous level over the control vertices
+    bool haveFactorized = false;
     int levelBase = 0; // the previous level's first vertex in a cascading table's buffer
+    if (!map.IsIdentity()) {
+        // Level 0 is not the control mesh (non-quad input, split): it is a level of its own.
+        Rows level0;
+        level0.offsets = map.offsets;
+        level0.indices = map.indices;
+        level0.weights = map.weights;
+        if (cascade) {
+            layout.firstLevel = 0;
+            layout.levelBegin.push_back(static_cast<int>(data.sizes.size()));
+            data.Append(std::move(level0), 0);
+            levelBase = numControl;
+        } else {
+            factorized = std::move(level0);
+            haveFactorized = true;
+        }
+    }
     for (int level = 1; level <= o.maxLevel; ++level) {
         Rows rows = LevelRows(refiner, level);
-        if (direct && level == o.maxLevel) {
+        if (direct && level == o.maxLevel && haveFactorized) {
             std::vector<int> offsets, sources, sizes(rows.GetNumRows());
             std::vector<float> weights;
             Compose(rows, factorized, numControl, offsets, sources, weights);
@@ -392,8 +410,8 @@ StencilTableFactory::Result StencilTableFactory::Create(Refiner& refiner, const 
                                                           std::move(weights), std::move(layout));
             return result;
         }
-        if (!cascade) {
-            rows = level == 1 ? std::move(rows) : Compose(rows, factorized, numControl);
+        if (!cascade && haveFactorized) {
+            rows = Compose(rows, factorized, numControl);
         }
         if (level == o.maxLevel || o.generateIntermediateLevels) {
             layout.levelBegin.push_back(static_cast<int>(data.sizes.size()));
@@ -415,6 +433,7 @@ StencilTableFactory::Result StencilTableFactory::Create(Refiner& refiner, const 
         }
         levelBase += refiner.GetLevel(level - 1).GetNumVertices();
         factorized = std::move(rows);
+        haveFactorized = true;
     }
     layout.levelBegin.push_back(static_cast<int>(data.sizes.size()));
     factorized = Rows();

@@ -1,0 +1,63 @@
+#ifndef ISUBD_STENCILS_KOBBELT_H
+#define ISUBD_STENCILS_KOBBELT_H
+
+#include "isubd/stencils/lagrangeCurve.h"
+#include "isubd/stencils/scheme.h"
+
+namespace isubd {
+namespace stencils {
+
+/// \brief Kobbelt's interpolatory subdivision for quad meshes of arbitrary topology.
+///
+/// L. Kobbelt, "Interpolatory Subdivision on Open Quadrilateral Nets with Arbitrary
+/// Topology", Computer Graphics Forum 15(3), 1996, as docs/kobbelt.md specifies it (the
+/// project's specification; details the sources leave open are fixed there by derivation).
+/// One step splits every quad into four:
+///  - vertex points are the old vertices;
+///  - edge points are the 4-point rule a0 (p + q) + a1 (P + Q), a0 = (8 + omega)/16,
+///    a1 = -omega/16, where P is the point behind p: the opposite neighbour at a regular
+///    interior vertex, a virtual point at an irregular one, 2p - m (m the mean of the
+///    neighbours across interior edges of the sector) on boundaries and creases, and along
+///    boundary and crease curves the next curve vertex (or 2p - q where the curve ends);
+///  - face points are the mean of the 4-point rule applied to the new edge points across
+///    the face in each of its two directions.
+/// Preconditions: a manifold, consistently oriented mesh; non-quad input is split linearly
+/// first (Refiner::Create). On a regular grid it equals the tensor-product binary 4-point
+/// scheme with tension omega/16. Smoothness (C^1) is proven for 0 < omega < 2(sqrt5 - 1)
+/// on regular meshes; GetWarnings() reports parameters outside that range, and omega >
+/// 1.66 on meshes with an interior vertex of valence 3 (docs/kobbelt.md).
+class Kobbelt : public Scheme {
+public:
+    explicit Kobbelt(double omega = 1.0);
+
+    std::string GetName() const override { return "kobbelt"; }
+    void Prepare(topology::QuadTopology& level0) const override;
+    bool AcceptsAnyPolygons() const override { return true; }
+    bool ModelsTags() const override { return true; }
+    std::vector<std::string> GetWarnings(const topology::QuadTopology& mesh) const override;
+    int GetArity(int) const override { return 2; }
+    int GetMaxLevelStencilSize() const override { return 64; }
+    double GetFactorizedReach(int) const override { return 6.0; }
+    double GetFactorizedStencilSize(int level) const override;
+
+    void Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,
+                far::Point3d* dst) const override;
+    void Refine(const topology::QuadRefinement& refinement,
+                const far::internal::SparseStencil<double>* src,
+                far::internal::SparseStencil<double>* dst) const override;
+
+    double GetOmega() const { return _omega; }
+
+    /// The rules, for any point type T (the one implementation).
+    template <class T>
+    void RefineLevel(const topology::QuadRefinement& refinement, const T* src, T* dst) const;
+
+private:
+    double _omega, _a0, _a1, _c;
+    LagrangeCurve<double> _regular; // the binary 4-point curve rule with this tension
+};
+
+} // namespace stencils
+} // namespace isubd
+
+#endif // ISUBD_STENCILS_KOBBELT_H
