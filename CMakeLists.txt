@@ -22,6 +22,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
 find_package(OpenMesh CONFIG REQUIRED) # no version file is shipped: no version argument
 find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.3 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 
@@ -55,7 +56,7 @@ target_include_directories(isubd PUBLIC
     "$<BUILD_INTERFACE:${ISUBD_GENERATED_INCLUDE}>"
     "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_link_libraries(isubd PUBLIC OpenSubdiv::osdCPU PkgConfig::GMPXX
-                            PRIVATE OpenMeshCore OpenMP::OpenMP_CXX)
+                            PRIVATE OpenMeshCore OpenMP::OpenMP_CXX Eigen3::Eigen)
 set_target_properties(isubd PROPERTIES POSITION_INDEPENDENT_CODE ON)
 isubd_set_warnings(isubd)
 # OpenMesh's PropertyT::push_back appends a deliberately uninitialised VectorT, which GCC 12

@@ -15,7 +15,8 @@ echo "run_tests: Release build, running ctest"
 ctest --test-dir build/release --output-on-failure -j "$(nproc)" | tail -n 25
 
 if [ "${1:-}" != "--quick" ]; then
-    scripts/build.sh sanitize -DISUBD_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo
+    scripts/build.sh sanitize -DISUBD_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+        -DISUBD_BUILD_BENCHMARKS=OFF
     echo "run_tests: AddressSanitizer + UndefinedBehaviorSanitizer build, running ctest"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
         ctest --test-dir build/sanitize --output-on-failure -j "$(nproc)"

@@ -30,6 +30,7 @@ class Kobbelt : public Scheme {
 public:
     explicit Kobbelt(double omega = 1.0);
 
+    std::unique_ptr<Scheme> Clone() const override { return std::make_unique<Kobbelt>(*this); }
     std::string GetName() const override { return "kobbelt"; }
     void Prepare(topology::QuadTopology& level0) const override;
     bool AcceptsAnyPolygons() const override { return true; }

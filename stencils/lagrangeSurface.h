@@ -26,6 +26,9 @@ class LagrangeSurface : public Scheme {
 public:
     LagrangeSurface(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV, EndMode ends);
 
+    std::unique_ptr<Scheme> Clone() const override {
+        return std::make_unique<LagrangeSurface>(*this);
+    }
     std::string GetName() const override;
     void Prepare(topology::QuadTopology& level0) const override;
     int GetArity(int directionClass) const override { return _arity[directionClass]; }

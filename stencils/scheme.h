@@ -23,6 +23,9 @@ class Scheme {
 public:
     virtual ~Scheme() = default;
 
+    /// A copy (refiners keep their own, so that a scheme may be a temporary).
+    virtual std::unique_ptr<Scheme> Clone() const = 0;
+
     /// The scheme's name with its parameters, e.g. "lagrange-3ary-4pt".
     virtual std::string GetName() const = 0;
 

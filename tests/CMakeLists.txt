@@ -8,8 +8,10 @@ add_executable(isubd_tests
     errataTest.cpp
     curveTest.cpp
     topologyTest.cpp
-    lagrangeSurfaceTest.cpp)
+    lagrangeSurfaceTest.cpp
+    kobbeltTest.cpp)
 target_link_libraries(isubd_tests PRIVATE isubd GTest::gtest_main)
+target_compile_definitions(isubd_tests PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 isubd_set_warnings(isubd_tests)
 gtest_discover_tests(isubd_tests DISCOVERY_TIMEOUT 60)
 

@@ -290,3 +290,62 @@ TEST(Cli, RefineRefusesBadInput) {
     ExpectCleanFailure("refine grid:2x8 --points 8 --ends polynomial -o " + out,
                        "open direction has only 3 points", out);
 }
+
+TEST(Cli, RefineKobbeltOnAnyMesh) {
+    const std::string out = Temp("kobbelt.obj");
+    Result r = RunIsubd("refine " + Asset("closed-valences.obj") +
+                        " --scheme kobbelt --omega 1 --levels 2 -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(Exists(out));
+    // Triangles and pentagons are split first; tags are read; ignored tags warn.
+    r = RunIsubd("refine " + Asset("prism-mixed.obj") + " --scheme kobbelt --levels 1 -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = RunIsubd("refine " + Asset("creased-grid.obj") + " --scheme kobbelt --levels 1 -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const std::string tags = Write("tags.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"
+                                               "t interpolateboundary 1/0/0 1\n"
+                                               "t crease 2/1/0 0 1 -2\n");
+    r = RunIsubd("refine " + tags + " --scheme kobbelt -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("tag 'interpolateboundary' is ignored"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("negative sharpness -2 counts as 0"), std::string::npos) << r.err;
+    // Zero-area faces are accepted; an isolated vertex is reported and kept.
+    const std::string flat = Write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nv 5 5 5\n"
+                                               "f 1 2 3 4\n");
+    r = RunIsubd("refine " + flat + " --scheme kobbelt -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("vertex 4 belongs to no face"), std::string::npos) << r.err;
+    // A warning for omega outside the proven range.
+    r = RunIsubd("refine " + Asset("cube.obj") + " --scheme kobbelt --omega 2 -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("valence 3"), std::string::npos) << r.err;
+}
+
+TEST(Cli, RefineKobbeltRefusesBadMeshes) {
+    const std::string out = Temp("never.obj");
+    const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+    const std::string nonManifoldEdge =
+        Write("nme.obj", quad + "v 0 0 1\nv 1 0 1\nv 0 0 -1\nv 1 0 -1\n"
+                                "f 1 2 3 4\nf 2 1 5 6\nf 1 2 8 7\n");
+    ExpectCleanFailure("refine " + nonManifoldEdge + " --scheme kobbelt -o " + out,
+                       "non-manifold edge (0, 1)", out);
+    const std::string bowtie =
+        Write("bowtie.obj", quad + "v -1 0 0\nv -1 -1 0\nv 0 -1 0\nf 1 2 3 4\nf 1 5 6 7\n");
+    ExpectCleanFailure("refine " + bowtie + " --scheme kobbelt -o " + out, "non-manifold vertex 0",
+                       out);
+    const std::string repeated = Write("repeat.obj", quad + "f 1 2 2 4\n");
+    ExpectCleanFailure("refine " + repeated + " --scheme kobbelt -o " + out,
+                       "face 0 repeats vertex 1", out);
+    const std::string inf = Write("inf.obj", "v 0 0 0\nv 1 0 inf\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+    ExpectCleanFailure("refine " + inf + " --scheme kobbelt -o " + out, "inf.obj:2", out);
+    const std::string range = Write("range.obj", quad + "f 1 2 3 5\n");
+    ExpectCleanFailure("refine " + range + " --scheme kobbelt -o " + out,
+                       "range.obj:5: vertex index 5 is out of range", out);
+    const std::string crease = Write("crease.obj", quad + "f 1 2 3 4\nt crease 2/1/0 0 2 1\n");
+    ExpectCleanFailure("refine " + crease + " --scheme kobbelt -o " + out,
+                       "t crease names 0 and 2, which share no edge", out);
+    const std::string nan = Write("nan.obj", quad + "f 1 2 3 4\nt crease 2/1/0 0 1 nan\n");
+    ExpectCleanFailure("refine " + nan + " --scheme kobbelt -o " + out, "sharpness is NaN", out);
+    ExpectCleanFailure("refine " + Asset("cube.obj") + " --scheme kobbelt --omega x -o " + out,
+                       "--omega", out);
+}

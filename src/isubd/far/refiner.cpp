@@ -6,10 +6,10 @@ namespace isubd {
 namespace far {
 
 Refiner::Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, ControlMap map)
-    : _scheme(&scheme)
+    : _scheme(scheme.Clone())
     , _level0(std::make_unique<topology::QuadTopology>(std::move(level0)))
     , _map(std::move(map)) {
-    scheme.Prepare(*_level0);
+    _scheme->Prepare(*_level0);
 }
 
 std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,

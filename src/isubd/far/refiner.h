@@ -28,8 +28,9 @@ struct ControlMap {
 /// Far::TopologyRefiner and Far::PrimvarRefiner).
 class Refiner {
 public:
-    /// Prepares level 0 for the scheme (Scheme::Prepare); throws std::invalid_argument
-    /// naming the offending vertex or face if the scheme cannot refine it.
+    /// Keeps a copy of the scheme and prepares level 0 for it (Scheme::Prepare); throws
+    /// std::invalid_argument naming the offending vertex or face if the scheme cannot
+    /// refine it.
     Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, ControlMap map = {});
 
     /// From a polygon mesh: validates it (ValidatePolygonMesh), splits it linearly if it is
@@ -69,7 +70,7 @@ public:
     }
 
 private:
-    const stencils::Scheme* _scheme;
+    std::unique_ptr<stencils::Scheme> _scheme;
     std::unique_ptr<topology::QuadTopology> _level0;
     ControlMap _map;
     std::vector<std::unique_ptr<topology::QuadRefinement>> _refinements;

@@ -1,0 +1,192 @@
+#!/usr/bin/env python3
+"""Writes the meshes in assets/ that are generated rather than drawn (see assets/README.md).
+
+Usage: scripts/make_assets.py   (from the repository root; overwrites the files it names)
+"""
+import math
+
+
+def write_obj(path, comment, points, faces, tags=()):
+    with open(path, "w") as f:
+        for line in comment.strip().splitlines():
+            f.write("# " + line + "\n")
+        for p in points:
+            f.write("v %.6f %.6f %.6f\n" % tuple(p))
+        for face in faces:
+            f.write("f " + " ".join(str(i + 1) for i in face) + "\n")
+        for t in tags:
+            f.write("t " + t + "\n")
+
+
+def linear_split(points, faces):
+    """Every k-gon into k quads through its centroid and edge midpoints (Far's order)."""
+    out = [list(p) for p in points]
+    centroid = []
+    for face in faces:
+        c = [sum(points[v][i] for v in face) / len(face) for i in range(3)]
+        centroid.append(len(out))
+        out.append(c)
+    mids = {}
+    for face in faces:
+        for k in range(len(face)):
+            a, b = face[k], face[(k + 1) % len(face)]
+            key = (min(a, b), max(a, b))
+            if key not in mids:
+                mids[key] = len(out)
+                out.append([(points[a][i] + points[b][i]) / 2 for i in range(3)])
+    quads = []
+    for f, face in enumerate(faces):
+        n = len(face)
+        for k in range(n):
+            a, b, z = face[k], face[(k + 1) % n], face[k - 1]
+            quads.append([a, mids[(min(a, b), max(a, b))], centroid[f], mids[(min(z, a), max(z, a))]])
+    return out, quads
+
+
+def decagon_prism():
+    """A closed prism over a decagon: the top split into an octagon and a quad, the bottom
+    into a pentagon, a hexagon and a triangle; sides are quads."""
+    n = 10
+    top = [[math.cos(2 * math.pi * i / n), math.sin(2 * math.pi * i / n), 0.6] for i in range(n)]
+    bottom = [[p[0], p[1], -0.6] for p in top]
+    points = bottom + top
+    b = list(range(n))
+    t = [n + i for i in range(n)]
+    faces = []
+    # Bottom faces seen from below (clockwise from above).
+    faces.append([b[4], b[3], b[2], b[1], b[0]])               # pentagon
+    faces.append([b[9], b[8], b[7], b[6], b[5], b[4]])         # hexagon
+    faces.append([b[0], b[9], b[4]])                           # triangle
+    faces.append([t[i] for i in range(8)])                     # octagon
+    faces.append([t[7], t[8], t[9], t[0]])                     # quad
+    for i in range(n):
+        j = (i + 1) % n
+        faces.append([b[i], b[j], t[j], t[i]])
+    return points, faces
+
+
+def star_patch(valence, rings, z=lambda x, y: 0.0):
+    """An open patch of `rings` quad rings around one vertex of the given valence."""
+    points = [[0.0, 0.0, z(0, 0)]]
+    index = {}
+
+    def vid(s, a, b):
+        if a == 0 and b == 0:
+            return 0
+        if b == 0:
+            key = (s % valence, a, 0)
+        elif a == 0:
+            key = ((s + 1) % valence, b, 0)
+        else:
+            key = (s % valence, a, b)
+        if key not in index:
+            s0, a0, b0 = key
+            t0, t1 = 2 * math.pi * s0 / valence, 2 * math.pi * (s0 + 1) / valence
+            x = a0 * math.cos(t0) + b0 * math.cos(t1)
+            y = a0 * math.sin(t0) + b0 * math.sin(t1)
+            index[key] = len(points)
+            points.append([x, y, z(x, y)])
+        return index[key]
+
+    faces = []
+    for s in range(valence):
+        for a in range(rings):
+            for b_ in range(rings):
+                faces.append([vid(s, a, b_), vid(s, a + 1, b_), vid(s, a + 1, b_ + 1),
+                              vid(s, a, b_ + 1)])
+    return points, faces
+
+
+def fan_patch(sectors, rings, angle):
+    """An open patch of `sectors` quad sectors around a boundary vertex, spanning `angle`:
+    3 sectors give a boundary vertex of valence 4 (an irregular boundary vertex)."""
+    points, index = [[0.0, 0.0, 0.0]], {}
+
+    def vid(s, a, b):
+        if a == 0 and b == 0:
+            return 0
+        key = (s + 1, b, 0) if a == 0 else (s, a, b)
+        if key not in index:
+            s0, a0, b0 = key
+            t0, t1 = angle * s0 / sectors, angle * (s0 + 1) / sectors
+            x = a0 * math.cos(t0) + b0 * math.cos(t1)
+            y = a0 * math.sin(t0) + b0 * math.sin(t1)
+            index[key] = len(points)
+            points.append([x, y, 0.15 * math.sin(x) * math.cos(y)])
+        return index[key]
+
+    faces = []
+    for s in range(sectors):
+        for a in range(rings):
+            for b_ in range(rings):
+                faces.append([vid(s, a, b_), vid(s, a + 1, b_), vid(s, a + 1, b_ + 1),
+                              vid(s, a, b_ + 1)])
+    return points, faces
+
+
+def main():
+    prism_points, prism_faces = decagon_prism()
+    write_obj("assets/prism-mixed.obj", """
+isubd asset: a closed decagonal prism whose caps are split into an octagon, a quad, a
+pentagon, a hexagon and a triangle (faces of 3, 4, 5, 6 and 8 vertices).
+Written by scripts/make_assets.py.""", prism_points, prism_faces)
+
+    points, quads = linear_split(prism_points, prism_faces)
+    write_obj("assets/closed-valences.obj", """
+isubd asset: a closed all-quad mesh with vertices of valence 3, 4, 5, 6 and 8: the linear
+split of prism-mixed.obj. Written by scripts/make_assets.py.""", points, quads)
+
+    p2, q2 = linear_split(*linear_split(points, quads))
+    write_obj("assets/closed-valences-1k.obj", """
+isubd asset: closed-valences.obj split linearly twice more (1,056 quads; the same irregular
+vertices, now far apart). Benchmarks. Written by scripts/make_assets.py.""", p2, q2)
+
+    points, faces = star_patch(5, 3, lambda x, y: 0.1 * (x * x - y * y))
+    write_obj("assets/open-star5.obj", """
+isubd asset: an open patch of 3 quad rings around an interior vertex of valence 5.
+Written by scripts/make_assets.py.""", points, faces)
+
+    points, faces = fan_patch(3, 3, math.pi)
+    write_obj("assets/open-fan3.obj", """
+isubd asset: an open half-disc patch of 3 quad sectors (3 rings each) around a boundary
+vertex of valence 4 (irregular boundary vertex). Written by scripts/make_assets.py.""",
+              points, faces)
+
+    cube = [[x, y, z] for z in (0, 1) for y in (0, 1) for x in (0, 1)]
+    write_obj("assets/cube.obj", """
+isubd asset: the unit cube, 6 quads, every vertex of valence 3. Written by
+scripts/make_assets.py.""", cube, [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3],
+                                   [0, 4, 6, 2], [1, 3, 7, 5]])
+
+    nu, nv = 16, 8
+    torus = []
+    for j in range(nv):
+        for i in range(nu):
+            u, v = 2 * math.pi * i / nu, 2 * math.pi * j / nv
+            r = 1 + 0.4 * math.cos(v)
+            torus.append([r * math.cos(u), r * math.sin(u), 0.4 * math.sin(v)])
+    write_obj("assets/torus.obj", """
+isubd asset: a torus of 16 x 8 quads, every vertex of valence 4 (a closed regular grid).
+Written by scripts/make_assets.py.""", torus,
+              [[j * nu + i, j * nu + (i + 1) % nu, ((j + 1) % nv) * nu + (i + 1) % nu,
+                ((j + 1) % nv) * nu + i] for j in range(nv) for i in range(nu)])
+
+    # A 6 x 4 grid with a crease along x = 3 and a tagged corner (0-based indices).
+    nu, nv = 6, 4
+    points = [[i, j, 0.25 * math.cos(i) * math.sin(j + 0.5)] for j in range(nv + 1)
+              for i in range(nu + 1)]
+    faces = [[j * (nu + 1) + i, j * (nu + 1) + i + 1, (j + 1) * (nu + 1) + i + 1,
+              (j + 1) * (nu + 1) + i] for j in range(nv) for i in range(nu)]
+    crease = []
+    for j in range(nv):
+        crease += [j * (nu + 1) + 3, (j + 1) * (nu + 1) + 3]
+    tags = ["crease %d/1/0 %s 10" % (len(crease), " ".join(map(str, crease))),
+            "corner 1/1/0 %d 10" % (2 * (nu + 1) + 3)]
+    write_obj("assets/creased-grid.obj", """
+isubd asset: an open 6 x 4 quad grid with a crease along the line x = 3 (OpenSubdiv's
+t crease tag, 0-based vertex pairs) and a t corner at its middle vertex (3, 2).
+Written by scripts/make_assets.py.""", points, faces, tags)
+
+
+if __name__ == "__main__":
+    main()

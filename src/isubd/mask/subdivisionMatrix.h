@@ -1,0 +1,37 @@
+#ifndef ISUBD_MASK_SUBDIVISION_MATRIX_H
+#define ISUBD_MASK_SUBDIVISION_MATRIX_H
+
+#include "isubd/stencils/scheme.h"
+
+#include <complex>
+#include <string>
+#include <vector>
+
+namespace isubd {
+namespace mask {
+
+/// The spectrum of a scheme's local subdivision matrix around an interior vertex.
+struct LocalSpectrum {
+    int valence = 0;
+    int rings = 0; ///< size of the neighbourhood: all vertices within `rings` quad rings
+    /// Eigenvalues by decreasing modulus.
+    std::vector<std::complex<double>> eigenvalues;
+
+    /// Reif's necessary condition for C^1: 1 = lambda0 > lambda1 = lambda2 (real) >
+    /// |lambda_k| for k > 2. Returns false and says why in `why` otherwise.
+    bool SatisfiesC1Condition(std::string* why = nullptr, double tolerance = 1e-9) const;
+};
+
+/// \brief Builds the local subdivision matrix of a binary scheme around an interior vertex
+/// of the given valence: the map from the vertices within `rings` quad rings of it to the
+/// vertices at the same places one level finer, taken from the scheme's own stencils on a
+/// larger patch (so boundary effects cannot reach it), and returns its eigenvalues
+/// (Eigen's EigenSolver, double precision).
+/// Throws std::invalid_argument if the scheme is not binary or the stencils of the
+/// neighbourhood reach outside it (then `rings` is too small for the scheme).
+LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, int rings = 4);
+
+} // namespace mask
+} // namespace isubd
+
+#endif // ISUBD_MASK_SUBDIVISION_MATRIX_H

@@ -1,0 +1,404 @@
+// Kobbelt's scheme against the tests of docs/kobbelt.md section 6 and against independent
+// facts: the tensor-product 4-point scheme on regular grids, interpolation, affine
+// invariance, reproduction, the behaviour at creases, symmetry, and the spectrum.
+
+#include "isubd/stencils/kobbelt.h"
+#include "isubd/far/refiner.h"
+#include "isubd/far/stencilTableFactory.h"
+#include "isubd/io/meshIO.h"
+#include "isubd/mask/lagrangeMask.h"
+#include "isubd/mask/subdivisionMatrix.h"
+#include "isubd/osd/evaluator.h"
+#include "isubd/stencils/lagrangeSurface.h"
+#include "isubd/topology/polygonMesh.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+
+using isubd::far::Point3d;
+using isubd::far::Refiner;
+using isubd::far::StencilTableFactory;
+using isubd::stencils::Kobbelt;
+using isubd::topology::PolygonMesh;
+
+namespace {
+
+std::string Asset(const std::string& name) {
+    return std::string(ISUBD_ASSETS) + "/" + name;
+}
+
+StencilTableFactory::Result Tables(Refiner& refiner, int levels) {
+    StencilTableFactory::Options o;
+    o.maxLevel = levels;
+    o.generateIntermediateLevels = false;
+    o.generateDoubleTable = true;
+    return StencilTableFactory::Create(refiner, o);
+}
+
+std::vector<Point3d> RefineDirect(const Refiner& refiner, const std::vector<Point3d>& control,
+                                  int levels) {
+    std::vector<Point3d> points(refiner.GetLevel(0).GetNumVertices());
+    refiner.InterpolateControl(control.data(), points.data());
+    for (int level = 1; level <= levels; ++level) {
+        std::vector<Point3d> next(refiner.GetLevel(level).GetNumVertices());
+        refiner.Interpolate(level, points.data(), next.data());
+        points.swap(next);
+    }
+    return points;
+}
+
+std::vector<Point3d> Apply(const isubd::far::StencilTableDouble& t,
+                           const std::vector<Point3d>& control) {
+    std::vector<Point3d> out(t.GetNumStencils());
+    t.UpdateValues(control.data(), out.data());
+    return out;
+}
+
+// Stencil s as a map control index -> weight.
+std::map<int, double> Row(const isubd::far::StencilTableDouble& t, int s) {
+    std::map<int, double> row;
+    for (int k = 0; k < t.GetSizes()[s]; ++k) {
+        row[t.GetControlIndices()[t.GetOffsets()[s] + k]] += t.GetWeights()[t.GetOffsets()[s] + k];
+    }
+    return row;
+}
+
+void ExpectSameRows(const isubd::far::StencilTableDouble& a,
+                    const isubd::far::StencilTableDouble& b, double tolerance) {
+    ASSERT_EQ(a.GetNumStencils(), b.GetNumStencils());
+    for (int s = 0; s < a.GetNumStencils(); ++s) {
+        std::map<int, double> ra = Row(a, s), rb = Row(b, s);
+        for (const auto& e : ra) {
+            ASSERT_NEAR(e.second, rb.count(e.first) ? rb[e.first] : 0.0, tolerance)
+                << "stencil " << s << " control " << e.first;
+        }
+        for (const auto& e : rb) {
+            ASSERT_NEAR(e.second, ra.count(e.first) ? ra[e.first] : 0.0, tolerance)
+                << "stencil " << s << " control " << e.first;
+        }
+    }
+}
+
+const char* kMeshes[] = {"cube.obj",        "torus.obj",     "closed-valences.obj",
+                         "open-star5.obj",  "open-fan3.obj", "creased-grid.obj",
+                         "prism-mixed.obj", "grid-open.obj"};
+
+} // namespace
+
+TEST(Kobbelt, TablesMatchDirectRefinementInterpolateAndSumToOne) {
+    const Kobbelt scheme(1.0);
+    for (const char* name : kMeshes) {
+        PolygonMesh mesh = isubd::io::ReadMesh(Asset(name));
+        std::unique_ptr<Refiner> refiner = Refiner::Create(scheme, mesh);
+        const int levels = 3;
+        auto tables = Tables(*refiner, levels);
+        const std::vector<Point3d> direct = RefineDirect(*refiner, mesh.points, levels);
+        const std::vector<Point3d> viaTable = Apply(*tables.tableDouble, mesh.points);
+        ASSERT_EQ(direct.size(), viaTable.size()) << name;
+        for (std::size_t i = 0; i < direct.size(); ++i) {
+            for (int c = 0; c < 3; ++c) {
+                ASSERT_NEAR(direct[i][c], viaTable[i][c], 1e-12) << name << " vertex " << i;
+            }
+        }
+        const auto& t = *tables.tableDouble;
+        for (int s = 0; s < t.GetNumStencils(); ++s) {
+            double sum = 0;
+            for (const auto& e : Row(t, s)) {
+                sum += e.second;
+            }
+            ASSERT_NEAR(sum, 1.0, 1e-12) << name << " stencil " << s;
+        }
+        // Vertex points are the old vertices at every level: the first control-count
+        // stencils are the identity.
+        for (std::size_t v = 0; v < mesh.points.size(); ++v) {
+            std::map<int, double> row = Row(t, static_cast<int>(v));
+            ASSERT_EQ(row.size(), 1u) << name << " vertex " << v;
+            EXPECT_EQ(row.begin()->first, static_cast<int>(v));
+            EXPECT_NEAR(row.begin()->second, 1.0, 1e-15);
+        }
+        // Osd's evaluators agree with Far's UpdateValues (float).
+        std::vector<float> control;
+        for (const Point3d& p : mesh.points) {
+            control.insert(control.end(), {float(p[0]), float(p[1]), float(p[2])});
+        }
+        auto cpu =
+            isubd::osd::EvaluateStencils(*tables.table, isubd::osd::EvaluatorKind::OsdCpu, control);
+        auto omp =
+            isubd::osd::EvaluateStencils(*tables.table, isubd::osd::EvaluatorKind::OsdOmp, control);
+        auto far = isubd::osd::EvaluateStencils(
+            *tables.table, isubd::osd::EvaluatorKind::FarUpdateValues, control);
+        for (std::size_t i = 0; i < cpu.size(); ++i) {
+            ASSERT_NEAR(cpu[i], omp[i], 1e-6) << name;
+            ASSERT_NEAR(cpu[i], far[i], 1e-6) << name;
+            ASSERT_NEAR(cpu[i], viaTable[i / 3][i % 3], 1e-5) << name;
+        }
+    }
+}
+
+TEST(Kobbelt, EqualsTheTensorProductFourPointSchemeOnRegularGrids) {
+    for (double omega : {1.0, 0.5, 2.0}) {
+        const Kobbelt kobbelt(omega);
+        isubd::mask::LagrangeMask mask(2, 4, {isubd::mask::Rational(-omega / 16)});
+        const isubd::stencils::LagrangeSurface lagrange(mask, mask,
+                                                        isubd::stencils::EndMode::Paper);
+        for (const PolygonMesh& mesh :
+             {isubd::topology::CreateTorus(7, 5), isubd::topology::CreateGrid(5, 4)}) {
+            auto k = Refiner::Create(kobbelt, mesh);
+            auto l = Refiner::Create(lagrange, mesh);
+            auto kt = Tables(*k, 3), lt = Tables(*l, 3);
+            ExpectSameRows(*kt.tableDouble, *lt.tableDouble, 1e-13);
+        }
+    }
+}
+
+TEST(Kobbelt, ReproducesBicubicsInRegularRegions) {
+    PolygonMesh mesh = isubd::topology::CreateGrid(10, 10);
+    auto f = [](double x, double y) {
+        return 0.3 * x * x * x - x * x * y + 0.2 * y * y * y * x - 0.7 * x * y + y - 2;
+    };
+    for (Point3d& p : mesh.points) {
+        p[2] = f(p[0], p[1]);
+    }
+    auto refiner = Refiner::Create(Kobbelt(1.0), mesh);
+    auto out = Apply(*Tables(*refiner, 2).tableDouble, mesh.points);
+    int checked = 0;
+    for (const Point3d& p : out) {
+        if (std::min({p[0], p[1], 10 - p[0], 10 - p[1]}) > 3) {
+            EXPECT_NEAR(p[2], f(p[0], p[1]), 1e-10);
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 100);
+}
+
+TEST(Kobbelt, CreaseAcrossAGridEqualsTheTwoHalves) {
+    // A 6 x 4 grid creased along x = 3 refines as the two 3 x 4 halves do separately.
+    PolygonMesh mesh = isubd::topology::CreateGrid(6, 4);
+    for (int j = 0; j < 4; ++j) {
+        mesh.tags.creases.push_back({j * 7 + 3, (j + 1) * 7 + 3, 5.0, 0});
+    }
+    const Kobbelt scheme(1.0);
+    auto whole = Apply(*Tables(*Refiner::Create(scheme, mesh), 2).tableDouble, mesh.points);
+    // The left and right halves as grids of their own, with the same positions.
+    for (int half = 0; half < 2; ++half) {
+        PolygonMesh part = isubd::topology::CreateGrid(3, 4);
+        for (int j = 0; j <= 4; ++j) {
+            for (int i = 0; i <= 3; ++i) {
+                part.points[j * 4 + i] = mesh.points[j * 7 + i + 3 * half];
+            }
+        }
+        auto refined = Apply(*Tables(*Refiner::Create(scheme, part), 2).tableDouble, part.points);
+        // Match by the (x, y) of the refined points, which the scheme reproduces exactly.
+        for (const Point3d& p : refined) {
+            auto it = std::find_if(whole.begin(), whole.end(), [&](const Point3d& q) {
+                return std::abs(q[0] - p[0]) < 1e-9 && std::abs(q[1] - p[1]) < 1e-9;
+            });
+            ASSERT_NE(it, whole.end());
+            EXPECT_NEAR((*it)[2], p[2], 1e-12) << p[0] << ", " << p[1];
+        }
+    }
+}
+
+TEST(Kobbelt, PointsOnACreaseDependOnlyOnTheCrease) {
+    PolygonMesh mesh = isubd::io::ReadMesh(Asset("creased-grid.obj"));
+    auto refiner = Refiner::Create(Kobbelt(1.0), mesh);
+    auto tables = Tables(*refiner, 3);
+    const auto& t = *tables.tableDouble;
+    auto out = Apply(t, mesh.points);
+    int onCrease = 0;
+    for (int s = 0; s < t.GetNumStencils(); ++s) {
+        if (std::abs(out[s][0] - 3.0) > 1e-12) {
+            continue;
+        }
+        ++onCrease;
+        for (const auto& e : Row(t, s)) {
+            EXPECT_NEAR(mesh.points[e.first][0], 3.0, 1e-12) << "stencil " << s;
+        }
+    }
+    EXPECT_EQ(onCrease, 4 * 8 + 1);
+}
+
+TEST(Kobbelt, IndependentOfFaceVertexOrderAndMirror) {
+    for (const char* name : {"closed-valences.obj", "open-star5.obj", "open-fan3.obj"}) {
+        PolygonMesh mesh = isubd::io::ReadMesh(Asset(name));
+        auto sorted = [](std::vector<Point3d> p) {
+            std::sort(p.begin(), p.end(), [](const Point3d& a, const Point3d& b) {
+                return std::make_tuple(std::round(a[0] * 1e8), std::round(a[1] * 1e8),
+                                       std::round(a[2] * 1e8)) <
+                       std::make_tuple(std::round(b[0] * 1e8), std::round(b[1] * 1e8),
+                                       std::round(b[2] * 1e8));
+            });
+            return p;
+        };
+        const Kobbelt scheme(1.0);
+        auto reference =
+            sorted(Apply(*Tables(*Refiner::Create(scheme, mesh), 2).tableDouble, mesh.points));
+        // Rotate every face's vertex list by its index.
+        PolygonMesh rotated = mesh;
+        for (int f = 0; f < mesh.GetNumFaces(); ++f) {
+            std::rotate(rotated.faceVertices.begin() + 4 * f,
+                        rotated.faceVertices.begin() + 4 * f + f % 4,
+                        rotated.faceVertices.begin() + 4 * f + 4);
+        }
+        auto r = sorted(
+            Apply(*Tables(*Refiner::Create(scheme, rotated), 2).tableDouble, rotated.points));
+        // Mirror x and reverse the faces.
+        PolygonMesh mirrored = mesh;
+        for (Point3d& p : mirrored.points) {
+            p[0] = -p[0];
+        }
+        for (int f = 0; f < mesh.GetNumFaces(); ++f) {
+            std::reverse(mirrored.faceVertices.begin() + 4 * f,
+                         mirrored.faceVertices.begin() + 4 * f + 4);
+        }
+        auto m = Apply(*Tables(*Refiner::Create(scheme, mirrored), 2).tableDouble, mirrored.points);
+        for (Point3d& p : m) {
+            p[0] = -p[0];
+        }
+        m = sorted(m);
+        ASSERT_EQ(r.size(), reference.size());
+        for (std::size_t i = 0; i < reference.size(); ++i) {
+            for (int c = 0; c < 3; ++c) {
+                ASSERT_NEAR(r[i][c], reference[i][c], 1e-9) << name << " rotated";
+                ASSERT_NEAR(m[i][c], reference[i][c], 1e-9) << name << " mirrored";
+            }
+        }
+    }
+}
+
+TEST(Kobbelt, FirstRingFacePointsAgreeInBothDirections) {
+    // Recompute the two directions of every face around an irregular vertex from the new
+    // edge points and check they agree (docs/kobbelt.md section 4), valences 3, 5, 6, 8.
+    // The property holds around an isolated irregular vertex: in closed-valences-1k.obj
+    // irregular vertices are at least four edges apart.
+    const double omega = 1.0, a0 = (8 + omega) / 16, a1 = -omega / 16;
+    PolygonMesh mesh = isubd::io::ReadMesh(Asset("closed-valences-1k.obj"));
+    for (Point3d& p : mesh.points) {
+        p[2] += 0.3 * std::sin(3 * p[0]) * std::cos(2 * p[1]); // generic data
+    }
+    auto refiner = Refiner::Create(Kobbelt(omega), mesh);
+    refiner->RefineUniform(1);
+    const auto& t = refiner->GetLevel(0);
+    auto level1 = RefineDirect(*refiner, mesh.points, 1);
+    const int firstEdge = refiner->GetRefinement(1).GetFirstChildVertexFromEdges();
+    std::map<int, int> checkedByValence;
+    for (int v = 0; v < t.GetNumVertices(); ++v) {
+        const int n = t.GetNumVertexFaces(v);
+        if (n == 4 || t.IsVertexBoundary(v)) {
+            continue;
+        }
+        for (int i = 0; i < n; ++i) {
+            const int f = t.GetVertexFace(v, i);
+            const int* fe = t.GetFaceEdges(f);
+            auto across = [&](int k) {
+                const int g = t.GetFaceNeighbor(f, k);
+                return level1[firstEdge + t.GetFaceEdges(g)[(t.GetFaceNeighborEdge(f, k) + 2) & 3]];
+            };
+            Point3d dir[2];
+            for (int d = 0; d < 2; ++d) {
+                dir[d].Clear();
+                dir[d].AddWithWeight(level1[firstEdge + fe[d]], a0);
+                dir[d].AddWithWeight(level1[firstEdge + fe[d + 2]], a0);
+                dir[d].AddWithWeight(across(d), a1);
+                dir[d].AddWithWeight(across(d + 2), a1);
+            }
+            for (int c = 0; c < 3; ++c) {
+                EXPECT_NEAR(dir[0][c], dir[1][c], 1e-12) << "valence " << n << " face " << f;
+                EXPECT_NEAR(level1[refiner->GetRefinement(1).GetFirstChildVertexFromFaces() + f][c],
+                            0.5 * (dir[0][c] + dir[1][c]), 1e-12);
+            }
+        }
+        ++checkedByValence[n];
+    }
+    for (int n : {3, 5, 6, 8}) {
+        EXPECT_GT(checkedByValence[n], 0) << "no vertex of valence " << n;
+    }
+}
+
+TEST(Kobbelt, NonQuadInputIsSplitOnceAndStillInterpolated) {
+    PolygonMesh mesh = isubd::io::ReadMesh(Asset("prism-mixed.obj"));
+    auto refiner = Refiner::Create(Kobbelt(1.0), mesh);
+    EXPECT_EQ(refiner->GetNumControlVertices(), 20);
+    EXPECT_EQ(refiner->GetLevel(0).GetNumFaces(), 66); // the split is not a level
+    auto tables = Tables(*refiner, 2);
+    EXPECT_EQ(tables.table->GetNumStencils(), refiner->GetLevel(2).GetNumVertices());
+    auto out = Apply(*tables.tableDouble, mesh.points);
+    for (int v = 0; v < 20; ++v) {
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(out[v][c], mesh.points[v][c], 1e-15);
+        }
+    }
+    // Cascading tables hold the split as a level 0 of their own.
+    StencilTableFactory::Options o;
+    o.maxLevel = 2;
+    o.factorizeIntermediateLevels = false;
+    auto cascade = StencilTableFactory::Create(*refiner, o);
+    EXPECT_EQ(cascade.table->GetLayout().firstLevel, 0);
+    std::vector<float> control;
+    for (const Point3d& p : mesh.points) {
+        control.insert(control.end(), {float(p[0]), float(p[1]), float(p[2])});
+    }
+    auto levels =
+        isubd::osd::EvaluateStencils(*cascade.table, isubd::osd::EvaluatorKind::OsdCpu, control);
+    const std::size_t last = levels.size() / 3 - out.size();
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        for (int c = 0; c < 3; ++c) {
+            ASSERT_NEAR(levels[3 * (last + i) + c], out[i][c], 1e-5);
+        }
+    }
+}
+
+TEST(Kobbelt, TagsAndTheirErrors) {
+    const Kobbelt scheme(1.0);
+    PolygonMesh grid = isubd::topology::CreateGrid(3, 3);
+    grid.tags.creases.push_back({0, 5, 1.0, 7}); // 0 and 5 share no edge
+    try {
+        Refiner::Create(scheme, grid);
+        ADD_FAILURE() << "accepted a crease that is not an edge";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("line 7: t crease names 0 and 5"), std::string::npos)
+            << e.what();
+    }
+    // A corner on an interior vertex with no sharp edge: a warning, no effect.
+    grid.tags = {};
+    grid.tags.corners.push_back({5, 1.0, 3});
+    std::vector<std::string> warnings;
+    Refiner::Create(scheme, grid, &warnings);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("has no effect"), std::string::npos);
+    // Omega outside the proven range, and above 1.66 with a valence-3 vertex.
+    warnings.clear();
+    Refiner::Create(Kobbelt(2.0), isubd::io::ReadMesh(Asset("cube.obj")), &warnings);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("valence 3"), std::string::npos) << warnings[0];
+    warnings.clear();
+    Refiner::Create(Kobbelt(3.0), isubd::topology::CreateGrid(2, 2), &warnings);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("outside (0, 2(sqrt5 - 1))"), std::string::npos);
+}
+
+TEST(KobbeltSpectrum, SubdominantEigenvaluesAtValences3To12) {
+    // Prints the table of docs/schemes.md.
+    std::printf("| valence | lambda_1 = lambda_2 | abs(lambda_3) | C^1 condition |\n");
+    std::printf("|---|---|---|---|\n");
+    for (int n = 3; n <= 12; ++n) {
+        auto spectrum = isubd::mask::ComputeLocalSpectrum(Kobbelt(1.0), n);
+        std::string why;
+        const bool ok = spectrum.SatisfiesC1Condition(&why);
+        std::printf("| %d | %.6f | %.6f | %s |\n", n, spectrum.eigenvalues[1].real(),
+                    std::abs(spectrum.eigenvalues[3]), ok ? "holds" : why.c_str());
+        EXPECT_TRUE(ok) << "valence " << n << ": " << why;
+        if (n == 4) {
+            // The regular case: the tensor-product 4-point scheme, lambda = 1/2.
+            EXPECT_NEAR(spectrum.eigenvalues[1].real(), 0.5, 1e-12);
+        }
+    }
+    // docs/kobbelt.md: at valence 3 the condition fails for omega > 1.665.
+    EXPECT_FALSE(isubd::mask::ComputeLocalSpectrum(Kobbelt(1.8), 3).SatisfiesC1Condition());
+    EXPECT_TRUE(isubd::mask::ComputeLocalSpectrum(Kobbelt(1.6), 3).SatisfiesC1Condition());
+}
