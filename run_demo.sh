@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # isubd's main job on a Debian 12 machine, as root: installs the dependencies, builds the
 # isubd tool, prints the masks of the seed paper's examples, refines a bundled polygon and
-# refines a bundled open quad grid with the ternary 4-point tensor-product scheme.
+# refines a bundled open quad grid with the ternary 4-point tensor-product scheme, and a
+# bundled closed mesh with irregular vertices with Kobbelt's scheme to level 3.
 # Everything it writes goes to out/.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -32,6 +33,13 @@ echo
 echo "== Refining the bundled open grid assets/grid-open.obj (ternary 4-point, tensor product) =="
 "$isubd" refine assets/grid-open.obj --scheme lagrange --arity 3 --points 4 --levels 2 \
     -o out/grid-ternary-4pt.obj
+
 echo
-echo "run_demo: wrote out/wave-ternary-6pt.obj, out/wave-binary-4pt.obj (curves) and"
-echo "          out/grid-ternary-4pt.obj (the refined grid, with its faces)"
+echo "== Refining the bundled closed mesh assets/closed-valences.obj (valences 3, 5, 6, 8) with Kobbelt's scheme =="
+"$isubd" refine assets/closed-valences.obj --scheme kobbelt --omega 1 --levels 3 \
+    -o out/closed-valences-kobbelt.obj
+echo
+echo "run_demo: wrote, in out/:"
+echo "  wave-ternary-6pt.obj, wave-binary-4pt.obj   the bundled polygon, refined"
+echo "  grid-ternary-4pt.obj                        the bundled grid, ternary 4-point, 2 levels"
+echo "  closed-valences-kobbelt.obj                 the bundled closed mesh, Kobbelt, 3 levels"

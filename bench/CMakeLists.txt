@@ -2,6 +2,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(isubd_bench stencilBench.cpp)
 target_link_libraries(isubd_bench PRIVATE isubd benchmark::benchmark)
+target_compile_definitions(isubd_bench PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 isubd_set_warnings(isubd_bench)
 
 # Keeps the benchmark program working; it asserts nothing about time.

@@ -4,9 +4,13 @@
 //
 //   BM_Build/<scheme>/<level>             table build, topology refinement included
 //   BM_Eval/<evaluator>/<scheme>/<level>  one evaluation of xyz positions
+//
+// kobbelt and catmark-irregular run on assets/closed-valences-1k.obj (1,056 quads with
+// vertices of valence 3, 5, 6 and 8), the others on the grid.
 
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
+#include "isubd/io/meshIO.h"
 #include "isubd/stencils/scheme.h"
 #include "isubd/topology/polygonMesh.h"
 
@@ -35,11 +39,23 @@ const isubd::topology::PolygonMesh& Grid() {
     return mesh;
 }
 
+// A closed mesh with isolated vertices of valence 3, 5, 6 and 8 (1,056 quads).
+const isubd::topology::PolygonMesh& Irregular() {
+    static const isubd::topology::PolygonMesh mesh =
+        isubd::io::ReadMesh(std::string(ISUBD_ASSETS) + "/closed-valences-1k.obj");
+    return mesh;
+}
+
+// Kobbelt and its Catmull-Clark comparison run on the irregular mesh, the others on the grid.
+const isubd::topology::PolygonMesh& MeshFor(const std::string& scheme) {
+    return scheme == "kobbelt" || scheme == "catmark-irregular" ? Irregular() : Grid();
+}
+
 // Any table Osd evaluates: isubd's subclass or OpenSubdiv's own.
 using TablePtr = std::shared_ptr<const Far::StencilTable>;
 
-std::shared_ptr<const Far::StencilTable> BuildCatmark(int level) {
-    const auto& mesh = Grid();
+std::shared_ptr<const Far::StencilTable> BuildCatmark(const isubd::topology::PolygonMesh& mesh,
+                                                      int level) {
     Far::TopologyDescriptor desc;
     desc.numVertices = static_cast<int>(mesh.points.size());
     desc.numFaces = mesh.GetNumFaces();
@@ -58,23 +74,29 @@ std::shared_ptr<const Far::StencilTable> BuildCatmark(int level) {
     return TablePtr(Far::StencilTableFactory::Create(*refiner, options));
 }
 
-std::shared_ptr<const Far::StencilTable> BuildLagrange(int arity, int level) {
-    isubd::stencils::SchemeOptions o;
-    o.arity[0] = o.arity[1] = arity;
+std::shared_ptr<const Far::StencilTable> BuildIsubd(const isubd::stencils::SchemeOptions& o,
+                                                    const isubd::topology::PolygonMesh& mesh,
+                                                    int level) {
     std::unique_ptr<isubd::stencils::Scheme> scheme = isubd::stencils::CreateScheme(o);
-    isubd::far::Refiner refiner(*scheme, isubd::topology::ToQuadTopology(Grid(), "the benchmark"));
+    std::unique_ptr<isubd::far::Refiner> refiner = isubd::far::Refiner::Create(*scheme, mesh);
     isubd::far::StencilTableFactory::Options options;
     options.maxLevel = level;
     options.generateIntermediateLevels = false;
-    auto result = isubd::far::StencilTableFactory::Create(refiner, options);
+    auto result = isubd::far::StencilTableFactory::Create(*refiner, options);
     return TablePtr(std::move(result.table));
 }
 
 std::shared_ptr<const Far::StencilTable> Build(const std::string& scheme, int level) {
-    if (scheme == "catmark") {
-        return BuildCatmark(level);
+    if (scheme.rfind("catmark", 0) == 0) {
+        return BuildCatmark(MeshFor(scheme), level);
     }
-    return BuildLagrange(scheme == "lagrange-3ary-4pt" ? 3 : 2, level);
+    isubd::stencils::SchemeOptions o;
+    if (scheme == "kobbelt") {
+        o.name = "kobbelt";
+    } else {
+        o.arity[0] = o.arity[1] = scheme == "lagrange-3ary-4pt" ? 3 : 2;
+    }
+    return BuildIsubd(o, MeshFor(scheme), level);
 }
 
 // Tables are built once per (scheme, level) for the evaluation benchmarks.
@@ -117,7 +139,7 @@ void BM_Eval(benchmark::State& state, std::string evaluator, std::string scheme,
     std::unique_ptr<Osd::CpuVertexBuffer> dst(
         Osd::CpuVertexBuffer::Create(3, table->GetNumStencils()));
     std::vector<float> control;
-    for (const auto& p : Grid().points) {
+    for (const auto& p : MeshFor(scheme).points) {
         control.insert(control.end(), {float(p[0]), float(p[1]), float(p[2])});
     }
     src->UpdateData(control.data(), 0, numControl);
@@ -138,8 +160,11 @@ void BM_Eval(benchmark::State& state, std::string evaluator, std::string scheme,
 }
 
 void RegisterAll() {
-    const std::pair<const char*, std::vector<int>> schemes[] = {
-        {"lagrange-2ary-4pt", {3, 4}}, {"lagrange-3ary-4pt", {2, 3}}, {"catmark", {3, 4}}};
+    const std::pair<const char*, std::vector<int>> schemes[] = {{"lagrange-2ary-4pt", {3, 4}},
+                                                                {"lagrange-3ary-4pt", {2, 3}},
+                                                                {"catmark", {3, 4}},
+                                                                {"kobbelt", {3, 4}},
+                                                                {"catmark-irregular", {3, 4}}};
     for (const auto& [scheme, levels] : schemes) {
         for (int level : levels) {
             const std::string s = scheme, l = std::to_string(level);

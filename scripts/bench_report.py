@@ -27,17 +27,19 @@ def main(path):
           " build ns/weight | osd-cpu ms | osd-omp ms | osd-cpu / catmark | osd-cpu GB/s |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for scheme, levels in (("lagrange-2ary-4pt", (3, 4)), ("lagrange-3ary-4pt", (2, 3)),
-                           ("catmark", (3, 4))):
+                           ("catmark", (3, 4)), ("kobbelt", (3, 4)),
+                           ("catmark-irregular", (3, 4))):
         for level in levels:
             build = runs.get(f"BM_Build/{scheme}/{level}")
             if build is None:
                 continue
-            cat_build = ms(f"BM_Build/catmark/{level}")
+            reference = "catmark-irregular" if scheme in ("kobbelt", "catmark-irregular") else "catmark"
+            cat_build = ms(f"BM_Build/{reference}/{level}")
             cpu = ms(f"BM_Eval/osd-cpu/{scheme}/{level}")
             omp = ms(f"BM_Eval/osd-omp/{scheme}/{level}")
-            cat_cpu = ms(f"BM_Eval/osd-cpu/catmark/{level}")
+            cat_cpu = ms(f"BM_Eval/osd-cpu/{reference}/{level}")
             # Ratios only between tables of the same refined mesh (same stencil count).
-            cat = runs.get(f"BM_Build/catmark/{level}")
+            cat = runs.get(f"BM_Build/{reference}/{level}")
             same = cat is not None and cat["stencils"] == build["stencils"]
             ratio = lambda a, b: f"{a / b:.2f}" if same and a and b else "-"
             gbs = runs[f"BM_Eval/osd-cpu/{scheme}/{level}"]["bytes_per_second"] / 1e9
