@@ -62,18 +62,8 @@ std::vector<std::string> ValidatePolygonMesh(const PolygonMesh& mesh) {
     for (int f = 0; f < mesh.GetNumFaces(); ++f) {
         const int size = mesh.faceSizes[f];
         const int* fv = &mesh.faceVertices[offset];
+        CheckFace(f, fv, size, numVertices);
         for (int k = 0; k < size; ++k) {
-            if (fv[k] < 0 || fv[k] >= numVertices) {
-                throw std::invalid_argument("face " + std::to_string(f) + ": vertex index " +
-                                            std::to_string(fv[k]) + " is out of range (" +
-                                            std::to_string(numVertices) + " vertices)");
-            }
-            for (int j = 0; j < k; ++j) {
-                if (fv[j] == fv[k]) {
-                    throw std::invalid_argument("face " + std::to_string(f) + " repeats vertex " +
-                                                std::to_string(fv[k]));
-                }
-            }
             used[fv[k]] = 1;
         }
         for (int k = 0; k < size; ++k) {

@@ -15,6 +15,22 @@ std::string EdgeName(int a, int b) {
 
 } // namespace
 
+void CheckFace(int face, const int* vertices, int size, int numVertices) {
+    for (int k = 0; k < size; ++k) {
+        if (vertices[k] < 0 || vertices[k] >= numVertices) {
+            throw std::invalid_argument("face " + std::to_string(face) + ": vertex index " +
+                                        std::to_string(vertices[k]) + " is out of range (" +
+                                        std::to_string(numVertices) + " vertices)");
+        }
+        for (int j = 0; j < k; ++j) {
+            if (vertices[j] == vertices[k]) {
+                throw std::invalid_argument("face " + std::to_string(face) + " repeats vertex " +
+                                            std::to_string(vertices[k]));
+            }
+        }
+    }
+}
+
 QuadTopology QuadTopology::Create(int numVertices, const std::vector<int>& faceVertices) {
     if (faceVertices.size() % 4 != 0) {
         throw std::invalid_argument("quad topology needs four vertices per face");
@@ -25,19 +41,7 @@ QuadTopology QuadTopology::Create(int numVertices, const std::vector<int>& faceV
     std::vector<int> edgeVertices;
     for (int f = 0; f < numFaces; ++f) {
         const int* fv = &faceVertices[4 * f];
-        for (int k = 0; k < 4; ++k) {
-            if (fv[k] < 0 || fv[k] >= numVertices) {
-                throw std::invalid_argument("face " + std::to_string(f) + ": vertex index " +
-                                            std::to_string(fv[k]) + " is out of range (" +
-                                            std::to_string(numVertices) + " vertices)");
-            }
-            for (int j = 0; j < k; ++j) {
-                if (fv[j] == fv[k]) {
-                    throw std::invalid_argument("face " + std::to_string(f) + " repeats vertex " +
-                                                std::to_string(fv[k]));
-                }
-            }
-        }
+        CheckFace(f, fv, 4, numVertices);
         for (int k = 0; k < 4; ++k) {
             const int v0 = fv[k], v1 = fv[(k + 1) % 4];
             int edge = -1;

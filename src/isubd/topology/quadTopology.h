@@ -7,6 +7,10 @@
 namespace isubd {
 namespace topology {
 
+/// Throws std::invalid_argument naming the face if one of its `size` vertex indices is out
+/// of range or repeated.
+void CheckFace(int face, const int* vertices, int size, int numVertices);
+
 /// \brief Compact topology of a manifold, consistently oriented all-quad mesh.
 ///
 /// Faces have four vertices, counter-clockwise; local edge k of a face joins its corners k
