@@ -2,8 +2,9 @@
 # Runs isubd's whole test suite on a Debian 12 machine, as root:
 #   1. installs the dependencies (apt-get, only what is missing),
 #   2. builds and runs every test (ctest) in a Release build,
-#   3. builds and runs them again under AddressSanitizer + UndefinedBehaviorSanitizer.
-# Pass --quick to skip the sanitizer build.
+#   3. fuzzes the stencil-file reader for 60 s (libFuzzer, ASan, UBSan),
+#   4. builds and runs every test again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Pass --quick to skip steps 3 and 4.
 set -euo pipefail
 cd "$(dirname "$0")"
 mkdir -p build
@@ -15,6 +16,7 @@ echo "run_tests: Release build, running ctest"
 ctest --test-dir build/release --output-on-failure -j "$(nproc)" | tail -n 25
 
 if [ "${1:-}" != "--quick" ]; then
+    scripts/fuzz.sh 60
     scripts/build.sh sanitize -DISUBD_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         -DISUBD_BUILD_BENCHMARKS=OFF
     echo "run_tests: AddressSanitizer + UndefinedBehaviorSanitizer build, running ctest"

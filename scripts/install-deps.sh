@@ -7,7 +7,7 @@ packages=(
     build-essential cmake pkg-config clang-format
     libosd-dev libopenmesh-dev libglfw3-dev libosmesa6-dev
     libgtest-dev libbenchmark-dev libpng-dev libgmp-dev
-    libcli11-dev nlohmann-json3-dev libeigen3-dev
+    libcli11-dev nlohmann-json3-dev libeigen3-dev clang libclang-rt-14-dev
 )
 
 missing=()

@@ -9,7 +9,8 @@ add_executable(isubd_tests
     curveTest.cpp
     topologyTest.cpp
     lagrangeSurfaceTest.cpp
-    kobbeltTest.cpp)
+    kobbeltTest.cpp
+    stencilFileTest.cpp)
 target_link_libraries(isubd_tests PRIVATE isubd GTest::gtest_main)
 target_compile_definitions(isubd_tests PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 isubd_set_warnings(isubd_tests)
@@ -36,3 +37,10 @@ if(NOT ISUBD_SANITIZE)
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
     set_tests_properties(InstalledPackage.FindPackageAndBuildConsumer PROPERTIES TIMEOUT 300)
 endif()
+
+# The example renderers copy: built with nothing but the reader header (C++11), then run
+# on a table the tool writes.
+add_test(NAME Example.ReaderHeaderAlone
+         COMMAND ${CMAKE_COMMAND} -E env CXX=${CMAKE_CXX_COMPILER} ISUBD=$<TARGET_FILE:isubd_cli>
+                 sh ${CMAKE_CURRENT_SOURCE_DIR}/example/run.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/example-work)

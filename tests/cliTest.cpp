@@ -349,3 +349,41 @@ TEST(Cli, RefineKobbeltRefusesBadMeshes) {
     ExpectCleanFailure("refine " + Asset("cube.obj") + " --scheme kobbelt --omega x -o " + out,
                        "--omega", out);
 }
+
+TEST(Cli, StencilsExportAndApplyMatchRefine) {
+    const std::string table = Temp("grid.isst"), applied = Temp("applied.obj"),
+                      refined = Temp("refined.obj");
+    Result r = RunIsubd("stencils " + Asset("grid-open.obj") + " --arity 3 --levels 2 -o " + table);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = RunIsubd("apply " + table + " " + Asset("grid-open.obj") + " -o " + applied);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = RunIsubd("refine " + Asset("grid-open.obj") + " --arity 3 --levels 2 -o " + refined);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(Slurp(applied), Slurp(refined)); // same points, same faces, same bytes
+    const std::string json = Temp("grid.json");
+    r = RunIsubd("stencils grid:2x2 --per-level --precision double --format json -o " + json);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json j = nlohmann::json::parse(Slurp(json));
+    EXPECT_EQ(j["format"], "isubd-stencils");
+    EXPECT_EQ(j["num_control_vertices"], 9);
+    EXPECT_EQ(j["factorized"], false);
+    EXPECT_EQ(j["metadata"]["scheme"], "lagrange-2ary-4pt");
+}
+
+TEST(Cli, ApplyRefusesBadTablesAndControlPoints) {
+    const std::string table = Temp("t.isst"), out = Temp("never.obj");
+    ASSERT_EQ(RunIsubd("stencils grid:2x2 -o " + table).exitCode, 0);
+    ExpectCleanFailure("apply " + Temp("missing.isst") + " " + Asset("grid-open.obj") + " -o " +
+                           out,
+                       "missing.isst: cannot open file", out);
+    ExpectCleanFailure("apply " + table + " " + Asset("grid-open.obj") + " -o " + out,
+                       "has 63 vertices, but", out);
+    std::string bytes = Slurp(table);
+    bytes[bytes.size() - 3] ^= 0x40;
+    const std::string bad = Write("bad.isst", bytes);
+    ExpectCleanFailure("apply " + bad + " grid:2x2 -o " + out, "payload checksum mismatch", out);
+    const std::string text = Write("text.isst", "not a table at all, but long enough to be read "
+                                                "as a header by a careless reader....\n");
+    ExpectCleanFailure("apply " + text + " grid:2x2 -o " + out, "bad magic", out);
+    ExpectCleanFailure("stencils grid:2x2 --precision half -o " + out, "--precision", out);
+}

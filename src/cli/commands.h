@@ -50,6 +50,8 @@ struct Command {
 Command AddMaskCommand(CLI::App& app);
 Command AddCurveCommand(CLI::App& app);
 Command AddRefineCommand(CLI::App& app);
+Command AddStencilsCommand(CLI::App& app);
+Command AddApplyCommand(CLI::App& app);
 
 } // namespace cli
 } // namespace isubd

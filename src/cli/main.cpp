@@ -11,9 +11,9 @@ int main(int argc, char** argv) {
                  "OpenSubdiv stencil tables"};
     app.require_subcommand(1);
     const std::vector<isubd::cli::Command> commands = {
-        isubd::cli::AddMaskCommand(app),
-        isubd::cli::AddCurveCommand(app),
-        isubd::cli::AddRefineCommand(app),
+        isubd::cli::AddMaskCommand(app),   isubd::cli::AddCurveCommand(app),
+        isubd::cli::AddRefineCommand(app), isubd::cli::AddStencilsCommand(app),
+        isubd::cli::AddApplyCommand(app),
     };
 
     try {

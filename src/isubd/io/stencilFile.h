@@ -1,0 +1,50 @@
+#ifndef ISUBD_IO_STENCIL_FILE_H
+#define ISUBD_IO_STENCIL_FILE_H
+
+#include "isubd/far/stencilTable.h"
+#include "isubd/io/stencilReader.h"
+#include "isubd/topology/polygonMesh.h"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace isubd {
+namespace io {
+
+/// What goes into a stencil file besides the table (docs/stencil-format.md).
+struct StencilFileContents {
+    std::string metadataJson = "{}";                  ///< scheme, parameters, levels, topology hash
+    const std::vector<int>* lastLevelFaces = nullptr; ///< quads over the last level, optional
+};
+
+/// Writes a table in isubd's binary stencil format (docs/stencil-format.md), through a
+/// temporary file. Throws std::runtime_error naming the path on failure.
+template <class REAL>
+void WriteStencilFile(const std::string& path, const far::StencilTableReal<REAL>& table,
+                      const StencilFileContents& contents);
+
+/// The same content as JSON, for inspection (not meant to be read back by renderers).
+template <class REAL>
+void WriteStencilJson(const std::string& path, const far::StencilTableReal<REAL>& table,
+                      const StencilFileContents& contents);
+
+/// Rebuilds isubd tables from a file read by the dependency-free reader: the float table
+/// always (weights rounded if the file holds doubles), the double one when the file holds
+/// doubles. The layout (levels, factorized or cascading, control-vertex stencils) is
+/// restored exactly.
+struct LoadedTables {
+    std::unique_ptr<far::StencilTable> table;
+    std::unique_ptr<far::StencilTableDouble> tableDouble;
+};
+LoadedTables ToStencilTables(const isubd_reader::StencilFile& file);
+
+/// FNV-1a 64 of the mesh's topology (vertex count, face sizes and indices): ties a table to
+/// the input it was built for.
+std::uint64_t HashTopology(const topology::PolygonMesh& mesh);
+
+} // namespace io
+} // namespace isubd
+
+#endif // ISUBD_IO_STENCIL_FILE_H
