@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 
 add_executable(isubd_bench stencilBench.cpp)
-target_link_libraries(isubd_bench PRIVATE isubd benchmark::benchmark)
+target_link_libraries(isubd_bench PRIVATE isubd benchmark::benchmark OpenMP::OpenMP_CXX)
 target_compile_definitions(isubd_bench PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 isubd_set_warnings(isubd_bench)
 

@@ -3,7 +3,9 @@
 // (docs/performance.md).
 //
 //   BM_Build/<scheme>/<level>             table build, topology refinement included
-//   BM_Eval/<evaluator>/<scheme>/<level>  one evaluation of xyz positions
+//   BM_Eval/<evaluator>/<scheme>/<level>  one evaluation of xyz positions (osd-cpu, osd-omp,
+//                                         isubd on 1 thread, isubd-2t on 2)
+//   BM_Triad/<threads>t                   STREAM-like triad: the bandwidth to compare with
 //
 // kobbelt and catmark-irregular run on assets/closed-valences-1k.obj (1,056 quads with
 // vertices of valence 3, 5, 6 and 8), the others on the grid.
@@ -11,6 +13,7 @@
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
+#include "isubd/osd/stencilEvaluator.h"
 #include "isubd/stencils/scheme.h"
 #include "isubd/topology/polygonMesh.h"
 
@@ -147,6 +150,9 @@ void BM_Eval(benchmark::State& state, std::string evaluator, std::string scheme,
     for (auto _ : state) {
         if (evaluator == "osd-omp") {
             Osd::OmpEvaluator::EvalStencils(src.get(), desc, dst.get(), desc, table.get());
+        } else if (evaluator == "isubd" || evaluator == "isubd-2t") {
+            isubd::osd::StencilEvaluator::EvalStencils(src.get(), desc, dst.get(), desc,
+                                                       table.get(), evaluator == "isubd" ? 1 : 2);
         } else {
             Osd::CpuEvaluator::EvalStencils(src.get(), desc, dst.get(), desc, table.get());
         }
@@ -159,7 +165,30 @@ void BM_Eval(benchmark::State& state, std::string evaluator, std::string scheme,
     state.SetBytesProcessed(static_cast<int64_t>(bytes) * state.iterations());
 }
 
+// STREAM's triad a = b + s c on arrays far larger than the caches: the bandwidth every
+// evaluation figure is compared with. Bytes: three arrays of floats per pass.
+void BM_Triad(benchmark::State& state, int threads) {
+    const std::size_t n = std::size_t(1) << 25; // 128 MiB per array
+    std::vector<float> a(n, 0.0f), b(n, 1.0f), c(n, 2.0f);
+    const long long count = static_cast<long long>(n);
+    for (auto _ : state) {
+#pragma omp parallel for num_threads(threads) schedule(static)
+        for (long long i = 0; i < count; ++i) {
+            a[i] = b[i] + 3.0f * c[i];
+        }
+        benchmark::DoNotOptimize(a.data());
+        benchmark::ClobberMemory();
+    }
+    state.SetBytesProcessed(static_cast<int64_t>(3 * n * sizeof(float)) * state.iterations());
+}
+
 void RegisterAll() {
+    for (int threads : {1, 2}) {
+        benchmark::RegisterBenchmark(("BM_Triad/" + std::to_string(threads) + "t").c_str(),
+                                     BM_Triad, threads)
+            ->Unit(benchmark::kMillisecond)
+            ->MinTime(0.5);
+    }
     const std::pair<const char*, std::vector<int>> schemes[] = {{"lagrange-2ary-4pt", {3, 4}},
                                                                 {"lagrange-3ary-4pt", {2, 3}},
                                                                 {"catmark", {3, 4}},
@@ -171,7 +200,7 @@ void RegisterAll() {
             benchmark::RegisterBenchmark(("BM_Build/" + s + "/" + l).c_str(), BM_Build, s, level)
                 ->Unit(benchmark::kMillisecond)
                 ->MinTime(0.5);
-            for (const char* evaluator : {"osd-cpu", "osd-omp"}) {
+            for (const char* evaluator : {"osd-cpu", "osd-omp", "isubd", "isubd-2t"}) {
                 benchmark::RegisterBenchmark(
                     ("BM_Eval/" + std::string(evaluator) + "/" + s + "/" + l).c_str(), BM_Eval,
                     std::string(evaluator), s, level)

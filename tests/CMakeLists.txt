@@ -10,7 +10,8 @@ add_executable(isubd_tests
     topologyTest.cpp
     lagrangeSurfaceTest.cpp
     kobbeltTest.cpp
-    stencilFileTest.cpp)
+    stencilFileTest.cpp
+    stencilEvaluatorTest.cpp)
 target_link_libraries(isubd_tests PRIVATE isubd GTest::gtest_main)
 target_compile_definitions(isubd_tests PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 isubd_set_warnings(isubd_tests)

@@ -16,7 +16,7 @@ namespace {
 
 struct RefineOptions {
     SchemeCliOptions scheme;
-    std::string input, output, evaluator = "osd-cpu";
+    std::string input, output, evaluator = "isubd";
     int levels = 1;
     double memoryLimitGiB = 4.0;
 };
@@ -74,7 +74,8 @@ Command AddRefineCommand(CLI::App& app) {
     options->scheme.AddTo(*sub);
     sub->add_option("--levels", options->levels, "number of refinement levels")
         ->capture_default_str();
-    sub->add_option("--evaluator", options->evaluator, "osd-cpu, osd-omp or far")
+    sub->add_option("--evaluator", options->evaluator,
+                    "isubd (isubd's evaluator, all cores), osd-cpu, osd-omp or far")
         ->capture_default_str();
     sub->add_option("--memory-limit", options->memoryLimitGiB,
                     "refuse requests estimated to need more (GiB)")

@@ -110,7 +110,7 @@ int RunApply(const ApplyOptions& o) {
         points.insert(points.end(), {float(p[0]), float(p[1]), float(p[2])});
     }
     const std::vector<float> all =
-        osd::EvaluateStencils(*tables.table, osd::EvaluatorKind::OsdCpu, points);
+        osd::EvaluateStencils(*tables.table, osd::EvaluatorKind::Isubd, points);
     // The last level: what the faces index.
     const std::uint32_t begin = file.GetLastLevelBegin();
     topology::PolygonMesh out;

@@ -1,5 +1,7 @@
 #include "isubd/osd/evaluator.h"
 
+#include "isubd/osd/stencilEvaluator.h"
+
 #include <opensubdiv/osd/bufferDescriptor.h>
 #include <opensubdiv/osd/cpuEvaluator.h>
 #include <opensubdiv/osd/cpuVertexBuffer.h>
@@ -68,6 +70,11 @@ void EvalRange(const far::StencilTable& table, EvaluatorKind kind, CpuVertexBuff
                 &table.GetControlIndices()[0], &table.GetWeights()[0], begin, end);
         }
         break;
+    case EvaluatorKind::Isubd:
+        StencilEvaluator::EvalStencils(data, src, data, dst, &table.GetSizes()[0],
+                                       &table.GetOffsets()[0], &table.GetControlIndices()[0],
+                                       &table.GetWeights()[0], begin, end, 0);
+        break;
     case EvaluatorKind::FarUpdateValues: {
         PrimvarArray srcValues(data + src.offset, dim);
         PrimvarArray dstValues(data + dstBase * dim, dim);
@@ -87,19 +94,21 @@ const char* GetEvaluatorName(EvaluatorKind kind) {
         return "osd-omp";
     case EvaluatorKind::FarUpdateValues:
         return "far";
+    case EvaluatorKind::Isubd:
+        return "isubd";
     }
     return "?";
 }
 
 EvaluatorKind ParseEvaluator(const std::string& name) {
-    for (EvaluatorKind k :
-         {EvaluatorKind::OsdCpu, EvaluatorKind::OsdOmp, EvaluatorKind::FarUpdateValues}) {
+    for (EvaluatorKind k : {EvaluatorKind::OsdCpu, EvaluatorKind::OsdOmp,
+                            EvaluatorKind::FarUpdateValues, EvaluatorKind::Isubd}) {
         if (name == GetEvaluatorName(k)) {
             return k;
         }
     }
     throw std::invalid_argument("unknown evaluator '" + name +
-                                "' (expected osd-cpu, osd-omp or far)");
+                                "' (expected isubd, osd-cpu, osd-omp or far)");
 }
 
 std::vector<float> EvaluateStencils(const far::StencilTable& table, EvaluatorKind kind,

@@ -14,10 +14,11 @@ enum class EvaluatorKind {
     OsdCpu,          ///< OpenSubdiv::Osd::CpuEvaluator on Osd::CpuVertexBuffer
     OsdOmp,          ///< OpenSubdiv::Osd::OmpEvaluator on Osd::CpuVertexBuffer
     FarUpdateValues, ///< Far::StencilTable::UpdateValues
+    Isubd,           ///< isubd's StencilEvaluator, all cores
 };
 
 const char* GetEvaluatorName(EvaluatorKind kind);
-/// "osd-cpu", "osd-omp" or "far"; throws std::invalid_argument otherwise.
+/// "osd-cpu", "osd-omp", "far" or "isubd"; throws std::invalid_argument otherwise.
 EvaluatorKind ParseEvaluator(const std::string& name);
 
 /// \brief Applies a table to control points of `dim` floats each, through the chosen

@@ -1,0 +1,125 @@
+// isubd's evaluator against Osd::CpuEvaluator, on isubd's tables and on OpenSubdiv's own
+// Catmull-Clark table: every length, stride, offset, range and thread count.
+
+#include "isubd/osd/stencilEvaluator.h"
+#include "isubd/far/refiner.h"
+#include "isubd/far/stencilTableFactory.h"
+#include "isubd/stencils/scheme.h"
+#include "isubd/topology/polygonMesh.h"
+
+#include <opensubdiv/far/stencilTableFactory.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+#include <opensubdiv/osd/cpuEvaluator.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+namespace Far = OpenSubdiv::Far;
+using OpenSubdiv::Osd::BufferDescriptor;
+
+namespace {
+
+std::shared_ptr<const Far::StencilTable> IsubdTable(const std::string& scheme, int levels) {
+    isubd::stencils::SchemeOptions o;
+    o.name = scheme;
+    auto s = isubd::stencils::CreateScheme(o);
+    auto refiner = isubd::far::Refiner::Create(*s, isubd::topology::CreateGrid(12, 10));
+    isubd::far::StencilTableFactory::Options options;
+    options.maxLevel = levels;
+    options.generateIntermediateLevels = false;
+    return std::shared_ptr<const Far::StencilTable>(
+        isubd::far::StencilTableFactory::Create(*refiner, options).table.release());
+}
+
+std::shared_ptr<const Far::StencilTable> CatmarkTable(int levels) {
+    const isubd::topology::PolygonMesh mesh = isubd::topology::CreateGrid(12, 10);
+    Far::TopologyDescriptor desc;
+    desc.numVertices = static_cast<int>(mesh.points.size());
+    desc.numFaces = mesh.GetNumFaces();
+    desc.numVertsPerFace = mesh.faceSizes.data();
+    desc.vertIndicesPerFace = mesh.faceVertices.data();
+    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+    std::unique_ptr<Far::TopologyRefiner> refiner(Factory::Create(
+        desc, Factory::Options(OpenSubdiv::Sdc::SCHEME_CATMARK, OpenSubdiv::Sdc::Options())));
+    refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(levels));
+    Far::StencilTableFactory::Options options;
+    options.generateIntermediateLevels = false;
+    options.generateOffsets = true;
+    return std::shared_ptr<const Far::StencilTable>(
+        Far::StencilTableFactory::Create(*refiner, options));
+}
+
+} // namespace
+
+TEST(StencilEvaluator, MatchesOsdCpuEvaluator) {
+    for (const auto& table :
+         {IsubdTable("lagrange", 3), IsubdTable("kobbelt", 2), CatmarkTable(3)}) {
+        const int numControl = table->GetNumControlVertices();
+        const int numStencils = table->GetNumStencils();
+        for (int length : {1, 3, 4, 5}) {
+            for (int pad : {0, 2}) {
+                const int stride = length + pad, offset = pad;
+                std::vector<float> src(static_cast<std::size_t>(numControl) * stride + offset);
+                for (std::size_t i = 0; i < src.size(); ++i) {
+                    src[i] = static_cast<float>(std::sin(0.1 * i) * 10);
+                }
+                const BufferDescriptor srcDesc(offset, length, stride);
+                // The reference: Osd over the whole table. (Osd's xyzw fast path mishandles
+                // a range that does not start at 0 in OpenSubdiv 3.5 and 3.6: it offsets
+                // `sizes` twice and reads past the table, so ranges are cut from this.)
+                std::vector<float> reference(
+                    static_cast<std::size_t>(numStencils) * stride + offset, -1.0f);
+                OpenSubdiv::Osd::CpuEvaluator::EvalStencils(
+                    src.data(), srcDesc, reference.data(), BufferDescriptor(offset, length, stride),
+                    &table->GetSizes()[0], &table->GetOffsets()[0], &table->GetControlIndices()[0],
+                    &table->GetWeights()[0], 0, numStencils);
+                for (int threads : {1, 2, 3}) {
+                    for (auto range : {std::make_pair(0, numStencils),
+                                       std::make_pair(numStencils / 3, numStencils - 17)}) {
+                        const int count = range.second - range.first;
+                        const BufferDescriptor dstDesc(offset, length, stride);
+                        std::vector<float> actual(static_cast<std::size_t>(count) * stride + offset,
+                                                  -1.0f);
+                        ASSERT_TRUE(isubd::osd::StencilEvaluator::EvalStencils(
+                            src.data(), srcDesc, actual.data(), dstDesc, &table->GetSizes()[0],
+                            &table->GetOffsets()[0], &table->GetControlIndices()[0],
+                            &table->GetWeights()[0], range.first, range.second, threads));
+                        for (int v = 0; v < count; ++v) {
+                            for (int c = 0; c < stride; ++c) {
+                                const std::size_t at =
+                                    offset + static_cast<std::size_t>(v) * stride + c;
+                                // Up to float rounding; padding is left alone.
+                                const float expected =
+                                    c < length
+                                        ? reference[offset +
+                                                    static_cast<std::size_t>(range.first + v) *
+                                                        stride +
+                                                    c]
+                                        : -1.0f;
+                                ASSERT_NEAR(actual[at], expected, 2e-5 * (1 + std::abs(expected)))
+                                    << "length " << length << " stride " << stride << " threads "
+                                    << threads << " stencil " << range.first + v;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+TEST(StencilEvaluator, RefusesBadDescriptors) {
+    auto table = IsubdTable("lagrange", 1);
+    std::vector<float> src(3 * table->GetNumControlVertices()), dst(3 * table->GetNumStencils());
+    EXPECT_FALSE(isubd::osd::StencilEvaluator::EvalStencils(
+        src.data(), BufferDescriptor(0, 4, 3), dst.data(), BufferDescriptor(0, 4, 3),
+        &table->GetSizes()[0], &table->GetOffsets()[0], &table->GetControlIndices()[0],
+        &table->GetWeights()[0], 0, table->GetNumStencils()));
+    EXPECT_FALSE(isubd::osd::StencilEvaluator::EvalStencils(
+        src.data(), BufferDescriptor(0, 3, 3), dst.data(), BufferDescriptor(0, 2, 3),
+        &table->GetSizes()[0], &table->GetOffsets()[0], &table->GetControlIndices()[0],
+        &table->GetWeights()[0], 0, table->GetNumStencils()));
+}
