@@ -165,6 +165,79 @@ void BM_Eval(benchmark::State& state, std::string evaluator, std::string scheme,
     state.SetBytesProcessed(static_cast<int64_t>(bytes) * state.iterations());
 }
 
+// The binary 4-point level-4 table as per-level (cascading) tables, and in double.
+isubd::far::StencilTableFactory::Result BuildVariant(bool perLevel, bool isDouble) {
+    isubd::stencils::SchemeOptions o;
+    auto scheme = isubd::stencils::CreateScheme(o);
+    auto refiner = isubd::far::Refiner::Create(*scheme, Grid());
+    isubd::far::StencilTableFactory::Options options;
+    options.maxLevel = 4;
+    options.generateIntermediateLevels = perLevel;
+    options.factorizeIntermediateLevels = !perLevel;
+    options.generateDoubleTable = isDouble;
+    return isubd::far::StencilTableFactory::Create(*refiner, options);
+}
+
+// Per-level tables: each level reads the levels before it from one buffer, in order.
+void BM_EvalPerLevel(benchmark::State& state, std::string evaluator) {
+    static const auto tables = BuildVariant(true, false);
+    const auto& t = *tables.table;
+    const int numControl = t.GetNumControlVertices();
+    std::vector<float> buffer(3 * static_cast<std::size_t>(numControl + t.GetNumStencils()), 0.0f);
+    for (int i = 0; i < numControl; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            buffer[3 * i + c] = static_cast<float>(Grid().points[i][c]);
+        }
+    }
+    const Osd::BufferDescriptor src(0, 3, 3);
+    const auto& levels = t.GetLayout().levelBegin;
+    for (auto _ : state) {
+        for (std::size_t l = 0; l + 1 < levels.size(); ++l) {
+            const Osd::BufferDescriptor dst(3 * (numControl + levels[l]), 3, 3);
+            if (evaluator == "osd-cpu") {
+                Osd::CpuEvaluator::EvalStencils(
+                    buffer.data(), src, buffer.data(), dst, &t.GetSizes()[0], &t.GetOffsets()[0],
+                    &t.GetControlIndices()[0], &t.GetWeights()[0], levels[l], levels[l + 1]);
+            } else {
+                isubd::osd::StencilEvaluator::EvalStencils(
+                    buffer.data(), src, buffer.data(), dst, &t.GetSizes()[0], &t.GetOffsets()[0],
+                    &t.GetControlIndices()[0], &t.GetWeights()[0], levels[l], levels[l + 1],
+                    evaluator == "isubd" ? 1 : 2);
+            }
+        }
+        benchmark::DoNotOptimize(buffer.data());
+        benchmark::ClobberMemory();
+    }
+    SetCounters(state, t);
+    const double bytes = state.counters["table_bytes"] + t.GetNumStencils() * 12.0;
+    state.SetBytesProcessed(static_cast<int64_t>(bytes) * state.iterations());
+}
+
+// The factorized table in double precision (Osd evaluates float tables only).
+void BM_EvalDouble(benchmark::State& state, int threads) {
+    static const auto tables = BuildVariant(false, true);
+    const auto& t = *tables.tableDouble;
+    std::vector<double> control, out(3 * static_cast<std::size_t>(t.GetNumStencils()));
+    for (const auto& p : Grid().points) {
+        control.insert(control.end(), {p[0], p[1], p[2]});
+    }
+    const Osd::BufferDescriptor desc(0, 3, 3);
+    for (auto _ : state) {
+        isubd::osd::StencilEvaluator::EvalStencils(
+            control.data(), desc, out.data(), desc, &t.GetSizes()[0], &t.GetOffsets()[0],
+            &t.GetControlIndices()[0], &t.GetWeights()[0], 0, t.GetNumStencils(), threads);
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    const double weights = static_cast<double>(t.GetNumWeights());
+    state.counters["stencils"] = t.GetNumStencils();
+    state.counters["weights"] = weights;
+    state.counters["table_bytes"] = t.GetNumStencils() * 8.0 + weights * 12.0;
+    state.SetBytesProcessed(
+        static_cast<int64_t>(state.counters["table_bytes"] + t.GetNumStencils() * 24.0) *
+        state.iterations());
+}
+
 // STREAM's triad a = b + s c on arrays far larger than the caches: the bandwidth every
 // evaluation figure is compared with. Bytes: three arrays of floats per pass.
 void BM_Triad(benchmark::State& state, int threads) {
@@ -183,6 +256,22 @@ void BM_Triad(benchmark::State& state, int threads) {
 }
 
 void RegisterAll() {
+    for (const char* evaluator : {"osd-cpu", "isubd", "isubd-2t"}) {
+        benchmark::RegisterBenchmark(
+            ("BM_Eval/" + std::string(evaluator) + "/lagrange-2ary-4pt-perlevel/4").c_str(),
+            BM_EvalPerLevel, std::string(evaluator))
+            ->Unit(benchmark::kMillisecond)
+            ->MinTime(0.5);
+    }
+    for (int threads : {1, 2}) {
+        benchmark::RegisterBenchmark((std::string("BM_Eval/") +
+                                      (threads == 1 ? "isubd" : "isubd-2t") +
+                                      "/lagrange-2ary-4pt-double/4")
+                                         .c_str(),
+                                     BM_EvalDouble, threads)
+            ->Unit(benchmark::kMillisecond)
+            ->MinTime(0.5);
+    }
     for (int threads : {1, 2}) {
         benchmark::RegisterBenchmark(("BM_Triad/" + std::to_string(threads) + "t").c_str(),
                                      BM_Triad, threads)

@@ -15,31 +15,38 @@ using OpenSubdiv::Osd::BufferDescriptor;
 // DIM floats per vertex, known at compile time: the accumulators live in registers and
 // two entries are in flight at once (the gathers of one overlap the sums of the other).
 // dst holds stencil `first`; stencils [begin, end) are written.
-template <int DIM>
-void Kernel(const float* src, int srcStride, float* dst, int dstStride, int first, const int* sizes,
-            const int* indices, const float* weights, int begin, int end) {
+template <int DIM, class REAL>
+void Kernel(const REAL* __restrict src, int srcStride, REAL* __restrict dst, int dstStride,
+            int first, const int* __restrict sizes, const int* __restrict indices,
+            const REAL* __restrict weights, int begin, int end) {
     for (int s = begin; s < end; ++s) {
         const int n = sizes[s];
-        float a[DIM] = {}, b[DIM] = {};
+        // Four entries in flight: their gathers overlap, and the four sums are independent.
+        REAL a[DIM] = {}, b[DIM] = {}, c[DIM] = {}, d[DIM] = {};
         int k = 0;
-        for (; k + 1 < n; k += 2) {
-            const float* p = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
-            const float* q = src + static_cast<std::ptrdiff_t>(indices[k + 1]) * srcStride;
-            const float wp = weights[k], wq = weights[k + 1];
-            for (int c = 0; c < DIM; ++c) {
-                a[c] += wp * p[c];
-                b[c] += wq * q[c];
+        for (; k + 3 < n; k += 4) {
+            const REAL* p0 = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
+            const REAL* p1 = src + static_cast<std::ptrdiff_t>(indices[k + 1]) * srcStride;
+            const REAL* p2 = src + static_cast<std::ptrdiff_t>(indices[k + 2]) * srcStride;
+            const REAL* p3 = src + static_cast<std::ptrdiff_t>(indices[k + 3]) * srcStride;
+            const REAL w0 = weights[k], w1 = weights[k + 1], w2 = weights[k + 2],
+                       w3 = weights[k + 3];
+            for (int i = 0; i < DIM; ++i) {
+                a[i] += w0 * p0[i];
+                b[i] += w1 * p1[i];
+                c[i] += w2 * p2[i];
+                d[i] += w3 * p3[i];
             }
         }
-        if (k < n) {
-            const float* p = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
-            for (int c = 0; c < DIM; ++c) {
-                a[c] += weights[k] * p[c];
+        for (; k < n; ++k) {
+            const REAL* p = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
+            for (int i = 0; i < DIM; ++i) {
+                a[i] += weights[k] * p[i];
             }
         }
-        float* out = dst + static_cast<std::ptrdiff_t>(s - first) * dstStride;
-        for (int c = 0; c < DIM; ++c) {
-            out[c] = a[c] + b[c];
+        REAL* out = dst + static_cast<std::ptrdiff_t>(s - first) * dstStride;
+        for (int i = 0; i < DIM; ++i) {
+            out[i] = (a[i] + b[i]) + (c[i] + d[i]);
         }
         indices += n;
         weights += n;
@@ -47,13 +54,14 @@ void Kernel(const float* src, int srcStride, float* dst, int dstStride, int firs
 }
 
 // Any length: one accumulator array per stencil.
-void KernelAny(int length, const float* src, int srcStride, float* dst, int dstStride, int first,
-               const int* sizes, const int* indices, const float* weights, int begin, int end) {
-    std::vector<float> acc(length);
+template <class REAL>
+void KernelAny(int length, const REAL* src, int srcStride, REAL* dst, int dstStride, int first,
+               const int* sizes, const int* indices, const REAL* weights, int begin, int end) {
+    std::vector<REAL> acc(length);
     for (int s = begin; s < end; ++s) {
-        std::fill(acc.begin(), acc.end(), 0.0f);
+        std::fill(acc.begin(), acc.end(), REAL(0));
         for (int k = 0; k < sizes[s]; ++k) {
-            const float* p = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
+            const REAL* p = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
             for (int c = 0; c < length; ++c) {
                 acc[c] += weights[k] * p[c];
             }
@@ -64,17 +72,18 @@ void KernelAny(int length, const float* src, int srcStride, float* dst, int dstS
     }
 }
 
-void Run(const float* src, int srcStride, float* dst, int dstStride, int first, int length,
-         const int* sizes, const int* indices, const float* weights, int begin, int end) {
+template <class REAL>
+void Run(const REAL* src, int srcStride, REAL* dst, int dstStride, int first, int length,
+         const int* sizes, const int* indices, const REAL* weights, int begin, int end) {
     switch (length) {
     case 3:
-        Kernel<3>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
+        Kernel<3, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
         break;
     case 4:
-        Kernel<4>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
+        Kernel<4, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
         break;
     case 1:
-        Kernel<1>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
+        Kernel<1, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
         break;
     default:
         KernelAny(length, src, srcStride, dst, dstStride, first, sizes, indices, weights, begin,
@@ -82,12 +91,10 @@ void Run(const float* src, int srcStride, float* dst, int dstStride, int first, 
     }
 }
 
-} // namespace
-
-bool StencilEvaluator::EvalStencils(const float* src, const BufferDescriptor& srcDesc, float* dst,
-                                    const BufferDescriptor& dstDesc, const int* sizes,
-                                    const int* offsets, const int* indices, const float* weights,
-                                    int start, int end, int numThreads) {
+template <class REAL>
+bool Evaluate(const REAL* src, const BufferDescriptor& srcDesc, REAL* dst,
+              const BufferDescriptor& dstDesc, const int* sizes, const int* offsets,
+              const int* indices, const REAL* weights, int start, int end, int numThreads) {
     if (end <= start) {
         return true;
     }
@@ -131,6 +138,24 @@ bool StencilEvaluator::EvalStencils(const float* src, const BufferDescriptor& sr
         }
     }
     return true;
+}
+
+} // namespace
+
+bool StencilEvaluator::EvalStencils(const float* src, const BufferDescriptor& srcDesc, float* dst,
+                                    const BufferDescriptor& dstDesc, const int* sizes,
+                                    const int* offsets, const int* indices, const float* weights,
+                                    int start, int end, int numThreads) {
+    return Evaluate(src, srcDesc, dst, dstDesc, sizes, offsets, indices, weights, start, end,
+                    numThreads);
+}
+
+bool StencilEvaluator::EvalStencils(const double* src, const BufferDescriptor& srcDesc, double* dst,
+                                    const BufferDescriptor& dstDesc, const int* sizes,
+                                    const int* offsets, const int* indices, const double* weights,
+                                    int start, int end, int numThreads) {
+    return Evaluate(src, srcDesc, dst, dstDesc, sizes, offsets, indices, weights, start, end,
+                    numThreads);
 }
 
 } // namespace osd

@@ -43,6 +43,12 @@ public:
                              float* dst, const OpenSubdiv::Osd::BufferDescriptor& dstDesc,
                              const int* sizes, const int* offsets, const int* indices,
                              const float* weights, int start, int end, int numThreads = 1);
+
+    /// Double precision, for Far::StencilTableReal<double> (which Osd cannot evaluate).
+    static bool EvalStencils(const double* src, const OpenSubdiv::Osd::BufferDescriptor& srcDesc,
+                             double* dst, const OpenSubdiv::Osd::BufferDescriptor& dstDesc,
+                             const int* sizes, const int* offsets, const int* indices,
+                             const double* weights, int start, int end, int numThreads = 1);
 };
 
 } // namespace osd
