@@ -278,7 +278,7 @@ void RegisterAll() {
             ->Unit(benchmark::kMillisecond)
             ->MinTime(0.5);
     }
-    const std::pair<const char*, std::vector<int>> schemes[] = {{"lagrange-2ary-4pt", {3, 4}},
+    const std::pair<const char*, std::vector<int>> schemes[] = {{"lagrange-2ary-4pt", {1, 2, 3, 4}},
                                                                 {"lagrange-3ary-4pt", {2, 3}},
                                                                 {"catmark", {3, 4}},
                                                                 {"kobbelt", {3, 4}},
