@@ -204,6 +204,45 @@ TEST(Kobbelt, CreaseAcrossAGridEqualsTheTwoHalves) {
     }
 }
 
+TEST(Kobbelt, CreaseLoopAroundATorusEqualsTheCutTorus) {
+    // A torus creased along the ring j = 0 refines as the open cylinder cut there does.
+    const int nu = 8, nv = 6;
+    PolygonMesh torus = isubd::topology::CreateTorus(nu, nv);
+    for (int i = 0; i < nu; ++i) {
+        torus.tags.creases.push_back({i, (i + 1) % nu, 1.0, 0});
+    }
+    PolygonMesh cylinder; // rows j = 0 .. nv, row nv a copy of row 0
+    for (int j = 0; j <= nv; ++j) {
+        for (int i = 0; i < nu; ++i) {
+            cylinder.points.push_back(torus.points[(j % nv) * nu + i]);
+        }
+    }
+    for (int j = 0; j < nv; ++j) {
+        for (int i = 0; i < nu; ++i) {
+            const int i1 = (i + 1) % nu;
+            cylinder.faceSizes.push_back(4);
+            cylinder.faceVertices.insert(
+                cylinder.faceVertices.end(),
+                {j * nu + i, j * nu + i1, (j + 1) * nu + i1, (j + 1) * nu + i});
+        }
+    }
+    const Kobbelt scheme(1.0);
+    auto a = Apply(*Tables(*Refiner::Create(scheme, torus), 2).tableDouble, torus.points);
+    auto b = Apply(*Tables(*Refiner::Create(scheme, cylinder), 2).tableDouble, cylinder.points);
+    auto near = [](const Point3d& p, const Point3d& q) {
+        return std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) < 1e-12;
+    };
+    for (const auto* pair : {&a, &b}) {
+        const auto& other = pair == &a ? b : a;
+        for (const Point3d& p : *pair) {
+            ASSERT_TRUE(std::any_of(other.begin(), other.end(),
+                                    [&](const Point3d& q) { return near(p, q); }))
+                << p[0] << ", " << p[1] << ", " << p[2];
+        }
+    }
+    EXPECT_EQ(b.size(), a.size() + static_cast<std::size_t>(4 * nu)); // the seam, twice
+}
+
 TEST(Kobbelt, PointsOnACreaseDependOnlyOnTheCrease) {
     PolygonMesh mesh = isubd::io::ReadMesh(Asset("creased-grid.obj"));
     auto refiner = Refiner::Create(Kobbelt(1.0), mesh);
