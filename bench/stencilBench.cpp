@@ -10,6 +10,7 @@
 // kobbelt and catmark-irregular run on assets/closed-valences-1k.obj (1,056 quads with
 // vertices of valence 3, 5, 6 and 8), the others on the grid.
 
+#include "isubd/far/farTopology.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
@@ -59,16 +60,10 @@ using TablePtr = std::shared_ptr<const Far::StencilTable>;
 
 std::shared_ptr<const Far::StencilTable> BuildCatmark(const isubd::topology::PolygonMesh& mesh,
                                                       int level) {
-    Far::TopologyDescriptor desc;
-    desc.numVertices = static_cast<int>(mesh.points.size());
-    desc.numFaces = mesh.GetNumFaces();
-    desc.numVertsPerFace = mesh.faceSizes.data();
-    desc.vertIndicesPerFace = mesh.faceVertices.data();
-    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
     OpenSubdiv::Sdc::Options sdc;
     sdc.SetVtxBoundaryInterpolation(OpenSubdiv::Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-    std::unique_ptr<Far::TopologyRefiner> refiner(
-        Factory::Create(desc, Factory::Options(OpenSubdiv::Sdc::SCHEME_CATMARK, sdc)));
+    std::unique_ptr<Far::TopologyRefiner> refiner =
+        isubd::far::CreateFarTopologyRefiner(mesh, OpenSubdiv::Sdc::SCHEME_CATMARK, sdc);
     refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(level));
     Far::StencilTableFactory::Options options;
     options.generateIntermediateLevels = false;

@@ -2,6 +2,7 @@
 // Catmull-Clark table: every length, stride, offset, range and thread count.
 
 #include "isubd/osd/stencilEvaluator.h"
+#include "isubd/far/farTopology.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/stencils/scheme.h"
@@ -35,15 +36,8 @@ std::shared_ptr<const Far::StencilTable> IsubdTable(const std::string& scheme, i
 }
 
 std::shared_ptr<const Far::StencilTable> CatmarkTable(int levels) {
-    const isubd::topology::PolygonMesh mesh = isubd::topology::CreateGrid(12, 10);
-    Far::TopologyDescriptor desc;
-    desc.numVertices = static_cast<int>(mesh.points.size());
-    desc.numFaces = mesh.GetNumFaces();
-    desc.numVertsPerFace = mesh.faceSizes.data();
-    desc.vertIndicesPerFace = mesh.faceVertices.data();
-    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-    std::unique_ptr<Far::TopologyRefiner> refiner(Factory::Create(
-        desc, Factory::Options(OpenSubdiv::Sdc::SCHEME_CATMARK, OpenSubdiv::Sdc::Options())));
+    std::unique_ptr<Far::TopologyRefiner> refiner = isubd::far::CreateFarTopologyRefiner(
+        isubd::topology::CreateGrid(12, 10), OpenSubdiv::Sdc::SCHEME_CATMARK);
     refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(levels));
     Far::StencilTableFactory::Options options;
     options.generateIntermediateLevels = false;

@@ -1,6 +1,7 @@
 // Quad topology and n x m refinement: adjacency, validation, and the numbering against
 // OpenSubdiv's own Far::TopologyRefiner (Bilinear, uniform).
 
+#include "isubd/far/farTopology.h"
 #include "isubd/topology/polygonMesh.h"
 #include "isubd/topology/quadRefinement.h"
 #include "isubd/topology/quadTopology.h"
@@ -43,15 +44,8 @@ PolygonMesh Cube() {
 }
 
 std::unique_ptr<Far::TopologyRefiner> FarBilinear(const PolygonMesh& m, int levels) {
-    Far::TopologyDescriptor desc;
-    desc.numVertices = static_cast<int>(m.points.size());
-    desc.numFaces = m.GetNumFaces();
-    desc.numVertsPerFace = m.faceSizes.data();
-    desc.vertIndicesPerFace = m.faceVertices.data();
-    using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-    Sdc::Options sdc;
-    std::unique_ptr<Far::TopologyRefiner> refiner(
-        Factory::Create(desc, Factory::Options(Sdc::SCHEME_BILINEAR, sdc)));
+    std::unique_ptr<Far::TopologyRefiner> refiner =
+        isubd::far::CreateFarTopologyRefiner(m, Sdc::SCHEME_BILINEAR);
     Far::TopologyRefiner::UniformOptions options(levels);
     options.fullTopologyInLastLevel = true;
     refiner->RefineUniform(options);
