@@ -23,7 +23,12 @@ using OpenSubdiv::Osd::BufferDescriptor;
 
 namespace {
 
-std::shared_ptr<const Far::StencilTable> IsubdTable(const std::string& scheme, int levels) {
+// Tables as Far::StencilTableReal<float>: what OpenSubdiv's factory really creates (its
+// Far::StencilTableFactory::Create downcasts that to Far::StencilTable, which UBSan's vptr
+// check rejects in OpenSubdiv 3.5), and what isubd's tables are too.
+using Table = Far::StencilTableReal<float>;
+
+std::shared_ptr<const Table> IsubdTable(const std::string& scheme, int levels) {
     isubd::stencils::SchemeOptions o;
     o.name = scheme;
     auto s = isubd::stencils::CreateScheme(o);
@@ -31,19 +36,19 @@ std::shared_ptr<const Far::StencilTable> IsubdTable(const std::string& scheme, i
     isubd::far::StencilTableFactory::Options options;
     options.maxLevel = levels;
     options.generateIntermediateLevels = false;
-    return std::shared_ptr<const Far::StencilTable>(
+    return std::shared_ptr<const Table>(
         isubd::far::StencilTableFactory::Create(*refiner, options).table.release());
 }
 
-std::shared_ptr<const Far::StencilTable> CatmarkTable(int levels) {
+std::shared_ptr<const Table> CatmarkTable(int levels) {
     std::unique_ptr<Far::TopologyRefiner> refiner = isubd::far::CreateFarTopologyRefiner(
         isubd::topology::CreateGrid(12, 10), OpenSubdiv::Sdc::SCHEME_CATMARK);
     refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(levels));
-    Far::StencilTableFactory::Options options;
+    Far::StencilTableFactoryReal<float>::Options options;
     options.generateIntermediateLevels = false;
     options.generateOffsets = true;
-    return std::shared_ptr<const Far::StencilTable>(
-        Far::StencilTableFactory::Create(*refiner, options));
+    return std::shared_ptr<const Table>(
+        Far::StencilTableFactoryReal<float>::Create(*refiner, options));
 }
 
 } // namespace
