@@ -68,6 +68,7 @@ file(GLOB ISUBD_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/c
 add_executable(isubd_cli ${ISUBD_CLI_SOURCES})
 set_target_properties(isubd_cli PROPERTIES OUTPUT_NAME isubd)
 target_link_libraries(isubd_cli PRIVATE isubd CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(isubd_cli PRIVATE ISUBD_VERSION="${PROJECT_VERSION}")
 isubd_set_warnings(isubd_cli)
 
 # Installation: a CMake package, find_package(isubd) -> isubd::isubd.

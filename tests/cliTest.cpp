@@ -109,6 +109,12 @@ std::vector<std::string> ReadPolyline(const std::string& path, int& numVertices,
 
 } // namespace
 
+TEST(Cli, VersionNamesOpenSubdiv) {
+    Result r = RunIsubd("--version");
+    EXPECT_EQ(r.exitCode, 0);
+    EXPECT_NE(r.out.find("isubd 0.1.0 (OpenSubdiv 3."), std::string::npos) << r.out;
+}
+
 TEST(Cli, HelpExitsZero) {
     for (const char* args : {"--help", "mask --help", "curve --help"}) {
         Result r = RunIsubd(args);

@@ -40,6 +40,10 @@ struct SchemeCliOptions {
     stencils::SchemeOptions Get() const;
 };
 
+/// Progress lines on stderr for long work, only when stderr is a terminal (the CLI
+/// contract): "isubd <command>: composing level k of L".
+std::function<void(int, int)> ProgressReporter(const std::string& command);
+
 /// A registered subcommand and the function that runs it after parsing; the function
 /// returns the exit code and throws std::exception on failure.
 struct Command {

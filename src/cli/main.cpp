@@ -3,6 +3,14 @@
 
 #include "commands.h"
 
+#include <opensubdiv/version.h>
+
+#define ISUBD_STRINGIFY2(x) #x
+#define ISUBD_STRINGIFY(x) ISUBD_STRINGIFY2(x)
+#define OPENSUBDIV_VERSION_STRING                                                                  \
+    ISUBD_STRINGIFY(OPENSUBDIV_VERSION_MAJOR)                                                      \
+    "." ISUBD_STRINGIFY(OPENSUBDIV_VERSION_MINOR) "." ISUBD_STRINGIFY(OPENSUBDIV_VERSION_PATCH)
+
 #include <iostream>
 #include <vector>
 
@@ -10,6 +18,8 @@ int main(int argc, char** argv) {
     CLI::App app{"isubd: interpolatory subdivision (Lagrange n-ary schemes, Kobbelt) as "
                  "OpenSubdiv stencil tables"};
     app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("isubd ") + ISUBD_VERSION + " (OpenSubdiv " +
+                                          OPENSUBDIV_VERSION_STRING + ")");
     const std::vector<isubd::cli::Command> commands = {
         isubd::cli::AddMaskCommand(app),   isubd::cli::AddCurveCommand(app),
         isubd::cli::AddRefineCommand(app), isubd::cli::AddStencilsCommand(app),
@@ -21,6 +31,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         std::cerr << "isubd: error: " << e.what() << " (see isubd --help)\n";

@@ -39,6 +39,7 @@ int RunRefine(const RefineOptions& o) {
     options.maxLevel = o.levels;
     options.generateIntermediateLevels = false;
     options.memoryLimit = static_cast<std::uint64_t>(o.memoryLimitGiB * (1ull << 30));
+    options.progress = ProgressReporter("refine");
     const far::StencilTableFactory::Result tables =
         far::StencilTableFactory::Create(refiner, options);
 

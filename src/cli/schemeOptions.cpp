@@ -1,6 +1,9 @@
 #include "commands.h"
 
+#include <cstdio>
 #include <stdexcept>
+
+#include <unistd.h>
 
 namespace isubd {
 namespace cli {
@@ -53,6 +56,16 @@ void SchemeCliOptions::AddTo(CLI::App& app) {
                    "kobbelt: tension omega of the 4-point rule (-omega, 8+omega, 8+omega, "
                    "-omega)/16; C^1 for 0 < omega < 2(sqrt5-1)")
         ->capture_default_str();
+}
+
+std::function<void(int, int)> ProgressReporter(const std::string& command) {
+    if (!isatty(fileno(stderr))) {
+        return {};
+    }
+    return [command](int level, int maxLevel) {
+        std::fprintf(stderr, "isubd %s: composing level %d of %d\n", command.c_str(), level,
+                     maxLevel);
+    };
 }
 
 stencils::SchemeOptions SchemeCliOptions::Get() const {

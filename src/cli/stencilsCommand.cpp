@@ -68,6 +68,7 @@ int RunStencils(const StencilsOptions& o) {
     options.factorizeIntermediateLevels = !o.perLevel;
     options.generateDoubleTable = o.precision == "double";
     options.memoryLimit = static_cast<std::uint64_t>(o.memoryLimitGiB * (1ull << 30));
+    options.progress = ProgressReporter("stencils");
     const auto tables = far::StencilTableFactory::Create(*refiner, options);
     io::StencilFileContents contents;
     contents.metadataJson = Metadata(o, *scheme, mesh);

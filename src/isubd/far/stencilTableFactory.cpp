@@ -392,6 +392,9 @@ StencilTableFactory::Result StencilTableFactory::Create(Refiner& refiner, const 
         }
     }
     for (int level = 1; level <= o.maxLevel; ++level) {
+        if (o.progress) {
+            o.progress(level, o.maxLevel);
+        }
         Rows rows = LevelRows(refiner, level);
         if (direct && level == o.maxLevel && haveFactorized) {
             std::vector<int> offsets, sources, sizes(rows.GetNumRows());

@@ -5,6 +5,7 @@
 #include "isubd/far/stencilTable.h"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 
 namespace isubd {
@@ -37,6 +38,9 @@ public:
         bool generateDoubleTable = false;
         /// Refuse (std::length_error, before any work) a request estimated to need more.
         std::uint64_t memoryLimit = std::uint64_t(4) << 30;
+        /// Called before each level is composed, with the level and maxLevel (e.g. to show
+        /// progress); may be empty.
+        std::function<void(int level, int maxLevel)> progress;
     };
 
     struct Result {
