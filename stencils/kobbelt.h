@@ -38,7 +38,6 @@ public:
     std::vector<std::string> GetWarnings(const topology::QuadTopology& mesh) const override;
     int GetArity(int) const override { return 2; }
     int GetMaxLevelStencilSize() const override { return 64; }
-    double GetFactorizedReach(int) const override { return 6.0; }
     double GetFactorizedStencilSize(int level) const override;
 
     void Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,

@@ -33,7 +33,9 @@ public:
     void Prepare(topology::QuadTopology& level0) const override;
     int GetArity(int directionClass) const override { return _arity[directionClass]; }
     int GetMaxLevelStencilSize() const override;
-    double GetFactorizedReach(int directionClass) const override;
+    /// Twice the support radius (n(N+2) - 1)/(n - 1) of the basis functions along a
+    /// direction, in coarse edge lengths.
+    double GetFactorizedReach(int directionClass) const;
     double GetFactorizedStencilSize(int level) const override;
 
     void Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,

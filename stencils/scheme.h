@@ -47,9 +47,6 @@ public:
 
     /// Upper bound on the entries of a per-level stencil (for memory estimates).
     virtual int GetMaxLevelStencilSize() const = 0;
-    /// Twice the support radius of the limit basis functions along a direction, in coarse
-    /// edge lengths: a factorized stencil reaches control points within half of it.
-    virtual double GetFactorizedReach(int directionClass) const = 0;
     /// The average number of entries of a factorized stencil after `level` levels, on a
     /// regular region (for memory estimates).
     virtual double GetFactorizedStencilSize(int level) const = 0;

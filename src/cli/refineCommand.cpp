@@ -15,33 +15,16 @@ namespace cli {
 namespace {
 
 struct RefineOptions {
-    SchemeCliOptions scheme;
-    std::string input, output, evaluator = "isubd";
-    int levels = 1;
-    double memoryLimitGiB = 4.0;
+    TableJobOptions job;
+    std::string output, evaluator = "isubd";
 };
 
 int RunRefine(const RefineOptions& o) {
-    if (o.levels < 1) {
-        throw std::invalid_argument("--levels " + std::to_string(o.levels) + " (need at least 1)");
-    }
     const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
-    std::unique_ptr<stencils::Scheme> scheme = stencils::CreateScheme(o.scheme.Get());
-    std::vector<std::string> warnings;
-    const topology::PolygonMesh mesh = io::ReadMesh(o.input, &warnings);
-    std::unique_ptr<far::Refiner> refinerPtr = far::Refiner::Create(*scheme, mesh, &warnings);
-    far::Refiner& refiner = *refinerPtr;
-    for (const std::string& w : warnings) {
-        std::cerr << "isubd refine: warning: " << w << "\n";
-    }
-
-    far::StencilTableFactory::Options options;
-    options.maxLevel = o.levels;
-    options.generateIntermediateLevels = false;
-    options.memoryLimit = static_cast<std::uint64_t>(o.memoryLimitGiB * (1ull << 30));
-    options.progress = ProgressReporter("refine");
+    const TableJob job = PrepareTableJob(o.job, "refine");
     const far::StencilTableFactory::Result tables =
-        far::StencilTableFactory::Create(refiner, options);
+        far::StencilTableFactory::Create(*job.refiner, job.options);
+    const topology::PolygonMesh& mesh = job.mesh;
 
     std::vector<float> control;
     for (const far::Point3d& p : mesh.points) {
@@ -49,7 +32,7 @@ int RunRefine(const RefineOptions& o) {
     }
     const std::vector<float> refined = osd::EvaluateStencils(*tables.table, evaluator, control);
 
-    const topology::QuadTopology& last = refiner.GetLevel(o.levels);
+    const topology::QuadTopology& last = job.refiner->GetLevel(o.job.levels);
     topology::PolygonMesh out;
     for (std::size_t i = 0; i < refined.size(); i += 3) {
         out.points.push_back({{refined[i], refined[i + 1], refined[i + 2]}});
@@ -57,7 +40,7 @@ int RunRefine(const RefineOptions& o) {
     out.faceVertices = last.GetFaceVertexIndices();
     out.faceSizes.assign(last.GetNumFaces(), 4);
     io::WriteMesh(o.output, out);
-    std::cerr << "isubd refine: " << scheme->GetName() << ", " << o.levels << " level(s), "
+    std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
               << o.evaluator << ": " << tables.table->GetNumStencils() << " stencils, "
               << tables.table->GetNumWeights() << " weights ("
               << far::FormatBytes(tables.table->GetNumBytes()) << "); wrote " << out.points.size()
@@ -71,15 +54,9 @@ Command AddRefineCommand(CLI::App& app) {
     auto options = std::make_shared<RefineOptions>();
     CLI::App* sub = app.add_subcommand(
         "refine", "Refine a mesh (OBJ, PLY, OFF, or grid:NxM / torus:NxM) with a surface scheme");
-    sub->add_option("IN", options->input, "input mesh file or generator spec")->required();
-    options->scheme.AddTo(*sub);
-    sub->add_option("--levels", options->levels, "number of refinement levels")
-        ->capture_default_str();
+    options->job.AddTo(*sub);
     sub->add_option("--evaluator", options->evaluator,
                     "isubd (isubd's evaluator, all cores), osd-cpu, osd-omp or far")
-        ->capture_default_str();
-    sub->add_option("--memory-limit", options->memoryLimitGiB,
-                    "refuse requests estimated to need more (GiB)")
         ->capture_default_str();
     sub->add_option("-o,--output", options->output, "output mesh (.obj, .ply, .off)")->required();
     return {sub, [options]() { return RunRefine(*options); }};

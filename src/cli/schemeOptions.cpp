@@ -1,6 +1,9 @@
 #include "commands.h"
 
+#include "isubd/io/meshIO.h"
+
 #include <cstdio>
+#include <iostream>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -56,6 +59,34 @@ void SchemeCliOptions::AddTo(CLI::App& app) {
                    "kobbelt: tension omega of the 4-point rule (-omega, 8+omega, 8+omega, "
                    "-omega)/16; C^1 for 0 < omega < 2(sqrt5-1)")
         ->capture_default_str();
+}
+
+void TableJobOptions::AddTo(CLI::App& app) {
+    app.add_option("IN", input, "input mesh file or generator spec (grid:NxM, torus:NxM)")
+        ->required();
+    scheme.AddTo(app);
+    app.add_option("--levels", levels, "number of refinement levels")->capture_default_str();
+    app.add_option("--memory-limit", memoryLimitGiB, "refuse requests estimated to need more (GiB)")
+        ->capture_default_str();
+}
+
+TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
+    if (o.levels < 1) {
+        throw std::invalid_argument("--levels " + std::to_string(o.levels) + " (need at least 1)");
+    }
+    TableJob job;
+    job.scheme = stencils::CreateScheme(o.scheme.Get());
+    std::vector<std::string> warnings;
+    job.mesh = io::ReadMesh(o.input, &warnings);
+    job.refiner = far::Refiner::Create(*job.scheme, job.mesh, &warnings);
+    for (const std::string& w : warnings) {
+        std::cerr << "isubd " << command << ": warning: " << w << "\n";
+    }
+    job.options.maxLevel = o.levels;
+    job.options.generateIntermediateLevels = false;
+    job.options.memoryLimit = static_cast<std::uint64_t>(o.memoryLimitGiB * (1ull << 30));
+    job.options.progress = ProgressReporter(command);
+    return job;
 }
 
 std::function<void(int, int)> ProgressReporter(const std::string& command) {

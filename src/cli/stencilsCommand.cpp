@@ -20,11 +20,9 @@ namespace cli {
 namespace {
 
 struct StencilsOptions {
-    SchemeCliOptions scheme;
-    std::string input, output, precision = "float", format = "binary";
-    int levels = 1;
+    TableJobOptions job;
+    std::string output, precision = "float", format = "binary";
     bool perLevel = false;
-    double memoryLimitGiB = 4.0;
 };
 
 std::string Metadata(const StencilsOptions& o, const stencils::Scheme& scheme,
@@ -32,47 +30,35 @@ std::string Metadata(const StencilsOptions& o, const stencils::Scheme& scheme,
     nlohmann::ordered_json j;
     j["scheme"] = scheme.GetName();
     nlohmann::ordered_json params;
-    params["scheme"] = o.scheme.scheme;
-    params["arity"] = o.scheme.arity;
-    params["points"] = o.scheme.points;
-    params["tension"] = o.scheme.tensions;
-    params["tension_v"] = o.scheme.tensionsV;
-    params["ends"] = o.scheme.ends;
-    params["omega"] = o.scheme.omega;
+    params["scheme"] = o.job.scheme.scheme;
+    params["arity"] = o.job.scheme.arity;
+    params["points"] = o.job.scheme.points;
+    params["tension"] = o.job.scheme.tensions;
+    params["tension_v"] = o.job.scheme.tensionsV;
+    params["ends"] = o.job.scheme.ends;
+    params["omega"] = o.job.scheme.omega;
     j["parameters"] = params;
-    j["levels"] = o.levels;
+    j["levels"] = o.job.levels;
     j["layout"] = o.perLevel ? "per-level" : "factorized";
     j["control_vertices"] = mesh.points.size();
     char hash[24];
     std::snprintf(hash, sizeof hash, "%016llx",
                   static_cast<unsigned long long>(io::HashTopology(mesh)));
     j["topology_hash"] = hash;
-    j["input"] = o.input;
+    j["input"] = o.job.input;
     return j.dump();
 }
 
 int RunStencils(const StencilsOptions& o) {
-    if (o.levels < 1) {
-        throw std::invalid_argument("--levels " + std::to_string(o.levels) + " (need at least 1)");
-    }
-    std::unique_ptr<stencils::Scheme> scheme = stencils::CreateScheme(o.scheme.Get());
-    std::vector<std::string> warnings;
-    const topology::PolygonMesh mesh = io::ReadMesh(o.input, &warnings);
-    std::unique_ptr<far::Refiner> refiner = far::Refiner::Create(*scheme, mesh, &warnings);
-    for (const std::string& w : warnings) {
-        std::cerr << "isubd stencils: warning: " << w << "\n";
-    }
-    far::StencilTableFactory::Options options;
-    options.maxLevel = o.levels;
+    TableJob job = PrepareTableJob(o.job, "stencils");
+    far::StencilTableFactory::Options& options = job.options;
     options.generateIntermediateLevels = o.perLevel;
     options.factorizeIntermediateLevels = !o.perLevel;
     options.generateDoubleTable = o.precision == "double";
-    options.memoryLimit = static_cast<std::uint64_t>(o.memoryLimitGiB * (1ull << 30));
-    options.progress = ProgressReporter("stencils");
-    const auto tables = far::StencilTableFactory::Create(*refiner, options);
+    const auto tables = far::StencilTableFactory::Create(*job.refiner, options);
     io::StencilFileContents contents;
-    contents.metadataJson = Metadata(o, *scheme, mesh);
-    const std::vector<int>& faces = refiner->GetLevel(o.levels).GetFaceVertexIndices();
+    contents.metadataJson = Metadata(o, *job.scheme, job.mesh);
+    const std::vector<int>& faces = job.refiner->GetLevel(o.job.levels).GetFaceVertexIndices();
     contents.lastLevelFaces = &faces;
     const bool json = o.format == "json";
     if (o.precision == "double") {
@@ -82,10 +68,11 @@ int RunStencils(const StencilsOptions& o) {
         json ? io::WriteStencilJson(o.output, *tables.table, contents)
              : io::WriteStencilFile(o.output, *tables.table, contents);
     }
-    std::cerr << "isubd stencils: " << scheme->GetName() << ", " << o.levels << " level(s), "
-              << (o.perLevel ? "per level" : "factorized") << ", " << o.precision << ": "
-              << tables.table->GetNumStencils() << " stencils, " << tables.table->GetNumWeights()
-              << " weights, " << faces.size() / 4 << " faces; wrote " << o.output << "\n";
+    std::cerr << "isubd stencils: " << job.scheme->GetName() << ", " << o.job.levels
+              << " level(s), " << (o.perLevel ? "per level" : "factorized") << ", " << o.precision
+              << ": " << tables.table->GetNumStencils() << " stencils, "
+              << tables.table->GetNumWeights() << " weights, " << faces.size() / 4
+              << " faces; wrote " << o.output << "\n";
     return 0;
 }
 
@@ -133,10 +120,7 @@ Command AddStencilsCommand(CLI::App& app) {
     auto options = std::make_shared<StencilsOptions>();
     CLI::App* sub = app.add_subcommand(
         "stencils", "Build a scheme's stencil table and export it (docs/stencil-format.md)");
-    sub->add_option("IN", options->input, "input mesh file or generator spec")->required();
-    options->scheme.AddTo(*sub);
-    sub->add_option("--levels", options->levels, "number of refinement levels")
-        ->capture_default_str();
+    options->job.AddTo(*sub);
     sub->add_flag("--per-level", options->perLevel,
                   "one table per level, each over the previous level (cascading), instead of "
                   "the last level factorized over the control vertices");
@@ -145,9 +129,6 @@ Command AddStencilsCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_option("--format", options->format, "binary (for renderers) or json (to inspect)")
         ->check(CLI::IsMember({"binary", "json"}))
-        ->capture_default_str();
-    sub->add_option("--memory-limit", options->memoryLimitGiB,
-                    "refuse requests estimated to need more (GiB)")
         ->capture_default_str();
     sub->add_option("-o,--output", options->output, "output table")->required();
     return {sub, [options]() { return RunStencils(*options); }};

@@ -2,7 +2,6 @@
 #define ISUBD_FAR_SPARSE_STENCIL_H
 
 #include <algorithm>
-#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -83,34 +82,6 @@ public:
         _entries.erase(std::remove_if(_entries.begin(), _entries.end(),
                                       [](const Entry& e) { return e.second == REAL(0); }),
                        _entries.end());
-    }
-
-    /// Drops weights of magnitude below `tolerance` and adds what they weighed to the
-    /// largest weight, so that the row sum is kept (affine invariance survives).
-    void DropBelow(REAL tolerance) {
-        if (_entries.empty()) {
-            return;
-        }
-        std::size_t largest = 0;
-        for (std::size_t i = 1; i < _entries.size(); ++i) {
-            if (std::abs(_entries[i].second) > std::abs(_entries[largest].second)) {
-                largest = i;
-            }
-        }
-        REAL dropped(0);
-        std::size_t out = 0, kept = 0;
-        for (std::size_t i = 0; i < _entries.size(); ++i) {
-            if (i != largest && std::abs(_entries[i].second) < tolerance) {
-                dropped += _entries[i].second;
-                continue;
-            }
-            if (i == largest) {
-                kept = out;
-            }
-            _entries[out++] = _entries[i];
-        }
-        _entries.resize(out);
-        _entries[kept].second += dropped;
     }
 
     /// The entries, sorted by control index and unique.
