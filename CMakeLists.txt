@@ -50,46 +50,74 @@ file(MAKE_DIRECTORY "${ISUBD_GENERATED_INCLUDE}/isubd")
 file(CREATE_LINK "${CMAKE_CURRENT_SOURCE_DIR}/stencils"
      "${ISUBD_GENERATED_INCLUDE}/isubd/stencils" SYMBOLIC)
 
-file(GLOB_RECURSE ISUBD_LIB_SOURCES CONFIGURE_DEPENDS
-     "${CMAKE_CURRENT_SOURCE_DIR}/src/isubd/*.cpp" "${CMAKE_CURRENT_SOURCE_DIR}/stencils/*.cpp")
-add_library(isubd ${ISUBD_LIB_SOURCES})
+# The library is a stack of layers (docs/architecture.md), one static library each, each
+# linked only to the layers below it; src/isubd/<layer>/ holds a layer's files, and the
+# scheme catalogue in stencils/ is the stencils layer. tests/layersTest.py checks that no
+# file includes a higher layer.
+function(isubd_add_layer layer)
+    cmake_parse_arguments(ARG "" "DIR" "PUBLIC;PRIVATE" ${ARGN})
+    if(NOT ARG_DIR)
+        set(ARG_DIR "${CMAKE_CURRENT_SOURCE_DIR}/src/isubd/${layer}")
+    endif()
+    file(GLOB sources CONFIGURE_DEPENDS "${ARG_DIR}/*.cpp")
+    add_library(isubd_${layer} STATIC ${sources})
+    add_library(isubd::${layer} ALIAS isubd_${layer})
+    set_target_properties(isubd_${layer} PROPERTIES EXPORT_NAME ${layer}
+                                                    POSITION_INDEPENDENT_CODE ON)
+    target_include_directories(isubd_${layer} PUBLIC
+        "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>"
+        "$<BUILD_INTERFACE:${ISUBD_GENERATED_INCLUDE}>"
+        "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+    target_link_libraries(isubd_${layer} PUBLIC ${ARG_PUBLIC}
+                                         PRIVATE OpenMP::OpenMP_CXX ${ARG_PRIVATE})
+    isubd_set_warnings(isubd_${layer})
+endfunction()
+
+isubd_add_layer(mask PUBLIC PkgConfig::GMPXX)
+isubd_add_layer(topology)
+isubd_add_layer(stencils DIR "${CMAKE_CURRENT_SOURCE_DIR}/stencils" PUBLIC isubd_mask isubd_topology)
+isubd_add_layer(far PUBLIC isubd_stencils OpenSubdiv::osdCPU)
+isubd_add_layer(osd PUBLIC isubd_far)
+isubd_add_layer(io PUBLIC isubd_far PRIVATE OpenMeshCore)
+isubd_add_layer(analysis PUBLIC isubd_far PRIVATE Eigen3::Eigen)
+# The tools layer (option parsing and scheme names shared by the two front ends) is built
+# for them and not installed: its interface is CLI11's.
+isubd_add_layer(tools PUBLIC isubd_far isubd_io CLI11::CLI11)
+
+# isubd::isubd: every installed layer.
+set(ISUBD_LAYERS isubd_mask isubd_topology isubd_stencils isubd_far isubd_osd isubd_io
+                 isubd_analysis)
+add_library(isubd INTERFACE)
 add_library(isubd::isubd ALIAS isubd)
-target_include_directories(isubd PUBLIC
-    "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>"
-    "$<BUILD_INTERFACE:${ISUBD_GENERATED_INCLUDE}>"
-    "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
-target_link_libraries(isubd PUBLIC OpenSubdiv::osdCPU PkgConfig::GMPXX
-                            PRIVATE OpenMeshCore OpenMP::OpenMP_CXX Eigen3::Eigen)
-set_target_properties(isubd PROPERTIES POSITION_INDEPENDENT_CODE ON)
-isubd_set_warnings(isubd)
+target_link_libraries(isubd INTERFACE ${ISUBD_LAYERS})
 # OpenMesh's PropertyT::push_back appends a deliberately uninitialised VectorT, which GCC 12
 # flags when inlined into our code; the warning is about OpenMesh, not isubd.
 set_source_files_properties(src/isubd/io/meshIO.cpp PROPERTIES
     COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
-# The scheme and job options, shared by the tool and the viewer.
-add_library(isubd_cli_options STATIC src/cli/schemeOptions.cpp)
-target_include_directories(isubd_cli_options PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/src/cli")
-target_link_libraries(isubd_cli_options PUBLIC isubd CLI11::CLI11)
-isubd_set_warnings(isubd_cli_options)
-
 file(GLOB ISUBD_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp")
-list(REMOVE_ITEM ISUBD_CLI_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/schemeOptions.cpp")
 add_executable(isubd_cli ${ISUBD_CLI_SOURCES})
 set_target_properties(isubd_cli PROPERTIES OUTPUT_NAME isubd)
-target_link_libraries(isubd_cli PRIVATE isubd isubd_cli_options nlohmann_json::nlohmann_json)
+target_link_libraries(isubd_cli PRIVATE isubd isubd_tools nlohmann_json::nlohmann_json)
 target_compile_definitions(isubd_cli PRIVATE ISUBD_VERSION="${PROJECT_VERSION}")
 isubd_set_warnings(isubd_cli)
 
 # Installation: a CMake package, find_package(isubd) -> isubd::isubd.
-install(TARGETS isubd EXPORT isubdTargets
+install(TARGETS isubd ${ISUBD_LAYERS} EXPORT isubdTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS isubd_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY src/isubd/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isubd
-        FILES_MATCHING PATTERN "*.h")
-install(DIRECTORY stencils/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isubd/stencils
-        FILES_MATCHING PATTERN "*.h")
+# The public headers, listed (cmake/publicHeaders.cmake): what is not listed is internal.
+include(cmake/publicHeaders.cmake)
+foreach(header ${ISUBD_PUBLIC_HEADERS})
+    get_filename_component(dir "${header}" DIRECTORY)
+    if(header MATCHES "^stencils/")
+        set(source "${CMAKE_CURRENT_SOURCE_DIR}/${header}")
+    else()
+        set(source "${CMAKE_CURRENT_SOURCE_DIR}/src/isubd/${header}")
+    endif()
+    install(FILES "${source}" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isubd/${dir})
+endforeach()
 set(ISUBD_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/isubd)
 install(EXPORT isubdTargets NAMESPACE isubd:: DESTINATION ${ISUBD_CMAKE_DIR})
 include(CMakePackageConfigHelpers)

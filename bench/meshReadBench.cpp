@@ -3,7 +3,7 @@
 // run. The files are a 500 x 500 quad grid (250,000 faces) written once by io::WriteMesh.
 
 #include "isubd/io/meshIO.h"
-#include "isubd/topology/polygonMesh.h"
+#include "isubd/io/shapes.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
@@ -22,7 +22,7 @@ const std::string& GridFile(const std::string& ext) {
         std::string path;
         explicit File(const std::string& e)
             : path("/tmp/isubd-read-bench-" + std::to_string(::getpid()) + "." + e) {
-            isubd::io::WriteMesh(path, isubd::topology::CreateGrid(500, 500));
+            isubd::io::WriteMesh(path, isubd::io::CreateGrid(500, 500));
         }
         ~File() { std::remove(path.c_str()); }
     };

@@ -18,8 +18,8 @@
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
-#include "isubd/stencils/scheme.h"
-#include "isubd/topology/polygonMesh.h"
+#include "isubd/io/shapes.h"
+#include "isubd/stencils/schemeRegistry.h"
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -47,9 +47,9 @@ struct Case {
     const char* mesh = nullptr; // an asset instead of the grid (irregular vertices)
 };
 
-isubd::topology::PolygonMesh GetMesh(const Case& c) {
+isubd::io::PolygonMesh GetMesh(const Case& c) {
     return c.mesh ? isubd::io::ReadMesh(std::string(ISUBD_ASSETS) + "/" + c.mesh)
-                  : isubd::topology::CreateGrid(c.size, c.size);
+                  : isubd::io::CreateGrid(c.size, c.size);
 }
 
 // What a child reports back through its pipe.
@@ -71,9 +71,10 @@ Report Run(const Case& c) {
     isubd::stencils::SchemeOptions o;
     o.name = c.scheme;
     const std::unique_ptr<isubd::stencils::Scheme> scheme = isubd::stencils::CreateScheme(o);
-    const isubd::topology::PolygonMesh mesh = GetMesh(c);
+    const isubd::io::PolygonMesh mesh = GetMesh(c);
     r.faces = mesh.GetNumFaces();
-    const std::unique_ptr<isubd::far::Refiner> refiner = isubd::far::Refiner::Create(*scheme, mesh);
+    const std::unique_ptr<isubd::far::Refiner> refiner =
+        isubd::far::Refiner::Create(*scheme, mesh.topology);
     isubd::far::StencilTableFactory::Options options; // the CLI's: last level, 4 GiB
     options.maxLevel = c.levels;
     options.generateIntermediateLevels = false;
@@ -82,9 +83,11 @@ Report Run(const Case& c) {
     if (c.refuse && r.estimate <= options.memoryLimit) {
         options.memoryLimit = r.estimate - 1;
     }
-    // Timed: the factory alone (a refusal must come before any work).
+    // Timed: refinement and the factory (a refusal must come before any work).
     const auto start = std::chrono::steady_clock::now();
     try {
+        isubd::far::StencilTableFactory::CheckMemory(*scheme, refiner->GetLevel(0), options);
+        refiner->RefineUniform(options.maxLevel);
         const auto result = isubd::far::StencilTableFactory::Create(*refiner, options);
         r.stencils = static_cast<std::uint64_t>(result.table->GetNumStencils());
         r.weights = result.table->GetNumWeights();

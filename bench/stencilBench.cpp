@@ -14,9 +14,9 @@
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
+#include "isubd/io/shapes.h"
 #include "isubd/osd/stencilEvaluator.h"
-#include "isubd/stencils/scheme.h"
-#include "isubd/topology/polygonMesh.h"
+#include "isubd/stencils/schemeRegistry.h"
 
 #include <opensubdiv/far/stencilTableFactory.h>
 #include <opensubdiv/far/topologyDescriptor.h>
@@ -38,32 +38,32 @@ namespace Osd = OpenSubdiv::Osd;
 
 namespace {
 
-const isubd::topology::PolygonMesh& Grid() {
-    static const isubd::topology::PolygonMesh mesh = isubd::topology::CreateGrid(64, 64);
+const isubd::io::PolygonMesh& Grid() {
+    static const isubd::io::PolygonMesh mesh = isubd::io::CreateGrid(64, 64);
     return mesh;
 }
 
 // A closed mesh with isolated vertices of valence 3, 5, 6 and 8 (1,056 quads).
-const isubd::topology::PolygonMesh& Irregular() {
-    static const isubd::topology::PolygonMesh mesh =
+const isubd::io::PolygonMesh& Irregular() {
+    static const isubd::io::PolygonMesh mesh =
         isubd::io::ReadMesh(std::string(ISUBD_ASSETS) + "/closed-valences-1k.obj");
     return mesh;
 }
 
 // Kobbelt and its Catmull-Clark comparison run on the irregular mesh, the others on the grid.
-const isubd::topology::PolygonMesh& MeshFor(const std::string& scheme) {
+const isubd::io::PolygonMesh& MeshFor(const std::string& scheme) {
     return scheme == "kobbelt" || scheme == "catmark-irregular" ? Irregular() : Grid();
 }
 
 // Any table Osd evaluates: isubd's subclass or OpenSubdiv's own.
 using TablePtr = std::shared_ptr<const Far::StencilTable>;
 
-std::shared_ptr<const Far::StencilTable> BuildCatmark(const isubd::topology::PolygonMesh& mesh,
+std::shared_ptr<const Far::StencilTable> BuildCatmark(const isubd::io::PolygonMesh& mesh,
                                                       int level) {
     OpenSubdiv::Sdc::Options sdc;
     sdc.SetVtxBoundaryInterpolation(OpenSubdiv::Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
     std::unique_ptr<Far::TopologyRefiner> refiner =
-        isubd::far::CreateFarTopologyRefiner(mesh, OpenSubdiv::Sdc::SCHEME_CATMARK, sdc);
+        isubd::far::CreateFarTopologyRefiner(mesh.topology, OpenSubdiv::Sdc::SCHEME_CATMARK, sdc);
     refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(level));
     Far::StencilTableFactory::Options options;
     options.generateIntermediateLevels = false;
@@ -73,13 +73,14 @@ std::shared_ptr<const Far::StencilTable> BuildCatmark(const isubd::topology::Pol
 }
 
 std::shared_ptr<const Far::StencilTable> BuildIsubd(const isubd::stencils::SchemeOptions& o,
-                                                    const isubd::topology::PolygonMesh& mesh,
-                                                    int level) {
+                                                    const isubd::io::PolygonMesh& mesh, int level) {
     std::unique_ptr<isubd::stencils::Scheme> scheme = isubd::stencils::CreateScheme(o);
-    std::unique_ptr<isubd::far::Refiner> refiner = isubd::far::Refiner::Create(*scheme, mesh);
+    std::unique_ptr<isubd::far::Refiner> refiner =
+        isubd::far::Refiner::Create(*scheme, mesh.topology);
     isubd::far::StencilTableFactory::Options options;
     options.maxLevel = level;
     options.generateIntermediateLevels = false;
+    refiner->RefineUniform(level);
     auto result = isubd::far::StencilTableFactory::Create(*refiner, options);
     return TablePtr(std::move(result.table));
 }
@@ -165,12 +166,13 @@ void BM_Eval(benchmark::State& state, const std::string& evaluator, const std::s
 isubd::far::StencilTableFactory::Result BuildVariant(bool perLevel, bool isDouble) {
     isubd::stencils::SchemeOptions o;
     auto scheme = isubd::stencils::CreateScheme(o);
-    auto refiner = isubd::far::Refiner::Create(*scheme, Grid());
+    auto refiner = isubd::far::Refiner::Create(*scheme, Grid().topology);
     isubd::far::StencilTableFactory::Options options;
     options.maxLevel = 4;
     options.generateIntermediateLevels = perLevel;
     options.factorizeIntermediateLevels = !perLevel;
     options.generateDoubleTable = isDouble;
+    refiner->RefineUniform(options.maxLevel);
     return isubd::far::StencilTableFactory::Create(*refiner, options);
 }
 

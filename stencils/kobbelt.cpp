@@ -1,8 +1,12 @@
 #include "isubd/stencils/kobbelt.h"
 
+#include "isubd/stencils/lagrangeCurve.h"
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <exception>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -151,17 +155,40 @@ void Merge(Terms& terms) {
 
 } // namespace
 
+namespace {
+
+std::string Format(double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", x);
+    return text;
+}
+
+// Checked before anything else touches omega: GMP dies (SIGFPE) on a NaN or infinity.
+double CheckOmega(double omega) {
+    if (!std::isfinite(omega) || omega <= -8) {
+        throw std::invalid_argument("Kobbelt's omega = " + Format(omega) +
+                                    " is not usable (need a finite omega > -8)");
+    }
+    return omega;
+}
+
+} // namespace
+
+struct Kobbelt::Regular {
+    explicit Regular(double omega)
+        : curve(mask::LagrangeMask(2, 4, {mask::Rational(-omega / 16)})) {}
+
+    LagrangeCurve<double> curve;
+    std::once_flag once;
+    std::vector<double> sizes;
+};
+
 Kobbelt::Kobbelt(double omega)
-    : _omega(omega)
+    : _omega(CheckOmega(omega))
     , _a0((8 + omega) / 16)
     , _a1(-omega / 16)
     , _c(omega / (8 + omega))
-    , _regular(mask::LagrangeMask(2, 4, {mask::Rational(-omega / 16)})) {
-    if (!std::isfinite(omega) || omega <= -8) {
-        throw std::invalid_argument("--omega " + std::to_string(omega) +
-                                    " is not usable (need a finite omega > -8)");
-    }
-}
+    , _regular(std::make_shared<Regular>(omega)) {}
 
 void Kobbelt::Prepare(topology::QuadTopology&) const {}
 
@@ -169,7 +196,7 @@ std::vector<std::string> Kobbelt::GetWarnings(const topology::QuadTopology& mesh
     std::vector<std::string> warnings;
     const double limit = 2 * (std::sqrt(5.0) - 1);
     if (!(_omega > 0 && _omega < limit)) {
-        warnings.push_back("omega " + std::to_string(_omega) +
+        warnings.push_back("omega " + Format(_omega) +
                            " is outside (0, 2(sqrt5 - 1)) = (0, 2.472), where the scheme is "
                            "proven C^1 on regular meshes");
     }
@@ -177,7 +204,7 @@ std::vector<std::string> Kobbelt::GetWarnings(const topology::QuadTopology& mesh
         for (int v = 0; v < mesh.GetNumVertices(); ++v) {
             if (mesh.GetNumVertexFaces(v) == 3 && !mesh.IsVertexBoundary(v) &&
                 CountCurveEdges(mesh, v) == 0) {
-                warnings.push_back("omega " + std::to_string(_omega) + " > 1.66 with vertex " +
+                warnings.push_back("omega " + Format(_omega) + " > 1.66 with vertex " +
                                    std::to_string(v) +
                                    " of valence 3: the necessary C^1 condition fails there");
                 break;
@@ -188,7 +215,9 @@ std::vector<std::string> Kobbelt::GetWarnings(const topology::QuadTopology& mesh
 }
 
 double Kobbelt::GetFactorizedStencilSize(int level) const {
-    const double curve = GetAverageStencilSize(_regular, level);
+    std::call_once(_regular->once,
+                   [this] { _regular->sizes = GetAverageStencilSizes(_regular->curve); });
+    const double curve = GetAverageStencilSize(_regular->sizes, level);
     return curve * curve; // a regular region's tensor-product stencil
 }
 
@@ -280,14 +309,13 @@ void Kobbelt::RefineLevel(const QuadRefinement& refinement, const T* src, T* dst
     }
 }
 
-void Kobbelt::Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,
-                     far::Point3d* dst) const {
+void Kobbelt::Refine(const topology::QuadRefinement& refinement, const Point3d* src,
+                     Point3d* dst) const {
     RefineLevel(refinement, src, dst);
 }
 
-void Kobbelt::Refine(const topology::QuadRefinement& refinement,
-                     const far::internal::SparseStencil<double>* src,
-                     far::internal::SparseStencil<double>* dst) const {
+void Kobbelt::Refine(const topology::QuadRefinement& refinement, const SparseStencil<double>* src,
+                     SparseStencil<double>* dst) const {
     RefineLevel(refinement, src, dst);
 }
 

@@ -1,8 +1,9 @@
 #ifndef ISUBD_STENCILS_KOBBELT_H
 #define ISUBD_STENCILS_KOBBELT_H
 
-#include "isubd/stencils/lagrangeCurve.h"
 #include "isubd/stencils/scheme.h"
+
+#include <memory>
 
 namespace isubd {
 namespace stencils {
@@ -28,6 +29,8 @@ namespace stencils {
 /// 1.66 on meshes with an interior vertex of valence 3 (docs/kobbelt.md).
 class Kobbelt : public Scheme {
 public:
+    /// \pre omega is finite and omega > -8 (else the edge rule's weights change sign).
+    /// \throw std::invalid_argument naming omega and its value otherwise.
     explicit Kobbelt(double omega = 1.0);
 
     std::unique_ptr<Scheme> Clone() const override { return std::make_unique<Kobbelt>(*this); }
@@ -40,21 +43,24 @@ public:
     int GetMaxLevelStencilSize() const override { return 64; }
     double GetFactorizedStencilSize(int level) const override;
 
-    void Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,
-                far::Point3d* dst) const override;
-    void Refine(const topology::QuadRefinement& refinement,
-                const far::internal::SparseStencil<double>* src,
-                far::internal::SparseStencil<double>* dst) const override;
+    void Refine(const topology::QuadRefinement& refinement, const Point3d* src,
+                Point3d* dst) const override;
+    void Refine(const topology::QuadRefinement& refinement, const SparseStencil<double>* src,
+                SparseStencil<double>* dst) const override;
 
     double GetOmega() const { return _omega; }
 
-    /// The rules, for any point type T (the one implementation).
+private:
+    // The rules, for any point type T (the one implementation; kobbelt.cpp).
     template <class T>
     void RefineLevel(const topology::QuadRefinement& refinement, const T* src, T* dst) const;
 
-private:
     double _omega, _a0, _a1, _c;
-    LagrangeCurve<double> _regular; // the binary 4-point curve rule with this tension
+    // The binary 4-point curve rule with this tension and its stencil sizes (for memory
+    // estimates, computed on first use); shared by copies, and held by pointer so that this
+    // header needs no exact arithmetic (GMP).
+    struct Regular;
+    std::shared_ptr<Regular> _regular;
 };
 
 } // namespace stencils

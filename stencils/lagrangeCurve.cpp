@@ -1,7 +1,8 @@
-#include "lagrangeCurve.h"
+#include "isubd/stencils/lagrangeCurve.h"
 
-#include "isubd/far/sparseStencil.h"
+#include "isubd/stencils/sparseStencil.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace isubd {
@@ -9,16 +10,6 @@ namespace stencils {
 
 const char* GetEndModeName(EndMode mode) {
     return mode == EndMode::Paper ? "paper" : "polynomial";
-}
-
-EndMode ParseEndMode(const std::string& name) {
-    if (name == "paper") {
-        return EndMode::Paper;
-    }
-    if (name == "polynomial") {
-        return EndMode::Polynomial;
-    }
-    throw std::invalid_argument("unknown end mode '" + name + "' (expected paper or polynomial)");
 }
 
 std::vector<std::vector<mask::Rational>> GetAuxiliaryWeights(int halfWidth, EndMode mode) {
@@ -37,29 +28,34 @@ std::vector<std::vector<mask::Rational>> GetAuxiliaryWeights(int halfWidth, EndM
     return aux;
 }
 
-double GetAverageStencilSize(const LagrangeCurve<double>& curve, int level) {
+std::vector<double> GetAverageStencilSizes(const LagrangeCurve<double>& curve) {
     // Long enough not to wrap: the support radius of the basis is (n(N+2) - 1)/(n - 1).
     const double n = curve.GetArity(), halfWidth = curve.GetNumAuxiliary() - 1;
     const int numPoints = 2 * static_cast<int>(std::ceil((n * (halfWidth + 2) - 1) / (n - 1))) + 3;
-    using Stencil = far::internal::SparseStencil<double>;
+    using Stencil = stencils::SparseStencil<double>;
     std::vector<Stencil> stencils(numPoints);
     for (int i = 0; i < numPoints; ++i) {
         stencils[i] = Stencil::Control(i);
     }
-    for (int l = 0; l < level && stencils.size() * curve.GetArity() <= 200000; ++l) {
+    std::vector<double> sizes{1.0};
+    while (stencils.size() * curve.GetArity() <= 200000) {
         const int count = static_cast<int>(stencils.size());
         std::vector<Stencil> next(curve.GetNumRefinedPoints(count, true));
         curve.Refine(stencils.data(), count, true, next.data());
+        double total = 0;
         for (Stencil& s : next) {
             s.Finalize();
+            total += static_cast<double>(s.GetEntries().size());
         }
         stencils.swap(next);
+        sizes.push_back(total / static_cast<double>(stencils.size()));
     }
-    double total = 0;
-    for (const Stencil& s : stencils) {
-        total += static_cast<double>(s.GetEntries().size());
-    }
-    return total / static_cast<double>(stencils.size());
+    return sizes;
+}
+
+double GetAverageStencilSize(const std::vector<double>& sizes, int level) {
+    return sizes[std::min<std::size_t>(static_cast<std::size_t>(std::max(level, 0)),
+                                       sizes.size() - 1)];
 }
 
 template <class REAL>

@@ -2,6 +2,7 @@
 #define ISUBD_STENCILS_LAGRANGE_CURVE_H
 
 #include "isubd/mask/lagrangeMask.h"
+#include "isubd/stencils/endMode.h"
 
 #include <stdexcept>
 #include <string>
@@ -10,21 +11,6 @@
 namespace isubd {
 namespace stencils {
 
-/// How an open polygon supplies the N+1 points its rules need beyond each end.
-enum class EndMode {
-    /// The seed paper's (2.12): f_{-m} = 2 f_0 - f_m. Reproduces linear functions up to the
-    /// ends. Needs N+2 points.
-    Paper,
-    /// Polynomial extrapolation of degree 2N+1 through the first 2N+2 points of the
-    /// current level, redone at every level. Reproduces degree 2N+1 up to the ends.
-    /// Needs 2N+2 points. Equals Paper for N = 0.
-    Polynomial,
-};
-
-const char* GetEndModeName(EndMode mode);
-/// "paper" or "polynomial"; throws std::invalid_argument otherwise.
-EndMode ParseEndMode(const std::string& name);
-
 /// The auxiliary points f_{-m}, m = 1 .. N+1, beyond the start of an open polygon, as
 /// exact weights on its first points f_0, f_1, ... (result[m-1][k] weighs f_k).
 std::vector<std::vector<mask::Rational>> GetAuxiliaryWeights(int halfWidth, EndMode mode);
@@ -32,7 +18,7 @@ std::vector<std::vector<mask::Rational>> GetAuxiliaryWeights(int halfWidth, EndM
 /// \brief The (2N+4)-point n-ary curve scheme on closed and open polygons.
 ///
 /// Rules are written once against the point facade (T::Clear, T::AddWithWeight(const T&,
-/// REAL)): T = far::Point refines positions, T = far::internal::SparseStencil builds
+/// REAL)): T = Point refines positions, T = SparseStencil builds
 /// stencils. REAL is float, double or mask::Rational (exact).
 template <class REAL>
 class LagrangeCurve {
@@ -86,7 +72,10 @@ private:
 /// curve scheme on a closed polygon, composed as stencil tables are (for memory
 /// estimates). Sizes settle after a few levels, so deep levels reuse the deepest one that
 /// stays small.
-double GetAverageStencilSize(const LagrangeCurve<double>& curve, int level);
+/// Entry `level` is the average for that level (entry 0: 1); computed in one pass.
+std::vector<double> GetAverageStencilSizes(const LagrangeCurve<double>& curve);
+/// An entry of GetAverageStencilSizes(), the last one for deeper levels.
+double GetAverageStencilSize(const std::vector<double>& sizes, int level);
 
 /// Exact weights to REAL, each correctly rounded (kept exact for REAL = mask::Rational).
 template <class REAL>

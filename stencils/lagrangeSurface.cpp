@@ -1,7 +1,12 @@
 #include "isubd/stencils/lagrangeSurface.h"
 
+#include "isubd/stencils/lagrangeCurve.h"
+
+#include <array>
+
 #include <cmath>
 #include <exception>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -202,11 +207,10 @@ void RefineFace(const LagrangeCurve<REAL>& curveU, const LagrangeCurve<REAL>& cu
     }
 }
 
-} // namespace
-
+// The rules, for any point type T and weight type REAL (the one implementation).
 template <class REAL, class T>
-void LagrangeSurface::RefineLevel(const std::array<const LagrangeCurve<REAL>*, 2>& curves,
-                                  const QuadRefinement& refinement, const T* src, T* dst) {
+void RefineLevel(const std::array<const LagrangeCurve<REAL>*, 2>& curves,
+                 const QuadRefinement& refinement, const T* src, T* dst) {
     const QuadTopology& parent = refinement.GetParent();
     const int numFaces = parent.GetNumFaces();
     const int numChildren = refinement.GetNumChildVertices();
@@ -261,24 +265,42 @@ void LagrangeSurface::RefineLevel(const std::array<const LagrangeCurve<REAL>*, 2
     }
 }
 
+} // namespace
+
+struct LagrangeSurface::Rules {
+    Rules(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV, EndMode ends)
+        : masks{maskU, maskV}
+        , sameRules(maskU.GetArity() == maskV.GetArity() &&
+                    maskU.GetNumPoints() == maskV.GetNumPoints() &&
+                    maskU.GetTensions() == maskV.GetTensions() &&
+                    maskU.GetVertexParameter() == maskV.GetVertexParameter())
+        , curveU(maskU, ends)
+        , curveV(maskV, ends) {}
+
+    mask::LagrangeMask masks[2];
+    bool sameRules; // both directions use the same curve scheme
+    LagrangeCurve<double> curveU, curveV;
+    // The curves' average factorized stencil sizes per level (memory estimates), on first use.
+    std::once_flag once;
+    std::vector<double> sizesU, sizesV;
+};
+
 LagrangeSurface::LagrangeSurface(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
                                  EndMode ends)
-    : _masks{maskU, maskV}
-    , _arity{maskU.GetArity(), maskV.GetArity()}
-    , _sameRules(maskU.GetArity() == maskV.GetArity() &&
-                 maskU.GetNumPoints() == maskV.GetNumPoints() &&
-                 maskU.GetTensions() == maskV.GetTensions() &&
-                 maskU.GetVertexParameter() == maskV.GetVertexParameter())
-    , _curveU(maskU, ends)
-    , _curveV(maskV, ends) {}
+    : _rules(std::make_shared<Rules>(maskU, maskV, ends))
+    , _arity{maskU.GetArity(), maskV.GetArity()} {}
+
+LagrangeSurface::LagrangeSurface(int arityU, int arityV, int pointsU, int pointsV, EndMode ends)
+    : LagrangeSurface(mask::LagrangeMask(arityU, pointsU), mask::LagrangeMask(arityV, pointsV),
+                      ends) {}
 
 std::string LagrangeSurface::GetName() const {
-    if (_sameRules) {
-        return _masks[0].GetName();
+    const mask::LagrangeMask* m = _rules->masks;
+    if (_rules->sameRules) {
+        return m[0].GetName();
     }
     return "lagrange-" + std::to_string(_arity[0]) + "x" + std::to_string(_arity[1]) + "ary-" +
-           std::to_string(_masks[0].GetNumPoints()) + "x" +
-           std::to_string(_masks[1].GetNumPoints()) + "pt";
+           std::to_string(m[0].GetNumPoints()) + "x" + std::to_string(m[1].GetNumPoints()) + "pt";
 }
 
 void CheckRegularGrid(const topology::QuadTopology& mesh, const std::string& why) {
@@ -296,15 +318,15 @@ void CheckRegularGrid(const topology::QuadTopology& mesh, const std::string& why
                 (boundary ? "boundary" : "interior") + ", valence " + std::to_string(valence) +
                 "): " + why +
                 " needs a regular grid (valence 4 inside, 3 on a boundary, 2 at a corner); "
-                "use --scheme kobbelt for meshes of any topology");
+                "the kobbelt scheme takes meshes of any topology");
         }
     }
 }
 
 void LagrangeSurface::Prepare(topology::QuadTopology& level0) const {
-    CheckRegularGrid(level0, "--scheme lagrange");
+    CheckRegularGrid(level0, GetName());
     int clash = -1;
-    if (!level0.AssignDirections(&clash) && !_sameRules) {
+    if (!level0.AssignDirections(&clash) && !_rules->sameRules) {
         throw std::invalid_argument(
             "face " + std::to_string(clash) +
             ": the two directions of the grid cannot be told apart consistently, which an "
@@ -313,32 +335,36 @@ void LagrangeSurface::Prepare(topology::QuadTopology& level0) const {
 }
 
 int LagrangeSurface::GetMaxLevelStencilSize() const {
-    const int u = _masks[0].GetNumPoints() + _curveU.GetNumAuxiliarySources();
-    const int v = _masks[1].GetNumPoints() + _curveV.GetNumAuxiliarySources();
+    const int u = _rules->masks[0].GetNumPoints() + _rules->curveU.GetNumAuxiliarySources();
+    const int v = _rules->masks[1].GetNumPoints() + _rules->curveV.GetNumAuxiliarySources();
     return u * v;
 }
 
 double LagrangeSurface::GetFactorizedReach(int directionClass) const {
     // Twice the support radius (n(N+2) - 1)/(n - 1) of the basis function, in coarse units.
-    const mask::LagrangeMask& m = _masks[directionClass];
+    const mask::LagrangeMask& m = _rules->masks[directionClass];
     const double n = m.GetArity();
     return 2.0 * (n * (m.GetHalfWidth() + 2) - 1) / (n - 1);
 }
 
 double LagrangeSurface::GetFactorizedStencilSize(int level) const {
     // A tensor-product stencil is the product of the two curve stencils.
-    return GetAverageStencilSize(_curveU, level) * GetAverageStencilSize(_curveV, level);
+    Rules& r = *_rules;
+    std::call_once(r.once, [&r] {
+        r.sizesU = GetAverageStencilSizes(r.curveU);
+        r.sizesV = GetAverageStencilSizes(r.curveV);
+    });
+    return GetAverageStencilSize(r.sizesU, level) * GetAverageStencilSize(r.sizesV, level);
 }
 
-void LagrangeSurface::Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,
-                             far::Point3d* dst) const {
-    RefineLevel<double>({&_curveU, &_curveV}, refinement, src, dst);
+void LagrangeSurface::Refine(const topology::QuadRefinement& refinement, const Point3d* src,
+                             Point3d* dst) const {
+    RefineLevel<double>({&_rules->curveU, &_rules->curveV}, refinement, src, dst);
 }
 
 void LagrangeSurface::Refine(const topology::QuadRefinement& refinement,
-                             const far::internal::SparseStencil<double>* src,
-                             far::internal::SparseStencil<double>* dst) const {
-    RefineLevel<double>({&_curveU, &_curveV}, refinement, src, dst);
+                             const SparseStencil<double>* src, SparseStencil<double>* dst) const {
+    RefineLevel<double>({&_rules->curveU, &_rules->curveV}, refinement, src, dst);
 }
 
 } // namespace stencils

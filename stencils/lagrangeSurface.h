@@ -1,12 +1,16 @@
 #ifndef ISUBD_STENCILS_LAGRANGE_SURFACE_H
 #define ISUBD_STENCILS_LAGRANGE_SURFACE_H
 
-#include "isubd/stencils/lagrangeCurve.h"
+#include "isubd/stencils/endMode.h"
 #include "isubd/stencils/scheme.h"
 
-#include <array>
+#include <memory>
+#include <string>
 
 namespace isubd {
+namespace mask {
+class LagrangeMask;
+}
 namespace stencils {
 
 /// \brief The n x m tensor product of two (2N+4)-point interpolatory curve schemes on
@@ -24,7 +28,13 @@ namespace stencils {
 /// minimum number of points.
 class LagrangeSurface : public Scheme {
 public:
+    /// The n x m tensor product of two exact masks (mask/lagrangeMask.h).
     LagrangeSurface(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV, EndMode ends);
+    /// The same with the default (Lagrange) tensions: n x m arity, 2N+4 x 2M+4 points.
+    /// \pre 2 <= n, m and points even and at least 4 (mask::LagrangeMask's limits).
+    /// \throw std::invalid_argument naming the parameter otherwise.
+    LagrangeSurface(int arityU, int arityV, int pointsU, int pointsV,
+                    EndMode ends = EndMode::Paper);
 
     std::unique_ptr<Scheme> Clone() const override {
         return std::make_unique<LagrangeSurface>(*this);
@@ -38,26 +48,22 @@ public:
     double GetFactorizedReach(int directionClass) const;
     double GetFactorizedStencilSize(int level) const override;
 
-    void Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,
-                far::Point3d* dst) const override;
-    void Refine(const topology::QuadRefinement& refinement,
-                const far::internal::SparseStencil<double>* src,
-                far::internal::SparseStencil<double>* dst) const override;
-
-    /// The rules, for any point type T and weight type REAL (the one implementation).
-    template <class REAL, class T>
-    static void RefineLevel(const std::array<const LagrangeCurve<REAL>*, 2>& curves,
-                            const topology::QuadRefinement& refinement, const T* src, T* dst);
+    void Refine(const topology::QuadRefinement& refinement, const Point3d* src,
+                Point3d* dst) const override;
+    void Refine(const topology::QuadRefinement& refinement, const SparseStencil<double>* src,
+                SparseStencil<double>* dst) const override;
 
 private:
-    mask::LagrangeMask _masks[2];
+    // The masks and their curve rules (lagrangeSurface.cpp), shared by copies and held by
+    // pointer so that this header needs no exact arithmetic (GMP).
+    struct Rules;
+    std::shared_ptr<Rules> _rules;
     int _arity[2];
-    bool _sameRules; // both directions use the same curve scheme
-    LagrangeCurve<double> _curveU, _curveV;
 };
 
 /// Refuses a mesh that is not a regular grid: names the first vertex whose valence is
-/// not 4 (interior), 3 (boundary) or 2 (corner), and says that `why` needs a grid.
+/// not 4 (interior), 3 (boundary) or 2 (corner), and says that `why` (a scheme's name)
+/// needs a grid.
 void CheckRegularGrid(const topology::QuadTopology& mesh, const std::string& why);
 
 } // namespace stencils

@@ -1,8 +1,8 @@
 #ifndef ISUBD_STENCILS_SCHEME_H
 #define ISUBD_STENCILS_SCHEME_H
 
-#include "isubd/far/point.h"
-#include "isubd/far/sparseStencil.h"
+#include "isubd/stencils/point.h"
+#include "isubd/stencils/sparseStencil.h"
 #include "isubd/topology/quadRefinement.h"
 #include "isubd/topology/quadTopology.h"
 
@@ -15,10 +15,11 @@ namespace stencils {
 
 /// \brief A subdivision scheme for quad meshes: the rules of one refinement step.
 ///
-/// A scheme writes its rules once, as a template over the point facade, and exposes them
-/// through the two instantiations below: on positions (direct refinement) and on sparse
-/// stencils (stencil tables). The factory and the tools only see this interface, so adding
-/// a scheme means adding a file in stencils/ and registering its name in CreateScheme().
+/// A scheme writes its rules once, as a template over the point facade (point.h), and
+/// exposes them through the two instantiations below: on positions (direct refinement) and
+/// on sparse stencils (stencil tables); far::PrimvarRefiner serves any other point type
+/// from the latter. The factory and the tools only see this interface, so adding a scheme
+/// means adding a file in stencils/ and registering it in schemeRegistry.cpp.
 class Scheme {
 public:
     virtual ~Scheme() = default;
@@ -53,30 +54,11 @@ public:
 
     /// One level of rules: dst[c] for every child vertex c of the refinement, from src
     /// over the parent's vertices.
-    virtual void Refine(const topology::QuadRefinement& refinement, const far::Point3d* src,
-                        far::Point3d* dst) const = 0;
+    virtual void Refine(const topology::QuadRefinement& refinement, const Point3d* src,
+                        Point3d* dst) const = 0;
     virtual void Refine(const topology::QuadRefinement& refinement,
-                        const far::internal::SparseStencil<double>* src,
-                        far::internal::SparseStencil<double>* dst) const = 0;
+                        const SparseStencil<double>* src, SparseStencil<double>* dst) const = 0;
 };
-
-/// What the command line (or a caller) says about a scheme. Parameters a scheme does not
-/// use are ignored by it.
-struct SchemeOptions {
-    std::string name = "lagrange";
-    int arity[2] = {2, 2};                ///< lagrange: n, m
-    int points[2] = {4, 4};               ///< lagrange: 2N+4, 2M+4
-    std::vector<std::string> tensions[2]; ///< lagrange: A_s per direction (empty: default)
-    std::string ends = "paper";           ///< lagrange: paper or polynomial
-    std::string omega = "1";              ///< kobbelt
-};
-
-/// The names CreateScheme() knows.
-std::vector<std::string> GetSchemeNames();
-
-/// Creates a registered scheme. Throws std::invalid_argument for an unknown name or bad
-/// parameters, with a one-line reason.
-std::unique_ptr<Scheme> CreateScheme(const SchemeOptions& options);
 
 } // namespace stencils
 } // namespace isubd

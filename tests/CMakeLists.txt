@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_program(ISUBD_PYTHON NAMES python3 REQUIRED)
 include(GoogleTest)
 
 # Unit tests of the library.
@@ -12,7 +13,8 @@ add_executable(isubd_tests
     kobbeltTest.cpp
     stencilFileTest.cpp
     stencilEvaluatorTest.cpp
-    meshReaderTest.cpp)
+    meshReaderTest.cpp
+    entryPointsTest.cpp)
 # OpenMesh directly too: meshReaderTest checks the OpenMesh behaviour the reader guards against.
 # (The same GCC 12 warning about OpenMesh's PropertyT::push_back as for src/isubd/io/meshIO.cpp.)
 set_source_files_properties(meshReaderTest.cpp PROPERTIES
@@ -59,7 +61,32 @@ if(NOT ISUBD_SANITIZE)
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-work
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
     set_tests_properties(InstalledPackage.FindPackageAndBuildConsumer PROPERTIES TIMEOUT 300)
+    # The program a renderer writes (examples/renderer): Far::TopologyDescriptor in, isubd's
+    # Kobbelt table evaluated by Osd::CpuEvaluator, checked against the CLI's refinement.
+    add_test(NAME InstalledPackage.RendererExample
+             COMMAND ${CMAKE_COMMAND}
+                 -DISUBD_BUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DEXAMPLE_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/renderer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/renderer-work
+                 -DISUBD_CLI=$<TARGET_FILE:isubd_cli>
+                 -DPYTHON=${ISUBD_PYTHON}
+                 -DCOMPARE=${CMAKE_CURRENT_SOURCE_DIR}/compareObj.py
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/runRenderer.cmake)
+    set_tests_properties(InstalledPackage.RendererExample PROPERTIES TIMEOUT 300)
 endif()
+
+# The layer stack: no file includes a layer above its own, no layer target links upward.
+add_test(NAME Layers.NoFileIncludesAHigherLayer
+         COMMAND ${ISUBD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layersTest.py ${PROJECT_SOURCE_DIR})
+
+# The headers a renderer needs pull in neither GMP nor OpenMesh (cmake/publicHeaders.cmake).
+add_test(NAME Layers.RendererHeadersNeedNoGmpNorOpenMesh
+         COMMAND ${CMAKE_COMMAND}
+             -DCXX=${CMAKE_CXX_COMPILER}
+             -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+             -DINCLUDE_DIRS=${PROJECT_SOURCE_DIR}/src$<SEMICOLON>${ISUBD_GENERATED_INCLUDE}$<SEMICOLON>${OpenSubdiv_INCLUDE_DIR}
+             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/renderer-headers
+             -P ${CMAKE_CURRENT_SOURCE_DIR}/rendererHeadersTest.cmake)
 
 # The example renderers copy: built with nothing but the reader header (C++11), then run
 # on a table the tool writes.

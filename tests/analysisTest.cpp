@@ -2,21 +2,19 @@
 // exact results derived by hand (or with an independent fraction script, noted where so):
 // symbol factorisations, difference schemes and their norms, exact eigenvalues.
 
-#include "isubd/mask/analysis.h"
+#include "isubd/analysis/analysis.h"
+
+#include "testHelpers.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 using namespace isubd::mask;
+using namespace isubd::analysis;
+using isubd::test::Q;
 
 namespace {
-
-Rational Q(long num, long den = 1) {
-    Rational r(num, den);
-    r.canonicalize();
-    return r;
-}
 
 // sum_k c[k] z^(low + k) from integer numerators over one denominator.
 LaurentPolynomial Poly(int low, const std::vector<long>& numerators, long den) {

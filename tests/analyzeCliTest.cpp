@@ -1,13 +1,18 @@
 // `isubd analyze` as a user runs it: the documented JSON keys, the text of the three
 // modes (curve, tensor product, Kobbelt), the tension scan, and one-line errors.
 
+#include "testHelpers.h"
+
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
-#include <sys/wait.h>
+
+using isubd::test::Contains;
+using isubd::test::CountLines;
+using isubd::test::ExitCode;
 
 namespace {
 
@@ -27,12 +32,8 @@ Output Analyze(const std::string& args, bool wantErrors = false) {
         out.text.append(buffer, got);
     }
     const int status = pclose(pipe);
-    out.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    out.exitCode = ExitCode(status);
     return out;
-}
-
-bool Contains(const std::string& text, const std::string& needle) {
-    return text.find(needle) != std::string::npos;
 }
 
 } // namespace
@@ -103,6 +104,6 @@ TEST(AnalyzeCli, BadInputGivesOneLine) {
                              "--max-steps 0", "--format xml"}) {
         const Output r = Analyze(args, true);
         EXPECT_NE(r.exitCode, 0) << args;
-        EXPECT_EQ(std::count(r.text.begin(), r.text.end(), '\n'), 1) << args << "\n" << r.text;
+        EXPECT_EQ(CountLines(r.text), 1) << args << "\n" << r.text;
     }
 }

@@ -1,6 +1,8 @@
 // The isubd command line, run as a user runs it: exit codes, one-line errors, no partial
 // output files, and the documented text and JSON output.
 
+#include "testHelpers.h"
+
 #include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
@@ -8,10 +10,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
+
+using isubd::test::Asset;
+using isubd::test::CountLines;
+using isubd::test::ExitCode;
+using isubd::test::Slurp;
 
 namespace {
 
@@ -20,13 +25,6 @@ struct Result {
     std::string out;
     std::string err;
 };
-
-std::string Slurp(const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 bool Exists(const std::string& path) {
     return access(path.c_str(), F_OK) == 0;
@@ -52,24 +50,11 @@ std::string Temp(const std::string& name) {
     return Dir() + "/" + name;
 }
 
-std::string Asset(const std::string& name) {
-    return std::string(ISUBD_ASSETS) + "/" + name;
-}
-
 Result RunIsubd(const std::string& args) {
     const std::string out = Temp("stdout.txt"), err = Temp("stderr.txt");
     std::string cmd = std::string(ISUBD_CLI) + " " + args + " >'" + out + "' 2>'" + err + "'";
-    int status = std::system(cmd.c_str());
-    int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    const int code = ExitCode(std::system(cmd.c_str()));
     return {code, Slurp(out), Slurp(err)};
-}
-
-int CountLines(const std::string& s) {
-    int n = 0;
-    for (char c : s) {
-        n += c == '\n';
-    }
-    return n;
 }
 
 std::string Write(const std::string& name, const std::string& text) {
@@ -303,6 +288,42 @@ TEST(Cli, RefineRefusesBadInput) {
                        "open direction has only 3 points", out);
 }
 
+// Found when tried as a new user would: each used to run (levels 25 allocated until the
+// machine ran out; omega 1e308 wrote NaN coordinates with exit 0; the limits were taken).
+TEST(Cli, RefineRefusesWhatNoMachineCanDo) {
+    const std::string out = Temp("never.obj");
+    const std::string mesh = Asset("closed-valences.obj");
+    ExpectCleanFailure("refine " + mesh + " --scheme kobbelt --levels 25 -o " + out,
+                       "--levels 25: kobbelt refines at most 15 levels", out);
+    ExpectCleanFailure("refine " + mesh + " --arity 3 --levels 10 -o " + out,
+                       "refines at most 9 levels", out);
+    ExpectCleanFailure("stencils " + mesh + " --scheme kobbelt --levels 23 -o " + out,
+                       "--levels 23", out);
+    // Omega's warnings come first (outside the proven range); then the one error line.
+    // The mesh has 68 vertices, which interpolation keeps: 68 is the first new vertex.
+    const std::pair<std::string, std::string> overflows[] = {
+        {"refine " + mesh + " --scheme kobbelt --omega 1e308 --levels 2 -o " + out,
+         "isubd refine: error: vertex 68 of the refined mesh has a coordinate that is not "
+         "finite with --scheme kobbelt --omega 1e308: the parameters make the rules overflow\n"},
+        {"stencils " + mesh + " --scheme kobbelt --omega 1e308 -o " + out,
+         "isubd stencils: error: " + out +
+             ": not written: stencil 68 has a weight that is not "
+             "finite\n"}};
+    for (const auto& c : overflows) {
+        Result r = RunIsubd(c.first);
+        EXPECT_EQ(r.exitCode, 1) << c.first;
+        EXPECT_EQ(r.err.substr(r.err.rfind('\n', r.err.size() - 2) + 1), c.second) << r.err;
+        EXPECT_FALSE(Exists(out));
+    }
+    ExpectCleanFailure("refine " + mesh + " --scheme kobbelt --omega nan -o " + out, "--omega",
+                       out);
+    for (const char* limit : {"-1", "0", "nan", "inf"}) {
+        ExpectCleanFailure("refine " + mesh + " --scheme kobbelt --memory-limit " + limit + " -o " +
+                               out,
+                           "--memory-limit", out);
+    }
+}
+
 TEST(Cli, RefineKobbeltOnAnyMesh) {
     const std::string out = Temp("kobbelt.obj");
     Result r = RunIsubd("refine " + Asset("closed-valences.obj") +
@@ -360,6 +381,11 @@ TEST(Cli, RefineKobbeltRefusesBadMeshes) {
     ExpectCleanFailure("refine " + nan + " --scheme kobbelt -o " + out, "sharpness is NaN", out);
     ExpectCleanFailure("refine " + Asset("cube.obj") + " --scheme kobbelt --omega x -o " + out,
                        "--omega", out);
+    // A number the scheme refuses: the library's reason, prefixed with the options.
+    ExpectCleanFailure("refine " + Asset("cube.obj") + " --scheme kobbelt --omega -9 -o " + out,
+                       "--scheme kobbelt: Kobbelt's omega = -9 is not usable (need a finite "
+                       "omega > -8)",
+                       out);
 }
 
 TEST(Cli, StencilsExportAndApplyMatchRefine) {

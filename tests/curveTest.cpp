@@ -1,40 +1,30 @@
 // Curve refinement against independent derivations: the mask formula (2.1), polynomial
 // reproduction in exact arithmetic, and the 6-point ternary end rules of math.md section 5.
 
-#include "isubd/far/point.h"
-#include "isubd/far/sparseStencil.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/lagrangeCurve.h"
+#include "isubd/stencils/point.h"
+#include "isubd/stencils/sparseStencil.h"
+
+#include "testHelpers.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-using isubd::far::Point;
-using isubd::far::internal::SparseStencil;
 using isubd::mask::LagrangeMask;
 using isubd::mask::Rational;
 using isubd::stencils::EndMode;
 using isubd::stencils::LagrangeCurve;
+using isubd::stencils::Point;
+using isubd::stencils::SparseStencil;
+using isubd::test::Power;
+using isubd::test::Q;
 
 namespace {
 
 using ExactValue = Point<Rational, 1>;
-
-Rational Q(long num, long den = 1) {
-    Rational r(num, den);
-    r.canonicalize();
-    return r;
-}
-
-Rational Power(const Rational& x, int d) {
-    Rational p = 1;
-    for (int i = 0; i < d; ++i) {
-        p *= x;
-    }
-    return p;
-}
 
 // Samples of p(t) = (t - 1/3)^degree at t = 0, h, 2h, ... (a shifted monomial, so that
 // lower powers are present as well).
@@ -250,6 +240,8 @@ TEST(LagrangeCurve, RefusesTooFewPoints) {
     EXPECT_THROW(poly.CheckNumPoints(5, false), std::invalid_argument);
     EXPECT_NO_THROW(poly.CheckNumPoints(6, false));
     EXPECT_THROW(paper.CheckNumPoints(2, true), std::invalid_argument);
-    EXPECT_EQ(isubd::stencils::ParseEndMode("polynomial"), EndMode::Polynomial);
-    EXPECT_THROW(isubd::stencils::ParseEndMode("linear"), std::invalid_argument);
+    // The names the tools parse (tools::ParseEndMode; cliTest checks that --ends refuses
+    // any other name).
+    EXPECT_STREQ(isubd::stencils::GetEndModeName(EndMode::Polynomial), "polynomial");
+    EXPECT_STREQ(isubd::stencils::GetEndModeName(EndMode::Paper), "paper");
 }

@@ -8,11 +8,13 @@
 // numbers of docs/math.md; the library (LagrangeMask, ClosedFormCoefficient,
 // LagrangeCurve) is only cross-checked against them.
 
-#include "isubd/far/sparseStencil.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/mask/laurentPolynomial.h"
 #include "isubd/mask/rational.h"
 #include "isubd/stencils/lagrangeCurve.h"
+#include "isubd/stencils/sparseStencil.h"
+
+#include "testHelpers.h"
 
 #include <gtest/gtest.h>
 
@@ -31,6 +33,8 @@ using isubd::mask::LagrangeWeights;
 using isubd::mask::LaurentPolynomial;
 using isubd::mask::ParseRational;
 using isubd::mask::Rational;
+using isubd::test::Power;
+using isubd::test::Q;
 
 using Vec = std::vector<Rational>;
 /// 2-D rule: M[mu - first1][nu - first2] is the weight of f_{i+mu, j+nu}.
@@ -43,24 +47,10 @@ using Poly2 = std::function<Rational(const Rational&, const Rational&)>;
 // ---------------------------------------------------------------------------------------
 // Exact helpers
 
-Rational Frac(int p, int q) {
-    Rational r(p, q);
-    r.canonicalize();
-    return r;
-}
-
 Rational Fact(int k) {
     Rational r = 1;
     for (int i = 2; i <= k; ++i) {
         r *= i;
-    }
-    return r;
-}
-
-Rational Pow(const Rational& base, int e) {
-    Rational r = 1;
-    for (int i = 0; i < e; ++i) {
-        r *= base;
     }
     return r;
 }
@@ -142,7 +132,7 @@ Rational Apply(const Mat& m, int first1, int first2, const Poly2& p) {
 /// True when the rule maps samples of t^d at its nodes to x^d for every d <= degree.
 bool Reproduces(const Vec& w, int first, const Rational& x, int degree) {
     for (int d = 0; d <= degree; ++d) {
-        if (Apply(w, first, [d](const Rational& t) { return Pow(t, d); }) != Pow(x, d)) {
+        if (Apply(w, first, [d](const Rational& t) { return Power(t, d); }) != Power(x, d)) {
             return false;
         }
     }
@@ -209,7 +199,7 @@ Vec CentralDifference(int N) {
 /// Lagrange rule at s/n; for s = 0, f_i + v delta^{2N+2} f_i.
 Vec ReferenceRule(int n, int N, int s, const Rational& v = 0) {
     if (s > 0) {
-        return LagrangeWeights(-N - 1, N + 2, Frac(s, n));
+        return LagrangeWeights(-N - 1, N + 2, Q(s, n));
     }
     Vec rule(2 * N + 4);
     Vec c = CentralDifference(N);
@@ -228,7 +218,7 @@ Vec ConstructedRule(int n, int N, const Vec& A, int s) {
     const Rational& right = A[n - s - 1];
     rule.front() = left;
     rule.back() = right;
-    Vec inner = LagrangeWeights(-N, N + 1, Frac(s, n));
+    Vec inner = LagrangeWeights(-N, N + 1, Q(s, n));
     Vec atLeft = LagrangeWeights(-N, N + 1, Rational(-N - 1));
     Vec atRight = LagrangeWeights(-N, N + 1, Rational(N + 2));
     for (int k = 0; k < 2 * N + 2; ++k) {
@@ -261,7 +251,7 @@ Sparse ReferenceMask(int n, int N, const Rational& v = 0) {
 /// Denominator of xi1, shared by the printed and the corrected form:
 /// n^{2N+1} (-1)^{-j+N-1} (s + n j) (N-j)! (N+1+j)!.
 Rational Xi1Denominator(int N, int j, int n, int s) {
-    return Pow(Rational(n), 2 * N + 1) * MinusOne(-j + N - 1) * (s + n * j) * Fact(N - j) *
+    return Power(Rational(n), 2 * N + 1) * MinusOne(-j + N - 1) * (s + n * j) * Fact(N - j) *
            Fact(N + 1 + j);
 }
 
@@ -314,7 +304,7 @@ Rational FreeParameter(int n, int N, int s) {
     for (int k = 1; k <= 2 * N + 3; ++k) {
         num *= d - k * n;
     }
-    return num / (MinusOne(2 * N + 3) * Pow(Rational(n), 2 * N + 3) * Fact(2 * N + 3));
+    return num / (MinusOne(2 * N + 3) * Power(Rational(n), 2 * N + 3) * Fact(2 * N + 3));
 }
 
 /// Printed (3.7): as FreeParameter for arity m, but with (2m)^{2 sigma + 3}.
@@ -325,7 +315,7 @@ Rational PrintedFreeParameter37(int m, int sigma, int s2) {
         num *= e - k * m;
     }
     return num /
-           (MinusOne(2 * sigma + 3) * Pow(Rational(2 * m), 2 * sigma + 3) * Fact(2 * sigma + 3));
+           (MinusOne(2 * sigma + 3) * Power(Rational(2 * m), 2 * sigma + 3) * Fact(2 * sigma + 3));
 }
 
 using Xi1Fn = std::function<Rational(int N, int j, int n, int s)>;
@@ -408,7 +398,7 @@ Rational PrintedEq2_12(const Sparse& a, int n, int N, int b, int i, int alpha,
 
 /// The library's exact open-polygon stencils (paper end mode) on M control points.
 std::vector<Sparse> LibraryOpenStencils(int n, int N, int M) {
-    using Stencil = isubd::far::internal::SparseStencil<Rational>;
+    using Stencil = isubd::stencils::SparseStencil<Rational>;
     LagrangeMask mask(n, 2 * N + 4);
     isubd::stencils::LagrangeCurve<Rational> curve(mask, isubd::stencils::EndMode::Paper);
     std::vector<Stencil> src;
@@ -434,7 +424,7 @@ std::vector<Sparse> LibraryOpenStencils(int n, int N, int M) {
 Sparse Numerators(const std::vector<int>& num, int den) {
     Sparse s;
     for (int k = 0; k < static_cast<int>(num.size()); ++k) {
-        s[k] = Frac(num[k], den);
+        s[k] = Q(num[k], den);
     }
     return Clean(s);
 }
@@ -451,7 +441,7 @@ TEST(Errata, Eq2_5_Xi1) {
             LagrangeMask lib(n, 2 * N + 4);
             Sparse ref = ReferenceMask(n, N);
             for (int s = 1; s < n; ++s) {
-                const Vec basis = LagrangeWeights(-N, N + 1, Frac(s, n));
+                const Vec basis = LagrangeWeights(-N, N + 1, Q(s, n));
                 for (int j = -N - 1; j <= N; ++j) {
                     const Rational& expected = basis[N - j]; // L_{-j}(s/n)
                     // Printed: wrong whatever integer the unbound i is taken to be.
@@ -499,7 +489,7 @@ TEST(Errata, Eq2_5_Xi2) {
     Sparse ref = ReferenceMask(2, 1);
     EXPECT_NE(SecondLine(2, 1, -1, 1, Xi1, PrintedXi2, Xi3), At(ref, -1));
     EXPECT_EQ(SecondLine(2, 1, -1, 1, Xi1, Xi2, Xi3), At(ref, -1));
-    EXPECT_EQ(At(ref, -1), Frac(150, 256)); // docs/math.md section 3
+    EXPECT_EQ(At(ref, -1), Q(150, 256)); // docs/math.md section 3
 }
 
 // (2.5) xi3: the printed last factor (N-j+2)! must be (N+j+2) (no factorial). Reference:
@@ -516,11 +506,11 @@ TEST(Errata, Eq2_5_Xi3) {
         }
         EXPECT_TRUE(anyDiffers) << "N=" << N;
     }
-    EXPECT_EQ(PrintedXi3(0, -1), Frac(1, 3));
+    EXPECT_EQ(PrintedXi3(0, -1), Q(1, 3));
     EXPECT_NE(PrintedXi3(0, -1), LagrangeWeights(0, 1, Rational(2))[1]); // L_1(2) = 2
     // Dyn-Levin-Gregory: a_{-1} = 9/16 (docs/math.md section 3).
-    EXPECT_NE(SecondLine(2, 0, -1, 1, Xi1, Xi2, PrintedXi3), Frac(9, 16));
-    EXPECT_EQ(SecondLine(2, 0, -1, 1, Xi1, Xi2, Xi3), Frac(9, 16));
+    EXPECT_NE(SecondLine(2, 0, -1, 1, Xi1, Xi2, PrintedXi3), Q(9, 16));
+    EXPECT_EQ(SecondLine(2, 0, -1, 1, Xi1, Xi2, Xi3), Q(9, 16));
 }
 
 // (2.6): printed a_{n(N+1)+s} = a_{-n(N+2)-s}; the symmetry of the mask is
@@ -546,7 +536,7 @@ TEST(Errata, Eq2_6_FreeParameterSymmetry) {
         }
     }
     // Also with free tensions: the mirrored free parameter is the other outer weight.
-    const Vec tensions{Frac(-1, 20), Frac(3, 100)};
+    const Vec tensions{Q(-1, 20), Q(3, 100)};
     Sparse a = MaskFromRules(3, 1, [&](int s) {
         return s == 0 ? ReferenceRule(3, 1, 0) : ConstructedRule(3, 1, tensions, s);
     });
@@ -563,7 +553,7 @@ TEST(Errata, Eq2_6_FreeParameterSymmetry) {
 // a_{n(N+1)} = v (and a_{n(N+2)} = 0). Reference: the vertex rule
 // f_{ni} = f_i + v delta^{2N+2} f_i, whose weight on node -N-1 is v.
 TEST(Errata, Text2_7_VertexParameter) {
-    const Rational v = Frac(3, 64);
+    const Rational v = Q(3, 64);
     for (int n = 2; n <= 4; ++n) {
         for (int N = 0; N <= 3; ++N) {
             Sparse ref = ReferenceMask(n, N, v);
@@ -578,7 +568,7 @@ TEST(Errata, Text2_7_VertexParameter) {
             auto vertexValue = [n](const Sparse& a, int d) {
                 Rational value = 0;
                 for (const auto& e : a) {
-                    value += e.second * Pow(Rational(-e.first / n), d);
+                    value += e.second * Power(Rational(-e.first / n), d);
                 }
                 return value;
             };
@@ -652,7 +642,7 @@ TEST(Errata, Eq2_5_ShiftRange) {
 // difference of order 2 gamma + 2. (Cases keep sigma <= gamma: for j outside gamma's
 // range the printed xi2(gamma, j) is not even defined.)
 TEST(Errata, Eq3_4_Xi2Index) {
-    const Rational v = Frac(1, 7);
+    const Rational v = Q(1, 7);
     struct Case {
         int n, gamma, sigma;
     };
@@ -729,8 +719,7 @@ TEST(Errata, Eq3_5_MaryIndices) {
             Vec expected, printed, printedEta1, expectedEta1, corrected;
             for (int j = -sigma - 1; j <= sigma; ++j) {
                 expected.push_back(At(ref, c.m * j + s2));
-                expectedEta1.push_back(
-                    LagrangeWeights(-sigma, sigma + 1, Frac(s2, c.m))[sigma - j]);
+                expectedEta1.push_back(LagrangeWeights(-sigma, sigma + 1, Q(s2, c.m))[sigma - j]);
                 printedEta1.push_back(Xi1(sigma, j, c.n, s2));
                 printed.push_back(Xi1(sigma, j, c.n, s2) -
                                   At(ref, c.n * (sigma + 1) + s2) * Xi2(sigma, j) -
@@ -762,18 +751,18 @@ TEST(Errata, Eq3_7_FreeParameterDenominator) {
         for (int sigma = 0; sigma <= 3; ++sigma) {
             LagrangeMask lib(m, 2 * sigma + 4);
             for (int s2 = 1; s2 < m; ++s2) {
-                const Rational expected = LagrangeWeights(-sigma - 1, sigma + 2, Frac(s2, m))[0];
+                const Rational expected = LagrangeWeights(-sigma - 1, sigma + 2, Q(s2, m))[0];
                 const Rational printed = PrintedFreeParameter37(m, sigma, s2);
                 EXPECT_NE(printed, expected);
-                EXPECT_EQ(printed * Pow(Rational(2), 2 * sigma + 3), expected);
+                EXPECT_EQ(printed * Power(Rational(2), 2 * sigma + 3), expected);
                 EXPECT_EQ(FreeParameter(m, sigma, s2), expected);
                 EXPECT_EQ(lib.GetCoefficient(m * (sigma + 1) + s2), expected);
                 EXPECT_EQ(ClosedFormCoefficient(m, sigma, m * (sigma + 1) + s2), expected);
             }
         }
     }
-    EXPECT_EQ(PrintedFreeParameter37(3, 0, 1), Frac(-5, 81 * 8));
-    EXPECT_EQ(FreeParameter(3, 0, 1), Frac(-5, 81));
+    EXPECT_EQ(PrintedFreeParameter37(3, 0, 1), Q(-5, 81 * 8));
+    EXPECT_EQ(FreeParameter(3, 0, 1), Q(-5, 81));
 }
 
 // (3.3): the 2-D Lagrange basis is printed with its second factor in x; it is
@@ -818,15 +807,15 @@ TEST(Errata, Eq3_3_TensorLagrangeBasis) {
             }
         }
         // Reproduction at a generic point.
-        const Rational x = Frac(1, 3), y = Frac(2, 5);
+        const Rational x = Q(1, 3), y = Q(2, 5);
         auto py = [](const Rational&, const Rational& yy) { return yy; };
         EXPECT_NE(interpolate(printed, py, x, y), y);
         for (int a = 0; a <= 2 * c.gamma + 1; ++a) {
             for (int b = 0; b <= 2 * c.sigma + 1; ++b) {
                 auto p = [a, b](const Rational& xx, const Rational& yy) -> Rational {
-                    return Pow(xx, a) * Pow(yy, b);
+                    return Power(xx, a) * Power(yy, b);
                 };
-                EXPECT_EQ(interpolate(corrected, p, x, y), Pow(x, a) * Pow(y, b));
+                EXPECT_EQ(interpolate(corrected, p, x, y), Power(x, a) * Power(y, b));
             }
         }
         // At the new points it is the product of the 1-D inner rules (zero tension).
@@ -837,7 +826,7 @@ TEST(Errata, Eq3_3_TensorLagrangeBasis) {
             for (int s2 = 1; s2 < m; ++s2) {
                 for (int mu = -c.gamma; mu <= c.gamma + 1; ++mu) {
                     for (int nu = -c.sigma; nu <= c.sigma + 1; ++nu) {
-                        EXPECT_EQ(corrected(mu, nu, Frac(s1, n), Frac(s2, m)),
+                        EXPECT_EQ(corrected(mu, nu, Q(s1, n), Q(s2, m)),
                                   lx.GetWeight(s1, mu) * ly.GetWeight(s2, nu));
                     }
                 }
@@ -884,14 +873,14 @@ TEST(Errata, Eq3_8_TensorMaskIndex) {
                 const Mat corrected = rule(alpha, beta);
                 EXPECT_EQ(corrected, expected);
                 EXPECT_EQ(corrected, Outer(libX.GetRule(alpha), libY.GetRule(beta)));
-                const Rational x = Frac(alpha, c.n), y = Frac(beta, c.m);
+                const Rational x = Q(alpha, c.n), y = Q(beta, c.m);
                 for (int da = 0; da <= 2 * c.gamma + 3; ++da) {
                     for (int db = 0; db <= 2 * c.sigma + 3; ++db) {
                         auto p = [da, db](const Rational& xx, const Rational& yy) -> Rational {
-                            return Pow(xx, da) * Pow(yy, db);
+                            return Power(xx, da) * Power(yy, db);
                         };
                         EXPECT_EQ(Apply(corrected, -c.gamma - 1, -c.sigma - 1, p),
-                                  Pow(x, da) * Pow(y, db));
+                                  Power(x, da) * Power(y, db));
                     }
                 }
             }
@@ -905,7 +894,7 @@ TEST(Errata, Eq3_8_TensorMaskIndex) {
         for (int l2 = -1; l2 <= 2; ++l2) {
             face[l1 + 1][l2 + 1] = At(a, 2 * l1 - 1) * At(a, 2 * l2 - 1);
             printedFace[l1 + 1][l2 + 1] = At(a, 2 * l1 - 0) * At(a, 2 * l2 - 1); // sigma = 0
-            EXPECT_EQ(face[l1 + 1][l2 + 1], Frac(u[l1 + 1] * u[l2 + 1], 256));
+            EXPECT_EQ(face[l1 + 1][l2 + 1], Q(u[l1 + 1] * u[l2 + 1], 256));
         }
     }
     EXPECT_NE(printedFace, face);
@@ -956,7 +945,7 @@ TEST(Errata, Eq3_18_Symmetry) {
         printedSum += At(printed, k);
     }
     EXPECT_NE(printedSum, 1);
-    EXPECT_EQ(printedSum, Frac(85, 81));
+    EXPECT_EQ(printedSum, Q(85, 81));
     // Corrected: every index is determined and the rules are the reference rules.
     Sparse corrected = complete(3);
     for (int alpha = 0; alpha < n; ++alpha) {
@@ -975,16 +964,16 @@ TEST(Errata, Eq3_18_Symmetry) {
 // Reference: the 4-point Lagrange basis, and the paper's own (3.6) and rule for
 // f_{3i+1,3j}.
 TEST(Errata, Eq3_18_TernaryFreeParameters) {
-    const Rational a4 = LagrangeWeights(-1, 2, Frac(1, 3))[0];
-    const Rational a5 = LagrangeWeights(-1, 2, Frac(2, 3))[0];
-    const Rational printedA4 = Frac(-4, 81), printedA5 = Frac(-5, 81);
+    const Rational a4 = LagrangeWeights(-1, 2, Q(1, 3))[0];
+    const Rational a5 = LagrangeWeights(-1, 2, Q(2, 3))[0];
+    const Rational printedA4 = Q(-4, 81), printedA5 = Q(-5, 81);
     // Printed.
     EXPECT_NE(printedA4, a4);
     EXPECT_NE(printedA5, a5);
     const Vec printedRule = ConstructedRule(3, 0, {printedA4, printedA5}, 1);
-    EXPECT_NE(printedRule, (Vec{Frac(-5, 81), Frac(60, 81), Frac(30, 81), Frac(-4, 81)}));
-    EXPECT_TRUE(Reproduces(printedRule, -1, Frac(1, 3), 2));
-    EXPECT_FALSE(Reproduces(printedRule, -1, Frac(1, 3), 3)); // cubic precision lost
+    EXPECT_NE(printedRule, (Vec{Q(-5, 81), Q(60, 81), Q(30, 81), Q(-4, 81)}));
+    EXPECT_TRUE(Reproduces(printedRule, -1, Q(1, 3), 2));
+    EXPECT_FALSE(Reproduces(printedRule, -1, Q(1, 3), 3)); // cubic precision lost
     EXPECT_EQ(LagrangeMask(3, 4, {printedA4, printedA5}).GetReproductionDegree(), 2);
     // Corrected.
     const Rational correctedA4 = ParseRational("-5/81"), correctedA5 = ParseRational("-4/81");
@@ -994,11 +983,11 @@ TEST(Errata, Eq3_18_TernaryFreeParameters) {
     EXPECT_EQ(FreeParameter(3, 0, 2), correctedA5);
     for (int s = 1; s <= 2; ++s) {
         const Vec rule = ConstructedRule(3, 0, {correctedA4, correctedA5}, s);
-        EXPECT_TRUE(Reproduces(rule, -1, Frac(s, 3), 3));
+        EXPECT_TRUE(Reproduces(rule, -1, Q(s, 3), 3));
         EXPECT_EQ(rule, ReferenceRule(3, 0, s));
     }
     EXPECT_EQ(ConstructedRule(3, 0, {correctedA4, correctedA5}, 1),
-              (Vec{Frac(-5, 81), Frac(60, 81), Frac(30, 81), Frac(-4, 81)}));
+              (Vec{Q(-5, 81), Q(60, 81), Q(30, 81), Q(-4, 81)}));
     LagrangeMask lib(3, 4);
     EXPECT_EQ(lib.GetCoefficient(4), correctedA4);
     EXPECT_EQ(lib.GetCoefficient(5), correctedA5);
@@ -1009,10 +998,10 @@ TEST(Errata, Eq3_18_TernaryFreeParameters) {
 // term is 16 (a_0 = 1). Checks: a(1) = n = 2, a(-1) = 0, and the factor (1 + z)^4.
 TEST(Errata, Eq3_10_LaurentPolynomial) {
     const Rational z0 = 0;
-    const LaurentPolynomial printed(
-        -3, {Frac(-1, 16), z0, Frac(9, 16), Frac(1, 16), Frac(9, 16), z0, Frac(-1, 16)});
+    const LaurentPolynomial printed(-3,
+                                    {Q(-1, 16), z0, Q(9, 16), Q(1, 16), Q(9, 16), z0, Q(-1, 16)});
     const LaurentPolynomial corrected(
-        -3, {Frac(-1, 16), z0, Frac(9, 16), Rational(1), Frac(9, 16), z0, Frac(-1, 16)});
+        -3, {Q(-1, 16), z0, Q(9, 16), Rational(1), Q(9, 16), z0, Q(-1, 16)});
     Sparse ref = ReferenceMask(2, 0);
     Vec refCoefficients;
     for (int k = -3; k <= 3; ++k) {
@@ -1024,7 +1013,7 @@ TEST(Errata, Eq3_10_LaurentPolynomial) {
     LaurentPolynomial quotient;
     // Printed.
     EXPECT_NE(printed.Evaluate(1), 2);
-    EXPECT_EQ(printed.Evaluate(1), Frac(17, 16));
+    EXPECT_EQ(printed.Evaluate(1), Q(17, 16));
     EXPECT_NE(printed.Evaluate(-1), 0);
     EXPECT_FALSE(printed.DivideExactly(onePlusZ, quotient));
     EXPECT_TRUE(printed != reference);
@@ -1034,8 +1023,7 @@ TEST(Errata, Eq3_10_LaurentPolynomial) {
     EXPECT_TRUE(corrected.DivideExactly(fourth, quotient));
     EXPECT_TRUE(corrected == reference) << corrected.ToString() << " vs " << reference.ToString();
     EXPECT_TRUE(corrected == LagrangeMask(2, 4).GetSymbol());
-    EXPECT_EQ(ReferenceRule(2, 0, 1),
-              (Vec{Frac(-1, 16), Frac(9, 16), Frac(9, 16), Frac(-1, 16)})); // math.md 3
+    EXPECT_EQ(ReferenceRule(2, 0, 1), (Vec{Q(-1, 16), Q(9, 16), Q(9, 16), Q(-1, 16)})); // math.md 3
 }
 
 // (3.15): Kobbelt's face point is printed as f_{2i+1,2j} with 1/256 on the first term
@@ -1043,7 +1031,7 @@ TEST(Errata, Eq3_10_LaurentPolynomial) {
 // outer product of the 1-D tension rule (-w, 8+w, 8+w, -w)/16 with itself, the sum rule,
 // and bilinear reproduction (the point sits at (i+1/2, j+1/2)).
 TEST(Errata, Eq3_15_KobbeltFacePoint) {
-    for (const Rational& omega : {Rational(1), Frac(3, 2), Frac(1, 4)}) {
+    for (const Rational& omega : {Rational(1), Q(3, 2), Q(1, 4)}) {
         const Rational w2 = omega * omega;
         const Rational wx = omega * (8 + omega);
         const Rational x2 = (8 + omega) * (8 + omega);
@@ -1054,10 +1042,10 @@ TEST(Errata, Eq3_15_KobbeltFacePoint) {
                                            {w2, -1, 2},  {-wx, 0, 2},  {-wx, 1, 2},  {w2, 2, 2}};
         Mat printed = FromTerms(bracket, 1);
         printed[0][0] /= 256; // 1/256 on the first term only
-        const Mat corrected = FromTerms(bracket, Frac(1, 256));
+        const Mat corrected = FromTerms(bracket, Q(1, 256));
         // Reference 1-D rule from the tension w = omega/16 (docs/math.md section 3) ...
         const Vec u{-omega / 16, (8 + omega) / 16, (8 + omega) / 16, -omega / 16};
-        EXPECT_TRUE(Reproduces(u, -1, Frac(1, 2), 1));
+        EXPECT_TRUE(Reproduces(u, -1, Q(1, 2), 1));
         EXPECT_EQ(u, ConstructedRule(2, 0, {-omega / 16}, 1));
         EXPECT_EQ(u, LagrangeMask(2, 4, {-omega / 16}).GetRule(1));
         const Mat face = Outer(u, u);
@@ -1074,9 +1062,9 @@ TEST(Errata, Eq3_15_KobbeltFacePoint) {
         // Corrected.
         EXPECT_EQ(Sum(corrected), 1);
         EXPECT_EQ(corrected, face);
-        EXPECT_EQ(Apply(corrected, -1, -1, px), Frac(1, 2));
-        EXPECT_EQ(Apply(corrected, -1, -1, py), Frac(1, 2));
-        EXPECT_EQ(Apply(corrected, -1, -1, pxy), Frac(1, 4));
+        EXPECT_EQ(Apply(corrected, -1, -1, px), Q(1, 2));
+        EXPECT_EQ(Apply(corrected, -1, -1, py), Q(1, 2));
+        EXPECT_EQ(Apply(corrected, -1, -1, pxy), Q(1, 4));
         EXPECT_EQ(Apply(edge, -1, -1, py), 0);
     }
 }
@@ -1102,13 +1090,13 @@ TEST(Errata, Eq3_19_TernaryFacePoint) {
     // As printed for f_{3i+1,3j+1}: the first row's last two terms sit on row j.
     const std::vector<int> djPrinted = {-1, -1, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2};
     const std::vector<int> djRows = {-1, -1, -1, -1, 0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2};
-    const Rational scale = Frac(1, 6561);
+    const Rational scale = Q(1, 6561);
     const Mat printed11 = FromTerms(terms(coefficients, di, djPrinted), scale);
     const Mat printed11Rows = FromTerms(terms(coefficients, di, djRows), scale);
     const Mat printed12 = FromTerms(terms(coefficients12, di, djRows), scale);
 
-    const Vec u1 = LagrangeWeights(-1, 2, Frac(1, 3));
-    const Vec u2 = LagrangeWeights(-1, 2, Frac(2, 3));
+    const Vec u1 = LagrangeWeights(-1, 2, Q(1, 3));
+    const Vec u2 = LagrangeWeights(-1, 2, Q(2, 3));
     const Mat face11 = Outer(u1, u1);
     const Mat face12 = Outer(u1, u2);
     auto py = [](const Rational&, const Rational& y) { return y; };
@@ -1118,8 +1106,8 @@ TEST(Errata, Eq3_19_TernaryFacePoint) {
     EXPECT_EQ(coefficients, coefficients12);
     EXPECT_EQ(printed11Rows, face12);
     EXPECT_EQ(printed12, face12); // f_{3i+1,3j+2} itself is printed correctly
-    EXPECT_NE(Apply(printed11Rows, -1, -1, py), Frac(1, 3));
-    EXPECT_EQ(Apply(printed11Rows, -1, -1, py), Frac(2, 3));
+    EXPECT_NE(Apply(printed11Rows, -1, -1, py), Q(1, 3));
+    EXPECT_EQ(Apply(printed11Rows, -1, -1, py), Q(2, 3));
     // Corrected: the matrix of docs/math.md, rows j-1 .. j+2, columns i-1 .. i+2.
     const int corrected[4][4] = {{25, -300, -150, 20},
                                  {-300, 3600, 1800, -240},
@@ -1128,15 +1116,15 @@ TEST(Errata, Eq3_19_TernaryFacePoint) {
     Mat correctedMat(4, Vec(4));
     for (int row = 0; row < 4; ++row) {
         for (int col = 0; col < 4; ++col) {
-            correctedMat[col][row] = Frac(corrected[row][col], 6561); // [mu][nu]
+            correctedMat[col][row] = Q(corrected[row][col], 6561); // [mu][nu]
         }
     }
     EXPECT_EQ(correctedMat, face11);
     EXPECT_EQ(Sum(correctedMat), 1);
-    EXPECT_EQ(Apply(correctedMat, -1, -1, py), Frac(1, 3));
+    EXPECT_EQ(Apply(correctedMat, -1, -1, py), Q(1, 3));
     LagrangeMask lib(3, 4);
     EXPECT_EQ(correctedMat, Outer(lib.GetRule(1), lib.GetRule(1)));
-    EXPECT_EQ(u1, (Vec{Frac(-5, 81), Frac(60, 81), Frac(30, 81), Frac(-4, 81)}));
+    EXPECT_EQ(u1, (Vec{Q(-5, 81), Q(60, 81), Q(30, 81), Q(-4, 81)}));
 }
 
 // (2.12): the printed end rule uses f_{-(i+1)} and f_{i+1} (the digit 1 for the letter l)
@@ -1156,7 +1144,7 @@ TEST(Errata, Eq2_12_OpenPolygonRule) {
         auto linear = [](int k) { return Rational(k); };
         for (int i = 0; i <= N; ++i) {
             for (int alpha = 0; alpha < n; ++alpha) {
-                const Rational x = i + Frac(alpha, n);
+                const Rational x = i + Q(alpha, n);
                 // Printed (with b read as N): every point collapses onto f_{i+1}.
                 const Rational printed = PrintedEq2_12(a, n, N, N, i, alpha, linear);
                 EXPECT_NE(printed, x) << "n=" << n << " N=" << N << " i=" << i;
@@ -1192,7 +1180,7 @@ TEST(Errata, Eq2_12_TernaryExample) {
     EXPECT_NE(Apply(printedAux[1], 0, one), 1);
     const Sparse printedF1 = EndRule(a, n, N, 0, 1, printedAux, 0);
     EXPECT_NE(printedF1, f1);
-    EXPECT_EQ(Sum(printedF1), Frac(721, 729));
+    EXPECT_EQ(Sum(printedF1), Q(721, 729));
     // Printed lower limit l = 0: the rule of f_4 (i = 1) drops its l = -1 term.
     const Sparse printedF4 = EndRule(a, n, N, 1, 1, aux, 0);
     EXPECT_NE(printedF4, f4);

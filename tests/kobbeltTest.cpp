@@ -3,14 +3,17 @@
 // invariance, reproduction, the behaviour at creases, symmetry, and the spectrum.
 
 #include "isubd/stencils/kobbelt.h"
+#include "isubd/analysis/subdivisionMatrix.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
+#include "isubd/io/polygonMesh.h"
+#include "isubd/io/shapes.h"
 #include "isubd/mask/lagrangeMask.h"
-#include "isubd/mask/subdivisionMatrix.h"
 #include "isubd/osd/evaluator.h"
 #include "isubd/stencils/lagrangeSurface.h"
-#include "isubd/topology/polygonMesh.h"
+
+#include "testHelpers.h"
 
 #include <gtest/gtest.h>
 
@@ -20,52 +23,23 @@
 #include <map>
 #include <stdexcept>
 
-using isubd::far::Point3d;
 using isubd::far::Refiner;
 using isubd::far::StencilTableFactory;
+using isubd::io::PolygonMesh;
 using isubd::stencils::Kobbelt;
-using isubd::topology::PolygonMesh;
+using isubd::stencils::Point3d;
+using isubd::test::Apply;
+using isubd::test::Asset;
+using isubd::test::BuildTables;
+using isubd::test::Flatten;
+using isubd::test::LastLevel;
+using isubd::test::RefineDirect;
+using isubd::test::Row;
 
 namespace {
 
-std::string Asset(const std::string& name) {
-    return std::string(ISUBD_ASSETS) + "/" + name;
-}
-
 StencilTableFactory::Result Tables(Refiner& refiner, int levels) {
-    StencilTableFactory::Options o;
-    o.maxLevel = levels;
-    o.generateIntermediateLevels = false;
-    o.generateDoubleTable = true;
-    return StencilTableFactory::Create(refiner, o);
-}
-
-std::vector<Point3d> RefineDirect(const Refiner& refiner, const std::vector<Point3d>& control,
-                                  int levels) {
-    std::vector<Point3d> points(refiner.GetLevel(0).GetNumVertices());
-    refiner.InterpolateControl(control.data(), points.data());
-    for (int level = 1; level <= levels; ++level) {
-        std::vector<Point3d> next(refiner.GetLevel(level).GetNumVertices());
-        refiner.Interpolate(level, points.data(), next.data());
-        points.swap(next);
-    }
-    return points;
-}
-
-std::vector<Point3d> Apply(const isubd::far::StencilTableDouble& t,
-                           const std::vector<Point3d>& control) {
-    std::vector<Point3d> out(t.GetNumStencils());
-    t.UpdateValues(control.data(), out.data());
-    return out;
-}
-
-// Stencil s as a map control index -> weight.
-std::map<int, double> Row(const isubd::far::StencilTableDouble& t, int s) {
-    std::map<int, double> row;
-    for (int k = 0; k < t.GetSizes()[s]; ++k) {
-        row[t.GetControlIndices()[t.GetOffsets()[s] + k]] += t.GetWeights()[t.GetOffsets()[s] + k];
-    }
-    return row;
+    return BuildTables(refiner, LastLevel(levels));
 }
 
 void ExpectSameRows(const isubd::far::StencilTableDouble& a,
@@ -94,7 +68,7 @@ TEST(Kobbelt, TablesMatchDirectRefinementInterpolateAndSumToOne) {
     const Kobbelt scheme(1.0);
     for (const char* name : kMeshes) {
         PolygonMesh mesh = isubd::io::ReadMesh(Asset(name));
-        std::unique_ptr<Refiner> refiner = Refiner::Create(scheme, mesh);
+        std::unique_ptr<Refiner> refiner = Refiner::Create(scheme, mesh.topology);
         const int levels = 3;
         auto tables = Tables(*refiner, levels);
         const std::vector<Point3d> direct = RefineDirect(*refiner, mesh.points, levels);
@@ -122,10 +96,7 @@ TEST(Kobbelt, TablesMatchDirectRefinementInterpolateAndSumToOne) {
             EXPECT_NEAR(row.begin()->second, 1.0, 1e-15);
         }
         // Osd's evaluators agree with Far's UpdateValues (float).
-        std::vector<float> control;
-        for (const Point3d& p : mesh.points) {
-            control.insert(control.end(), {float(p[0]), float(p[1]), float(p[2])});
-        }
+        const std::vector<float> control = Flatten(mesh.points);
         auto cpu =
             isubd::osd::EvaluateStencils(*tables.table, isubd::osd::EvaluatorKind::OsdCpu, control);
         auto omp =
@@ -147,9 +118,9 @@ TEST(Kobbelt, EqualsTheTensorProductFourPointSchemeOnRegularGrids) {
         const isubd::stencils::LagrangeSurface lagrange(mask, mask,
                                                         isubd::stencils::EndMode::Paper);
         for (const PolygonMesh& mesh :
-             {isubd::topology::CreateTorus(7, 5), isubd::topology::CreateGrid(5, 4)}) {
-            auto k = Refiner::Create(kobbelt, mesh);
-            auto l = Refiner::Create(lagrange, mesh);
+             {isubd::io::CreateTorus(7, 5), isubd::io::CreateGrid(5, 4)}) {
+            auto k = Refiner::Create(kobbelt, mesh.topology);
+            auto l = Refiner::Create(lagrange, mesh.topology);
             auto kt = Tables(*k, 3), lt = Tables(*l, 3);
             ExpectSameRows(*kt.tableDouble, *lt.tableDouble, 1e-13);
         }
@@ -157,14 +128,14 @@ TEST(Kobbelt, EqualsTheTensorProductFourPointSchemeOnRegularGrids) {
 }
 
 TEST(Kobbelt, ReproducesBicubicsInRegularRegions) {
-    PolygonMesh mesh = isubd::topology::CreateGrid(10, 10);
+    PolygonMesh mesh = isubd::io::CreateGrid(10, 10);
     auto f = [](double x, double y) {
         return 0.3 * x * x * x - x * x * y + 0.2 * y * y * y * x - 0.7 * x * y + y - 2;
     };
     for (Point3d& p : mesh.points) {
         p[2] = f(p[0], p[1]);
     }
-    auto refiner = Refiner::Create(Kobbelt(1.0), mesh);
+    auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology);
     auto out = Apply(*Tables(*refiner, 2).tableDouble, mesh.points);
     int checked = 0;
     for (const Point3d& p : out) {
@@ -178,21 +149,23 @@ TEST(Kobbelt, ReproducesBicubicsInRegularRegions) {
 
 TEST(Kobbelt, CreaseAcrossAGridEqualsTheTwoHalves) {
     // A 6 x 4 grid creased along x = 3 refines as the two 3 x 4 halves do separately.
-    PolygonMesh mesh = isubd::topology::CreateGrid(6, 4);
+    PolygonMesh mesh = isubd::io::CreateGrid(6, 4);
     for (int j = 0; j < 4; ++j) {
-        mesh.tags.creases.push_back({j * 7 + 3, (j + 1) * 7 + 3, 5.0, 0});
+        mesh.topology.tags.creases.push_back({j * 7 + 3, (j + 1) * 7 + 3, 5.0, 0});
     }
     const Kobbelt scheme(1.0);
-    auto whole = Apply(*Tables(*Refiner::Create(scheme, mesh), 2).tableDouble, mesh.points);
+    auto whole =
+        Apply(*Tables(*Refiner::Create(scheme, mesh.topology), 2).tableDouble, mesh.points);
     // The left and right halves as grids of their own, with the same positions.
     for (int half = 0; half < 2; ++half) {
-        PolygonMesh part = isubd::topology::CreateGrid(3, 4);
+        PolygonMesh part = isubd::io::CreateGrid(3, 4);
         for (int j = 0; j <= 4; ++j) {
             for (int i = 0; i <= 3; ++i) {
                 part.points[j * 4 + i] = mesh.points[j * 7 + i + 3 * half];
             }
         }
-        auto refined = Apply(*Tables(*Refiner::Create(scheme, part), 2).tableDouble, part.points);
+        auto refined =
+            Apply(*Tables(*Refiner::Create(scheme, part.topology), 2).tableDouble, part.points);
         // Match by the (x, y) of the refined points, which the scheme reproduces exactly.
         for (const Point3d& p : refined) {
             auto it = std::find_if(whole.begin(), whole.end(), [&](const Point3d& q) {
@@ -207,9 +180,9 @@ TEST(Kobbelt, CreaseAcrossAGridEqualsTheTwoHalves) {
 TEST(Kobbelt, CreaseLoopAroundATorusEqualsTheCutTorus) {
     // A torus creased along the ring j = 0 refines as the open cylinder cut there does.
     const int nu = 8, nv = 6;
-    PolygonMesh torus = isubd::topology::CreateTorus(nu, nv);
+    PolygonMesh torus = isubd::io::CreateTorus(nu, nv);
     for (int i = 0; i < nu; ++i) {
-        torus.tags.creases.push_back({i, (i + 1) % nu, 1.0, 0});
+        torus.topology.tags.creases.push_back({i, (i + 1) % nu, 1.0, 0});
     }
     PolygonMesh cylinder; // rows j = 0 .. nv, row nv a copy of row 0
     for (int j = 0; j <= nv; ++j) {
@@ -217,18 +190,20 @@ TEST(Kobbelt, CreaseLoopAroundATorusEqualsTheCutTorus) {
             cylinder.points.push_back(torus.points[(j % nv) * nu + i]);
         }
     }
+    cylinder.topology.numVertices = static_cast<int>(cylinder.points.size());
     for (int j = 0; j < nv; ++j) {
         for (int i = 0; i < nu; ++i) {
             const int i1 = (i + 1) % nu;
-            cylinder.faceSizes.push_back(4);
-            cylinder.faceVertices.insert(
-                cylinder.faceVertices.end(),
+            cylinder.topology.faceSizes.push_back(4);
+            cylinder.topology.faceVertices.insert(
+                cylinder.topology.faceVertices.end(),
                 {j * nu + i, j * nu + i1, (j + 1) * nu + i1, (j + 1) * nu + i});
         }
     }
     const Kobbelt scheme(1.0);
-    auto a = Apply(*Tables(*Refiner::Create(scheme, torus), 2).tableDouble, torus.points);
-    auto b = Apply(*Tables(*Refiner::Create(scheme, cylinder), 2).tableDouble, cylinder.points);
+    auto a = Apply(*Tables(*Refiner::Create(scheme, torus.topology), 2).tableDouble, torus.points);
+    auto b =
+        Apply(*Tables(*Refiner::Create(scheme, cylinder.topology), 2).tableDouble, cylinder.points);
     auto near = [](const Point3d& p, const Point3d& q) {
         return std::abs(p[0] - q[0]) + std::abs(p[1] - q[1]) + std::abs(p[2] - q[2]) < 1e-12;
     };
@@ -245,7 +220,7 @@ TEST(Kobbelt, CreaseLoopAroundATorusEqualsTheCutTorus) {
 
 TEST(Kobbelt, PointsOnACreaseDependOnlyOnTheCrease) {
     PolygonMesh mesh = isubd::io::ReadMesh(Asset("creased-grid.obj"));
-    auto refiner = Refiner::Create(Kobbelt(1.0), mesh);
+    auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology);
     auto tables = Tables(*refiner, 3);
     const auto& t = *tables.tableDouble;
     auto out = Apply(t, mesh.points);
@@ -275,27 +250,28 @@ TEST(Kobbelt, IndependentOfFaceVertexOrderAndMirror) {
             return p;
         };
         const Kobbelt scheme(1.0);
-        auto reference =
-            sorted(Apply(*Tables(*Refiner::Create(scheme, mesh), 2).tableDouble, mesh.points));
+        auto reference = sorted(
+            Apply(*Tables(*Refiner::Create(scheme, mesh.topology), 2).tableDouble, mesh.points));
         // Rotate every face's vertex list by its index.
         PolygonMesh rotated = mesh;
         for (int f = 0; f < mesh.GetNumFaces(); ++f) {
-            std::rotate(rotated.faceVertices.begin() + 4 * f,
-                        rotated.faceVertices.begin() + 4 * f + f % 4,
-                        rotated.faceVertices.begin() + 4 * f + 4);
+            std::rotate(rotated.topology.faceVertices.begin() + 4 * f,
+                        rotated.topology.faceVertices.begin() + 4 * f + f % 4,
+                        rotated.topology.faceVertices.begin() + 4 * f + 4);
         }
-        auto r = sorted(
-            Apply(*Tables(*Refiner::Create(scheme, rotated), 2).tableDouble, rotated.points));
+        auto r = sorted(Apply(*Tables(*Refiner::Create(scheme, rotated.topology), 2).tableDouble,
+                              rotated.points));
         // Mirror x and reverse the faces.
         PolygonMesh mirrored = mesh;
         for (Point3d& p : mirrored.points) {
             p[0] = -p[0];
         }
         for (int f = 0; f < mesh.GetNumFaces(); ++f) {
-            std::reverse(mirrored.faceVertices.begin() + 4 * f,
-                         mirrored.faceVertices.begin() + 4 * f + 4);
+            std::reverse(mirrored.topology.faceVertices.begin() + 4 * f,
+                         mirrored.topology.faceVertices.begin() + 4 * f + 4);
         }
-        auto m = Apply(*Tables(*Refiner::Create(scheme, mirrored), 2).tableDouble, mirrored.points);
+        auto m = Apply(*Tables(*Refiner::Create(scheme, mirrored.topology), 2).tableDouble,
+                       mirrored.points);
         for (Point3d& p : m) {
             p[0] = -p[0];
         }
@@ -320,7 +296,7 @@ TEST(Kobbelt, FirstRingFacePointsAgreeInBothDirections) {
     for (Point3d& p : mesh.points) {
         p[2] += 0.3 * std::sin(3 * p[0]) * std::cos(2 * p[1]); // generic data
     }
-    auto refiner = Refiner::Create(Kobbelt(omega), mesh);
+    auto refiner = Refiner::Create(Kobbelt(omega), mesh.topology);
     refiner->RefineUniform(1);
     const auto& t = refiner->GetLevel(0);
     auto level1 = RefineDirect(*refiner, mesh.points, 1);
@@ -361,7 +337,7 @@ TEST(Kobbelt, FirstRingFacePointsAgreeInBothDirections) {
 
 TEST(Kobbelt, NonQuadInputIsSplitOnceAndStillInterpolated) {
     PolygonMesh mesh = isubd::io::ReadMesh(Asset("prism-mixed.obj"));
-    auto refiner = Refiner::Create(Kobbelt(1.0), mesh);
+    auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology);
     EXPECT_EQ(refiner->GetNumControlVertices(), 20);
     EXPECT_EQ(refiner->GetLevel(0).GetNumFaces(), 66); // the split is not a level
     auto tables = Tables(*refiner, 2);
@@ -378,10 +354,7 @@ TEST(Kobbelt, NonQuadInputIsSplitOnceAndStillInterpolated) {
     o.factorizeIntermediateLevels = false;
     auto cascade = StencilTableFactory::Create(*refiner, o);
     EXPECT_EQ(cascade.table->GetLayout().firstLevel, 0);
-    std::vector<float> control;
-    for (const Point3d& p : mesh.points) {
-        control.insert(control.end(), {float(p[0]), float(p[1]), float(p[2])});
-    }
+    const std::vector<float> control = Flatten(mesh.points);
     auto levels =
         isubd::osd::EvaluateStencils(*cascade.table, isubd::osd::EvaluatorKind::OsdCpu, control);
     const std::size_t last = levels.size() / 3 - out.size();
@@ -394,29 +367,37 @@ TEST(Kobbelt, NonQuadInputIsSplitOnceAndStillInterpolated) {
 
 TEST(Kobbelt, TagsAndTheirErrors) {
     const Kobbelt scheme(1.0);
-    PolygonMesh grid = isubd::topology::CreateGrid(3, 3);
-    grid.tags.creases.push_back({0, 5, 1.0, 7}); // 0 and 5 share no edge
+    PolygonMesh grid = isubd::io::CreateGrid(3, 3);
+    grid.topology.tags.creases.push_back({0, 5, 1.0, 7}); // 0 and 5 share no edge
     try {
-        Refiner::Create(scheme, grid);
+        Refiner::Create(scheme, grid.topology);
         ADD_FAILURE() << "accepted a crease that is not an edge";
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("line 7: t crease names 0 and 5"), std::string::npos)
             << e.what();
     }
+    // The same tag with no line (as from a Far::TopologyDescriptor): no line is named.
+    grid.topology.tags.creases[0].line = 0;
+    try {
+        Refiner::Create(scheme, grid.topology);
+        ADD_FAILURE() << "accepted a crease that is not an edge";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()), "crease names 0 and 5, which share no edge");
+    }
     // A corner on an interior vertex with no sharp edge: a warning, no effect.
-    grid.tags = {};
-    grid.tags.corners.push_back({5, 1.0, 3});
+    grid.topology.tags = {};
+    grid.topology.tags.corners.push_back({5, 1.0, 3});
     std::vector<std::string> warnings;
-    Refiner::Create(scheme, grid, &warnings);
+    Refiner::Create(scheme, grid.topology, &warnings);
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_NE(warnings[0].find("has no effect"), std::string::npos);
     // Omega outside the proven range, and above 1.66 with a valence-3 vertex.
     warnings.clear();
-    Refiner::Create(Kobbelt(2.0), isubd::io::ReadMesh(Asset("cube.obj")), &warnings);
+    Refiner::Create(Kobbelt(2.0), isubd::io::ReadMesh(Asset("cube.obj")).topology, &warnings);
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_NE(warnings[0].find("valence 3"), std::string::npos) << warnings[0];
     warnings.clear();
-    Refiner::Create(Kobbelt(3.0), isubd::topology::CreateGrid(2, 2), &warnings);
+    Refiner::Create(Kobbelt(3.0), isubd::io::CreateGrid(2, 2).topology, &warnings);
     ASSERT_EQ(warnings.size(), 1u);
     EXPECT_NE(warnings[0].find("outside (0, 2(sqrt5 - 1))"), std::string::npos);
 }
@@ -426,7 +407,7 @@ TEST(KobbeltSpectrum, SubdominantEigenvaluesAtValences3To12) {
     std::printf("| valence | lambda_1 = lambda_2 | abs(lambda_3) | C^1 condition |\n");
     std::printf("|---|---|---|---|\n");
     for (int n = 3; n <= 12; ++n) {
-        auto spectrum = isubd::mask::ComputeLocalSpectrum(Kobbelt(1.0), n);
+        auto spectrum = isubd::analysis::ComputeLocalSpectrum(Kobbelt(1.0), n);
         std::string why;
         const bool ok = spectrum.SatisfiesC1Condition(&why);
         const double lambda1 = spectrum.eigenvalues[1].real();
@@ -439,6 +420,6 @@ TEST(KobbeltSpectrum, SubdominantEigenvaluesAtValences3To12) {
         }
     }
     // docs/kobbelt.md: at valence 3 the condition fails for omega > 1.665.
-    EXPECT_FALSE(isubd::mask::ComputeLocalSpectrum(Kobbelt(1.8), 3).SatisfiesC1Condition());
-    EXPECT_TRUE(isubd::mask::ComputeLocalSpectrum(Kobbelt(1.6), 3).SatisfiesC1Condition());
+    EXPECT_FALSE(isubd::analysis::ComputeLocalSpectrum(Kobbelt(1.8), 3).SatisfiesC1Condition());
+    EXPECT_TRUE(isubd::analysis::ComputeLocalSpectrum(Kobbelt(1.6), 3).SatisfiesC1Condition());
 }

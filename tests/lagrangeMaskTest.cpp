@@ -4,6 +4,8 @@
 
 #include "isubd/mask/lagrangeMask.h"
 
+#include "testHelpers.h"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
@@ -11,14 +13,9 @@
 using isubd::mask::ClosedFormCoefficient;
 using isubd::mask::LagrangeMask;
 using isubd::mask::Rational;
+using isubd::test::Q;
 
 namespace {
-
-Rational Q(long num, long den = 1) {
-    Rational r(num, den);
-    r.canonicalize();
-    return r;
-}
 
 // Integer numerators over a common denominator, as the paper prints rules.
 std::vector<Rational> Over(const std::vector<long>& numerators, long den) {

@@ -5,9 +5,12 @@
 #include "isubd/stencils/lagrangeSurface.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
+#include "isubd/io/polygonMesh.h"
+#include "isubd/io/shapes.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/osd/evaluator.h"
-#include "isubd/topology/polygonMesh.h"
+
+#include "testHelpers.h"
 
 #include <gtest/gtest.h>
 
@@ -15,34 +18,21 @@
 #include <stdexcept>
 #include <tuple>
 
-using isubd::far::Point3d;
 using isubd::far::Refiner;
 using isubd::far::StencilTableFactory;
+using isubd::io::PolygonMesh;
 using isubd::mask::LagrangeMask;
 using isubd::osd::EvaluatorKind;
 using isubd::stencils::EndMode;
 using isubd::stencils::LagrangeSurface;
-using isubd::topology::PolygonMesh;
+using isubd::stencils::Point3d;
+using isubd::test::Apply;
+using isubd::test::BuildTables;
+using isubd::test::Flatten;
+using isubd::test::LastLevel;
+using isubd::test::RefineDirect;
 
 namespace {
-
-// Refines points level by level through the rules directly (no tables).
-std::vector<Point3d> RefineDirect(const Refiner& refiner, std::vector<Point3d> points, int levels) {
-    for (int level = 1; level <= levels; ++level) {
-        std::vector<Point3d> next(refiner.GetLevel(level).GetNumVertices());
-        refiner.Interpolate(level, points.data(), next.data());
-        points.swap(next);
-    }
-    return points;
-}
-
-std::vector<float> Flatten(const std::vector<Point3d>& p) {
-    std::vector<float> out;
-    for (const Point3d& q : p) {
-        out.insert(out.end(), {float(q[0]), float(q[1]), float(q[2])});
-    }
-    return out;
-}
 
 double Extent(const std::vector<Point3d>& p) {
     double e = 0;
@@ -52,14 +42,6 @@ double Extent(const std::vector<Point3d>& p) {
         }
     }
     return e;
-}
-
-StencilTableFactory::Options LastLevel(int levels) {
-    StencilTableFactory::Options o;
-    o.maxLevel = levels;
-    o.generateIntermediateLevels = false;
-    o.generateDoubleTable = true;
-    return o;
 }
 
 // n, m, 2N+4, 2M+4.
@@ -75,11 +57,11 @@ TEST_P(LagrangeSurfaceAllSchemes, TablesMatchDirectRefinementOnEveryEvaluator) {
         LagrangeSurface scheme(LagrangeMask(n, p), LagrangeMask(m, q), ends);
         // Open 4 x 3 grid (enough points for every end mode here) and a closed 5 x 4 torus.
         for (const PolygonMesh& mesh :
-             {isubd::topology::CreateGrid(4, 3), isubd::topology::CreateTorus(5, 4)}) {
+             {isubd::io::CreateGrid(4, 3), isubd::io::CreateTorus(5, 4)}) {
             const int maxLevels = (n * m >= 12) ? 2 : 3; // keep the largest cases small
             for (int levels = 1; levels <= maxLevels; ++levels) {
-                Refiner refiner(scheme, isubd::topology::ToQuadTopology(mesh, "test"));
-                auto tables = StencilTableFactory::Create(refiner, LastLevel(levels));
+                Refiner refiner(scheme, isubd::topology::ToQuadTopology(mesh.topology, "test"));
+                auto tables = BuildTables(refiner, LastLevel(levels));
                 const auto& table = *tables.table;
                 const std::vector<Point3d> direct = RefineDirect(refiner, mesh.points, levels);
                 ASSERT_EQ(table.GetNumStencils(), static_cast<int>(direct.size()));
@@ -147,16 +129,15 @@ void ExpectReproduction(int n, int points, int degree) {
     LagrangeSurface scheme(LagrangeMask(n, points), LagrangeMask(n, points), EndMode::Paper);
     // Wide enough that a band of points lies farther from the boundary than the support.
     const int size = 2 * static_cast<int>(std::ceil(scheme.GetFactorizedReach(0) / 2)) + 6;
-    PolygonMesh mesh = isubd::topology::CreateGrid(size, size);
+    PolygonMesh mesh = isubd::io::CreateGrid(size, size);
     for (Point3d& p : mesh.points) {
         p[2] = Polynomial(p[0], p[1], degree);
     }
-    Refiner refiner(scheme, isubd::topology::ToQuadTopology(mesh, "test"));
+    Refiner refiner(scheme, isubd::topology::ToQuadTopology(mesh.topology, "test"));
     const int levels = 2;
-    auto tables = StencilTableFactory::Create(refiner, LastLevel(levels));
+    auto tables = BuildTables(refiner, LastLevel(levels));
     // Evaluate in double through Far's UpdateValues on the double table.
-    std::vector<Point3d> out(tables.tableDouble->GetNumStencils());
-    tables.tableDouble->UpdateValues(mesh.points.data(), out.data());
+    const std::vector<Point3d> out = Apply(*tables.tableDouble, mesh.points);
     const double reach = scheme.GetFactorizedReach(0) / 2; // support radius, coarse units
     int checked = 0;
     for (const Point3d& p : out) {
@@ -222,8 +203,8 @@ TEST(LagrangeSurface, BinaryFourPointOnATorusIsThePapers3_10) {
     const int nu = 6, nv = 5;
     LagrangeSurface scheme(LagrangeMask(2, 4), LagrangeMask(2, 4), EndMode::Paper);
     Refiner refiner(scheme,
-                    isubd::topology::ToQuadTopology(isubd::topology::CreateTorus(nu, nv), "t"));
-    auto tables = StencilTableFactory::Create(refiner, LastLevel(1));
+                    isubd::topology::ToQuadTopology(isubd::io::CreateTorus(nu, nv).topology, "t"));
+    auto tables = BuildTables(refiner, LastLevel(1));
     const std::vector<double> u = {-1 / 16.0, 9 / 16.0, 9 / 16.0, -1 / 16.0};
     const int numV = nu * nv;
     for (int f : {0, 7, 29}) {
@@ -237,8 +218,8 @@ TEST(LagrangeSurface, TernaryFourPointOnATorusIsTheCorrected3_19) {
     const int nu = 5, nv = 6;
     LagrangeSurface scheme(LagrangeMask(3, 4), LagrangeMask(3, 4), EndMode::Paper);
     Refiner refiner(scheme,
-                    isubd::topology::ToQuadTopology(isubd::topology::CreateTorus(nu, nv), "t"));
-    auto tables = StencilTableFactory::Create(refiner, LastLevel(1));
+                    isubd::topology::ToQuadTopology(isubd::io::CreateTorus(nu, nv).topology, "t"));
+    auto tables = BuildTables(refiner, LastLevel(1));
     // (3.19) as corrected in math.md: f_{3i+1,3j+1}, rows j-1..j+2, columns i-1..i+2.
     const double f11[4][4] = {{25, -300, -150, 20},
                               {-300, 3600, 1800, -240},
@@ -271,8 +252,8 @@ TEST(LagrangeSurface, TernaryFourPointOnATorusIsTheCorrected3_19) {
 
 TEST(LagrangeSurface, PerLevelTablesAndIntermediateLevelsAgree) {
     LagrangeSurface scheme(LagrangeMask(3, 4), LagrangeMask(2, 6), EndMode::Polynomial);
-    const PolygonMesh mesh = isubd::topology::CreateGrid(5, 4);
-    Refiner refiner(scheme, isubd::topology::ToQuadTopology(mesh, "test"));
+    const PolygonMesh mesh = isubd::io::CreateGrid(5, 4);
+    Refiner refiner(scheme, isubd::topology::ToQuadTopology(mesh.topology, "test"));
     const int levels = 3;
     const std::vector<float> control = Flatten(mesh.points);
     for (bool controlVerts : {false, true}) {
@@ -283,8 +264,8 @@ TEST(LagrangeSurface, PerLevelTablesAndIntermediateLevelsAgree) {
         cascade.generateControlVerts = controlVerts;
         StencilTableFactory::Options factorized = cascade;
         factorized.factorizeIntermediateLevels = true;
-        auto a = StencilTableFactory::Create(refiner, cascade);
-        auto b = StencilTableFactory::Create(refiner, factorized);
+        auto a = BuildTables(refiner, cascade);
+        auto b = BuildTables(refiner, factorized);
         ASSERT_EQ(a.table->GetNumStencils(), b.table->GetNumStencils());
         EXPECT_LT(a.table->GetNumWeights(), b.table->GetNumWeights());
         // Every level against the direct refinement.
@@ -317,11 +298,11 @@ TEST(LagrangeSurface, PerLevelTablesAndIntermediateLevelsAgree) {
 TEST(LagrangeSurface, DroppedWeightsKeepRowsSummingToOne) {
     LagrangeSurface scheme(LagrangeMask(2, 6), LagrangeMask(2, 6), EndMode::Paper);
     Refiner refiner(scheme,
-                    isubd::topology::ToQuadTopology(isubd::topology::CreateGrid(6, 6), "t"));
+                    isubd::topology::ToQuadTopology(isubd::io::CreateGrid(6, 6).topology, "t"));
     StencilTableFactory::Options o = LastLevel(3);
-    auto all = StencilTableFactory::Create(refiner, o);
+    auto all = BuildTables(refiner, o);
     o.weightTolerance = 1e-4;
-    auto dropped = StencilTableFactory::Create(refiner, o);
+    auto dropped = BuildTables(refiner, o);
     EXPECT_LT(dropped.tableDouble->GetNumWeights(), all.tableDouble->GetNumWeights() * 0.9);
     const auto& t = *dropped.tableDouble;
     for (int s = 0; s < t.GetNumStencils(); ++s) {
@@ -337,35 +318,43 @@ TEST(LagrangeSurface, DroppedWeightsKeepRowsSummingToOne) {
 TEST(LagrangeSurface, RefusesIrregularMeshesAndTooShortAxes) {
     LagrangeSurface scheme(LagrangeMask(2, 4), LagrangeMask(2, 4), EndMode::Paper);
     // A cube: vertex 0 has valence 3 inside.
-    PolygonMesh cube;
-    for (int i = 0; i < 8; ++i) {
-        cube.points.push_back({{double(i & 1), double((i >> 1) & 1), double((i >> 2) & 1)}});
-    }
-    cube.faceVertices = {0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 2, 6, 7, 3, 0, 4, 6, 2, 1, 3, 7, 5};
-    cube.faceSizes.assign(6, 4);
     try {
-        Refiner refiner(scheme, isubd::topology::ToQuadTopology(cube, "t"));
+        Refiner refiner(scheme, isubd::topology::ToQuadTopology(isubd::test::Cube().topology, "t"));
         ADD_FAILURE() << "cube accepted";
     } catch (const std::invalid_argument& e) {
         const std::string what = e.what();
-        EXPECT_NE(what.find("vertex 0 is irregular (interior, valence 3)"), std::string::npos)
+        EXPECT_NE(what.find("vertex 0 is irregular (interior, valence 3): " + scheme.GetName() +
+                            " needs a regular grid"),
+                  std::string::npos)
             << what;
-        EXPECT_NE(what.find("--scheme kobbelt"), std::string::npos) << what;
+        EXPECT_NE(what.find("the kobbelt scheme takes meshes of any topology"), std::string::npos)
+            << what;
     }
     // The 8-point scheme's polynomial ends need 6 points along an open axis; 4 are given.
     LagrangeSurface wide(LagrangeMask(2, 8), LagrangeMask(2, 8), EndMode::Polynomial);
-    Refiner refiner(wide, isubd::topology::ToQuadTopology(isubd::topology::CreateGrid(3, 8), "t"));
-    EXPECT_THROW(StencilTableFactory::Create(refiner, LastLevel(1)), std::invalid_argument);
+    Refiner refiner(wide,
+                    isubd::topology::ToQuadTopology(isubd::io::CreateGrid(3, 8).topology, "t"));
+    try {
+        BuildTables(refiner, LastLevel(1));
+        ADD_FAILURE() << "a 4-point open axis accepted";
+    } catch (const std::invalid_argument& e) {
+        // From the rules at level 1, not from an unrefined refiner.
+        EXPECT_EQ(refiner.GetMaxLevel(), 1);
+        EXPECT_NE(std::string(e.what()).find("an open direction has only 4 points, but the "
+                                             "scheme needs at least 6"),
+                  std::string::npos)
+            << e.what();
+    }
 }
 
 TEST(LagrangeSurface, MemoryLimitRefusesUpFrontWithTheEstimate) {
     LagrangeSurface scheme(LagrangeMask(2, 4), LagrangeMask(2, 4), EndMode::Paper);
     Refiner refiner(scheme,
-                    isubd::topology::ToQuadTopology(isubd::topology::CreateGrid(64, 64), "t"));
+                    isubd::topology::ToQuadTopology(isubd::io::CreateGrid(64, 64).topology, "t"));
     StencilTableFactory::Options o = LastLevel(9);
     o.memoryLimit = std::uint64_t(4) << 30;
     try {
-        StencilTableFactory::Create(refiner, o);
+        BuildTables(refiner, o);
         ADD_FAILURE() << "not refused";
     } catch (const std::length_error& e) {
         const std::string what = e.what();
@@ -373,9 +362,11 @@ TEST(LagrangeSurface, MemoryLimitRefusesUpFrontWithTheEstimate) {
         EXPECT_NE(what.find("4.0 GiB"), std::string::npos) << what;
     }
     EXPECT_EQ(refiner.GetMaxLevel(), 0); // refused before refining anything
+    // As Far's factory, Create builds the levels the refiner holds: none here.
+    EXPECT_THROW(StencilTableFactory::Create(refiner, LastLevel(3)), std::invalid_argument);
     // The estimate bounds what a real build holds: at level 3 the table is well inside it.
     o = LastLevel(3);
-    auto tables = StencilTableFactory::Create(refiner, o);
+    auto tables = BuildTables(refiner, o);
     const std::uint64_t estimate =
         StencilTableFactory::EstimateMemory(scheme, refiner.GetLevel(0), o);
     EXPECT_GT(estimate, tables.table->GetNumBytes() + tables.tableDouble->GetNumBytes());

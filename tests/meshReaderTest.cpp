@@ -18,7 +18,7 @@
 
 namespace {
 
-isubd::topology::PolygonMesh Read(const std::string& bytes, const std::string& format) {
+isubd::io::PolygonMesh Read(const std::string& bytes, const std::string& format) {
     std::istringstream in(bytes);
     return isubd::io::ReadMesh(in, format, "mem");
 }
@@ -83,14 +83,17 @@ std::string AsciiDoubleColourPly() {
 TEST(MeshReader, ReadsEachFormatFromMemory) {
     const auto obj = Read("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nt crease 2/1/0 0 1 2.5\n", "obj");
     EXPECT_EQ(obj.points.size(), 3u);
-    ASSERT_EQ(obj.tags.creases.size(), 1u);
-    EXPECT_EQ(obj.tags.creases[0].sharpness, 2.5);
+    EXPECT_EQ(obj.topology.numVertices, 3);
+    ASSERT_EQ(obj.topology.tags.creases.size(), 1u);
+    EXPECT_EQ(obj.topology.tags.creases[0].sharpness, 2.5);
     const auto ply = Read(kTrianglePly, "ply");
     EXPECT_EQ(ply.points.size(), 3u);
-    EXPECT_EQ(ply.faceVertices, (std::vector<int>{0, 1, 2}));
+    EXPECT_EQ(ply.topology.numVertices, 3);
+    EXPECT_EQ(ply.topology.faceVertices, (std::vector<int>{0, 1, 2}));
     const auto off = Read("OFF\n\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "off");
     EXPECT_EQ(off.points[1][0], 1.0);
-    EXPECT_EQ(off.faceSizes, (std::vector<int>{3}));
+    EXPECT_EQ(off.topology.numVertices, 3);
+    EXPECT_EQ(off.topology.faceSizes, (std::vector<int>{3}));
     // OpenMesh reads the counts from the line after "OFF": the second line's are checked.
     EXPECT_EQ(ReadError("OFF 3 1 0\n3000000000 1 0\n0 0 0\n", "off"),
               "mem:2: the OFF header announces 3000000000 vertices and 1 faces, but only 6 bytes "
@@ -141,7 +144,7 @@ TEST(MeshReader, RefusesMalformedOffBodyNamingTheLine) {
     const auto off = Read("COFF\n3 1 0\n\n0 0 0 1 1 1 1\n1 0 0 1 1 1 1\n0 1 0 1 1 1 1\n"
                           "3 0 1 2 255 0 0\n",
                           "off");
-    EXPECT_EQ(off.faceVertices, (std::vector<int>{0, 1, 2}));
+    EXPECT_EQ(off.topology.faceVertices, (std::vector<int>{0, 1, 2}));
 }
 
 TEST(MeshReader, RefusesMalformedPlyBodyNamingTheLine) {
@@ -183,7 +186,7 @@ TEST(MeshReader, ReadsBinaryPlyAndRefusesHugeListCounts) {
     const auto mesh = Read(header + body + le32(3) + le32(0) + le32(1) + le32(2), "ply");
     EXPECT_EQ(mesh.points[1][0], 1.0);
     EXPECT_EQ(mesh.points[2][1], 1.0);
-    EXPECT_EQ(mesh.faceVertices, (std::vector<int>{0, 1, 2}));
+    EXPECT_EQ(mesh.topology.faceVertices, (std::vector<int>{0, 1, 2}));
     // A list count of 2^31 - 1 four-byte indices cannot fit in what follows, nor a negative one.
     EXPECT_EQ(ReadError(header + body + le32(0x7fffffff) + le32(0), "ply"),
               "mem:9: binary PLY element 'face' runs past the end of the file");
@@ -262,18 +265,18 @@ TEST(MeshReader, ReadsColoursAndLaterElementsButNotShiftedBinaryBodies) {
     coloured += "2 0.5 x\n";
     const auto mesh = Read(coloured, "ply");
     EXPECT_EQ(mesh.points[1][0], 1.0);
-    EXPECT_EQ(mesh.faceVertices, (std::vector<int>{0, 1, 2}));
+    EXPECT_EQ(mesh.topology.faceVertices, (std::vector<int>{0, 1, 2}));
 
     EXPECT_EQ(Read(BinaryTrianglePly("", "\n"), "ply").points[1][0], 1.0);
     EXPECT_EQ(ReadError(BinaryTrianglePly("comment last\n", "\n"), "ply"),
               "mem:10: blanks or a comment before end_header: OpenMesh would read the binary "
               "body from another byte");
-    EXPECT_EQ(Read(BinaryTrianglePly("comment last\r\n", "\r\n"), "ply").faceVertices,
+    EXPECT_EQ(Read(BinaryTrianglePly("comment last\r\n", "\r\n"), "ply").topology.faceVertices,
               (std::vector<int>{0, 1, 2}));
     // Double coordinates and 16-bit list counts are read (OpenMesh 9 converts them).
     const auto fromDoubles = Read(BinaryDoublePly(), "ply");
     EXPECT_EQ(fromDoubles.points[1][0], 0.25);
-    EXPECT_EQ(fromDoubles.faceVertices, (std::vector<int>{0, 1, 2}));
+    EXPECT_EQ(fromDoubles.topology.faceVertices, (std::vector<int>{0, 1, 2}));
     // Integer coordinates are not: OpenMesh would consume nothing for them.
     std::string integers = BinaryTrianglePly("", "\n");
     integers.replace(integers.find("float x"), 7, "int x");
@@ -284,13 +287,14 @@ TEST(MeshReader, ReadsColoursAndLaterElementsButNotShiftedBinaryBodies) {
 // PLY and OFF are written by OpenMesh 9 as floats: every bit of the float must survive (it
 // wrote 6 digits before), and a face its halfedge mesh cannot hold is an error, not dropped.
 TEST(MeshReader, WritesPlyAndOffFloatsExactlyAndRefusesWhatOpenMeshDrops) {
-    isubd::topology::PolygonMesh mesh;
+    isubd::io::PolygonMesh mesh;
     mesh.points = {{{1.0 / 3, 2.0 / 7, 0.1}},
                    {{1e-7 / 3, 12345.678901, -5.0 / 9}},
                    {{1, 1, 1.0 / 11}},
                    {{0, 1, 3.14159265358979}}};
-    mesh.faceSizes = {4};
-    mesh.faceVertices = {0, 1, 2, 3};
+    mesh.topology.numVertices = static_cast<int>(mesh.points.size());
+    mesh.topology.faceSizes = {4};
+    mesh.topology.faceVertices = {0, 1, 2, 3};
     for (const char* ext : {"ply", "off"}) {
         const std::string path = ::testing::TempDir() + "isubd-exact." + ext;
         isubd::io::WriteMesh(path, mesh);
@@ -301,14 +305,15 @@ TEST(MeshReader, WritesPlyAndOffFloatsExactlyAndRefusesWhatOpenMeshDrops) {
                 EXPECT_EQ(back.points[v][c], double(float(mesh.points[v][c]))) << ext << " " << v;
             }
         }
-        EXPECT_EQ(back.faceVertices, mesh.faceVertices);
+        EXPECT_EQ(back.topology.faceVertices, mesh.topology.faceVertices);
         std::remove(path.c_str());
     }
     // The edge 0 -> 1 in two faces of the same orientation: not a manifold OpenMesh can hold.
     mesh.points.push_back({{2, 0, 0}});
     mesh.points.push_back({{2, 1, 0}});
-    mesh.faceSizes = {4, 4};
-    mesh.faceVertices = {0, 1, 2, 3, 0, 1, 4, 5};
+    mesh.topology.numVertices = static_cast<int>(mesh.points.size());
+    mesh.topology.faceSizes = {4, 4};
+    mesh.topology.faceVertices = {0, 1, 2, 3, 0, 1, 4, 5};
     const std::string path = ::testing::TempDir() + "isubd-nonmanifold.off";
     try {
         isubd::io::WriteMesh(path, mesh);

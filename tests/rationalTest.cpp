@@ -1,6 +1,8 @@
 #include "isubd/mask/rational.h"
 #include "isubd/mask/laurentPolynomial.h"
 
+#include "testHelpers.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,16 +12,7 @@ using isubd::mask::LaurentPolynomial;
 using isubd::mask::ParseRational;
 using isubd::mask::Rational;
 using isubd::mask::RoundTo;
-
-namespace {
-
-Rational Q(long num, long den) {
-    Rational r(num, den);
-    r.canonicalize();
-    return r;
-}
-
-} // namespace
+using isubd::test::Q;
 
 TEST(Rational, ParsesFractionsIntegersAndDecimalsExactly) {
     EXPECT_EQ(ParseRational("-5/81"), Q(-5, 81));

@@ -5,8 +5,11 @@
 #include "isubd/far/farTopology.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
+#include "isubd/io/polygonMesh.h"
+#include "isubd/io/shapes.h"
 #include "isubd/stencils/scheme.h"
-#include "isubd/topology/polygonMesh.h"
+
+#include "testHelpers.h"
 
 #include <opensubdiv/far/stencilTableFactory.h>
 #include <opensubdiv/far/topologyDescriptor.h>
@@ -29,20 +32,18 @@ namespace {
 using Table = Far::StencilTableReal<float>;
 
 std::shared_ptr<const Table> IsubdTable(const std::string& scheme, int levels) {
-    isubd::stencils::SchemeOptions o;
-    o.name = scheme;
-    auto s = isubd::stencils::CreateScheme(o);
-    auto refiner = isubd::far::Refiner::Create(*s, isubd::topology::CreateGrid(12, 10));
+    auto s = isubd::test::CreateScheme(scheme);
+    auto refiner = isubd::far::Refiner::Create(*s, isubd::io::CreateGrid(12, 10).topology);
     isubd::far::StencilTableFactory::Options options;
     options.maxLevel = levels;
     options.generateIntermediateLevels = false;
     return std::shared_ptr<const Table>(
-        isubd::far::StencilTableFactory::Create(*refiner, options).table.release());
+        isubd::test::BuildTables(*refiner, options).table.release());
 }
 
 std::shared_ptr<const Table> CatmarkTable(int levels) {
     std::unique_ptr<Far::TopologyRefiner> refiner = isubd::far::CreateFarTopologyRefiner(
-        isubd::topology::CreateGrid(12, 10), OpenSubdiv::Sdc::SCHEME_CATMARK);
+        isubd::io::CreateGrid(12, 10).topology, OpenSubdiv::Sdc::SCHEME_CATMARK);
     refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(levels));
     Far::StencilTableFactoryReal<float>::Options options;
     options.generateIntermediateLevels = false;

@@ -4,10 +4,13 @@
 #include "isubd/io/stencilFile.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
+#include "isubd/io/polygonMesh.h"
+#include "isubd/io/shapes.h"
 #include "isubd/osd/evaluator.h"
 #include "isubd/stencils/kobbelt.h"
 #include "isubd/stencils/scheme.h"
-#include "isubd/topology/polygonMesh.h"
+
+#include "testHelpers.h"
 
 #include <gtest/gtest.h>
 
@@ -38,13 +41,10 @@ struct Written {
 };
 
 Written Write(bool perLevel, bool controlVerts, bool isDouble, const std::string& scheme) {
-    isubd::stencils::SchemeOptions so;
-    so.name = scheme;
-    so.arity[0] = so.arity[1] = scheme == "lagrange" ? 3 : 2;
-    auto s = isubd::stencils::CreateScheme(so);
-    auto refiner =
-        isubd::far::Refiner::Create(*s, scheme == "lagrange" ? isubd::topology::CreateGrid(3, 2)
-                                                             : isubd::topology::CreateTorus(4, 3));
+    auto s = isubd::test::CreateScheme(scheme, scheme == "lagrange" ? 3 : 2);
+    auto refiner = isubd::far::Refiner::Create(
+        *s, (scheme == "lagrange" ? isubd::io::CreateGrid(3, 2) : isubd::io::CreateTorus(4, 3))
+                .topology);
     StencilTableFactory::Options o;
     o.maxLevel = 2;
     o.generateIntermediateLevels = perLevel;
@@ -52,7 +52,7 @@ Written Write(bool perLevel, bool controlVerts, bool isDouble, const std::string
     o.generateControlVerts = controlVerts;
     o.generateDoubleTable = true;
     Written w{
-        StencilTableFactory::Create(*refiner, o), refiner->GetLevel(2).GetFaceVertexIndices(), {}};
+        isubd::test::BuildTables(*refiner, o), refiner->GetLevel(2).GetFaceVertexIndices(), {}};
     isubd::io::StencilFileContents contents;
     contents.metadataJson = "{\"scheme\": \"" + s->GetName() + "\"}";
     contents.lastLevelFaces = &w.faces;

@@ -7,9 +7,12 @@
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
+#include "isubd/io/polygonMesh.h"
+#include "isubd/io/shapes.h"
 #include "isubd/osd/stencilEvaluator.h"
 #include "isubd/stencils/scheme.h"
-#include "isubd/topology/polygonMesh.h"
+
+#include "testHelpers.h"
 
 #include <opensubdiv/osd/cpuEvaluator.h>
 
@@ -27,6 +30,9 @@
 #include <unistd.h>
 
 using isubd::far::StencilTable;
+using isubd::test::Asset;
+using isubd::test::BuildTables;
+using isubd::test::CreateScheme;
 using OpenSubdiv::Osd::BufferDescriptor;
 
 namespace {
@@ -43,10 +49,6 @@ constexpr bool kUnderTsan = false;
 constexpr bool kUnderTsan = false;
 #endif
 
-std::string Asset(const std::string& name) {
-    return std::string(ISUBD_ASSETS) + "/" + name;
-}
-
 // One job: a mesh (file or generator spec), a scheme and a number of levels.
 struct Job {
     std::string input;
@@ -57,16 +59,13 @@ struct Job {
 
 // Reads, validates, refines and builds: the whole path a tool takes.
 std::unique_ptr<StencilTable> Build(const Job& job) {
-    isubd::stencils::SchemeOptions o;
-    o.name = job.scheme;
-    o.arity[0] = o.arity[1] = job.arity;
-    std::unique_ptr<isubd::stencils::Scheme> scheme = isubd::stencils::CreateScheme(o);
+    std::unique_ptr<isubd::stencils::Scheme> scheme = CreateScheme(job.scheme, job.arity);
     std::unique_ptr<isubd::far::Refiner> refiner =
-        isubd::far::Refiner::Create(*scheme, isubd::io::ReadMesh(job.input));
+        isubd::far::Refiner::Create(*scheme, isubd::io::ReadMesh(job.input).topology);
     isubd::far::StencilTableFactory::Options options;
     options.maxLevel = job.levels;
     options.generateIntermediateLevels = false;
-    return std::move(isubd::far::StencilTableFactory::Create(*refiner, options).table);
+    return std::move(BuildTables(*refiner, options).table);
 }
 
 template <class T>
@@ -117,8 +116,8 @@ protected:
     void SetUp() override {
         _dir = ::testing::TempDir() + "isubd-threads-" + std::to_string(getpid());
         std::filesystem::create_directories(_dir);
-        isubd::io::WriteMesh(_dir + "/torus.ply", isubd::topology::CreateTorus(8, 6));
-        isubd::io::WriteMesh(_dir + "/grid.off", isubd::topology::CreateGrid(9, 7));
+        isubd::io::WriteMesh(_dir + "/torus.ply", isubd::io::CreateTorus(8, 6));
+        isubd::io::WriteMesh(_dir + "/grid.off", isubd::io::CreateGrid(9, 7));
     }
     void TearDown() override { std::filesystem::remove_all(_dir); }
     std::string _dir;

@@ -2,9 +2,12 @@
 // OpenSubdiv's own Far::TopologyRefiner (Bilinear, uniform).
 
 #include "isubd/far/farTopology.h"
-#include "isubd/topology/polygonMesh.h"
+#include "isubd/io/polygonMesh.h"
+#include "isubd/io/shapes.h"
 #include "isubd/topology/quadRefinement.h"
 #include "isubd/topology/quadTopology.h"
+
+#include "testHelpers.h"
 
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
@@ -16,9 +19,10 @@
 #include <set>
 #include <stdexcept>
 
-using isubd::topology::CreateGrid;
-using isubd::topology::CreateTorus;
-using isubd::topology::PolygonMesh;
+using isubd::io::CreateGrid;
+using isubd::io::CreateTorus;
+using isubd::io::PolygonMesh;
+using isubd::test::Cube;
 using isubd::topology::QuadRefinement;
 using isubd::topology::QuadTopology;
 namespace Far = OpenSubdiv::Far;
@@ -27,25 +31,14 @@ namespace Sdc = OpenSubdiv::Sdc;
 namespace {
 
 QuadTopology Topology(const PolygonMesh& m) {
-    QuadTopology t = QuadTopology::Create(static_cast<int>(m.points.size()), m.faceVertices);
+    QuadTopology t = QuadTopology::Create(m.topology.numVertices, m.topology.faceVertices);
     t.AssignDirections();
     return t;
 }
 
-// A cube: every vertex has valence 3.
-PolygonMesh Cube() {
-    PolygonMesh m;
-    for (int i = 0; i < 8; ++i) {
-        m.points.push_back({{double(i & 1), double((i >> 1) & 1), double((i >> 2) & 1)}});
-    }
-    m.faceVertices = {0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 2, 6, 7, 3, 0, 4, 6, 2, 1, 3, 7, 5};
-    m.faceSizes.assign(6, 4);
-    return m;
-}
-
 std::unique_ptr<Far::TopologyRefiner> FarBilinear(const PolygonMesh& m, int levels) {
     std::unique_ptr<Far::TopologyRefiner> refiner =
-        isubd::far::CreateFarTopologyRefiner(m, Sdc::SCHEME_BILINEAR);
+        isubd::far::CreateFarTopologyRefiner(m.topology, Sdc::SCHEME_BILINEAR);
     Far::TopologyRefiner::UniformOptions options(levels);
     options.fullTopologyInLastLevel = true;
     refiner->RefineUniform(options);

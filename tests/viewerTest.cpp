@@ -8,6 +8,8 @@
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/mask/rational.h"
 
+#include "testHelpers.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,18 +18,15 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
 using namespace isubd;
+using test::Asset;
+using test::CountLines;
 namespace fs = std::filesystem;
-
-std::string Asset(const std::string& name) {
-    return std::string(ISUBD_ASSETS) + "/" + name;
-}
 
 // A scratch directory removed when the test ends.
 struct ScratchDir {
@@ -157,7 +156,7 @@ TEST(ViewerTension, ScalesTheDefaultTensionsExactly) {
     // Binary 4-point: the default outer weight is A_1 = L_{-1}(1/2) = -1/16 (math.md §3).
     ASSERT_EQ(mask::LagrangeMask::GetDefaultTensions(2, 0),
               std::vector<mask::Rational>{mask::Rational(-1, 16)});
-    const cli::SchemeCliOptions scaled = viewer::GetScaledSchemeOptions(s);
+    const tools::SchemeCliOptions scaled = viewer::GetScaledSchemeOptions(s);
     ASSERT_EQ(scaled.tensions.size(), 1u);
     EXPECT_EQ(mask::ParseRational(scaled.tensions[0]), mask::Rational(-3, 40));
     EXPECT_EQ(mask::ParseRational(scaled.tensionsV[0]), mask::Rational(-3, 40));
@@ -249,15 +248,8 @@ ViewerRun RunViewer(const ScratchDir& dir, const std::string& environment,
     const std::string command = "cd '" + std::string(ISUBD_SOURCE_DIR) + "' && env -u DISPLAY " +
                                 environment + " '" + ISUBD_VIEWER + "' " + args + " 2>'" + err +
                                 "' >/dev/null";
-    const int status = std::system(command.c_str());
-    std::ifstream in(err);
-    std::stringstream text;
-    text << in.rdbuf();
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : 128, text.str()};
-}
-
-int CountLines(const std::string& s) {
-    return int(std::count(s.begin(), s.end(), '\n'));
+    const int code = test::ExitCode(std::system(command.c_str()));
+    return {code, test::Slurp(err)};
 }
 
 } // namespace

@@ -28,7 +28,7 @@ target_link_libraries(isubd_glad PUBLIC ${CMAKE_DL_LIBS})
 # What needs no OpenGL: images, camera, the refined model. Also used by the image tests.
 add_library(isubd_viewer_core STATIC image.cpp camera.cpp viewerModel.cpp)
 target_include_directories(isubd_viewer_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(isubd_viewer_core PUBLIC isubd isubd_cli_options PNG::PNG
+target_link_libraries(isubd_viewer_core PUBLIC isubd isubd_tools PNG::PNG
                                                Eigen3::Eigen)
 isubd_set_warnings(isubd_viewer_core)
 

@@ -2,9 +2,9 @@
 // through OSMesa (--offscreen). Every failure is one line on stderr and a non-zero exit.
 
 #include "camera.h"
+#include "isubd/tools/schemeOptions.h"
 #include "offscreen.h"
 #include "renderer.h"
-#include "schemeOptions.h"
 #include "viewerModel.h"
 #include "window.h"
 
@@ -32,7 +32,7 @@ struct ViewerCliOptions {
 void ParseSize(const std::string& text, int& width, int& height) {
     int size[2] = {0, 0};
     if (text.find('x') != std::string::npos) {
-        cli::ParsePair("--size", text, size);
+        tools::ParsePair("--size", text, size);
     }
     if (size[0] < 16 || size[0] > 8192 || size[1] < 16 || size[1] > 8192) {
         throw std::invalid_argument("--size '" + text + "': expected WxH, each 16..8192");
@@ -104,8 +104,12 @@ int Run(ViewerCliOptions& o) {
 }
 
 int RunViewer(int argc, char** argv) {
-    CLI::App app{"isubd-viewer: a mesh refined by an isubd scheme (lagrange, kobbelt), in a "
-                 "window or headless (--offscreen, OSMesa, no display needed)"};
+    std::string names;
+    for (const std::string& name : stencils::GetSchemeNames()) {
+        names += (names.empty() ? "" : ", ") + name;
+    }
+    CLI::App app{"isubd-viewer: a mesh refined by an isubd scheme (" + names +
+                 "), in a window or headless (--offscreen, OSMesa, no display needed)"};
     ViewerCliOptions o;
     o.settings.job.levels = 3;
     o.settings.job.scheme.scheme = "kobbelt"; // the viewer shows any mesh by default
@@ -147,5 +151,5 @@ int RunViewer(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-    return isubd::cli::RunMain("isubd-viewer", RunViewer, argc, argv);
+    return isubd::tools::RunMain("isubd-viewer", RunViewer, argc, argv);
 }

@@ -19,7 +19,7 @@ namespace {
 std::vector<std::string> ScaleTensions(int arity, int points, const std::vector<std::string>& given,
                                        const mask::Rational& scale) {
     // The mask validates the rule and resolves the default tensions, as the schemes do.
-    const mask::LagrangeMask mask(arity, points, mask::ParseTensions(arity, given));
+    const mask::LagrangeMask mask(arity, points, tools::ParseTensions("--tension", arity, given));
     const std::vector<mask::Rational>& tensions = mask.GetTensions();
     std::vector<std::string> out;
     out.reserve(tensions.size());
@@ -103,12 +103,12 @@ std::vector<unsigned> FanTriangulate(const std::vector<int>& faceSizes,
 
 } // namespace
 
-cli::SchemeCliOptions GetScaledSchemeOptions(const ViewerSettings& settings) {
+tools::SchemeCliOptions GetScaledSchemeOptions(const ViewerSettings& settings) {
     if (settings.tensionPercent < 1 || settings.tensionPercent > 1000) {
         throw std::invalid_argument("tension scale " + std::to_string(settings.tensionPercent) +
                                     "% out of range (1..1000)");
     }
-    cli::SchemeCliOptions o = settings.job.scheme;
+    tools::SchemeCliOptions o = settings.job.scheme;
     if (settings.tensionPercent == 100) {
         return o;
     }
@@ -128,7 +128,7 @@ cli::SchemeCliOptions GetScaledSchemeOptions(const ViewerSettings& settings) {
 }
 
 std::string DescribeScheme(const ViewerSettings& settings) {
-    const cli::SchemeCliOptions& s = settings.job.scheme;
+    const tools::SchemeCliOptions& s = settings.job.scheme;
     char scale[32];
     std::snprintf(scale, sizeof scale, "tension x%.2f", settings.tensionPercent / 100.0);
     if (s.scheme == "kobbelt") {
@@ -140,32 +140,32 @@ std::string DescribeScheme(const ViewerSettings& settings) {
 void ViewerModel::Build(const ViewerSettings& settings) {
     ViewerModel next;
     next._level = settings.job.levels;
-    topology::PolygonMesh control;
-    cli::TableJobOptions job = settings.job;
+    io::PolygonMesh control;
+    tools::TableJobOptions job = settings.job;
     job.scheme = GetScaledSchemeOptions(settings);
     if (next._level == 0) {
-        stencils::CreateScheme(job.scheme.Get()); // refuse bad options at level 0 too
+        job.scheme.CreateScheme(); // refuse bad options at level 0 too
         control = io::ReadMesh(job.input, nullptr);
-        next._faceSizes = control.faceSizes;
-        next._faceVertices = control.faceVertices;
+        next._faceSizes = control.topology.faceSizes;
+        next._faceVertices = control.topology.faceVertices;
     } else {
-        cli::TableJob prepared = cli::PrepareTableJob(job, "viewer");
-        far::StencilTableFactory::Result tables =
-            far::StencilTableFactory::Create(*prepared.refiner, prepared.options);
+        tools::TableJob prepared = tools::PrepareTableJob(job, "viewer");
+        far::StencilTableFactory::Result tables = tools::BuildTable(prepared);
         next._table = std::move(tables.table);
         next._evaluation = std::make_unique<osd::StencilTableEvaluation>(*next._table);
         const topology::QuadTopology& last = prepared.refiner->GetLevel(next._level);
-        next._faceVertices = last.GetFaceVertexIndices();
-        next._faceSizes.assign(std::size_t(last.GetNumFaces()), 4);
+        next._faceVertices = last.GetEmittedFaceVertices();
+        next._faceSizes.assign(next._faceVertices.size() / 4, 4);
         control = std::move(prepared.mesh);
     }
     next._numFaces = int(next._faceSizes.size());
-    for (const far::Point3d& p : control.points) {
+    for (const stencils::Point3d& p : control.points) {
         next._rest.insert(next._rest.end(), {float(p[0]), float(p[1]), float(p[2])});
     }
     next._control = next._rest;
-    AccumulateNormals(next._rest, control.faceSizes, control.faceVertices, next._restNormals);
-    next._cageEdges = FindUniqueEdges(control.faceSizes, control.faceVertices);
+    const topology::MeshTopology& cage = control.topology;
+    AccumulateNormals(next._rest, cage.faceSizes, cage.faceVertices, next._restNormals);
+    next._cageEdges = FindUniqueEdges(cage.faceSizes, cage.faceVertices);
     next._triangles = FanTriangulate(next._faceSizes, next._faceVertices);
     next._edges = FindUniqueEdges(next._faceSizes, next._faceVertices);
     *this = std::move(next);

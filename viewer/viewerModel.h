@@ -1,7 +1,7 @@
 #ifndef ISUBD_VIEWER_VIEWER_MODEL_H
 #define ISUBD_VIEWER_VIEWER_MODEL_H
 
-#include "schemeOptions.h"
+#include "isubd/tools/schemeOptions.h"
 
 #include "isubd/far/stencilTable.h"
 #include "isubd/osd/evaluator.h"
@@ -17,15 +17,15 @@ namespace viewer {
 
 /// What the viewer shows: a mesh file, a scheme with a tension scale, and a level.
 struct ViewerSettings {
-    cli::TableJobOptions job; ///< job.levels is the level shown; 0 shows the control mesh
-    int tensionPercent = 100; ///< scales the scheme's tensions (lagrange A_s, kobbelt omega)
+    tools::TableJobOptions job; ///< job.levels is the level shown; 0 shows the control mesh
+    int tensionPercent = 100;   ///< scales the scheme's tensions (lagrange A_s, kobbelt omega)
     osd::EvaluatorKind evaluator = osd::EvaluatorKind::Isubd;
 };
 
 /// The scheme options with the tension scale applied: lagrange tensions (default or given)
 /// and kobbelt's omega are multiplied by tensionPercent / 100, exactly. Throws
 /// std::invalid_argument for bad options.
-cli::SchemeCliOptions GetScaledSchemeOptions(const ViewerSettings& settings);
+tools::SchemeCliOptions GetScaledSchemeOptions(const ViewerSettings& settings);
 
 /// One line describing the scheme, e.g. "lagrange 2x2-ary 4x4-point, tension x1.00".
 std::string DescribeScheme(const ViewerSettings& settings);

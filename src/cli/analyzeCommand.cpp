@@ -3,8 +3,8 @@
 
 #include "commands.h"
 
-#include "isubd/mask/analysis.h"
-#include "isubd/mask/subdivisionMatrix.h"
+#include "isubd/analysis/analysis.h"
+#include "isubd/analysis/subdivisionMatrix.h"
 
 #include <nlohmann/json.hpp>
 
@@ -60,12 +60,12 @@ std::string Join(const std::vector<mask::Rational>& values) {
     return out;
 }
 
-mask::AnalysisOptions Limits(const AnalyzeCommandOptions& o) {
+analysis::AnalysisOptions Limits(const AnalyzeCommandOptions& o) {
     if (o.maxSteps < 1 || o.maxSteps > 64) {
         throw std::invalid_argument("--max-steps " + std::to_string(o.maxSteps) +
                                     " (need 1 <= L <= 64)");
     }
-    mask::AnalysisOptions limits;
+    analysis::AnalysisOptions limits;
     limits.maxSteps = o.maxSteps;
     return limits;
 }
@@ -73,19 +73,22 @@ mask::AnalysisOptions Limits(const AnalyzeCommandOptions& o) {
 // The curve scheme of one direction of the (validated) scheme options.
 mask::LagrangeMask CurveMask(const stencils::SchemeOptions& s, int direction,
                              const std::string& vertexParameter) {
-    MaskOptions m;
-    m.arity = s.arity[direction];
-    m.points = s.points[direction];
     // As the lagrange scheme does: the second direction takes the first one's tensions
     // when it has the same rule shape and none of its own.
     const bool sameShape = s.arity[0] == s.arity[1] && s.points[0] == s.points[1];
-    m.tensions = direction == 1 && s.tensions[1].empty() && sameShape ? s.tensions[0]
-                                                                      : s.tensions[direction];
-    m.vertexParameter = vertexParameter;
-    return m.CreateMask();
+    const std::vector<mask::Rational>& tensions =
+        direction == 1 && s.tensions[1].empty() && sameShape ? s.tensions[0]
+                                                             : s.tensions[direction];
+    mask::Rational v;
+    try {
+        v = mask::ParseRational(vertexParameter);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--vertex-parameter: ") + e.what());
+    }
+    return mask::LagrangeMask(s.arity[direction], s.points[direction], tensions, v);
 }
 
-Json CurveJson(const mask::LagrangeMask& m, const mask::CurveAnalysis& a) {
+Json CurveJson(const mask::LagrangeMask& m, const analysis::CurveAnalysis& a) {
     Json j;
     j["arity"] = a.arity;
     j["points"] = a.points;
@@ -125,7 +128,7 @@ Json CurveJson(const mask::LagrangeMask& m, const mask::CurveAnalysis& a) {
     return j;
 }
 
-void PrintCurveText(const mask::LagrangeMask& m, const mask::CurveAnalysis& a) {
+void PrintCurveText(const mask::LagrangeMask& m, const analysis::CurveAnalysis& a) {
     const int n = a.arity, K = a.factorization.sumRules;
     std::cout << m.GetName() << ": n = " << n << ", 2N+4 = " << a.points
               << ", tensions A_s = " << Join(a.tensions)
@@ -136,7 +139,7 @@ void PrintCurveText(const mask::LagrangeMask& m, const mask::CurveAnalysis& a) {
     std::cout << "mask support: [" << a.support.first << ", " << a.support.second << "]\n";
     std::cout << "symbol: a(z) = " << a.symbol.ToString() << "\n";
     std::cout << "factorised: a(z) = " << n << " (sigma(z)/" << n << ")^" << K
-              << " c(z), sigma(z) = " << mask::GetSigma(n).ToString()
+              << " c(z), sigma(z) = " << analysis::GetSigma(n).ToString()
               << ",\n            c(z) = " << a.factorization.remainder.ToString() << "\n";
     if (a.continuity.order < 0) {
         std::cout << "continuity (Dyn, exact): not even C^0 proved for L <= the limit\n";
@@ -175,7 +178,7 @@ void PrintCurveText(const mask::LagrangeMask& m, const mask::CurveAnalysis& a) {
 
 int RunCurve(const AnalyzeCommandOptions& o, const stencils::SchemeOptions& s) {
     const mask::LagrangeMask m = CurveMask(s, 0, o.vertexParameter);
-    const mask::CurveAnalysis a = mask::AnalyzeCurveScheme(m, Limits(o));
+    const analysis::CurveAnalysis a = analysis::AnalyzeCurveScheme(m, Limits(o));
     if (o.format == "json") {
         std::cout << CurveJson(m, a).dump(2) << "\n";
     } else {
@@ -187,13 +190,13 @@ int RunCurve(const AnalyzeCommandOptions& o, const stencils::SchemeOptions& s) {
 // Lemma 3.2 of the paper: the tensor product is as smooth as the rougher of its two curve
 // schemes.
 int RunTensorProduct(const AnalyzeCommandOptions& o, const stencils::SchemeOptions& s) {
-    const mask::AnalysisOptions limits = Limits(o);
+    const analysis::AnalysisOptions limits = Limits(o);
     Json directions = Json::array();
     int order = -1;
     std::vector<int> orders;
     for (int d = 0; d < 2; ++d) {
         const mask::LagrangeMask m = CurveMask(s, d, o.vertexParameter);
-        const mask::CurveAnalysis a = mask::AnalyzeCurveScheme(m, limits);
+        const analysis::CurveAnalysis a = analysis::AnalyzeCurveScheme(m, limits);
         orders.push_back(a.continuity.order);
         directions.push_back(CurveJson(m, a));
         if (o.format == "text") {
@@ -219,18 +222,18 @@ int RunTensorProduct(const AnalyzeCommandOptions& o, const stencils::SchemeOptio
     return 0;
 }
 
-int RunKobbelt(const AnalyzeCommandOptions& o, const stencils::SchemeOptions& s) {
-    const std::unique_ptr<stencils::Scheme> scheme = stencils::CreateScheme(s);
+int RunKobbelt(const AnalyzeCommandOptions& o) {
+    const std::unique_ptr<stencils::Scheme> scheme = o.scheme.CreateScheme();
     Json valences = Json::array();
     if (o.format == "text") {
-        std::cout << "kobbelt, omega = " << s.omega
+        std::cout << "kobbelt, omega = " << o.scheme.omega
                   << ": local subdivision matrix around an interior vertex (4 rings), "
                      "eigenvalues in floating point\n";
         std::cout << "valence  lambda_1=lambda_2  |lambda_3|  C^1 condition (Reif, necessary)\n";
     }
     bool all = true;
     for (int valence = 3; valence <= 12; ++valence) {
-        const mask::LocalSpectrum spectrum = mask::ComputeLocalSpectrum(*scheme, valence);
+        const analysis::LocalSpectrum spectrum = analysis::ComputeLocalSpectrum(*scheme, valence);
         std::string why;
         const bool ok = spectrum.SatisfiesC1Condition(&why);
         all = all && ok;
@@ -256,7 +259,7 @@ int RunKobbelt(const AnalyzeCommandOptions& o, const stencils::SchemeOptions& s)
     if (o.format == "json") {
         Json j;
         j["scheme"] = "kobbelt";
-        j["omega"] = s.omega;
+        j["omega"] = o.scheme.omega;
         j["c1_condition_all"] = all;
         j["valences"] = valences;
         j["floating_point"] = {"eigenvalues"};
@@ -268,7 +271,7 @@ int RunKobbelt(const AnalyzeCommandOptions& o, const stencils::SchemeOptions& s)
     return 0;
 }
 
-Json IntervalJson(const mask::TensionInterval& i) {
+Json IntervalJson(const analysis::TensionInterval& i) {
     Json j;
     j["found"] = i.found;
     if (i.found) {
@@ -282,7 +285,7 @@ Json IntervalJson(const mask::TensionInterval& i) {
     return j;
 }
 
-std::string IntervalText(const mask::TensionInterval& i) {
+std::string IntervalText(const analysis::TensionInterval& i) {
     if (!i.found) {
         return "none found";
     }
@@ -303,10 +306,11 @@ int RunScan(const AnalyzeCommandOptions& o, const stencils::SchemeOptions& s) {
     if (o.order < 0 || o.order > 4) {
         throw std::invalid_argument("--order " + std::to_string(o.order) + " (need 0..4)");
     }
-    mask::ScanOptions options;
+    analysis::ScanOptions options;
     options.analysis.maxSteps = std::min(o.maxSteps, options.analysis.maxSteps);
-    const mask::TensionScan scan = mask::ScanTension(s.arity[0], s.points[0], o.order, options);
-    const std::string p = mask::GetFamilyParameterName(scan.arity);
+    const analysis::TensionScan scan =
+        analysis::ScanTension(s.arity[0], s.points[0], o.order, options);
+    const std::string p = analysis::GetFamilyParameterName(scan.arity);
     const std::string family = scan.arity == 2 ? "binary 4-point, A_1 = -w"
                                                : "ternary 4-point, A_1 = -1/18 - mu/6, "
                                                  "A_2 = -1/18 + mu/6";
@@ -359,7 +363,7 @@ Command AddAnalyzeCommand(CLI::App& app) {
                 const stencils::SchemeOptions s = options->scheme.Get();
                 const AnalyzeCommandOptions& o = *options;
                 if (s.name == "kobbelt") {
-                    return RunKobbelt(o, s);
+                    return RunKobbelt(o);
                 }
                 if (o.scanTension) {
                     return RunScan(o, s);

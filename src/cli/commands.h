@@ -1,9 +1,8 @@
 #ifndef ISUBD_CLI_COMMANDS_H
 #define ISUBD_CLI_COMMANDS_H
 
-#include "schemeOptions.h"
-
 #include "isubd/mask/lagrangeMask.h"
+#include "isubd/tools/schemeOptions.h"
 
 #include <CLI/CLI.hpp>
 
@@ -13,6 +12,10 @@
 
 namespace isubd {
 namespace cli {
+
+using tools::SchemeCliOptions;
+using tools::TableJob;
+using tools::TableJobOptions;
 
 /// The options every Lagrange-mask command shares: --arity, --points, --tension,
 /// --vertex-parameter.

@@ -2,9 +2,9 @@
 
 #include "commands.h"
 
-#include "isubd/far/point.h"
 #include "isubd/io/polylineObj.h"
 #include "isubd/stencils/lagrangeCurve.h"
+#include "isubd/stencils/point.h"
 
 #include <iostream>
 #include <memory>
@@ -27,7 +27,7 @@ constexpr double kMaxOutputPoints = 5.0e7;
 
 int RunCurve(const CurveCommandOptions& o) {
     mask::LagrangeMask m = o.mask.CreateMask();
-    stencils::LagrangeCurve<double> curve(m, stencils::ParseEndMode(o.ends));
+    stencils::LagrangeCurve<double> curve(m, tools::ParseEndMode(o.ends));
     if (o.levels < 0) {
         throw std::invalid_argument("--levels " + std::to_string(o.levels) + " is negative");
     }
@@ -45,7 +45,7 @@ int RunCurve(const CurveCommandOptions& o) {
     }
     for (int level = 0; level < o.levels; ++level) {
         int count = static_cast<int>(polyline.points.size());
-        std::vector<far::Point3d> refined(curve.GetNumRefinedPoints(count, polyline.closed));
+        std::vector<stencils::Point3d> refined(curve.GetNumRefinedPoints(count, polyline.closed));
         curve.Refine(polyline.points.data(), count, polyline.closed, refined.data());
         polyline.points.swap(refined);
     }

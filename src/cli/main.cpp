@@ -56,5 +56,5 @@ int Run(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
-    return isubd::cli::RunMain("isubd", Run, argc, argv);
+    return isubd::tools::RunMain("isubd", Run, argc, argv);
 }

@@ -20,9 +20,21 @@ void MaskOptions::AddTo(CLI::App& app) {
         ->capture_default_str();
 }
 
+namespace {
+
+mask::Rational ParseVertexParameter(const std::string& text) {
+    try {
+        return mask::ParseRational(text);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--vertex-parameter: ") + e.what());
+    }
+}
+
+} // namespace
+
 mask::LagrangeMask MaskOptions::CreateMask() const {
-    std::vector<mask::Rational> resolved = mask::ParseTensions(arity, tensions);
-    return mask::LagrangeMask(arity, points, resolved, mask::ParseRational(vertexParameter));
+    std::vector<mask::Rational> resolved = tools::ParseTensions("--tension", arity, tensions);
+    return mask::LagrangeMask(arity, points, resolved, ParseVertexParameter(vertexParameter));
 }
 
 } // namespace cli

@@ -21,24 +21,25 @@ struct RefineOptions {
 
 int RunRefine(const RefineOptions& o) {
     const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
-    const TableJob job = PrepareTableJob(o.job, "refine");
-    const far::StencilTableFactory::Result tables =
-        far::StencilTableFactory::Create(*job.refiner, job.options);
-    const topology::PolygonMesh& mesh = job.mesh;
+    TableJob job = tools::PrepareTableJob(o.job, "refine");
+    const far::StencilTableFactory::Result tables = tools::BuildTable(job);
+    const io::PolygonMesh& mesh = job.mesh;
 
     std::vector<float> control;
-    for (const far::Point3d& p : mesh.points) {
+    for (const stencils::Point3d& p : mesh.points) {
         control.insert(control.end(), {float(p[0]), float(p[1]), float(p[2])});
     }
     const std::vector<float> refined = osd::EvaluateStencils(*tables.table, evaluator, control);
 
     const topology::QuadTopology& last = job.refiner->GetLevel(o.job.levels);
-    topology::PolygonMesh out;
+    io::PolygonMesh out;
     for (std::size_t i = 0; i < refined.size(); i += 3) {
         out.points.push_back({{refined[i], refined[i + 1], refined[i + 2]}});
     }
-    out.faceVertices = last.GetFaceVertexIndices();
-    out.faceSizes.assign(last.GetNumFaces(), 4);
+    out.topology.numVertices = static_cast<int>(out.points.size());
+    out.topology.faceVertices = last.GetEmittedFaceVertices();
+    out.topology.faceSizes.assign(out.topology.faceVertices.size() / 4, 4);
+    tools::CheckRefinedPositions(out, o.job.scheme);
     io::WriteMesh(o.output, out);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
               << o.evaluator << ": " << tables.table->GetNumStencils() << " stencils, "

@@ -26,7 +26,7 @@ struct StencilsOptions {
 };
 
 std::string Metadata(const StencilsOptions& o, const stencils::Scheme& scheme,
-                     const topology::PolygonMesh& mesh) {
+                     const io::PolygonMesh& mesh) {
     nlohmann::ordered_json j;
     j["scheme"] = scheme.GetName();
     nlohmann::ordered_json params;
@@ -43,22 +43,22 @@ std::string Metadata(const StencilsOptions& o, const stencils::Scheme& scheme,
     j["control_vertices"] = mesh.points.size();
     char hash[24];
     std::snprintf(hash, sizeof hash, "%016llx",
-                  static_cast<unsigned long long>(io::HashTopology(mesh)));
+                  static_cast<unsigned long long>(io::HashTopology(mesh.topology)));
     j["topology_hash"] = hash;
     j["input"] = o.job.input;
     return j.dump();
 }
 
 int RunStencils(const StencilsOptions& o) {
-    TableJob job = PrepareTableJob(o.job, "stencils");
+    TableJob job = tools::PrepareTableJob(o.job, "stencils");
     far::StencilTableFactory::Options& options = job.options;
     options.generateIntermediateLevels = o.perLevel;
     options.factorizeIntermediateLevels = !o.perLevel;
     options.generateDoubleTable = o.precision == "double";
-    const auto tables = far::StencilTableFactory::Create(*job.refiner, options);
+    const auto tables = tools::BuildTable(job);
     io::StencilFileContents contents;
     contents.metadataJson = Metadata(o, *job.scheme, job.mesh);
-    const std::vector<int>& faces = job.refiner->GetLevel(o.job.levels).GetFaceVertexIndices();
+    const std::vector<int> faces = job.refiner->GetLevel(o.job.levels).GetEmittedFaceVertices();
     contents.lastLevelFaces = &faces;
     const bool json = o.format == "json";
     if (o.precision == "double") {
@@ -86,7 +86,7 @@ int RunApply(const ApplyOptions& o) {
     if (!isubd_reader::ReadStencilFile(o.table.c_str(), file, error)) {
         throw std::runtime_error(error);
     }
-    const topology::PolygonMesh control = io::ReadMesh(o.control);
+    const io::PolygonMesh control = io::ReadMesh(o.control);
     if (control.points.size() != file.numControlVertices) {
         throw std::invalid_argument(o.control + " has " + std::to_string(control.points.size()) +
                                     " vertices, but " + o.table + " needs " +
@@ -94,19 +94,20 @@ int RunApply(const ApplyOptions& o) {
     }
     io::LoadedTables tables = io::ToStencilTables(file);
     std::vector<float> points;
-    for (const far::Point3d& p : control.points) {
+    for (const stencils::Point3d& p : control.points) {
         points.insert(points.end(), {float(p[0]), float(p[1]), float(p[2])});
     }
     const std::vector<float> all =
         osd::EvaluateStencils(*tables.table, osd::EvaluatorKind::Isubd, points);
     // The last level: what the faces index.
     const std::uint32_t begin = file.GetLastLevelBegin();
-    topology::PolygonMesh out;
+    io::PolygonMesh out;
     for (std::size_t i = 3 * static_cast<std::size_t>(begin); i < all.size(); i += 3) {
         out.points.push_back({{all[i], all[i + 1], all[i + 2]}});
     }
-    out.faceVertices.assign(file.faceVertices.begin(), file.faceVertices.end());
-    out.faceSizes.assign(file.faceVertices.size() / 4, 4);
+    out.topology.numVertices = static_cast<int>(out.points.size());
+    out.topology.faceVertices.assign(file.faceVertices.begin(), file.faceVertices.end());
+    out.topology.faceSizes.assign(file.faceVertices.size() / 4, 4);
     io::WriteMesh(o.output, out);
     std::cerr << "isubd apply: " << file.numStencils << " stencils on " << control.points.size()
               << " control points; wrote " << out.points.size() << " vertices and "

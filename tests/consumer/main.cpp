@@ -1,7 +1,7 @@
 // Uses the installed headers and library: the exact 4-point mask and one curve step.
-#include <isubd/far/point.h>
 #include <isubd/mask/lagrangeMask.h>
 #include <isubd/stencils/lagrangeCurve.h>
+#include <isubd/stencils/point.h>
 
 #include <cstdio>
 
@@ -12,7 +12,7 @@ int main() {
         return 1;
     }
     isubd::stencils::LagrangeCurve<double> curve(mask);
-    isubd::far::Point<double, 1> in[3] = {{{0.0}}, {{1.0}}, {{2.0}}}, out[5];
+    isubd::stencils::Point<double, 1> in[3] = {{{0.0}}, {{1.0}}, {{2.0}}}, out[5];
     curve.Refine(in, 3, false, out);
     std::printf("consumer: %s, f_1 = %g\n", mask.GetName().c_str(), out[1][0]);
     return out[1][0] == 0.5 ? 0 : 1;

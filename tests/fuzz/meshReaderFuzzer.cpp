@@ -10,6 +10,9 @@
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/stencils/scheme.h"
+#include "isubd/stencils/schemeRegistry.h"
+
+#include "../testHelpers.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -33,26 +36,25 @@ std::string SniffFormat(const std::string& bytes) {
 }
 
 // Refines one level; kept to small meshes so that each input stays fast.
-void TryScheme(const isubd::stencils::SchemeOptions& options,
-               const isubd::topology::PolygonMesh& mesh) {
+void TryScheme(const isubd::stencils::SchemeOptions& options, const isubd::io::PolygonMesh& mesh) {
     std::unique_ptr<isubd::stencils::Scheme> scheme = isubd::stencils::CreateScheme(options);
     std::vector<std::string> warnings;
     std::unique_ptr<isubd::far::Refiner> refiner =
-        isubd::far::Refiner::Create(*scheme, mesh, &warnings);
+        isubd::far::Refiner::Create(*scheme, mesh.topology, &warnings);
     if (refiner->GetLevel(0).GetNumFaces() > 256) {
         return;
     }
     isubd::far::StencilTableFactory::Options factory;
     factory.maxLevel = 1;
     factory.memoryLimit = std::uint64_t(64) << 20;
-    isubd::far::StencilTableFactory::Create(*refiner, factory);
+    isubd::test::BuildTables(*refiner, factory);
 }
 
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string bytes(reinterpret_cast<const char*>(data), size);
-    isubd::topology::PolygonMesh mesh;
+    isubd::io::PolygonMesh mesh;
     try {
         std::istringstream in(bytes);
         std::vector<std::string> warnings;

@@ -7,10 +7,10 @@ namespace isubd {
 namespace far {
 
 std::unique_ptr<OpenSubdiv::Far::TopologyRefiner>
-CreateFarTopologyRefiner(const topology::PolygonMesh& mesh, OpenSubdiv::Sdc::SchemeType scheme,
+CreateFarTopologyRefiner(const topology::MeshTopology& mesh, OpenSubdiv::Sdc::SchemeType scheme,
                          OpenSubdiv::Sdc::Options options) {
     OpenSubdiv::Far::TopologyDescriptor desc;
-    desc.numVertices = static_cast<int>(mesh.points.size());
+    desc.numVertices = mesh.numVertices;
     desc.numFaces = mesh.GetNumFaces();
     desc.numVertsPerFace = mesh.faceSizes.data();
     desc.vertIndicesPerFace = mesh.faceVertices.data();

@@ -1,9 +1,90 @@
 #include "isubd/far/refiner.h"
 
+#include <opensubdiv/far/topologyDescriptor.h>
+
+#include <algorithm>
+#include <climits>
 #include <stdexcept>
 
 namespace isubd {
 namespace far {
+
+namespace {
+
+// The descriptor's arrays, copied into owned ones (a null array with a zero count is empty).
+topology::MeshTopology FromDescriptor(const OpenSubdiv::Far::TopologyDescriptor& d) {
+    if (d.numVertices < 0 || d.numFaces < 0 || d.numCreases < 0 || d.numCorners < 0 ||
+        d.numHoles < 0) {
+        throw std::invalid_argument("the topology descriptor has a negative count");
+    }
+    if ((d.numFaces > 0 && (!d.numVertsPerFace || !d.vertIndicesPerFace)) ||
+        (d.numCreases > 0 && !d.creaseVertexIndexPairs) ||
+        (d.numCorners > 0 && !d.cornerVertexIndices) || (d.numHoles > 0 && !d.holeIndices)) {
+        throw std::invalid_argument("the topology descriptor has a count without its array");
+    }
+    topology::MeshTopology mesh;
+    mesh.numVertices = d.numVertices;
+    mesh.faceSizes.assign(d.numVertsPerFace, d.numVertsPerFace + d.numFaces);
+    long long numIndices = 0;
+    for (int size : mesh.faceSizes) {
+        if (size < 3) {
+            break; // ValidateTopology names the face
+        }
+        numIndices += size;
+    }
+    mesh.faceVertices.assign(d.vertIndicesPerFace, d.vertIndicesPerFace + numIndices);
+    if (d.isLeftHanded) {
+        // Clockwise faces: reversed, keeping each face's first vertex first (as Far does).
+        std::size_t offset = 0;
+        for (int size : mesh.faceSizes) {
+            if (size < 3) {
+                break;
+            }
+            std::reverse(mesh.faceVertices.begin() + offset + 1,
+                         mesh.faceVertices.begin() + offset + size);
+            offset += size;
+        }
+    }
+    auto checkVertex = [&](const char* what, int i, int v) {
+        if (v < 0 || v >= d.numVertices) {
+            throw std::invalid_argument(std::string(what) + " " + std::to_string(i) +
+                                        " names vertex " + std::to_string(v) +
+                                        ", which does not exist");
+        }
+    };
+    // As Far's factory: crease and corner indices without their sharpness are not read.
+    for (int i = 0; d.creaseWeights && i < d.numCreases; ++i) {
+        const int a = d.creaseVertexIndexPairs[2 * i], b = d.creaseVertexIndexPairs[2 * i + 1];
+        checkVertex("crease", i, a);
+        checkVertex("crease", i, b);
+        mesh.tags.creases.push_back(topology::CreaseTag{a, b, d.creaseWeights[i], 0});
+    }
+    for (int i = 0; d.cornerWeights && i < d.numCorners; ++i) {
+        checkVertex("corner", i, d.cornerVertexIndices[i]);
+        mesh.tags.corners.push_back(
+            topology::CornerTag{d.cornerVertexIndices[i], d.cornerWeights[i], 0});
+    }
+    mesh.holes.assign(d.holeIndices, d.holeIndices + d.numHoles);
+    return mesh;
+}
+
+void Append(std::vector<std::string>& to, const std::vector<std::string>& from) {
+    to.insert(to.end(), from.begin(), from.end());
+}
+
+} // namespace
+
+int GetMaxLevelLimit(int arity0, int arity1) {
+    // Faces of one quad after L levels: (n m)^L; it must fit an int.
+    const long long perLevel = static_cast<long long>(arity0) * arity1;
+    long long faces = 1;
+    int level = 0;
+    while (level < Refiner::kMaxLevel && faces * perLevel <= INT_MAX) {
+        faces *= perLevel;
+        ++level;
+    }
+    return level;
+}
 
 Refiner::Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, ControlMap map)
     : _scheme(scheme.Clone())
@@ -13,15 +94,15 @@ Refiner::Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, 
 }
 
 std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
-                                         const topology::PolygonMesh& mesh,
+                                         const topology::MeshTopology& mesh,
                                          std::vector<std::string>* warnings) {
-    std::vector<std::string> notes = topology::ValidatePolygonMesh(mesh);
+    std::vector<std::string> notes = topology::ValidateTopology(mesh);
     ControlMap map;
-    topology::PolygonMesh split;
-    const topology::PolygonMesh* quads = &mesh;
+    topology::MeshTopology split;
+    const topology::MeshTopology* quads = &mesh;
     if (!mesh.IsAllQuads() && scheme.AcceptsAnyPolygons()) {
         topology::SplitMesh s = topology::SplitLinear(mesh);
-        map.numControlVertices = static_cast<int>(mesh.points.size());
+        map.numControlVertices = mesh.numVertices;
         map.offsets = std::move(s.offsets);
         map.indices = std::move(s.controlIndices);
         map.weights = std::move(s.controlWeights);
@@ -31,19 +112,27 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
     topology::QuadTopology level0 = topology::ToQuadTopology(*quads, scheme.GetName());
     if (!quads->tags.IsEmpty()) {
         if (scheme.ModelsTags()) {
-            std::vector<std::string> tagNotes = topology::ApplyTags(quads->tags, level0);
-            notes.insert(notes.end(), tagNotes.begin(), tagNotes.end());
+            Append(notes, topology::ApplyTags(quads->tags, level0));
         } else {
             notes.push_back("crease and corner tags are ignored by " + scheme.GetName());
         }
     }
-    std::vector<std::string> schemeNotes = scheme.GetWarnings(level0);
-    notes.insert(notes.end(), schemeNotes.begin(), schemeNotes.end());
+    Append(notes, scheme.GetWarnings(level0));
     auto refiner = std::make_unique<Refiner>(scheme, std::move(level0), std::move(map));
     if (warnings) {
-        warnings->insert(warnings->end(), notes.begin(), notes.end());
+        Append(*warnings, notes);
     }
     return refiner;
+}
+
+std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
+                                         const OpenSubdiv::Far::TopologyDescriptor& descriptor,
+                                         std::vector<std::string>* warnings) {
+    return Create(scheme, FromDescriptor(descriptor), warnings);
+}
+
+int Refiner::GetMaxLevelLimit() const {
+    return far::GetMaxLevelLimit(_scheme->GetArity(0), _scheme->GetArity(1));
 }
 
 const topology::QuadTopology& Refiner::GetLevel(int level) const {
@@ -51,6 +140,11 @@ const topology::QuadTopology& Refiner::GetLevel(int level) const {
 }
 
 void Refiner::RefineUniform(int maxLevel, bool fullTopologyInLastLevel) {
+    if (maxLevel > GetMaxLevelLimit()) {
+        throw std::length_error(std::to_string(maxLevel) + " levels of " + _scheme->GetName() +
+                                " are more than any mesh can hold (at most " +
+                                std::to_string(GetMaxLevelLimit()) + ")");
+    }
     while (GetMaxLevel() < maxLevel) {
         if (!_refinements.empty()) {
             _refinements.back()->CompleteChild();

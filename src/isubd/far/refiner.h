@@ -2,12 +2,22 @@
 #define ISUBD_FAR_REFINER_H
 
 #include "isubd/stencils/scheme.h"
-#include "isubd/topology/polygonMesh.h"
+#include "isubd/topology/meshTopology.h"
 #include "isubd/topology/quadRefinement.h"
+
+#include <opensubdiv/version.h>
 
 #include <memory>
 #include <string>
 #include <vector>
+
+namespace OpenSubdiv {
+namespace OPENSUBDIV_VERSION {
+namespace Far {
+struct TopologyDescriptor;
+}
+} // namespace OPENSUBDIV_VERSION
+} // namespace OpenSubdiv
 
 namespace isubd {
 namespace far {
@@ -23,27 +33,45 @@ struct ControlMap {
     bool IsIdentity() const { return offsets.empty(); }
 };
 
-/// \brief Uniform refinement of a quad mesh's topology by a scheme, level by level, and
-/// interpolation of vertex data through the scheme's rules (the roles of
-/// Far::TopologyRefiner and Far::PrimvarRefiner).
+/// \brief Uniform refinement of a quad mesh's topology by a scheme, level by level: the
+/// role of Far::TopologyRefiner. Vertex data is refined by far::PrimvarRefiner and
+/// stencil tables are built by far::StencilTableFactory, both from a const Refiner.
 class Refiner {
 public:
-    /// Keeps a copy of the scheme and prepares level 0 for it (Scheme::Prepare); throws
-    /// std::invalid_argument naming the offending vertex or face if the scheme cannot
-    /// refine it.
+    /// The deepest level RefineUniform() accepts: a single binary quad refined this often
+    /// has 4^15 = 2^30 faces, the most that int indices hold (Far's limit is lower).
+    static constexpr int kMaxLevel = 15;
+
+    /// Keeps a copy of the scheme and prepares level 0 for it (Scheme::Prepare).
+    /// \throw std::invalid_argument naming the offending vertex or face if the scheme
+    /// cannot refine it.
     Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, ControlMap map = {});
 
-    /// From a polygon mesh: validates it (ValidatePolygonMesh), splits it linearly if it is
-    /// not all quads and the scheme takes any polygons, applies its tags if the scheme
-    /// models them, and prepares level 0. Warnings (isolated vertices, ignored tags,
-    /// parameters outside the scheme's proven range) are appended to `warnings`.
+    /// From a polygon mesh's topology (positions are not needed): validates it
+    /// (topology::ValidateTopology), splits it linearly if it is not all quads and the scheme
+    /// takes any polygons, applies its tags if the scheme models them, marks its holes and
+    /// prepares level 0. Warnings (isolated vertices, ignored tags, parameters outside the
+    /// scheme's proven range) are appended to `warnings`.
+    /// \throw std::invalid_argument naming the element the scheme cannot refine.
     static std::unique_ptr<Refiner> Create(const stencils::Scheme& scheme,
-                                           const topology::PolygonMesh& mesh,
+                                           const topology::MeshTopology& mesh,
+                                           std::vector<std::string>* warnings = nullptr);
+
+    /// The same from the descriptor a renderer fills for OpenSubdiv: faces, crease edges
+    /// and corner vertices with their sharpness (any sharpness > 0 is sharp; see
+    /// docs/surfaces.md), and holes. Face-varying channels are not read.
+    static std::unique_ptr<Refiner> Create(const stencils::Scheme& scheme,
+                                           const OpenSubdiv::Far::TopologyDescriptor& descriptor,
                                            std::vector<std::string>* warnings = nullptr);
 
     /// Refines to maxLevel (adds the missing levels). As in Far, the last level gets only
     /// faces and edges unless fullTopologyInLastLevel; refining further completes it.
+    /// \throw std::length_error, before any work, if maxLevel > GetMaxLevelLimit().
     void RefineUniform(int maxLevel, bool fullTopologyInLastLevel = false);
+
+    /// The deepest level this scheme may refine to: kMaxLevel for binary schemes, fewer
+    /// for higher arities, so that one face's children still fit int indices.
+    int GetMaxLevelLimit() const;
 
     const stencils::Scheme& GetScheme() const { return *_scheme; }
     int GetMaxLevel() const { return static_cast<int>(_refinements.size()); }
@@ -59,16 +87,6 @@ public:
     }
     const ControlMap& GetControlMap() const { return _map; }
 
-    /// Level-0 vertex data from control vertex data (a copy unless the input was split).
-    template <class T>
-    void InterpolateControl(const T* control, T* level0) const;
-
-    /// One level of the rules: dst holds the vertices of `level`, src those of level - 1.
-    template <class T>
-    void Interpolate(int level, const T* src, T* dst) const {
-        _scheme->Refine(GetRefinement(level), src, dst);
-    }
-
 private:
     std::unique_ptr<stencils::Scheme> _scheme;
     std::unique_ptr<topology::QuadTopology> _level0;
@@ -76,20 +94,8 @@ private:
     std::vector<std::unique_ptr<topology::QuadRefinement>> _refinements;
 };
 
-template <class T>
-void Refiner::InterpolateControl(const T* control, T* level0) const {
-    const int n = GetLevel(0).GetNumVertices();
-    for (int v = 0; v < n; ++v) {
-        level0[v].Clear();
-        if (_map.IsIdentity()) {
-            level0[v].AddWithWeight(control[v], 1.0);
-            continue;
-        }
-        for (int k = _map.offsets[v]; k < _map.offsets[v + 1]; ++k) {
-            level0[v].AddWithWeight(control[_map.indices[k]], _map.weights[k]);
-        }
-    }
-}
+/// The deepest level a scheme of these arities may refine to (see Refiner::kMaxLevel).
+int GetMaxLevelLimit(int arity0, int arity1);
 
 } // namespace far
 } // namespace isubd

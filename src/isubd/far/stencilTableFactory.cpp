@@ -1,6 +1,6 @@
 #include "isubd/far/stencilTableFactory.h"
 
-#include "isubd/far/sparseStencil.h"
+#include "isubd/stencils/sparseStencil.h"
 
 #include <omp.h>
 
@@ -19,7 +19,7 @@ namespace far {
 
 namespace {
 
-using Stencil = internal::SparseStencil<double>;
+using Stencil = stencils::SparseStencil<double>;
 
 // Sizes a large array that is about to be written in full. On Linux, asks for transparent
 // huge pages first: page faults are most of the cost of first touching hundreds of
@@ -71,7 +71,7 @@ Rows LevelRows(const Refiner& refiner, int level) {
     for (int i = 0; i < numParents; ++i) {
         parents[i] = Stencil::Control(i);
     }
-    refiner.Interpolate(level, parents.data(), children.data());
+    refiner.GetScheme().Refine(refiner.GetRefinement(level), parents.data(), children.data());
     parents = std::vector<Stencil>();
     Rows rows;
     const int numChildren = static_cast<int>(children.size());
@@ -266,6 +266,241 @@ bool IsDirect(const StencilTableFactory::Options& o) {
            o.weightTolerance <= 0 && o.maxLevel >= 2;
 }
 
+// --- EstimateMemory -----------------------------------------------------------------------
+
+// Bytes per stored entry: an index and a double weight in rows; index and float in the
+// float table; a sparse stencil entry while a level's own rules run (with the slack of its
+// vector), and per sparse stencil its vector and heap block.
+constexpr double kRowBytes = sizeof(int) + sizeof(double);
+constexpr double kFloatBytes = sizeof(int) + sizeof(float);
+constexpr double kStencilBytes = 1.25 * sizeof(std::pair<int, double>);
+constexpr double kPerStencil = sizeof(std::vector<std::pair<int, double>>) + 16;
+
+// The counts of level 0.
+Counts CountLevel0(const topology::QuadTopology& level0) {
+    Counts c{static_cast<double>(level0.GetNumVertices()),
+             static_cast<double>(level0.GetNumFaces()),
+             {0, 0}};
+    for (int e = 0; e < level0.GetNumEdges(); ++e) {
+        c.edges[level0.GetEdgeDirection(e)] += 1;
+    }
+    return c;
+}
+
+// The counts of the level an n x m refinement makes of a level with counts `c`.
+Counts CountChild(const Counts& c, double n, double m) {
+    Counts next;
+    next.vertices =
+        c.vertices + c.faces * (n - 1) * (m - 1) + c.edges[0] * (n - 1) + c.edges[1] * (m - 1);
+    next.faces = c.faces * n * m;
+    next.edges[0] = c.edges[0] * n + c.faces * n * (m - 1);
+    next.edges[1] = c.edges[1] * m + c.faces * m * (n - 1);
+    return next;
+}
+
+// The bytes of a level's topology (faces, edges, adjacency, one-rings) and of the
+// refinement's vertex homes and offsets.
+double TopologyBytes(const Counts& k) {
+    return k.faces * 4 * sizeof(int) * 5 + (k.edges[0] + k.edges[1]) * 16 +
+           k.vertices * sizeof(int) * 8;
+}
+
+// What the levels of a build need: their topology, the peak of composing them, and the
+// entries and stencils they leave in the table.
+struct LevelsEstimate {
+    double topologyBytes, tableEntries, stencils, peak;
+};
+
+// Level by level: the child topology, running the rules, and composing.
+LevelsEstimate EstimateLevels(const stencils::Scheme& scheme, const topology::QuadTopology& level0,
+                              const StencilTableFactory::Options& o) {
+    const double n = scheme.GetArity(0), m = scheme.GetArity(1);
+    Counts c = CountLevel0(level0);
+    const bool cascade = o.generateIntermediateLevels && !o.factorizeIntermediateLevels;
+    // A level's own stencils (over the level before it) have the shape of level 1's
+    // factorized stencils.
+    const double levelSize = scheme.GetFactorizedStencilSize(1);
+    // Topology: level 0's, which the refiner holds throughout, and every child level's.
+    LevelsEstimate estimate{TopologyBytes(c), 0, 0, 0};
+    double previous = 0;
+    for (int level = 1; level <= o.maxLevel; ++level) {
+        const Counts next = CountChild(c, n, m);
+        estimate.topologyBytes += TopologyBytes(next);
+        const double own = next.vertices * levelSize;
+        const double entries =
+            cascade || level == 1 ? own : next.vertices * scheme.GetFactorizedStencilSize(level);
+        // Held through the level: the table's earlier levels and the previous level's rows.
+        const double held = estimate.tableEntries * kRowBytes + previous * kRowBytes;
+        // Running the rules: parent identity stencils, child sparse stencils, then their
+        // rows, all at once.
+        const double rules = c.vertices * (kPerStencil + kStencilBytes) +
+                             next.vertices * kPerStencil + own * (kStencilBytes + kRowBytes);
+        // Composing: this level's own rows and its rows over the control vertices (straight
+        // in float for the last level of a direct build).
+        const double outBytes = (IsDirect(o) && level == o.maxLevel) ? kFloatBytes : kRowBytes;
+        const double compose = level == 1 && !cascade ? 0 : own * kRowBytes + entries * outBytes;
+        estimate.peak = std::max(estimate.peak, held + std::max(rules, compose));
+        if (level == o.maxLevel || o.generateIntermediateLevels) {
+            estimate.tableEntries += entries;
+            estimate.stencils += next.vertices;
+        }
+        previous = entries;
+        c = next;
+    }
+    return estimate;
+}
+
+// At the end: the assembled rows (kept as the double table, if asked) and the float table;
+// a direct build holds only the float table.
+double EstimateTables(const LevelsEstimate& levels, const topology::QuadTopology& level0,
+                      const StencilTableFactory::Options& o) {
+    double tableEntries = levels.tableEntries, stencils = levels.stencils;
+    if (o.generateControlVerts) {
+        tableEntries += level0.GetNumVertices();
+        stencils += level0.GetNumVertices();
+    }
+    // The double table copies the indices, sizes and offsets.
+    return tableEntries * (IsDirect(o) ? kFloatBytes : kRowBytes + kFloatBytes) +
+           stencils * 4 * sizeof(int) +
+           (o.generateDoubleTable ? (tableEntries + 2 * stencils) * sizeof(int) : 0);
+}
+
+// --- Create -------------------------------------------------------------------------------
+
+// A table being built, level by level.
+struct Build {
+    Build(const Refiner& r, const StencilTableFactory::Options& options)
+        : refiner(r)
+        , o(options)
+        , numControl(r.GetNumControlVertices())
+        , cascade(o.generateIntermediateLevels && !o.factorizeIntermediateLevels) {
+        layout.numControlVertices = numControl;
+        layout.controlVertexStencils = o.generateControlVerts;
+        layout.factorized = !cascade;
+        layout.firstLevel = o.generateIntermediateLevels ? 1 : o.maxLevel;
+        layout.lastLevel = o.maxLevel;
+    }
+
+    const Refiner& refiner;
+    const StencilTableFactory::Options& o; // maxLevel within the refiner's levels
+    const int numControl;
+    const bool cascade;
+    StencilLayout layout;
+    TableData data;
+    Rows factorized; // the previous level over the control vertices
+    bool haveFactorized = false;
+    int levelBase = 0; // the previous level's first vertex in a cascading table's buffer
+};
+
+// The level's own rows, after reporting progress.
+Rows NextLevelRows(const Build& b, int level) {
+    if (b.o.progress) {
+        b.o.progress(level, b.o.maxLevel);
+    }
+    return LevelRows(b.refiner, level);
+}
+
+// Level 0 when it is not the control mesh (non-quad input, split): a level of its own, in
+// the table when cascading, else what level 1 composes with.
+void AddControlMap(Build& b) {
+    const ControlMap& map = b.refiner.GetControlMap();
+    if (map.IsIdentity()) {
+        return;
+    }
+    Rows level0;
+    level0.offsets = map.offsets;
+    level0.indices = map.indices;
+    level0.weights = map.weights;
+    if (b.cascade) {
+        b.layout.firstLevel = 0;
+        b.layout.levelBegin.push_back(static_cast<int>(b.data.sizes.size()));
+        b.data.Append(std::move(level0), 0);
+        b.levelBase = b.numControl;
+    } else {
+        b.factorized = std::move(level0);
+        b.haveFactorized = true;
+    }
+}
+
+// Levels 1 .. lastLevel, each over the control vertices (over the level before it when
+// cascading); the table's levels are appended to b.data, the last one (options.maxLevel)
+// handed over whole. b.factorized is left holding the last level composed, unless that is
+// options.maxLevel.
+void ComposeLevels(Build& b, int lastLevel) {
+    for (int level = 1; level <= lastLevel; ++level) {
+        Rows rows = NextLevelRows(b, level);
+        if (!b.cascade && b.haveFactorized) {
+            rows = Compose(rows, b.factorized, b.numControl);
+        }
+        if (level == b.o.maxLevel || b.o.generateIntermediateLevels) {
+            b.layout.levelBegin.push_back(static_cast<int>(b.data.sizes.size()));
+            const int base = b.cascade ? b.levelBase : 0;
+            if (level == b.o.maxLevel) {
+                // Not composed further: drop in place and hand the arrays over.
+                if (b.o.weightTolerance > 0) {
+                    DropBelow(rows, b.o.weightTolerance);
+                }
+                b.data.Append(std::move(rows), base);
+                return; // the last level: nothing composes from its rows
+            } else if (b.o.weightTolerance > 0) {
+                // Later levels compose from the full weights.
+                Rows dropped = rows;
+                DropBelow(dropped, b.o.weightTolerance);
+                b.data.Append(std::move(dropped), base);
+            } else {
+                b.data.Append(Rows(rows), base);
+            }
+        }
+        b.levelBase += b.refiner.GetLevel(level - 1).GetNumVertices();
+        b.factorized = std::move(rows);
+        b.haveFactorized = true;
+    }
+}
+
+// The direct build's last level (after ComposeLevels up to the level before it): composed
+// straight into the float table's arrays, with float weights (half the memory touched).
+StencilTableFactory::Result CreateDirect(Build& b) {
+    Rows rows = NextLevelRows(b, b.o.maxLevel);
+    std::vector<int> offsets, sources, sizes(rows.GetNumRows());
+    std::vector<float> weights;
+    Compose(rows, b.factorized, b.numControl, offsets, sources, weights);
+    rows = Rows();
+    b.factorized = Rows();
+    for (std::size_t r = 0; r < sizes.size(); ++r) {
+        sizes[r] = offsets[r + 1] - offsets[r];
+    }
+    offsets.pop_back();
+    b.layout.levelBegin = {0, static_cast<int>(sizes.size())};
+    StencilTableFactory::Result result;
+    result.table =
+        std::make_unique<StencilTable>(b.numControl, std::move(sizes), std::move(offsets),
+                                       std::move(sources), std::move(weights), std::move(b.layout));
+    return result;
+}
+
+// The float table from the assembled rows (after ComposeLevels), and the double table if
+// asked.
+StencilTableFactory::Result CreateTables(Build& b) {
+    b.layout.levelBegin.push_back(static_cast<int>(b.data.sizes.size()));
+    b.factorized = Rows();
+    TableData& data = b.data;
+    StencilTableFactory::Result result;
+    std::vector<float> weightsFloat;
+    ResizeLarge(weightsFloat, data.weights.size());
+    std::copy(data.weights.begin(), data.weights.end(), weightsFloat.begin());
+    if (b.o.generateDoubleTable) {
+        result.tableDouble =
+            std::make_unique<StencilTableDouble>(b.numControl, data.sizes, data.offsets,
+                                                 data.sources, std::move(data.weights), b.layout);
+    } else {
+        data.weights = std::vector<double>();
+    }
+    result.table = std::make_unique<StencilTable>(b.numControl, std::move(data.sizes),
+                                                  std::move(data.offsets), std::move(data.sources),
+                                                  std::move(weightsFloat), std::move(b.layout));
+    return result;
+}
+
 } // namespace
 
 std::string FormatBytes(std::uint64_t bytes) {
@@ -284,76 +519,23 @@ std::string FormatBytes(std::uint64_t bytes) {
 std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme,
                                                   const topology::QuadTopology& level0,
                                                   const Options& o) {
-    const double n = scheme.GetArity(0), m = scheme.GetArity(1);
-    Counts c{static_cast<double>(level0.GetNumVertices()),
-             static_cast<double>(level0.GetNumFaces()),
-             {0, 0}};
-    for (int e = 0; e < level0.GetNumEdges(); ++e) {
-        c.edges[level0.GetEdgeDirection(e)] += 1;
-    }
-    const bool cascade = o.generateIntermediateLevels && !o.factorizeIntermediateLevels;
-    // Bytes per stored entry: an index and a double weight in rows; index and float in
-    // the float table; a sparse stencil entry while a level's own rules run (with the
-    // slack of its vector), and per sparse stencil its vector and heap block.
-    const double rowBytes = sizeof(int) + sizeof(double);
-    const double floatBytes = sizeof(int) + sizeof(float);
-    const double stencilBytes = 1.25 * sizeof(std::pair<int, double>);
-    const double perStencil = sizeof(std::vector<std::pair<int, double>>) + 16;
-    // A level's own stencils (over the level before it) have the shape of level 1's
-    // factorized stencils.
-    const double levelSize = scheme.GetFactorizedStencilSize(1);
-    // Topology: level 0's, which the refiner holds throughout, and every child level's.
-    auto topologyOf = [](const Counts& k) {
-        return k.faces * 4 * sizeof(int) * 5 + (k.edges[0] + k.edges[1]) * 16 +
-               k.vertices * sizeof(int) * 8;
-    };
-    double topologyBytes = topologyOf(c), tableEntries = 0, stencils = 0, peak = 0, previous = 0;
-    for (int level = 1; level <= o.maxLevel; ++level) {
-        Counts next;
-        next.vertices =
-            c.vertices + c.faces * (n - 1) * (m - 1) + c.edges[0] * (n - 1) + c.edges[1] * (m - 1);
-        next.faces = c.faces * n * m;
-        next.edges[0] = c.edges[0] * n + c.faces * n * (m - 1);
-        next.edges[1] = c.edges[1] * m + c.faces * m * (n - 1);
-        // The child topology (faces, edges, adjacency, one-rings) and the refinement's
-        // vertex homes and offsets.
-        topologyBytes += topologyOf(next);
-        const double own = next.vertices * levelSize;
-        const double entries =
-            cascade || level == 1 ? own : next.vertices * scheme.GetFactorizedStencilSize(level);
-        // Held through the level: the table's earlier levels and the previous level's rows.
-        const double held = tableEntries * rowBytes + previous * rowBytes;
-        // Running the rules: parent identity stencils, child sparse stencils, then their
-        // rows, all at once.
-        const double rules = c.vertices * (perStencil + stencilBytes) + next.vertices * perStencil +
-                             own * (stencilBytes + rowBytes);
-        // Composing: this level's own rows and its rows over the control vertices (straight
-        // in float for the last level of a direct build).
-        const double outBytes = (IsDirect(o) && level == o.maxLevel) ? floatBytes : rowBytes;
-        const double compose = level == 1 && !cascade ? 0 : own * rowBytes + entries * outBytes;
-        peak = std::max(peak, held + std::max(rules, compose));
-        if (level == o.maxLevel || o.generateIntermediateLevels) {
-            tableEntries += entries;
-            stencils += next.vertices;
-        }
-        previous = entries;
-        c = next;
-    }
-    if (o.generateControlVerts) {
-        tableEntries += level0.GetNumVertices();
-        stencils += level0.GetNumVertices();
-    }
-    // At the end: the assembled rows (kept as the double table, if asked) and the float
-    // table; a direct build holds only the float table.
-    // The double table copies the indices, sizes and offsets.
-    const double tables = tableEntries * (IsDirect(o) ? floatBytes : rowBytes + floatBytes) +
-                          stencils * 4 * sizeof(int) +
-                          (o.generateDoubleTable ? (tableEntries + 2 * stencils) * sizeof(int) : 0);
-    return static_cast<std::uint64_t>(topologyBytes + std::max(peak, tables));
+    const LevelsEstimate levels = EstimateLevels(scheme, level0, o);
+    const double tables = EstimateTables(levels, level0, o);
+    // Saturates: deep levels overflow every count (a double reaches infinity, and a cast of
+    // a double past 2^64 to an integer is undefined).
+    const double bytes = levels.topologyBytes + std::max(levels.peak, tables);
+    const double most = 1.8e19; // just below 2^64
+    return bytes < most ? static_cast<std::uint64_t>(bytes) : UINT64_MAX;
 }
 
 void StencilTableFactory::CheckMemory(const stencils::Scheme& scheme,
                                       const topology::QuadTopology& level0, const Options& o) {
+    const int limit = GetMaxLevelLimit(scheme.GetArity(0), scheme.GetArity(1));
+    if (o.maxLevel > limit) {
+        throw std::length_error(std::to_string(o.maxLevel) + " levels of " + scheme.GetName() +
+                                " are more than any mesh can hold (at most " +
+                                std::to_string(limit) + ")");
+    }
     const std::uint64_t estimate = EstimateMemory(scheme, level0, o);
     if (estimate > o.memoryLimit) {
         throw std::length_error(std::to_string(o.maxLevel) + " level(s) of " + scheme.GetName() +
@@ -363,115 +545,29 @@ void StencilTableFactory::CheckMemory(const stencils::Scheme& scheme,
     }
 }
 
-StencilTableFactory::Result StencilTableFactory::Create(Refiner& refiner, const Options& o) {
+StencilTableFactory::Result StencilTableFactory::Create(const Refiner& refiner,
+                                                        const Options& options) {
+    // As Far's factory: the levels the refiner holds, up to options.maxLevel.
+    Options o = options;
+    o.maxLevel = std::min(options.maxLevel, refiner.GetMaxLevel());
     if (o.maxLevel < 1) {
-        throw std::invalid_argument("maxLevel must be at least 1");
+        throw std::invalid_argument("the refiner holds no refined level (refine it first)");
     }
     CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), o);
-    refiner.RefineUniform(o.maxLevel);
 
-    const int numControl = refiner.GetNumControlVertices();
-    const ControlMap& map = refiner.GetControlMap();
-    const bool cascade = o.generateIntermediateLevels && !o.factorizeIntermediateLevels;
-    StencilLayout layout;
-    layout.numControlVertices = numControl;
-    layout.controlVertexStencils = o.generateControlVerts;
-    layout.factorized = !cascade;
-    layout.firstLevel = o.generateIntermediateLevels ? 1 : o.maxLevel;
-    layout.lastLevel = o.maxLevel;
-
-    // The common request, the last level alone in float: compose it straight into the
-    // table's arrays, with float weights (half the memory touched).
-    const bool direct = IsDirect(o);
-
-    TableData data;
+    Build b(refiner, o);
     if (o.generateControlVerts) {
-        data.AppendIdentity(numControl);
+        b.data.AppendIdentity(b.numControl);
     }
-    Rows factorized; // the previous level over the control vertices
-    bool haveFactorized = false;
-    int levelBase = 0; // the previous level's first vertex in a cascading table's buffer
-    if (!map.IsIdentity()) {
-        // Level 0 is not the control mesh (non-quad input, split): it is a level of its own.
-        Rows level0;
-        level0.offsets = map.offsets;
-        level0.indices = map.indices;
-        level0.weights = map.weights;
-        if (cascade) {
-            layout.firstLevel = 0;
-            layout.levelBegin.push_back(static_cast<int>(data.sizes.size()));
-            data.Append(std::move(level0), 0);
-            levelBase = numControl;
-        } else {
-            factorized = std::move(level0);
-            haveFactorized = true;
-        }
+    AddControlMap(b);
+    // The common request, the last level alone in float: the levels before it as usual,
+    // then the last one straight into the table.
+    if (IsDirect(o)) {
+        ComposeLevels(b, o.maxLevel - 1);
+        return CreateDirect(b);
     }
-    for (int level = 1; level <= o.maxLevel; ++level) {
-        if (o.progress) {
-            o.progress(level, o.maxLevel);
-        }
-        Rows rows = LevelRows(refiner, level);
-        if (direct && level == o.maxLevel && haveFactorized) {
-            std::vector<int> offsets, sources, sizes(rows.GetNumRows());
-            std::vector<float> weights;
-            Compose(rows, factorized, numControl, offsets, sources, weights);
-            rows = Rows();
-            factorized = Rows();
-            for (std::size_t r = 0; r < sizes.size(); ++r) {
-                sizes[r] = offsets[r + 1] - offsets[r];
-            }
-            offsets.pop_back();
-            layout.levelBegin = {0, static_cast<int>(sizes.size())};
-            Result result;
-            result.table = std::make_unique<StencilTable>(numControl, std::move(sizes),
-                                                          std::move(offsets), std::move(sources),
-                                                          std::move(weights), std::move(layout));
-            return result;
-        }
-        if (!cascade && haveFactorized) {
-            rows = Compose(rows, factorized, numControl);
-        }
-        if (level == o.maxLevel || o.generateIntermediateLevels) {
-            layout.levelBegin.push_back(static_cast<int>(data.sizes.size()));
-            const int base = cascade ? levelBase : 0;
-            if (level == o.maxLevel) {
-                // Not composed further: drop in place and hand the arrays over.
-                if (o.weightTolerance > 0) {
-                    DropBelow(rows, o.weightTolerance);
-                }
-                data.Append(std::move(rows), base);
-                break; // the last level: nothing composes from its rows
-            } else if (o.weightTolerance > 0) {
-                // Later levels compose from the full weights.
-                Rows dropped = rows;
-                DropBelow(dropped, o.weightTolerance);
-                data.Append(std::move(dropped), base);
-            } else {
-                data.Append(Rows(rows), base);
-            }
-        }
-        levelBase += refiner.GetLevel(level - 1).GetNumVertices();
-        factorized = std::move(rows);
-        haveFactorized = true;
-    }
-    layout.levelBegin.push_back(static_cast<int>(data.sizes.size()));
-    factorized = Rows();
-
-    Result result;
-    std::vector<float> weightsFloat;
-    ResizeLarge(weightsFloat, data.weights.size());
-    std::copy(data.weights.begin(), data.weights.end(), weightsFloat.begin());
-    if (o.generateDoubleTable) {
-        result.tableDouble = std::make_unique<StencilTableDouble>(
-            numControl, data.sizes, data.offsets, data.sources, std::move(data.weights), layout);
-    } else {
-        data.weights = std::vector<double>();
-    }
-    result.table = std::make_unique<StencilTable>(numControl, std::move(data.sizes),
-                                                  std::move(data.offsets), std::move(data.sources),
-                                                  std::move(weightsFloat), std::move(layout));
-    return result;
+    ComposeLevels(b, o.maxLevel);
+    return CreateTables(b);
 }
 
 } // namespace far

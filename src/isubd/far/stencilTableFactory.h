@@ -48,12 +48,18 @@ public:
         std::unique_ptr<StencilTableDouble> tableDouble; ///< the same in double, if asked
     };
 
-    /// Refines `refiner` to options.maxLevel if needed and builds the tables.
-    static Result Create(Refiner& refiner, const Options& options);
+    /// Builds the tables of the levels `refiner` holds, up to options.maxLevel (as
+    /// Far::StencilTableFactory does); refine it first (Refiner::RefineUniform, after
+    /// CheckMemory to refuse a request that would not fit before any work).
+    /// \throw std::invalid_argument if the refiner holds no refined level;
+    /// std::length_error if the tables are estimated to need more than options.memoryLimit.
+    static Result Create(const Refiner& refiner, const Options& options);
 
     /// The memory estimate Create() checks against options.memoryLimit, in bytes: topology
-    /// of every level, composition, and both tables. Throws std::length_error with the
-    /// estimate and the limit in the message when it exceeds the limit.
+    /// of every level, composition, and both tables; it saturates at UINT64_MAX.
+    /// CheckMemory() throws std::length_error with the estimate and the limit in the
+    /// message when it exceeds the limit, or when options.maxLevel is more levels than any
+    /// mesh can hold (far::GetMaxLevelLimit).
     static std::uint64_t EstimateMemory(const stencils::Scheme& scheme,
                                         const topology::QuadTopology& level0,
                                         const Options& options);

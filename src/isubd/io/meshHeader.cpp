@@ -235,11 +235,9 @@ std::string CheckPlyType(const PlyElement& e, const PlyProperty& p, bool binary)
     return "";
 }
 
-// Checks the elements OpenMesh reads, those up to the first 'face' (it stops there), and
-// returns how many they are. Each must be read the way isubd reads it, or the counts of
-// later rows land on other values.
-std::size_t CheckPlyElements(Reader& r, const std::vector<PlyElement>& elements, bool binary) {
-    // OpenMesh reads every face element with the count of the last one.
+// OpenMesh reads every face element with the count of the last one: a second 'vertex' or
+// 'face' element is refused.
+void CheckPlyElementNames(Reader& r, const std::vector<PlyElement>& elements) {
     bool haveVertex = false, haveFace = false;
     for (const PlyElement& e : elements) {
         r.line = e.line;
@@ -248,28 +246,41 @@ std::size_t CheckPlyElements(Reader& r, const std::vector<PlyElement>& elements,
             r.Fail("a second '" + e.name + "' element");
         }
     }
+}
+
+// Property k of element e: a list only as a face's first, vertex_indices, with a count type
+// OpenMesh reads; a type it converts.
+void CheckPlyProperty(Reader& r, const PlyElement& e, std::size_t k, bool binary) {
+    const PlyProperty& p = e.properties[k];
+    r.line = p.line;
+    if (p.list && !(e.name == "face" && IsVertexIndices(p))) {
+        r.Fail("list property '" + p.name + "' of element '" + e.name +
+               "': only the vertex_indices list of faces can be read");
+    }
+    if (p.list && k != 0) {
+        r.Fail("vertex_indices must be the first property of a face (OpenMesh drops "
+               "the ones before it)");
+    }
+    if (p.list && p.countType != "uchar" && p.countType != "uint8" && p.countType != "uint16" &&
+        p.countType != "int") {
+        r.Fail("list count type '" + p.countType + "': uchar, uint8, uint16 or int");
+    }
+    const std::string wrong = CheckPlyType(e, p, binary);
+    if (!wrong.empty()) {
+        r.Fail(std::string(binary ? "binary " : "") + "PLY property '" + p.name + "' is " + p.type +
+               ": " + wrong);
+    }
+}
+
+// Checks the elements OpenMesh reads, those up to the first 'face' (it stops there), and
+// returns how many they are. Each must be read the way isubd reads it, or the counts of
+// later rows land on other values.
+std::size_t CheckPlyElements(Reader& r, const std::vector<PlyElement>& elements, bool binary) {
+    CheckPlyElementNames(r, elements);
     for (std::size_t i = 0; i < elements.size(); ++i) {
         const PlyElement& e = elements[i];
         for (std::size_t k = 0; k < e.properties.size(); ++k) {
-            const PlyProperty& p = e.properties[k];
-            r.line = p.line;
-            if (p.list && !(e.name == "face" && IsVertexIndices(p))) {
-                r.Fail("list property '" + p.name + "' of element '" + e.name +
-                       "': only the vertex_indices list of faces can be read");
-            }
-            if (p.list && k != 0) {
-                r.Fail("vertex_indices must be the first property of a face (OpenMesh drops "
-                       "the ones before it)");
-            }
-            if (p.list && p.countType != "uchar" && p.countType != "uint8" &&
-                p.countType != "uint16" && p.countType != "int") {
-                r.Fail("list count type '" + p.countType + "': uchar, uint8, uint16 or int");
-            }
-            const std::string wrong = CheckPlyType(e, p, binary);
-            if (!wrong.empty()) {
-                r.Fail(std::string(binary ? "binary " : "") + "PLY property '" + p.name + "' is " +
-                       p.type + ": " + wrong);
-            }
+            CheckPlyProperty(r, e, k, binary);
         }
         if (e.name == "face") {
             return i + 1;
@@ -282,42 +293,46 @@ bool IsPlyToken(const std::string& token, const std::string& type) {
     return IsFloatPlyType(type) ? IsDecimal(token) : IsInteger(token, IsSignedPlyType(type));
 }
 
+// Row i of an element in an ASCII body: exactly its values, on one line.
+void CheckPlyAsciiRow(Reader& r, const PlyElement& element, std::uint64_t i,
+                      std::uint64_t vertices) {
+    const std::vector<std::string>& tokens = r.tokens;
+    // The row's name is made only for a message: rows are millions.
+    auto fail = [&](const std::string& why) {
+        r.Fail(element.name + " " + std::to_string(i) + ": " + why);
+    };
+    if (!r.NextTokens()) {
+        fail("the file ends before it");
+    }
+    std::size_t at = 0;
+    for (const PlyProperty& p : element.properties) {
+        std::uint64_t size = 1;
+        if (p.list && (at >= tokens.size() || !ParseCount(tokens[at++], size))) {
+            fail("expected the count of its '" + p.name + "' list");
+        }
+        for (std::uint64_t k = 0; k < size; ++k, ++at) {
+            if (at >= tokens.size()) {
+                fail("expected more values on this line");
+            }
+            if (IsVertexIndices(p)) {
+                r.CheckVertexIndex(element.name, i, tokens[at], vertices);
+            } else if (!IsPlyToken(tokens[at], p.type)) {
+                fail("'" + tokens[at].substr(0, 20) + "' is not a " + p.type + " value for '" +
+                     p.name + "'");
+            }
+        }
+    }
+    if (at != tokens.size()) {
+        fail(std::to_string(tokens.size() - at) + " value(s) more than the header declares");
+    }
+}
+
 // The body of an ASCII PLY file, one element per line, each with exactly its values.
 void CheckPlyAsciiBody(Reader& r, const std::vector<PlyElement>& elements, std::size_t read,
                        std::uint64_t vertices) {
     for (std::size_t e = 0; e < read; ++e) {
-        const PlyElement& element = elements[e];
-        const std::vector<std::string>& tokens = r.tokens;
-        for (std::uint64_t i = 0; i < element.count; ++i) {
-            // The row's name is made only for a message: rows are millions.
-            auto fail = [&](const std::string& why) {
-                r.Fail(element.name + " " + std::to_string(i) + ": " + why);
-            };
-            if (!r.NextTokens()) {
-                fail("the file ends before it");
-            }
-            std::size_t at = 0;
-            for (const PlyProperty& p : element.properties) {
-                std::uint64_t size = 1;
-                if (p.list && (at >= tokens.size() || !ParseCount(tokens[at++], size))) {
-                    fail("expected the count of its '" + p.name + "' list");
-                }
-                for (std::uint64_t k = 0; k < size; ++k, ++at) {
-                    if (at >= tokens.size()) {
-                        fail("expected more values on this line");
-                    }
-                    if (IsVertexIndices(p)) {
-                        r.CheckVertexIndex(element.name, i, tokens[at], vertices);
-                    } else if (!IsPlyToken(tokens[at], p.type)) {
-                        fail("'" + tokens[at].substr(0, 20) + "' is not a " + p.type +
-                             " value for '" + p.name + "'");
-                    }
-                }
-            }
-            if (at != tokens.size()) {
-                fail(std::to_string(tokens.size() - at) +
-                     " value(s) more than the header declares");
-            }
+        for (std::uint64_t i = 0; i < elements[e].count; ++i) {
+            CheckPlyAsciiRow(r, elements[e], i, vertices);
         }
     }
 }
@@ -330,64 +345,93 @@ std::uint64_t RemainingBytes(std::istream& in) {
     return end > here ? static_cast<std::uint64_t>(end - here) : 0;
 }
 
-// The body of a binary PLY file: every list count must fit in the bytes that remain.
-// Rows of scalars alone are skipped by arithmetic; only list counts are read.
-void CheckPlyBinaryBody(Reader& r, bool bigEndian, const std::vector<PlyElement>& elements,
-                        std::size_t read) {
-    std::uint64_t remaining = RemainingBytes(r.in);
-    auto fail = [&](std::size_t e) {
-        r.Fail("binary PLY element '" + elements[e].name + "' runs past the end of the file");
-    };
+// A binary PLY body walked by its layout, with the bytes that remain after each value.
+struct PlyBinaryBody {
+    Reader& r;
+    bool bigEndian;
+    std::uint64_t remaining;
+
+    [[noreturn]] void RunsPast(const PlyElement& e) const {
+        r.Fail("binary PLY element '" + e.name + "' runs past the end of the file");
+    }
     // Skips count values of unit bytes (compared by division: count may be any 64 bits).
-    auto skip = [&](std::uint64_t count, std::uint64_t unit, std::size_t e) {
+    void Skip(std::uint64_t count, std::uint64_t unit, const PlyElement& e) {
         if (unit > 0 && count > remaining / unit) {
-            fail(e);
+            RunsPast(e);
         }
         remaining -= count * unit;
         r.in.seekg(static_cast<std::streamoff>(count * unit), std::ios::cur);
-    };
-    for (std::size_t e = 0; e < read; ++e) {
+    }
+    // The count of a list of element e, read in its count type.
+    std::uint64_t ReadListCount(const PlyProperty& p, const PlyElement& e) {
+        const int bytes = GetPlyTypeSize(p.countType);
+        unsigned char raw[8] = {};
+        if (remaining < std::uint64_t(bytes) || !r.in.read(reinterpret_cast<char*>(raw), bytes)) {
+            RunsPast(e);
+        }
+        remaining -= std::uint64_t(bytes);
+        std::uint64_t size = 0;
+        for (int k = 0; k < bytes; ++k) {
+            size = (size << 8) | raw[bigEndian ? k : bytes - 1 - k];
+        }
+        if (IsSignedPlyType(p.countType) && (size >> (8 * bytes - 1)) != 0) {
+            r.Fail("binary PLY element '" + e.name + "' has a negative list count");
+        }
+        return size;
+    }
+    // The rows of an element: skipped by arithmetic when they hold scalars alone, else value
+    // by value, reading each list count.
+    void CheckElement(const PlyElement& e) {
         std::uint64_t scalarBytes = 0;
         bool hasList = false;
-        for (const PlyProperty& p : elements[e].properties) {
+        for (const PlyProperty& p : e.properties) {
             hasList = hasList || p.list;
             scalarBytes += p.list ? 0 : std::uint64_t(GetPlyTypeSize(p.type));
         }
         if (!hasList) {
-            skip(elements[e].count, scalarBytes, e);
-            continue;
+            Skip(e.count, scalarBytes, e);
+            return;
         }
-        for (std::uint64_t i = 0; i < elements[e].count; ++i) {
-            for (const PlyProperty& p : elements[e].properties) {
+        for (std::uint64_t i = 0; i < e.count; ++i) {
+            for (const PlyProperty& p : e.properties) {
                 if (!p.list) {
-                    skip(1, std::uint64_t(GetPlyTypeSize(p.type)), e);
+                    Skip(1, std::uint64_t(GetPlyTypeSize(p.type)), e);
                     continue;
                 }
-                const int bytes = GetPlyTypeSize(p.countType);
-                unsigned char raw[8] = {};
-                if (remaining < std::uint64_t(bytes) ||
-                    !r.in.read(reinterpret_cast<char*>(raw), bytes)) {
-                    fail(e);
-                }
-                remaining -= std::uint64_t(bytes);
-                std::uint64_t size = 0;
-                for (int k = 0; k < bytes; ++k) {
-                    size = (size << 8) | raw[bigEndian ? k : bytes - 1 - k];
-                }
-                if (IsSignedPlyType(p.countType) && (size >> (8 * bytes - 1)) != 0) {
-                    r.Fail("binary PLY element '" + elements[e].name +
-                           "' has a negative list count");
-                }
-                skip(size, std::uint64_t(GetPlyTypeSize(p.type)), e);
+                Skip(ReadListCount(p, e), std::uint64_t(GetPlyTypeSize(p.type)), e);
             }
         }
     }
+};
+
+// The body of a binary PLY file: every list count must fit in the bytes that remain.
+// Rows of scalars alone are skipped by arithmetic; only list counts are read.
+void CheckPlyBinaryBody(Reader& r, bool bigEndian, const std::vector<PlyElement>& elements,
+                        std::size_t read) {
+    PlyBinaryBody body{r, bigEndian, RemainingBytes(r.in)};
+    for (std::size_t e = 0; e < read; ++e) {
+        body.CheckElement(elements[e]);
+    }
 }
 
-void CheckPly(Reader& r) {
-    static const std::set<std::string> types = {
-        "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
-        "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+// What a PLY header declares.
+struct PlyHeader {
+    std::string format; // ascii, binary_little_endian or binary_big_endian
+    std::vector<PlyElement> elements;
+    // Where the last header token ends, as OpenMesh reads tokens: it finds a binary body
+    // from there.
+    std::streamoff tokenEnd = 0;
+
+    bool IsBinary() const { return format != "ascii"; }
+};
+
+// Where the last token of the header line just read ends.
+std::streamoff LastTokenEnd(const Reader& r, const std::string& text) {
+    return r.lineStart + std::streamoff(text.find_last_not_of(" \t\r\v\f") + 1);
+}
+
+// The first two lines: 'ply' and the format.
+void ParsePlyFormat(Reader& r, PlyHeader& header) {
     if (r.NextHeaderLine("'ply'") != "ply") {
         r.Fail("a PLY file starts with a line 'ply'");
     }
@@ -401,66 +445,82 @@ void CheckPly(Reader& r) {
         r.Fail("the second line of a PLY file is 'format ascii 1.0' (or binary_little_endian, "
                "binary_big_endian)");
     }
-    const bool binary = format[1] != "ascii";
-    std::vector<PlyElement> elements;
-    // Where the last header token ends, as OpenMesh reads tokens: it finds a binary body
-    // from there.
-    auto lastTokenEnd = [&](const std::string& text) {
-        return r.lineStart + std::streamoff(text.find_last_not_of(" \t\r\v\f") + 1);
-    };
-    std::streamoff tokenEnd = lastTokenEnd(formatLine);
+    header.format = format[1];
+    header.tokenEnd = LastTokenEnd(r, formatLine);
+}
+
+// An obj_info line: OpenMesh does not know obj_info, it reads its words as keywords.
+void CheckPlyObjInfo(const Reader& r, const std::vector<std::string>& words) {
+    for (const char* word : {"element", "property", "end_header", "comment"}) {
+        if (std::find(words.begin(), words.end(), word) != words.end()) {
+            r.Fail(std::string("an obj_info line with the word '") + word + "' in it");
+        }
+    }
+}
+
+// An 'element NAME COUNT' line, appended to `elements`; false if the line is not one.
+bool AddPlyElement(const Reader& r, const std::vector<std::string>& words,
+                   std::vector<PlyElement>& elements) {
+    std::uint64_t count = 0;
+    if (words[0] == "element" && words.size() == 3 && ParseCount(words[2], count)) {
+        elements.push_back({words[1], count, {}, r.line});
+        return true;
+    }
+    return false;
+}
+
+// A 'property TYPE NAME' or 'property list COUNT_TYPE TYPE NAME' line, appended to the last
+// element; false if the line is not one, or there is no element yet.
+bool AddPlyProperty(const Reader& r, const std::vector<std::string>& words,
+                    std::vector<PlyElement>& elements) {
+    static const std::set<std::string> types = {
+        "char", "uchar", "short", "ushort", "int",   "uint",   "float",   "double",
+        "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+    const bool scalar = words.size() == 3 && types.count(words[1]);
+    const bool list =
+        words.size() == 5 && words[1] == "list" && types.count(words[2]) && types.count(words[3]);
+    if (words[0] == "property" && !elements.empty() && (scalar || list)) {
+        PlyProperty property;
+        property.list = list;
+        property.countType = list ? words[2] : "";
+        property.type = list ? words[3] : words[1];
+        property.name = words.back();
+        property.line = r.line;
+        elements.back().properties.push_back(property);
+        return true;
+    }
+    return false;
+}
+
+// The header lines after the format, up to end_header: elements and their properties,
+// comments and obj_info.
+void ParsePlyHeaderLines(Reader& r, PlyHeader& header) {
     for (;;) {
         const std::string text = r.NextHeaderLine("'end_header'");
         const std::vector<std::string> words = Split(text);
         const std::string keyword = words.empty() ? "" : words[0];
         if (keyword == "end_header" && words.size() == 1) {
-            break;
+            return;
         }
-        tokenEnd = lastTokenEnd(text);
+        header.tokenEnd = LastTokenEnd(r, text);
         if (keyword == "comment") {
-            tokenEnd = r.in.tellg(); // OpenMesh reads a comment to the end of its line
+            header.tokenEnd = r.in.tellg(); // OpenMesh reads a comment to the end of its line
             continue;
         }
         if (keyword == "obj_info") {
-            // OpenMesh does not know obj_info: it reads its words as keywords.
-            for (const char* word : {"element", "property", "end_header", "comment"}) {
-                if (std::find(words.begin(), words.end(), word) != words.end()) {
-                    r.Fail(std::string("an obj_info line with the word '") + word + "' in it");
-                }
-            }
+            CheckPlyObjInfo(r, words);
             continue;
         }
-        std::uint64_t count = 0;
-        if (keyword == "element" && words.size() == 3 && ParseCount(words[2], count)) {
-            elements.push_back({words[1], count, {}, r.line});
-            continue;
+        if (words.empty() || (!AddPlyElement(r, words, header.elements) &&
+                              !AddPlyProperty(r, words, header.elements))) {
+            r.Fail("not a PLY header line: '" + text.substr(0, 60) + "'");
         }
-        const bool scalar = words.size() == 3 && types.count(words[1]);
-        const bool list = words.size() == 5 && words[1] == "list" && types.count(words[2]) &&
-                          types.count(words[3]);
-        if (keyword == "property" && !elements.empty() && (scalar || list)) {
-            PlyProperty property;
-            property.list = list;
-            property.countType = list ? words[2] : "";
-            property.type = list ? words[3] : words[1];
-            property.name = words.back();
-            property.line = r.line;
-            elements.back().properties.push_back(property);
-            continue;
-        }
-        r.Fail("not a PLY header line: '" + text.substr(0, 60) + "'");
     }
-    const std::streamoff bodyStart = r.in.tellg();
-    // OpenMesh's binary body starts 12 bytes after the last header token before end_header
-    // ("\nend_header\n"), or 14 after a "\r\n".
-    auto crlfAfter = [&](std::streamoff at) {
-        char c[2] = {};
-        r.in.seekg(at);
-        r.in.read(c, 2);
-        r.in.clear();
-        r.in.seekg(bodyStart);
-        return c[0] == '\r' && c[1] == '\n';
-    };
+}
+
+// The element counts against the bytes after the header, and elements without properties;
+// returns the number of vertices.
+std::uint64_t CheckPlyCounts(Reader& r, const std::vector<PlyElement>& elements) {
     const std::uint64_t bytes = RemainingBytes(r.in);
     std::uint64_t total = 0, vertices = 0;
     for (const PlyElement& e : elements) {
@@ -474,28 +534,115 @@ void CheckPly(Reader& r) {
         r.Fail("the PLY header announces " + std::to_string(total) + " elements, but only " +
                std::to_string(bytes) + " bytes follow it");
     }
-    if (binary && tokenEnd + (crlfAfter(tokenEnd) ? 14 : 12) != bodyStart) {
+    return vertices;
+}
+
+// A binary body must start where OpenMesh will read it: 12 bytes after the last header
+// token before end_header ("\nend_header\n"), or 14 after a "\r\n".
+void CheckPlyBinaryStart(Reader& r, std::streamoff tokenEnd, std::streamoff bodyStart) {
+    auto crlfAfter = [&](std::streamoff at) {
+        char c[2] = {};
+        r.in.seekg(at);
+        r.in.read(c, 2);
+        r.in.clear();
+        r.in.seekg(bodyStart);
+        return c[0] == '\r' && c[1] == '\n';
+    };
+    if (tokenEnd + (crlfAfter(tokenEnd) ? 14 : 12) != bodyStart) {
         r.Fail("blanks or a comment before end_header: OpenMesh would read the binary body "
                "from another byte");
     }
+}
+
+void CheckPly(Reader& r) {
+    PlyHeader header;
+    ParsePlyFormat(r, header);
+    ParsePlyHeaderLines(r, header);
+    const bool binary = header.IsBinary();
+    const std::streamoff bodyStart = r.in.tellg();
+    const std::uint64_t vertices = CheckPlyCounts(r, header.elements);
+    if (binary) {
+        CheckPlyBinaryStart(r, header.tokenEnd, bodyStart);
+    }
     const int headerEnd = r.line;
-    const std::size_t read = CheckPlyElements(r, elements, binary);
+    const std::size_t read = CheckPlyElements(r, header.elements, binary);
     r.line = headerEnd;
     if (binary) {
-        CheckPlyBinaryBody(r, format[1] == "binary_big_endian", elements, read);
+        CheckPlyBinaryBody(r, header.format == "binary_big_endian", header.elements, read);
     } else {
-        CheckPlyAsciiBody(r, elements, read, vertices);
+        CheckPlyAsciiBody(r, header.elements, read, vertices);
     }
 }
 
 // --- OFF ----------------------------------------------------------------------------------
 
+// What the keyword of an OFF file says of its rows.
+struct OffKeyword {
+    bool colors = false, normals = false;
+};
+
+// The first line: OpenMesh's grammar of the keyword, [ST][C][N][4][n]OFF, in this order.
+OffKeyword ParseOffKeyword(Reader& r) {
+    const std::string head = r.NextHeaderLine("'OFF'");
+    std::size_t at = 0;
+    auto prefix = [&](const char* p) {
+        const std::size_t n = std::char_traits<char>::length(p);
+        const bool has = head.compare(at, n, p) == 0;
+        at += has ? n : 0;
+        return has;
+    };
+    OffKeyword keyword;
+    prefix("ST");
+    keyword.colors = prefix("C");
+    keyword.normals = prefix("N");
+    if (prefix("4") || prefix("n")) {
+        r.Fail("4OFF and nOFF are not supported: only 3D vertices can be read");
+    }
+    if (!prefix("OFF") ||
+        (at < head.size() && !std::isspace(static_cast<unsigned char>(head[at])))) {
+        r.Fail("an OFF file starts with [ST][C][N]OFF");
+    }
+    if (head.find("BINARY") != std::string::npos) {
+        r.Fail("binary OFF is not supported; write ASCII OFF, or PLY");
+    }
+    return keyword;
+}
+
+// The vertex and face counts, against the bytes after them.
+struct OffCounts {
+    std::uint64_t vertices, faces;
+};
+
+// The counts follow on the next lines, as OpenMesh reads them (whatever else stands on the
+// first line is ignored). It reads no comments here, so a '#' is refused as a count (it
+// would read no faces at all).
+OffCounts ParseOffCounts(Reader& r) {
+    std::vector<std::uint64_t> numbers;
+    while (numbers.size() < 3) {
+        for (const std::string& token :
+             Split(r.NextHeaderLine("the vertex, face and edge counts"))) {
+            if (numbers.size() == 3) {
+                break;
+            }
+            numbers.push_back(0);
+            if (!ParseCount(token, numbers.back())) {
+                r.Fail("bad OFF count '" + token.substr(0, 20) + "'");
+            }
+        }
+    }
+    const OffCounts counts{numbers[0], numbers[1]};
+    const std::uint64_t bytes = RemainingBytes(r.in);
+    if (counts.vertices + counts.faces > bytes) {
+        r.Fail("the OFF header announces " + std::to_string(counts.vertices) + " vertices and " +
+               std::to_string(counts.faces) + " faces, but only " + std::to_string(bytes) +
+               " bytes follow it");
+    }
+    return counts;
+}
+
 // The body, one element per line as every OFF writer puts it. OpenMesh reads a vertex's
-// coordinates (and normal) as tokens and drops the rest of its line, but reads a face's
-// count and indices as tokens and drops nothing unless faces have colours (COFF): there,
-// one value more on a line is taken for the next face's count.
-void CheckOffBody(Reader& r, std::uint64_t vertices, std::uint64_t faces, bool normals,
-                  bool colors) {
+// coordinates (and normal) as tokens and drops the rest of its line.
+void CheckOffVertices(Reader& r, std::uint64_t vertices, bool normals) {
     const std::size_t needed = normals ? 6 : 3;
     const std::vector<std::string>& tokens = r.tokens;
     for (std::uint64_t v = 0; v < vertices; ++v) {
@@ -509,6 +656,12 @@ void CheckOffBody(Reader& r, std::uint64_t vertices, std::uint64_t faces, bool n
                    " numbers (coordinates" + (normals ? " and normal)" : ")"));
         }
     }
+}
+
+// OpenMesh reads a face's count and indices as tokens and drops nothing unless faces have
+// colours (COFF): there, one value more on a line is taken for the next face's count.
+void CheckOffFaces(Reader& r, std::uint64_t vertices, std::uint64_t faces, bool colors) {
+    const std::vector<std::string>& tokens = r.tokens;
     for (std::uint64_t f = 0; f < faces; ++f) {
         if (!r.NextTokens()) {
             r.Fail("the file ends before the last face");
@@ -529,52 +682,10 @@ void CheckOffBody(Reader& r, std::uint64_t vertices, std::uint64_t faces, bool n
 }
 
 void CheckOff(Reader& r) {
-    const std::string head = r.NextHeaderLine("'OFF'");
-    // OpenMesh's grammar of the keyword: [ST][C][N][4][n]OFF, in this order.
-    std::size_t at = 0;
-    auto prefix = [&](const char* p) {
-        const std::size_t n = std::char_traits<char>::length(p);
-        const bool has = head.compare(at, n, p) == 0;
-        at += has ? n : 0;
-        return has;
-    };
-    prefix("ST");
-    const bool colors = prefix("C");
-    const bool normals = prefix("N");
-    if (prefix("4") || prefix("n")) {
-        r.Fail("4OFF and nOFF are not supported: only 3D vertices can be read");
-    }
-    if (!prefix("OFF") ||
-        (at < head.size() && !std::isspace(static_cast<unsigned char>(head[at])))) {
-        r.Fail("an OFF file starts with [ST][C][N]OFF");
-    }
-    if (head.find("BINARY") != std::string::npos) {
-        r.Fail("binary OFF is not supported; write ASCII OFF, or PLY");
-    }
-    // The counts follow on the next lines, as OpenMesh reads them (whatever else stands on
-    // the first line is ignored). It reads no comments here, so a '#' is refused as a count
-    // (it would read no faces at all).
-    std::vector<std::uint64_t> numbers;
-    while (numbers.size() < 3) {
-        for (const std::string& token :
-             Split(r.NextHeaderLine("the vertex, face and edge counts"))) {
-            if (numbers.size() == 3) {
-                break;
-            }
-            numbers.push_back(0);
-            if (!ParseCount(token, numbers.back())) {
-                r.Fail("bad OFF count '" + token.substr(0, 20) + "'");
-            }
-        }
-    }
-    const std::uint64_t vertices = numbers[0], faces = numbers[1];
-    const std::uint64_t bytes = RemainingBytes(r.in);
-    if (vertices + faces > bytes) {
-        r.Fail("the OFF header announces " + std::to_string(vertices) + " vertices and " +
-               std::to_string(faces) + " faces, but only " + std::to_string(bytes) +
-               " bytes follow it");
-    }
-    CheckOffBody(r, vertices, faces, normals, colors);
+    const OffKeyword keyword = ParseOffKeyword(r);
+    const OffCounts counts = ParseOffCounts(r);
+    CheckOffVertices(r, counts.vertices, keyword.normals);
+    CheckOffFaces(r, counts.vertices, counts.faces, keyword.colors);
 }
 
 } // namespace

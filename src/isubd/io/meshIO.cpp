@@ -3,6 +3,7 @@
 #include "isubd/io/atomicFile.h"
 #include "isubd/io/meshHeader.h"
 #include "isubd/io/objReader.h"
+#include "isubd/io/shapes.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
@@ -56,8 +57,7 @@ std::unique_lock<std::mutex> LockOpenMesh() {
     return lock;
 }
 
-topology::PolygonMesh ReadWithOpenMesh(std::istream& in, const std::string& format,
-                                       const std::string& path) {
+PolygonMesh ReadWithOpenMesh(std::istream& in, const std::string& format, const std::string& path) {
     internal::CheckMeshHeader(in, format, path);
     OmMesh om;
     OpenMesh::IO::Options options;
@@ -65,7 +65,8 @@ topology::PolygonMesh ReadWithOpenMesh(std::istream& in, const std::string& form
     if (!OpenMesh::IO::read_mesh(om, in, format, options)) {
         throw std::runtime_error(path + ": OpenMesh could not read it as ." + format);
     }
-    topology::PolygonMesh mesh;
+    PolygonMesh mesh;
+    topology::MeshTopology& t = mesh.topology;
     for (const auto& v : om.vertices()) {
         const OmMesh::Point& p = om.point(v);
         for (int i = 0; i < 3; ++i) {
@@ -76,29 +77,30 @@ topology::PolygonMesh ReadWithOpenMesh(std::istream& in, const std::string& form
         }
         mesh.points.push_back({{p[0], p[1], p[2]}});
     }
+    t.numVertices = static_cast<int>(mesh.points.size());
     for (const auto& f : om.faces()) {
         int size = 0;
         for (auto v : om.fv_range(f)) {
-            mesh.faceVertices.push_back(v.idx());
+            t.faceVertices.push_back(v.idx());
             ++size;
         }
-        mesh.faceSizes.push_back(size);
+        t.faceSizes.push_back(size);
     }
     return mesh;
 }
 
-void WriteObj(std::ostream& out, const topology::PolygonMesh& mesh) {
+void WriteObj(std::ostream& out, const PolygonMesh& mesh) {
     out << "# written by isubd: " << mesh.points.size() << " vertices, " << mesh.GetNumFaces()
         << " faces\n";
     out << std::setprecision(std::numeric_limits<double>::max_digits10);
-    for (const far::Point3d& p : mesh.points) {
+    for (const stencils::Point3d& p : mesh.points) {
         out << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
     }
     std::size_t k = 0;
-    for (int size : mesh.faceSizes) {
+    for (int size : mesh.topology.faceSizes) {
         out << 'f';
         for (int i = 0; i < size; ++i) {
-            out << ' ' << mesh.faceVertices[k++] + 1;
+            out << ' ' << mesh.topology.faceVertices[k++] + 1;
         }
         out << '\n';
     }
@@ -194,10 +196,10 @@ topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::ve
     return out;
 }
 
-topology::PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>* warnings) {
-    topology::PolygonMesh mesh;
+PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>* warnings) {
+    PolygonMesh mesh;
     try {
-        if (topology::CreateFromSpec(path, mesh)) {
+        if (CreateFromSpec(path, mesh)) {
             return mesh;
         }
     } catch (const std::invalid_argument& e) {
@@ -210,26 +212,33 @@ topology::PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>
     return ReadMesh(in, Extension(path), path, warnings);
 }
 
-topology::PolygonMesh ReadMesh(std::istream& in, const std::string& format, const std::string& name,
-                               std::vector<std::string>* warnings) {
-    topology::PolygonMesh mesh;
+PolygonMesh ReadMesh(std::istream& in, const std::string& format, const std::string& name,
+                     std::vector<std::string>* warnings) {
+    PolygonMesh mesh;
     if (format == "obj") {
         ObjData obj = ReadObj(in, name);
         mesh.points = std::move(obj.vertices);
-        mesh.faceSizes = std::move(obj.faceSizes);
-        mesh.faceVertices = std::move(obj.faceVertices);
-        mesh.tags =
-            ParseTags(obj.tags, obj.tagLines, static_cast<int>(mesh.points.size()), name, warnings);
+        topology::MeshTopology& t = mesh.topology;
+        t.numVertices = static_cast<int>(mesh.points.size());
+        t.faceSizes = std::move(obj.faceSizes);
+        t.faceVertices = std::move(obj.faceVertices);
+        t.tags = ParseTags(obj.tags, obj.tagLines, t.numVertices, name, warnings);
     } else {
         mesh = ReadWithOpenMesh(in, format, name);
     }
-    if (mesh.faceSizes.empty()) {
+    if (mesh.topology.faceSizes.empty()) {
         throw std::runtime_error(name + ": the mesh has no faces");
     }
     return mesh;
 }
 
-void WriteMesh(const std::string& path, const topology::PolygonMesh& mesh) {
+void WriteMesh(const std::string& path, const PolygonMesh& mesh) {
+    // Never a non-finite value in a file: refused before anything is written.
+    try {
+        CheckPositions(mesh, "the mesh");
+    } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(path + ": not written: " + e.what());
+    }
     const std::string ext = Extension(path);
     if (ext == "obj" || ext.empty()) {
         WriteFileAtomically(path, [&](std::ostream& out) { WriteObj(out, mesh); });
@@ -237,15 +246,15 @@ void WriteMesh(const std::string& path, const topology::PolygonMesh& mesh) {
     }
     OmMesh om;
     std::vector<OmMesh::VertexHandle> handles;
-    for (const far::Point3d& p : mesh.points) {
+    for (const stencils::Point3d& p : mesh.points) {
         handles.push_back(om.add_vertex(OmMesh::Point(float(p[0]), float(p[1]), float(p[2]))));
     }
     std::size_t k = 0;
-    for (int size : mesh.faceSizes) {
+    for (int size : mesh.topology.faceSizes) {
         std::vector<OmMesh::VertexHandle> face;
         face.reserve(size);
         for (int i = 0; i < size; ++i) {
-            face.push_back(handles[mesh.faceVertices[k++]]);
+            face.push_back(handles[mesh.topology.faceVertices[k++]]);
         }
         if (!om.add_face(face).is_valid()) {
             // OpenMesh's halfedge mesh cannot hold it (a non-manifold configuration).

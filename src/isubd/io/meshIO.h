@@ -1,7 +1,7 @@
 #ifndef ISUBD_IO_MESH_IO_H
 #define ISUBD_IO_MESH_IO_H
 
-#include "isubd/topology/polygonMesh.h"
+#include "isubd/io/polygonMesh.h"
 
 #include <istream>
 #include <string>
@@ -15,14 +15,13 @@ namespace io {
 /// STL and OM through OpenMesh, or a generator spec ("grid:8x8", "torus:16x8").
 /// Throws std::runtime_error naming the file and, where known, the line. Warnings (tags
 /// that are ignored, negative sharpness) are appended to `warnings` if given.
-topology::PolygonMesh ReadMesh(const std::string& path,
-                               std::vector<std::string>* warnings = nullptr);
+PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
 /// The same from a stream holding a file's bytes (e.g. in memory): `format` is the
 /// extension that picks the reader ("obj", "off", "ply", ...), `name` stands for the file
 /// in messages. ReadMesh() of a file comes here too, so both share one code path.
-topology::PolygonMesh ReadMesh(std::istream& in, const std::string& format, const std::string& name,
-                               std::vector<std::string>* warnings = nullptr);
+PolygonMesh ReadMesh(std::istream& in, const std::string& format, const std::string& name,
+                     std::vector<std::string>* warnings = nullptr);
 
 /// Parses the text of OBJ `t` lines (after the "t "): `crease 2k/1/0 a1 b1 .. ak bk s` or
 /// `2k/k/0` with one sharpness per edge, and `corner k/1/0 v1 .. vk s` (0-based
@@ -35,8 +34,9 @@ topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::ve
 
 /// Writes positions and faces; the format follows the extension (OBJ written by isubd,
 /// others through OpenMesh). Written to a temporary file and renamed, so that a failure
-/// leaves no partial file. Throws std::runtime_error naming the path.
-void WriteMesh(const std::string& path, const topology::PolygonMesh& mesh);
+/// leaves no partial file. Throws std::runtime_error naming the path, and the first vertex
+/// if a coordinate is not finite (nothing is written then).
+void WriteMesh(const std::string& path, const PolygonMesh& mesh);
 
 } // namespace io
 } // namespace isubd

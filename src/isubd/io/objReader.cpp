@@ -53,7 +53,7 @@ ObjData ReadObj(std::istream& in, const std::string& path) {
         }
         const int numVertices = static_cast<int>(data.vertices.size());
         if (keyword == "v") {
-            far::Point3d p;
+            stencils::Point3d p;
             std::string token;
             for (int i = 0; i < 3; ++i) {
                 if (!(words >> token)) {

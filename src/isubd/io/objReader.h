@@ -1,7 +1,7 @@
 #ifndef ISUBD_IO_OBJ_READER_H
 #define ISUBD_IO_OBJ_READER_H
 
-#include "isubd/far/point.h"
+#include "isubd/stencils/point.h"
 
 #include <istream>
 #include <string>
@@ -14,7 +14,7 @@ namespace io {
 /// lines (which OpenMesh ignores). Indices are 0-based; each element keeps its line number
 /// for error messages.
 struct ObjData {
-    std::vector<far::Point3d> vertices;
+    std::vector<stencils::Point3d> vertices;
     std::vector<int> faceSizes;
     std::vector<int> faceVertices;
     std::vector<int> faceLines;

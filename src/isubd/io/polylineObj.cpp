@@ -45,7 +45,7 @@ void WritePolylineObj(const std::string& path, const Polyline& polyline) {
         out << "# written by isubd: " << polyline.points.size() << " points, "
             << (polyline.closed ? "closed" : "open") << "\n";
         out << std::setprecision(std::numeric_limits<double>::max_digits10);
-        for (const far::Point3d& p : polyline.points) {
+        for (const stencils::Point3d& p : polyline.points) {
             out << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
         }
         out << 'l';

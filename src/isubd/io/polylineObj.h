@@ -1,7 +1,7 @@
 #ifndef ISUBD_IO_POLYLINE_OBJ_H
 #define ISUBD_IO_POLYLINE_OBJ_H
 
-#include "isubd/far/point.h"
+#include "isubd/stencils/point.h"
 
 #include <string>
 #include <vector>
@@ -11,7 +11,7 @@ namespace io {
 
 /// A polyline: its points in order, and whether the last joins the first.
 struct Polyline {
-    std::vector<far::Point3d> points;
+    std::vector<stencils::Point3d> points;
     bool closed = false;
 };
 

@@ -2,6 +2,7 @@
 
 #include "isubd/io/atomicFile.h"
 
+#include <cmath>
 #include <cstring>
 #include <iomanip>
 #include <limits>
@@ -84,11 +85,28 @@ std::vector<isubd_reader::LevelRange> Ranges(const far::StencilLayout& l, int nu
     return ranges;
 }
 
+// Never a non-finite weight in a file: refused, naming the first stencil, before writing.
+template <class REAL>
+void CheckFinite(const std::string& path, const far::StencilTableReal<REAL>& t) {
+    const std::vector<REAL>& weights = t.GetWeights();
+    const std::vector<int>& offsets = t.GetOffsets();
+    const std::vector<int>& sizes = t.GetSizes();
+    for (int s = 0; s < t.GetNumStencils(); ++s) {
+        for (int k = offsets[s]; k < offsets[s] + sizes[s]; ++k) {
+            if (!std::isfinite(weights[k])) {
+                throw std::runtime_error(path + ": not written: stencil " + std::to_string(s) +
+                                         " has a weight that is not finite");
+            }
+        }
+    }
+}
+
 } // namespace
 
 template <class REAL>
 void WriteStencilFile(const std::string& path, const far::StencilTableReal<REAL>& t,
                       const StencilFileContents& contents) {
+    CheckFinite(path, t);
     const bool isDouble = sizeof(REAL) == 8;
     const far::StencilLayout& layout = t.GetLayout();
     const int numStencils = t.GetNumStencils();
@@ -151,6 +169,7 @@ void WriteStencilFile(const std::string& path, const far::StencilTableReal<REAL>
 template <class REAL>
 void WriteStencilJson(const std::string& path, const far::StencilTableReal<REAL>& t,
                       const StencilFileContents& contents) {
+    CheckFinite(path, t);
     const far::StencilLayout& layout = t.GetLayout();
     WriteFileAtomically(path, [&](std::ostream& out) {
         out << std::setprecision(std::numeric_limits<REAL>::max_digits10);
@@ -246,9 +265,9 @@ LoadedTables ToStencilTables(const isubd_reader::StencilFile& f) {
     return loaded;
 }
 
-std::uint64_t HashTopology(const topology::PolygonMesh& mesh) {
+std::uint64_t HashTopology(const topology::MeshTopology& mesh) {
     ByteWriter b;
-    b.U32(static_cast<std::uint32_t>(mesh.points.size()));
+    b.U32(static_cast<std::uint32_t>(mesh.numVertices));
     b.U32(static_cast<std::uint32_t>(mesh.faceSizes.size()));
     for (int s : mesh.faceSizes) {
         b.U32(static_cast<std::uint32_t>(s));

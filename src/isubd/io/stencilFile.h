@@ -3,7 +3,7 @@
 
 #include "isubd/far/stencilTable.h"
 #include "isubd/io/stencilReader.h"
-#include "isubd/topology/polygonMesh.h"
+#include "isubd/topology/meshTopology.h"
 
 #include <cstdint>
 #include <memory>
@@ -20,7 +20,8 @@ struct StencilFileContents {
 };
 
 /// Writes a table in isubd's binary stencil format (docs/stencil-format.md), through a
-/// temporary file. Throws std::runtime_error naming the path on failure.
+/// temporary file. Throws std::runtime_error naming the path on failure, and the first
+/// stencil whose weight is not finite (nothing is written then).
 template <class REAL>
 void WriteStencilFile(const std::string& path, const far::StencilTableReal<REAL>& table,
                       const StencilFileContents& contents);
@@ -42,7 +43,7 @@ LoadedTables ToStencilTables(const isubd_reader::StencilFile& file);
 
 /// FNV-1a 64 of the mesh's topology (vertex count, face sizes and indices): ties a table to
 /// the input it was built for.
-std::uint64_t HashTopology(const topology::PolygonMesh& mesh);
+std::uint64_t HashTopology(const topology::MeshTopology& mesh);
 
 } // namespace io
 } // namespace isubd

@@ -261,30 +261,5 @@ std::vector<Rational> ResolveTensions(int arity,
     return a;
 }
 
-std::vector<Rational> ParseTensions(int arity, const std::vector<std::string>& perShift) {
-    if (perShift.empty()) {
-        return {};
-    }
-    std::vector<std::vector<Rational>> values;
-    for (const std::string& t : perShift) {
-        std::vector<Rational> pair;
-        const std::size_t colon = t.find(':');
-        try {
-            pair.push_back(ParseRational(t.substr(0, colon)));
-            if (colon != std::string::npos) {
-                pair.push_back(ParseRational(t.substr(colon + 1)));
-            }
-        } catch (const std::invalid_argument& e) {
-            throw std::invalid_argument(std::string("--tension: ") + e.what());
-        }
-        values.push_back(pair);
-    }
-    if (arity < 2 || arity > LagrangeMask::kMaxArity) {
-        throw std::invalid_argument("arity " + Str(arity) + " is not supported (need 2 <= n <= " +
-                                    Str(LagrangeMask::kMaxArity) + ")");
-    }
-    return ResolveTensions(arity, values);
-}
-
 } // namespace mask
 } // namespace isubd

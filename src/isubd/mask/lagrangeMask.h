@@ -108,11 +108,6 @@ Rational ClosedFormCoefficient(int arity, int halfWidth, int k,
 std::vector<Rational> ResolveTensions(int arity,
                                       const std::vector<std::vector<Rational>>& perShift);
 
-/// Parses tensions as the command line gives them: one text per shift, "A_s" or "A_s:B_s",
-/// each value p, p/q or a decimal; then ResolveTensions(). Empty input gives the default
-/// (an empty result). Throws std::invalid_argument with a one-line reason.
-std::vector<Rational> ParseTensions(int arity, const std::vector<std::string>& perShift);
-
 } // namespace mask
 } // namespace isubd
 

@@ -95,20 +95,34 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
     if (!parent.IsComplete()) {
         throw std::logic_error("QuadRefinement needs a complete parent topology");
     }
-    const int numFaces = parent.GetNumFaces(), numEdges = parent.GetNumEdges();
-    const int numVertices = parent.GetNumVertices();
+    const std::vector<int> childFaceOffsets = PopulateChildOffsets();
+    PopulateVertexHomes();
+    std::vector<int> edgeVerts;
+    std::vector<unsigned char> edgeDirs;
+    PopulateChildEdges(edgeVerts, edgeDirs);
+    std::vector<int> faceVerts, faceEdges;
+    PopulateChildFaces(childFaceOffsets, faceVerts, faceEdges);
+    _child =
+        QuadTopology::CreateWithEdges(_numChildVertices, std::move(faceVerts), std::move(faceEdges),
+                                      std::move(edgeVerts), std::move(edgeDirs), fullChildTopology);
+    PropagateTags(childFaceOffsets);
+}
 
-    // Offsets of each component's children.
+// Offsets of each component's children.
+std::vector<int> QuadRefinement::PopulateChildOffsets() {
+    const QuadTopology& parent = *_parent;
+    const int numFaces = parent.GetNumFaces(), numEdges = parent.GetNumEdges();
     _faceChildVertexOffsets.resize(numFaces);
     _faceChildEdgeOffsets.resize(numFaces);
-    int nextVertex = numVertices, nextEdge = 0, numChildFaces = 0;
+    std::vector<int> childFaceOffsets(numFaces + 1, 0);
+    int nextVertex = parent.GetNumVertices(), nextEdge = 0;
     for (int f = 0; f < numFaces; ++f) {
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
         _faceChildVertexOffsets[f] = nextVertex;
         _faceChildEdgeOffsets[f] = nextEdge;
         nextVertex += (na - 1) * (nb - 1);
         nextEdge += (na - 1) * nb + (nb - 1) * na;
-        numChildFaces += na * nb;
+        childFaceOffsets[f + 1] = childFaceOffsets[f] + na * nb;
     }
     _firstFromEdges = nextVertex;
     _edgeChildVertexOffsets.resize(numEdges);
@@ -120,10 +134,17 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
         nextVertex += k - 1;
         nextEdge += k;
     }
-    const int numChildVertices = nextVertex, numChildEdges = nextEdge;
+    _numChildVertices = nextVertex;
+    _numChildEdges = nextEdge;
+    return childFaceOffsets;
+}
 
-    // Homes of the child vertices: where the rules evaluate them.
-    _homes.assign(numChildVertices, Home{-1, 0, 0});
+// Homes of the child vertices: where the rules evaluate them.
+void QuadRefinement::PopulateVertexHomes() {
+    const QuadTopology& parent = *_parent;
+    const int numFaces = parent.GetNumFaces(), numEdges = parent.GetNumEdges();
+    const int numVertices = parent.GetNumVertices();
+    _homes.assign(_numChildVertices, Home{-1, 0, 0});
     for (int v = 0; v < numVertices; ++v) {
         if (parent.GetNumVertexFaces(v) > 0) {
             const int f = parent.GetVertexFace(v, 0), c = parent.GetVertexFaceCorner(v, 0);
@@ -154,10 +175,22 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
             _homes[EdgeChildVertex(f, le, p)] = Home{f, a[le], b[le]};
         }
     }
+}
 
-    // Child edges: interior segments of faces, then segments of edges.
-    std::vector<int> edgeVerts(2 * numChildEdges);
-    std::vector<unsigned char> edgeDirs(numChildEdges);
+// Child edges: interior segments of faces, then segments of edges.
+void QuadRefinement::PopulateChildEdges(std::vector<int>& edgeVerts,
+                                        std::vector<unsigned char>& edgeDirs) const {
+    edgeVerts.assign(2 * static_cast<std::size_t>(_numChildEdges), 0);
+    edgeDirs.assign(_numChildEdges, 0);
+    PopulateChildEdgesFromFaces(edgeVerts, edgeDirs);
+    PopulateChildEdgesFromEdges(edgeVerts, edgeDirs);
+}
+
+// Vertices and direction classes of the interior segments of every face.
+void QuadRefinement::PopulateChildEdgesFromFaces(std::vector<int>& edgeVerts,
+                                                 std::vector<unsigned char>& edgeDirs) const {
+    const QuadTopology& parent = *_parent;
+    const int numFaces = parent.GetNumFaces();
 #pragma omp parallel for schedule(static)
     for (int f = 0; f < numFaces; ++f) {
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
@@ -187,6 +220,13 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
             }
         }
     }
+}
+
+// Vertices and direction classes of the segments of every edge.
+void QuadRefinement::PopulateChildEdgesFromEdges(std::vector<int>& edgeVerts,
+                                                 std::vector<unsigned char>& edgeDirs) const {
+    const QuadTopology& parent = *_parent;
+    const int numEdges = parent.GetNumEdges();
     for (int e = 0; e < numEdges; ++e) {
         const int k = _arity[parent.GetEdgeDirection(e)];
         const auto ev = parent.GetEdgeVertices(e);
@@ -201,14 +241,16 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
             edgeDirs[c] = static_cast<unsigned char>(parent.GetEdgeDirection(e));
         }
     }
+}
 
-    // Child faces, cell by cell; faces are independent, so they run in parallel.
-    std::vector<int> childFaceOffsets(numFaces + 1, 0);
-    for (int f = 0; f < numFaces; ++f) {
-        childFaceOffsets[f + 1] = childFaceOffsets[f] + GetFaceArityA(f) * GetFaceArityB(f);
-    }
-    std::vector<int> faceVerts(4 * static_cast<std::size_t>(numChildFaces));
-    std::vector<int> faceEdges(4 * static_cast<std::size_t>(numChildFaces));
+// Child faces, cell by cell; faces are independent, so they run in parallel.
+void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets,
+                                        std::vector<int>& faceVerts,
+                                        std::vector<int>& faceEdges) const {
+    const int numFaces = _parent->GetNumFaces();
+    const int numChildFaces = childFaceOffsets.back();
+    faceVerts.assign(4 * static_cast<std::size_t>(numChildFaces), 0);
+    faceEdges.assign(4 * static_cast<std::size_t>(numChildFaces), 0);
 #pragma omp parallel for schedule(static)
     for (int f = 0; f < numFaces; ++f) {
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
@@ -246,13 +288,14 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
             }
         }
     }
-    _child =
-        QuadTopology::CreateWithEdges(numChildVertices, std::move(faceVerts), std::move(faceEdges),
-                                      std::move(edgeVerts), std::move(edgeDirs), fullChildTopology);
-    // Sharp edges stay sharp in every segment; corners stay corners. Interior segments of
-    // faces are smooth.
+}
+
+// Tags passed to the child: sharp edges stay sharp in every segment; corners stay corners.
+// Interior segments of faces are smooth. The children of a hole are holes.
+void QuadRefinement::PropagateTags(const std::vector<int>& childFaceOffsets) {
+    const QuadTopology& parent = *_parent;
     if (parent.HasSharpEdges()) {
-        for (int e = 0; e < numEdges; ++e) {
+        for (int e = 0; e < parent.GetNumEdges(); ++e) {
             if (parent.IsEdgeSharp(e)) {
                 const int k = _arity[parent.GetEdgeDirection(e)];
                 for (int t = 0; t < k; ++t) {
@@ -262,9 +305,18 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
         }
     }
     if (parent.HasCornerVertices()) {
-        for (int v = 0; v < numVertices; ++v) {
+        for (int v = 0; v < parent.GetNumVertices(); ++v) {
             if (parent.IsVertexCorner(v)) {
                 _child.SetVertexCorner(v, true);
+            }
+        }
+    }
+    if (parent.HasHoles()) {
+        for (int f = 0; f < parent.GetNumFaces(); ++f) {
+            if (parent.IsFaceHole(f)) {
+                for (int c = childFaceOffsets[f]; c < childFaceOffsets[f + 1]; ++c) {
+                    _child.SetFaceHole(c, true);
+                }
             }
         }
     }

@@ -60,6 +60,27 @@ public:
     int GetGridVertex(int face, int a, int b) const;
 
 private:
+    // The phases of the constructor, in order; each names what it produces.
+    // The first child vertex and edge of every parent face and edge, and the child counts;
+    // returns the first child face of every parent face (numFaces + 1 entries).
+    std::vector<int> PopulateChildOffsets();
+    // _homes: the home of every child vertex.
+    void PopulateVertexHomes();
+    // The child's edge vertices and direction classes, sized here.
+    void PopulateChildEdges(std::vector<int>& edgeVerts,
+                            std::vector<unsigned char>& edgeDirs) const;
+    // Those of the interior segments of every parent face.
+    void PopulateChildEdgesFromFaces(std::vector<int>& edgeVerts,
+                                     std::vector<unsigned char>& edgeDirs) const;
+    // Those of the segments of every parent edge.
+    void PopulateChildEdgesFromEdges(std::vector<int>& edgeVerts,
+                                     std::vector<unsigned char>& edgeDirs) const;
+    // The child's face vertices and face edges, sized here.
+    void PopulateChildFaces(const std::vector<int>& childFaceOffsets, std::vector<int>& faceVerts,
+                            std::vector<int>& faceEdges) const;
+    // The child's sharp edges, corners and holes, from the parent's.
+    void PropagateTags(const std::vector<int>& childFaceOffsets);
+
     int EdgeChildVertex(int face, int localEdge, int param) const;
     int EdgeChildSegment(int face, int localEdge, int segmentFromCorner) const;
 
@@ -70,6 +91,7 @@ private:
     std::vector<int> _edgeChildVertexOffsets; // first child vertex of each edge
     std::vector<int> _edgeChildEdgeOffsets;   // first child edge of each edge
     int _firstFromEdges = 0;
+    int _numChildVertices = 0, _numChildEdges = 0;
     std::vector<Home> _homes;
     QuadTopology _child;
 };

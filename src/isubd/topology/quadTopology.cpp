@@ -233,6 +233,30 @@ void QuadTopology::SetEdgeSharp(int edge, bool sharp) {
     _edgeSharp[edge] = sharp ? 1 : 0;
 }
 
+void QuadTopology::SetFaceHole(int face, bool hole) {
+    if (_faceHole.empty()) {
+        if (!hole) {
+            return;
+        }
+        _faceHole.assign(GetNumFaces(), 0);
+    }
+    _faceHole[face] = hole ? 1 : 0;
+}
+
+std::vector<int> QuadTopology::GetEmittedFaceVertices() const {
+    if (!HasHoles()) {
+        return _faceVerts;
+    }
+    std::vector<int> out;
+    out.reserve(_faceVerts.size());
+    for (int f = 0; f < GetNumFaces(); ++f) {
+        if (!IsFaceHole(f)) {
+            out.insert(out.end(), _faceVerts.begin() + 4 * f, _faceVerts.begin() + 4 * f + 4);
+        }
+    }
+    return out;
+}
+
 void QuadTopology::SetVertexCorner(int vertex, bool corner) {
     if (_vertexCorner.empty()) {
         if (!corner) {

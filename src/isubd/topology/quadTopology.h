@@ -98,6 +98,13 @@ public:
     bool HasSharpEdges() const { return !_edgeSharp.empty(); }
     bool HasCornerVertices() const { return !_vertexCorner.empty(); }
 
+    /// Holes (Far's): faces that take part in their neighbours' rules but are not emitted.
+    bool IsFaceHole(int face) const { return !_faceHole.empty() && _faceHole[face] != 0; }
+    void SetFaceHole(int face, bool hole);
+    bool HasHoles() const { return !_faceHole.empty(); }
+    /// Four vertices per face that is not a hole: the faces a refined mesh emits.
+    std::vector<int> GetEmittedFaceVertices() const;
+
     /// Direction class of an edge (0 or 1).
     int GetEdgeDirection(int edge) const { return _edgeDirections[edge]; }
     const std::vector<unsigned char>& GetEdgeDirections() const { return _edgeDirections; }
@@ -121,7 +128,7 @@ private:
     std::vector<int> _vertEdgeOffsets, _vertEdges;
     std::vector<unsigned char> _vertBoundary;
     std::vector<unsigned char> _edgeDirections;
-    std::vector<unsigned char> _edgeSharp, _vertexCorner; // empty: none
+    std::vector<unsigned char> _edgeSharp, _vertexCorner, _faceHole; // empty: none
 };
 
 } // namespace topology

@@ -1,16 +1,14 @@
-#include "isubd/topology/polygonMesh.h"
+#include "isubd/topology/meshTopology.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <stdexcept>
 #include <unordered_map>
 
 namespace isubd {
 namespace topology {
 
-bool PolygonMesh::IsAllQuads() const {
+bool MeshTopology::IsAllQuads() const {
     for (int size : faceSizes) {
         if (size != 4) {
             return false;
@@ -37,14 +35,31 @@ int Find(std::vector<int>& parent, int x) {
 
 } // namespace
 
-std::vector<std::string> ValidatePolygonMesh(const PolygonMesh& mesh) {
-    const int numVertices = static_cast<int>(mesh.points.size());
-    for (int v = 0; v < numVertices; ++v) {
-        for (int i = 0; i < 3; ++i) {
-            if (!std::isfinite(mesh.points[v][i])) {
-                throw std::invalid_argument("vertex " + std::to_string(v) +
-                                            " has a coordinate that is not finite");
-            }
+std::vector<std::string> ValidateTopology(const MeshTopology& mesh) {
+    const int numVertices = mesh.numVertices;
+    if (numVertices < 0) {
+        throw std::invalid_argument("the vertex count " + std::to_string(numVertices) +
+                                    " is negative");
+    }
+    std::size_t numCorners = 0;
+    for (int f = 0; f < mesh.GetNumFaces(); ++f) {
+        if (mesh.faceSizes[f] < 3) {
+            throw std::invalid_argument("face " + std::to_string(f) + " has " +
+                                        std::to_string(mesh.faceSizes[f]) +
+                                        " vertices (a face needs at least 3)");
+        }
+        numCorners += static_cast<std::size_t>(mesh.faceSizes[f]);
+    }
+    if (numCorners != mesh.faceVertices.size()) {
+        throw std::invalid_argument("the face sizes add up to " + std::to_string(numCorners) +
+                                    " vertex indices, but " +
+                                    std::to_string(mesh.faceVertices.size()) + " are given");
+    }
+    for (int h : mesh.holes) {
+        if (h < 0 || h >= mesh.GetNumFaces()) {
+            throw std::invalid_argument("hole " + std::to_string(h) +
+                                        " names no face (the mesh has " +
+                                        std::to_string(mesh.GetNumFaces()) + ")");
         }
     }
     // Each face corner is a node; corners at one vertex that share an edge are joined, so a
@@ -115,26 +130,21 @@ std::vector<std::string> ValidatePolygonMesh(const PolygonMesh& mesh) {
     return warnings;
 }
 
-SplitMesh SplitLinear(const PolygonMesh& mesh) {
+SplitMesh SplitLinear(const MeshTopology& mesh) {
     SplitMesh split;
-    const int numVertices = static_cast<int>(mesh.points.size());
+    const int numVertices = mesh.numVertices;
     const int numFaces = mesh.GetNumFaces();
-    PolygonMesh& out = split.mesh;
-    out.points = mesh.points;
+    MeshTopology& out = split.mesh;
     auto addRow = [&](const std::vector<int>& sources) {
         const double w = 1.0 / static_cast<double>(sources.size());
-        far::Point3d p;
-        p.Clear();
         for (int s : sources) {
             split.controlIndices.push_back(s);
             split.controlWeights.push_back(w);
-            p.AddWithWeight(mesh.points[s], w);
         }
         split.offsets.push_back(static_cast<int>(split.controlIndices.size()));
-        out.points.push_back(p);
+        return out.numVertices++;
     };
     for (int v = 0; v < numVertices; ++v) {
-        out.points.pop_back();
         addRow({v});
     }
     // Centroids, then midpoints in the order edges first appear.
@@ -151,22 +161,29 @@ SplitMesh SplitLinear(const PolygonMesh& mesh) {
         for (int k = 0; k < size; ++k) {
             const int a = mesh.faceVertices[faceOffsets[f] + k];
             const int b = mesh.faceVertices[faceOffsets[f] + (k + 1) % size];
-            auto inserted = midpoints.emplace(EdgeKey(a, b), static_cast<int>(out.points.size()));
+            auto inserted = midpoints.emplace(EdgeKey(a, b), out.numVertices);
             if (inserted.second) {
                 addRow({a, b});
             }
             faceEdgeMid[faceOffsets[f] + k] = inserted.first->second;
         }
     }
+    std::vector<int> firstQuad(numFaces);
     for (int f = 0; f < numFaces; ++f) {
         const int size = mesh.faceSizes[f];
         const int centroid = numVertices + f;
+        firstQuad[f] = out.GetNumFaces();
         for (int k = 0; k < size; ++k) {
             out.faceSizes.push_back(4);
             out.faceVertices.insert(out.faceVertices.end(),
                                     {mesh.faceVertices[faceOffsets[f] + k],
                                      faceEdgeMid[faceOffsets[f] + k], centroid,
                                      faceEdgeMid[faceOffsets[f] + (k + size - 1) % size]});
+        }
+    }
+    for (int h : mesh.holes) {
+        for (int k = 0; k < mesh.faceSizes[h]; ++k) {
+            out.holes.push_back(firstQuad[h] + k);
         }
     }
     // Tags: a sharp edge is sharp in both halves; corners stay.
@@ -183,14 +200,22 @@ SplitMesh SplitLinear(const PolygonMesh& mesh) {
     return split;
 }
 
+namespace {
+
+// Where a tag came from: its line in a file, or nothing (a descriptor's tag).
+std::string Where(int line) {
+    return line > 0 ? "line " + std::to_string(line) + ": t " : "";
+}
+
+} // namespace
+
 std::vector<std::string> ApplyTags(const MeshTags& tags, QuadTopology& topology) {
     std::vector<std::string> warnings;
     for (const CreaseTag& t : tags.creases) {
         const int e = topology.FindEdge(t.a, t.b);
         if (e < 0) {
-            throw std::invalid_argument("line " + std::to_string(t.line) + ": t crease names " +
-                                        std::to_string(t.a) + " and " + std::to_string(t.b) +
-                                        ", which share no edge");
+            throw std::invalid_argument(Where(t.line) + "crease names " + std::to_string(t.a) +
+                                        " and " + std::to_string(t.b) + ", which share no edge");
         }
         topology.SetEdgeSharp(e, t.sharpness > 0);
     }
@@ -204,15 +229,14 @@ std::vector<std::string> ApplyTags(const MeshTags& tags, QuadTopology& topology)
             onCurve = onCurve || topology.IsEdgeSharp(e) || topology.IsEdgeBoundary(e);
         }
         if (!onCurve && t.sharpness > 0) {
-            warnings.push_back("line " + std::to_string(t.line) + ": t corner on vertex " +
-                               std::to_string(t.vertex) +
+            warnings.push_back(Where(t.line) + "corner on vertex " + std::to_string(t.vertex) +
                                ", which has no sharp or boundary edge, has no effect");
         }
     }
     return warnings;
 }
 
-QuadTopology ToQuadTopology(const PolygonMesh& mesh, const std::string& why) {
+QuadTopology ToQuadTopology(const MeshTopology& mesh, const std::string& why) {
     for (int f = 0; f < mesh.GetNumFaces(); ++f) {
         if (mesh.faceSizes[f] != 4) {
             throw std::invalid_argument("face " + std::to_string(f) + " has " +
@@ -220,69 +244,11 @@ QuadTopology ToQuadTopology(const PolygonMesh& mesh, const std::string& why) {
                                         " needs quads");
         }
     }
-    return QuadTopology::Create(static_cast<int>(mesh.points.size()), mesh.faceVertices);
-}
-
-PolygonMesh CreateGrid(int nu, int nv) {
-    PolygonMesh mesh;
-    for (int j = 0; j <= nv; ++j) {
-        for (int i = 0; i <= nu; ++i) {
-            mesh.points.push_back({{double(i), double(j), 0.1 * std::sin(i) * std::cos(j)}});
-        }
+    QuadTopology quads = QuadTopology::Create(mesh.numVertices, mesh.faceVertices);
+    for (int h : mesh.holes) {
+        quads.SetFaceHole(h, true);
     }
-    for (int j = 0; j < nv; ++j) {
-        for (int i = 0; i < nu; ++i) {
-            const int v = j * (nu + 1) + i;
-            mesh.faceSizes.push_back(4);
-            mesh.faceVertices.insert(mesh.faceVertices.end(), {v, v + 1, v + nu + 2, v + nu + 1});
-        }
-    }
-    return mesh;
-}
-
-PolygonMesh CreateTorus(int nu, int nv) {
-    PolygonMesh mesh;
-    const double pi = std::acos(-1.0);
-    for (int j = 0; j < nv; ++j) {
-        for (int i = 0; i < nu; ++i) {
-            const double u = 2 * pi * i / nu, v = 2 * pi * j / nv;
-            const double r = 1.0 + 0.4 * std::cos(v);
-            mesh.points.push_back({{r * std::cos(u), r * std::sin(u), 0.4 * std::sin(v)}});
-        }
-    }
-    for (int j = 0; j < nv; ++j) {
-        for (int i = 0; i < nu; ++i) {
-            const int i1 = (i + 1) % nu, j1 = (j + 1) % nv;
-            mesh.faceSizes.push_back(4);
-            mesh.faceVertices.insert(mesh.faceVertices.end(),
-                                     {j * nu + i, j * nu + i1, j1 * nu + i1, j1 * nu + i});
-        }
-    }
-    return mesh;
-}
-
-bool CreateFromSpec(const std::string& spec, PolygonMesh& mesh) {
-    const std::size_t colon = spec.find(':');
-    if (colon == std::string::npos) {
-        return false;
-    }
-    const std::string kind = spec.substr(0, colon);
-    if (kind != "grid" && kind != "torus") {
-        return false;
-    }
-    int nu = 0, nv = 0;
-    char tail = 0;
-    if (std::sscanf(spec.c_str() + colon + 1, "%dx%d%c", &nu, &nv, &tail) != 2) {
-        throw std::invalid_argument("'" + spec + "': expected " + kind + ":NUxNV, e.g. " + kind +
-                                    ":8x8");
-    }
-    const int minimum = kind == "grid" ? 1 : 3;
-    if (nu < minimum || nv < minimum || static_cast<long long>(nu) * nv > 50000000LL) {
-        throw std::invalid_argument("'" + spec + "': sizes must be at least " +
-                                    std::to_string(minimum) + " and at most 5e7 faces in all");
-    }
-    mesh = kind == "grid" ? CreateGrid(nu, nv) : CreateTorus(nu, nv);
-    return true;
+    return quads;
 }
 
 } // namespace topology

@@ -1,5 +1,5 @@
-#ifndef ISUBD_MASK_SUBDIVISION_MATRIX_H
-#define ISUBD_MASK_SUBDIVISION_MATRIX_H
+#ifndef ISUBD_ANALYSIS_SUBDIVISION_MATRIX_H
+#define ISUBD_ANALYSIS_SUBDIVISION_MATRIX_H
 
 #include "isubd/stencils/scheme.h"
 
@@ -8,7 +8,7 @@
 #include <vector>
 
 namespace isubd {
-namespace mask {
+namespace analysis {
 
 /// The spectrum of a scheme's local subdivision matrix around an interior vertex.
 struct LocalSpectrum {
@@ -36,7 +36,7 @@ std::vector<std::complex<double>> GetEigenvaluesByModulus(const std::vector<doub
 /// neighbourhood reach outside it (then `rings` is too small for the scheme).
 LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, int rings = 4);
 
-} // namespace mask
+} // namespace analysis
 } // namespace isubd
 
-#endif // ISUBD_MASK_SUBDIVISION_MATRIX_H
+#endif // ISUBD_ANALYSIS_SUBDIVISION_MATRIX_H

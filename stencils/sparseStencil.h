@@ -1,20 +1,18 @@
-#ifndef ISUBD_FAR_SPARSE_STENCIL_H
-#define ISUBD_FAR_SPARSE_STENCIL_H
+#ifndef ISUBD_STENCILS_SPARSE_STENCIL_H
+#define ISUBD_STENCILS_SPARSE_STENCIL_H
 
 #include <algorithm>
 #include <utility>
 #include <vector>
 
 namespace isubd {
-namespace far {
-namespace internal {
+namespace stencils {
 
 /// \brief A stencil under construction: weights over control vertices.
 ///
-/// It implements the point facade (Clear, AddWithWeight) that every scheme's rules are
-/// written against, so that running the rules on SparseStencils instead of positions
-/// composes stencils (the idea of Far::PrimvarRefiner and OpenSubdiv's internal
-/// StencilBuilder). REAL may be float, double or an exact rational.
+/// It implements the point facade (point.h), so that running the rules on SparseStencils
+/// instead of positions composes stencils (the idea of Far::PrimvarRefiner and OpenSubdiv's
+/// internal StencilBuilder). REAL may be float, double or an exact rational.
 template <class REAL>
 class SparseStencil {
 public:
@@ -107,8 +105,7 @@ private:
     std::vector<Entry> _entries;
 };
 
-} // namespace internal
-} // namespace far
+} // namespace stencils
 } // namespace isubd
 
-#endif // ISUBD_FAR_SPARSE_STENCIL_H
+#endif // ISUBD_STENCILS_SPARSE_STENCIL_H

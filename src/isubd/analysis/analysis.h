@@ -1,5 +1,5 @@
-#ifndef ISUBD_MASK_ANALYSIS_H
-#define ISUBD_MASK_ANALYSIS_H
+#ifndef ISUBD_ANALYSIS_ANALYSIS_H
+#define ISUBD_ANALYSIS_ANALYSIS_H
 
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/mask/laurentPolynomial.h"
@@ -11,7 +11,12 @@
 #include <vector>
 
 namespace isubd {
-namespace mask {
+namespace analysis {
+
+// The analysis works on mask/'s exact types.
+using mask::LagrangeMask;
+using mask::LaurentPolynomial;
+using mask::Rational;
 
 /// \file
 /// Smoothness and reproduction of univariate n-ary schemes from their symbol (docs/math.md
@@ -184,7 +189,7 @@ struct ScanOptions {
 /// C^order with L = 2 and with some L within the limits.
 TensionScan ScanTension(int arity, int points, int order, const ScanOptions& options = {});
 
-} // namespace mask
+} // namespace analysis
 } // namespace isubd
 
-#endif // ISUBD_MASK_ANALYSIS_H
+#endif // ISUBD_ANALYSIS_ANALYSIS_H

@@ -1,4 +1,4 @@
-#include "isubd/mask/subdivisionMatrix.h"
+#include "isubd/analysis/subdivisionMatrix.h"
 
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
@@ -13,7 +13,7 @@
 #include <tuple>
 
 namespace isubd {
-namespace mask {
+namespace analysis {
 
 namespace {
 
@@ -47,8 +47,9 @@ public:
         return id;
     }
 
-    topology::PolygonMesh Build() {
-        topology::PolygonMesh mesh;
+    // The patch's topology (its stencils do not depend on positions).
+    topology::MeshTopology Build() {
+        topology::MeshTopology mesh;
         for (int s = 0; s < _n; ++s) {
             for (int a = 0; a < _rings; ++a) {
                 for (int b = 0; b < _rings; ++b) {
@@ -59,14 +60,7 @@ public:
                 }
             }
         }
-        mesh.points.resize(_ids.size());
-        const double pi = std::acos(-1.0);
-        for (const auto& entry : _ids) {
-            const auto [s, a, b] = entry.first;
-            const double t0 = 2 * pi * s / _n, t1 = 2 * pi * (s + 1) / _n;
-            mesh.points[entry.second] = {
-                {a * std::cos(t0) + b * std::cos(t1), a * std::sin(t0) + b * std::sin(t1), 0.0}};
-        }
+        mesh.numVertices = static_cast<int>(_ids.size());
         return mesh;
     }
 
@@ -139,8 +133,9 @@ LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, 
     }
     // A patch wide enough that the boundary cannot influence the neighbourhood.
     StarPatch coarse(valence, rings + 4);
-    topology::PolygonMesh mesh = coarse.Build();
+    const topology::MeshTopology mesh = coarse.Build();
     std::unique_ptr<far::Refiner> refiner = far::Refiner::Create(scheme, mesh);
+    refiner->RefineUniform(1);
     far::StencilTableFactory::Options options;
     options.maxLevel = 1;
     options.generateIntermediateLevels = false;
@@ -159,7 +154,7 @@ LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, 
         }
     }
     const int size = static_cast<int>(row.size());
-    std::vector<int> coarseIndex(mesh.points.size(), -1);
+    std::vector<int> coarseIndex(mesh.numVertices, -1);
     StarPatch& c = coarse; // its ids were assigned by Build()
     for (const auto& entry : row) {
         const auto [s, a, b] = entry.first;
@@ -196,5 +191,5 @@ LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, 
     return spectrum;
 }
 
-} // namespace mask
+} // namespace analysis
 } // namespace isubd

@@ -1,6 +1,6 @@
-#include "isubd/mask/analysis.h"
+#include "isubd/analysis/analysis.h"
 
-#include "isubd/mask/subdivisionMatrix.h"
+#include "isubd/analysis/subdivisionMatrix.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,10 @@
 #include <stdexcept>
 
 namespace isubd {
-namespace mask {
+namespace analysis {
+
+using mask::RoundTo;
+using mask::ToString;
 
 namespace {
 
@@ -456,7 +459,7 @@ std::vector<Rational> GetFamilyTensions(int arity, int points, const Rational& t
         return {Fraction(-1, 18) - t / 6, Fraction(-1, 18) + t / 6};
     }
     throw std::invalid_argument("tension scans cover the binary and ternary 4-point families "
-                                "(--arity 2 or 3, --points 4)");
+                                "(arity 2 or 3, 4 points)");
 }
 
 std::string GetFamilyParameterName(int arity) {
@@ -489,5 +492,5 @@ TensionScan ScanTension(int arity, int points, int order, const ScanOptions& opt
     return scan;
 }
 
-} // namespace mask
+} // namespace analysis
 } // namespace isubd

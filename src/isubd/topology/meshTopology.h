@@ -1,7 +1,6 @@
-#ifndef ISUBD_TOPOLOGY_POLYGON_MESH_H
-#define ISUBD_TOPOLOGY_POLYGON_MESH_H
+#ifndef ISUBD_TOPOLOGY_MESH_TOPOLOGY_H
+#define ISUBD_TOPOLOGY_MESH_TOPOLOGY_H
 
-#include "isubd/far/point.h"
 #include "isubd/topology/quadTopology.h"
 
 #include <string>
@@ -28,12 +27,17 @@ struct MeshTags {
     bool IsEmpty() const { return creases.empty() && corners.empty(); }
 };
 
-/// A polygon mesh as files carry it: positions, faces of any size, and tags.
-struct PolygonMesh {
-    std::vector<far::Point3d> points;
+/// \brief The topology of a polygon mesh, without positions: what a Far::TopologyDescriptor
+/// holds, in arrays that own their data. Mesh files, generators and
+/// far::Refiner::Create(scheme, const Far::TopologyDescriptor&) all produce one.
+struct MeshTopology {
+    int numVertices = 0;
     std::vector<int> faceSizes;
     std::vector<int> faceVertices;
     MeshTags tags;
+    /// Faces that take part in the rules of their neighbours but are not emitted (Far's
+    /// holes): their children are holes at every level.
+    std::vector<int> holes;
 
     int GetNumFaces() const { return static_cast<int>(faceSizes.size()); }
     bool IsAllQuads() const;
@@ -41,27 +45,28 @@ struct PolygonMesh {
 
 /// Refuses, with a message naming the element: a face index out of range, a face that
 /// repeats a vertex, an edge with more than two faces or traversed the same way by two
-/// faces, a vertex whose faces form more than one fan, and a non-finite coordinate.
+/// faces, a vertex whose faces form more than one fan, a hole index out of range.
 /// Returns one warning per isolated vertex (they are kept and copied).
-std::vector<std::string> ValidatePolygonMesh(const PolygonMesh& mesh);
+std::vector<std::string> ValidateTopology(const MeshTopology& mesh);
 
 /// Linear split of every face (quads included, so that no edge is left with a hanging
 /// midpoint): a k-gon becomes k quads through its centroid and its edge midpoints, in Far's
 /// order (original vertices, then one centroid per face, then one midpoint per edge in the
 /// order edges first appear). The result's `controlWeights` express each of its vertices
-/// over the original ones; sharp tags carry over to both halves of an edge.
+/// over the original ones; sharp tags carry over to both halves of an edge, and the quads
+/// of a hole are holes.
 struct SplitMesh {
-    PolygonMesh mesh;
+    MeshTopology mesh;
     std::vector<int> offsets{0}; ///< row v: controlIndices/Weights[offsets[v] .. offsets[v+1])
     std::vector<int> controlIndices;
     std::vector<double> controlWeights;
 };
-SplitMesh SplitLinear(const PolygonMesh& mesh);
+SplitMesh SplitLinear(const MeshTopology& mesh);
 
-/// The quad topology of an all-quad mesh. Throws std::invalid_argument naming the first
-/// face that is not a quad (`why` says who needs quads), or what QuadTopology::Create
-/// refuses.
-QuadTopology ToQuadTopology(const PolygonMesh& mesh, const std::string& why);
+/// The quad topology of an all-quad mesh, holes marked. Throws std::invalid_argument naming
+/// the first face that is not a quad (`why` says who needs quads), or what
+/// QuadTopology::Create refuses.
+QuadTopology ToQuadTopology(const MeshTopology& mesh, const std::string& why);
 
 /// Marks the tagged edges sharp (sharpness > 0) and the tagged vertices corners on the quad
 /// topology of the same vertices. Repeated tags: the last wins. Throws
@@ -70,20 +75,7 @@ QuadTopology ToQuadTopology(const PolygonMesh& mesh, const std::string& why);
 /// boundary edge has no effect.
 std::vector<std::string> ApplyTags(const MeshTags& tags, QuadTopology& topology);
 
-/// An open grid of nu x nv quads over [0, nu] x [0, nv] in the xy plane, with a gentle
-/// height z = 0.1 sin(x) cos(y) so that renderings and tests see curvature. Vertices row by
-/// row, faces counter-clockwise seen from +z; edge 0 of face 0 runs along +x.
-PolygonMesh CreateGrid(int nu, int nv);
-
-/// A closed torus of nu x nv quads (every vertex of valence 4), major radius 1, minor 0.4.
-PolygonMesh CreateTorus(int nu, int nv);
-
-/// Creates a mesh from a generator spec "grid:NUxNV" or "torus:NUxNV". Returns false when
-/// `spec` is not of that form (so that it may be a file name); throws std::invalid_argument
-/// for a generator spec with bad sizes.
-bool CreateFromSpec(const std::string& spec, PolygonMesh& mesh);
-
 } // namespace topology
 } // namespace isubd
 
-#endif // ISUBD_TOPOLOGY_POLYGON_MESH_H
+#endif // ISUBD_TOPOLOGY_MESH_TOPOLOGY_H

@@ -1,0 +1,233 @@
+#include "isubd/tools/schemeOptions.h"
+
+#include "isubd/io/meshIO.h"
+#include "isubd/mask/lagrangeMask.h"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+namespace isubd {
+namespace tools {
+
+namespace {
+
+bool ParseCount(const std::string& text, int& out) {
+    if (text.empty() || text.size() > 4 ||
+        text.find_first_not_of("0123456789") != std::string::npos) {
+        return false;
+    }
+    out = std::stoi(text);
+    return true;
+}
+
+} // namespace
+
+void ParsePair(const std::string& option, const std::string& text, int out[2]) {
+    const std::size_t x = text.find('x');
+    const bool ok = x == std::string::npos ? ParseCount(text, out[0]) && ParseCount(text, out[1])
+                                           : ParseCount(text.substr(0, x), out[0]) &&
+                                                 ParseCount(text.substr(x + 1), out[1]);
+    if (!ok) {
+        throw std::invalid_argument(option + " '" + text + "': expected N or NxM");
+    }
+}
+
+int RunMain(const char* program, int (*run)(int, char**), int argc, char** argv) {
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s: error: %s\n", program, e.what());
+    } catch (...) {
+        std::fprintf(stderr, "%s: error: unknown exception\n", program);
+    }
+    return 1;
+}
+
+void SchemeCliOptions::AddTo(CLI::App& app) {
+    std::string help;
+    for (const stencils::SchemeInfo& info : stencils::GetSchemes()) {
+        help += (help.empty() ? "" : "; ") + info.name + ": " + info.description;
+    }
+    app.add_option("--scheme", scheme, help)
+        ->check(CLI::IsMember(stencils::GetSchemeNames()))
+        ->capture_default_str();
+    app.add_option("--arity", arity,
+                   "lagrange: n or nxm (the first along edge 0 of face 0, the second across)")
+        ->capture_default_str();
+    app.add_option("--points", points, "lagrange: 2N+4 or PxQ points per rule")
+        ->capture_default_str();
+    app.add_option("--tension", tensions,
+                   "lagrange: A_s for s = 1..n-1 along the first direction (repeat the option); "
+                   "also the second's when it has the same arity and points")
+        ->take_all();
+    app.add_option("--tension-v", tensionsV, "lagrange: A_s along the second direction")
+        ->take_all();
+    app.add_option("--ends", ends, "lagrange: open boundaries, paper or polynomial")
+        ->check(CLI::IsMember({"paper", "polynomial"}))
+        ->capture_default_str();
+    app.add_option("--omega", omega,
+                   "kobbelt: tension omega of the 4-point rule (-omega, 8+omega, 8+omega, "
+                   "-omega)/16; C^1 for 0 < omega < 2(sqrt5-1)")
+        ->capture_default_str();
+}
+
+void TableJobOptions::AddTo(CLI::App& app) {
+    app.add_option("IN", input, "input mesh file or generator spec (grid:NxM, torus:NxM)")
+        ->required();
+    scheme.AddTo(app);
+    app.add_option("--levels", levels, "number of refinement levels")->capture_default_str();
+    app.add_option("--memory-limit", memoryLimitGiB, "refuse requests estimated to need more (GiB)")
+        ->capture_default_str();
+}
+
+std::uint64_t ParseMemoryLimit(double gib) {
+    if (!std::isfinite(gib) || gib <= 0) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", gib);
+        throw std::invalid_argument(std::string("--memory-limit ") + text +
+                                    ": need a positive number of GiB");
+    }
+    const double bytes = gib * double(1ull << 30);
+    return bytes < 1.8e19 ? static_cast<std::uint64_t>(bytes) : UINT64_MAX;
+}
+
+TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
+    if (o.levels < 1) {
+        throw std::invalid_argument("--levels " + std::to_string(o.levels) + " (need at least 1)");
+    }
+    TableJob job;
+    job.options.memoryLimit = ParseMemoryLimit(o.memoryLimitGiB);
+    job.scheme = o.scheme.CreateScheme();
+    const int maxLevels = far::GetMaxLevelLimit(job.scheme->GetArity(0), job.scheme->GetArity(1));
+    if (o.levels > maxLevels) {
+        throw std::invalid_argument("--levels " + std::to_string(o.levels) + ": " +
+                                    job.scheme->GetName() + " refines at most " +
+                                    std::to_string(maxLevels) +
+                                    " levels (more than any mesh can hold)");
+    }
+    std::vector<std::string> warnings;
+    job.mesh = io::ReadMesh(o.input, &warnings);
+    io::CheckPositions(job.mesh, o.input);
+    job.refiner = far::Refiner::Create(*job.scheme, job.mesh.topology, &warnings);
+    for (const std::string& w : warnings) {
+        std::cerr << "isubd " << command << ": warning: " << w << "\n";
+    }
+    job.options.maxLevel = o.levels;
+    job.options.generateIntermediateLevels = false;
+    job.options.progress = ProgressReporter(command);
+    far::StencilTableFactory::CheckMemory(*job.scheme, job.refiner->GetLevel(0), job.options);
+    return job;
+}
+
+far::StencilTableFactory::Result BuildTable(TableJob& job) {
+    job.refiner->RefineUniform(job.options.maxLevel);
+    return far::StencilTableFactory::Create(*job.refiner, job.options);
+}
+
+std::function<void(int, int)> ProgressReporter(const std::string& command) {
+    if (!isatty(fileno(stderr))) {
+        return {};
+    }
+    return [command](int level, int maxLevel) {
+        std::fprintf(stderr, "isubd %s: composing level %d of %d\n", command.c_str(), level,
+                     maxLevel);
+    };
+}
+
+stencils::SchemeOptions SchemeCliOptions::Get() const {
+    stencils::SchemeOptions o;
+    o.name = scheme;
+    ParsePair("--arity", arity, o.arity);
+    ParsePair("--points", points, o.points);
+    o.tensions[0] = ParseTensions("--tension", o.arity[0], tensions);
+    o.tensions[1] = ParseTensions("--tension-v", o.arity[1], tensionsV);
+    o.ends = ParseEndMode(ends);
+    try {
+        o.omega = mask::ParseRational(omega);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--omega: ") + e.what());
+    }
+    return o;
+}
+
+std::unique_ptr<stencils::Scheme> SchemeCliOptions::CreateScheme() const {
+    const stencils::SchemeOptions o = Get();
+    try {
+        return stencils::CreateScheme(o);
+    } catch (const std::invalid_argument& e) {
+        // The library names the parameter; the tool adds the flag that set it.
+        throw std::invalid_argument("--scheme " + scheme + ": " + e.what());
+    }
+}
+
+std::string SchemeCliOptions::Describe() const {
+    std::string out = "--scheme " + scheme;
+    if (scheme == "kobbelt") {
+        return out + " --omega " + omega;
+    }
+    out += " --arity " + arity + " --points " + points;
+    for (const std::string& t : tensions) {
+        out += " --tension " + t;
+    }
+    for (const std::string& t : tensionsV) {
+        out += " --tension-v " + t;
+    }
+    return out;
+}
+
+void CheckRefinedPositions(const io::PolygonMesh& refined, const SchemeCliOptions& scheme) {
+    try {
+        io::CheckPositions(refined, "the refined mesh");
+    } catch (const std::invalid_argument& e) {
+        throw std::runtime_error(std::string(e.what()) + " with " + scheme.Describe() +
+                                 ": the parameters make the rules overflow");
+    }
+}
+
+stencils::EndMode ParseEndMode(const std::string& name) {
+    if (name == "paper") {
+        return stencils::EndMode::Paper;
+    }
+    if (name == "polynomial") {
+        return stencils::EndMode::Polynomial;
+    }
+    throw std::invalid_argument("--ends '" + name + "': expected paper or polynomial");
+}
+
+std::vector<mask::Rational> ParseTensions(const std::string& option, int arity,
+                                          const std::vector<std::string>& perShift) {
+    if (perShift.empty()) {
+        return {};
+    }
+    std::vector<std::vector<mask::Rational>> values;
+    for (const std::string& t : perShift) {
+        std::vector<mask::Rational> pair;
+        const std::size_t colon = t.find(':');
+        try {
+            pair.push_back(mask::ParseRational(t.substr(0, colon)));
+            if (colon != std::string::npos) {
+                pair.push_back(mask::ParseRational(t.substr(colon + 1)));
+            }
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(option + ": " + e.what());
+        }
+        values.push_back(pair);
+    }
+    if (arity < 2 || arity > mask::LagrangeMask::kMaxArity) {
+        throw std::invalid_argument(option + ": arity " + std::to_string(arity) +
+                                    " is not supported (need 2 <= n <= " +
+                                    std::to_string(mask::LagrangeMask::kMaxArity) + ")");
+    }
+    try {
+        return mask::ResolveTensions(arity, values);
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(option + ": " + e.what());
+    }
+}
+
+} // namespace tools
+} // namespace isubd

@@ -1,0 +1,33 @@
+# Each header a renderer needs (ISUBD_RENDERER_HEADERS in cmake/publicHeaders.cmake) compiles
+# on its own and pulls in neither GMP nor OpenMesh: a renderer that embeds isubd's tables
+# needs OpenSubdiv and the standard library only.
+# Arguments: CXX, SOURCE_DIR, INCLUDE_DIRS (a list), WORK_DIR.
+include("${SOURCE_DIR}/cmake/publicHeaders.cmake")
+file(MAKE_DIRECTORY "${WORK_DIR}")
+set(flags -std=c++17)
+foreach(dir ${INCLUDE_DIRS})
+    list(APPEND flags "-I${dir}")
+endforeach()
+set(failures "")
+foreach(header ${ISUBD_RENDERER_HEADERS})
+    string(MAKE_C_IDENTIFIER "${header}" name)
+    set(tu "${WORK_DIR}/${name}.cpp")
+    file(WRITE "${tu}" "#include \"isubd/${header}\"\n")
+    execute_process(COMMAND "${CXX}" ${flags} -fsyntax-only "${tu}"
+                    RESULT_VARIABLE rc ERROR_VARIABLE error)
+    if(NOT rc EQUAL 0)
+        string(APPEND failures "isubd/${header} does not compile on its own:\n${error}\n")
+        continue()
+    endif()
+    execute_process(COMMAND "${CXX}" ${flags} -M "${tu}" OUTPUT_VARIABLE deps)
+    if(deps MATCHES "gmp" OR deps MATCHES "OpenMesh")
+        string(REGEX MATCHALL "[^ \\\n]*(gmp|OpenMesh)[^ \\\n]*" culprits "${deps}")
+        list(GET culprits 0 first)
+        string(APPEND failures "isubd/${header} pulls in ${first}\n")
+    endif()
+endforeach()
+if(failures)
+    message(FATAL_ERROR "${failures}")
+endif()
+list(LENGTH ISUBD_RENDERER_HEADERS count)
+message(STATUS "${count} renderer headers: self-contained, no GMP, no OpenMesh")
