@@ -13,11 +13,25 @@ isubd_set_warnings(isubd_mesh_read_bench)
 set_source_files_properties(meshReadBench.cpp PROPERTIES
     COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
+# One-shot refinement, whole programs in processes of their own: `isubd refine` against the
+# OpenSubdiv program in osdRefine.cpp (Far::PrimvarRefiner, Catmull-Clark).
+add_executable(isubd_osd_refine osdRefine.cpp)
+target_link_libraries(isubd_osd_refine PRIVATE isubd)
+isubd_set_warnings(isubd_osd_refine)
+add_executable(isubd_refine_bench refineBench.cpp)
+target_link_libraries(isubd_refine_bench PRIVATE benchmark::benchmark)
+target_compile_definitions(isubd_refine_bench PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+    ISUBD_CLI="$<TARGET_FILE:isubd_cli>" ISUBD_OSD_REFINE="$<TARGET_FILE:isubd_osd_refine>")
+add_dependencies(isubd_refine_bench isubd_cli isubd_osd_refine)
+isubd_set_warnings(isubd_refine_bench)
+
 # Keeps the benchmark program working; it asserts nothing about time.
 if(ISUBD_BUILD_TESTS)
     add_test(NAME Benchmarks.SmokeRun
              COMMAND isubd_bench --benchmark_filter=lagrange-3ary-4pt/2/
                      --benchmark_min_time=0.01)
+    add_test(NAME Benchmarks.RefineSmokeRun
+             COMMAND isubd_refine_bench --benchmark_filter=valences1k/3)
     add_test(NAME Benchmarks.MeshReadSmokeRun
              COMMAND isubd_mesh_read_bench --benchmark_min_time=0.01)
 endif()

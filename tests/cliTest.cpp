@@ -395,9 +395,11 @@ TEST(Cli, StencilsExportAndApplyMatchRefine) {
     ASSERT_EQ(r.exitCode, 0) << r.err;
     r = RunIsubd("apply " + table + " " + Asset("grid-open.obj") + " -o " + applied);
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    r = RunIsubd("refine " + Asset("grid-open.obj") + " --arity 3 --levels 2 -o " + refined);
+    // The same table and evaluator: the same points, faces and bytes.
+    r = RunIsubd("refine " + Asset("grid-open.obj") +
+                 " --arity 3 --levels 2 --evaluator isubd -o " + refined);
     ASSERT_EQ(r.exitCode, 0) << r.err;
-    EXPECT_EQ(Slurp(applied), Slurp(refined)); // same points, same faces, same bytes
+    EXPECT_EQ(Slurp(applied), Slurp(refined));
     const std::string json = Temp("grid.json");
     r = RunIsubd("stencils grid:2x2 --per-level --precision double --format json -o " + json);
     ASSERT_EQ(r.exitCode, 0) << r.err;

@@ -108,7 +108,7 @@ int RunApply(const ApplyOptions& o) {
     out.topology.numVertices = static_cast<int>(out.points.size());
     out.topology.faceVertices.assign(file.faceVertices.begin(), file.faceVertices.end());
     out.topology.faceSizes.assign(file.faceVertices.size() / 4, 4);
-    io::WriteMesh(o.output, out);
+    io::WriteMesh(o.output, out, io::Precision::Float); // evaluated in float
     std::cerr << "isubd apply: " << file.numStencils << " stencils on " << control.points.size()
               << " control points; wrote " << out.points.size() << " vertices and "
               << out.GetNumFaces() << " faces to " << o.output << "\n";

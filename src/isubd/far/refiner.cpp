@@ -135,6 +135,19 @@ int Refiner::GetMaxLevelLimit() const {
     return far::GetMaxLevelLimit(_scheme->GetArity(0), _scheme->GetArity(1));
 }
 
+void Refiner::ReleaseLevel(int level) {
+    if (level < 0 || level + 1 > GetMaxLevel()) {
+        throw std::out_of_range("level " + std::to_string(level) + " cannot be released (" +
+                                std::to_string(GetMaxLevel()) + " levels)");
+    }
+    _refinements[level]->ReleaseRules();
+    if (level == 0) {
+        _level0->Release();
+    } else {
+        _refinements[level - 1]->ReleaseChild();
+    }
+}
+
 const topology::QuadTopology& Refiner::GetLevel(int level) const {
     return level == 0 ? *_level0 : _refinements.at(level - 1)->GetChild();
 }

@@ -69,6 +69,13 @@ public:
     /// \throw std::length_error, before any work, if maxLevel > GetMaxLevelLimit().
     void RefineUniform(int maxLevel, bool fullTopologyInLastLevel = false);
 
+    /// Frees the topology of `level` and the rules' data of the refinement to level + 1, for
+    /// one-shot refinement that keeps two levels at a time: call it once the vertex data
+    /// of level + 1 exists. GetLevel(level) is empty afterwards, and neither tables nor
+    /// PrimvarRefiner may use levels <= level + 1 again.
+    /// \pre level + 1 <= GetMaxLevel().
+    void ReleaseLevel(int level);
+
     /// The deepest level this scheme may refine to: kMaxLevel for binary schemes, fewer
     /// for higher arities, so that one face's children still fit int indices.
     int GetMaxLevelLimit() const;

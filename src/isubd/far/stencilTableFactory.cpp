@@ -1,5 +1,7 @@
 #include "isubd/far/stencilTableFactory.h"
 
+#include "isubd/far/levelCounts.h"
+
 #include "isubd/stencils/sparseStencil.h"
 
 #include <omp.h>
@@ -18,6 +20,11 @@ namespace isubd {
 namespace far {
 
 namespace {
+
+using internal::CountChild;
+using internal::CountLevel0;
+using internal::Counts;
+using internal::TopologyBytes;
 
 using Stencil = stencils::SparseStencil<double>;
 
@@ -255,11 +262,6 @@ struct TableData {
     }
 };
 
-// Counts of vertices, faces and edges of each direction class, level by level.
-struct Counts {
-    double vertices, faces, edges[2];
-};
-
 // Whether Create() composes the last level straight into the float table.
 bool IsDirect(const StencilTableFactory::Options& o) {
     return !o.generateIntermediateLevels && !o.generateDoubleTable && !o.generateControlVerts &&
@@ -275,35 +277,6 @@ constexpr double kRowBytes = sizeof(int) + sizeof(double);
 constexpr double kFloatBytes = sizeof(int) + sizeof(float);
 constexpr double kStencilBytes = 1.25 * sizeof(std::pair<int, double>);
 constexpr double kPerStencil = sizeof(std::vector<std::pair<int, double>>) + 16;
-
-// The counts of level 0.
-Counts CountLevel0(const topology::QuadTopology& level0) {
-    Counts c{static_cast<double>(level0.GetNumVertices()),
-             static_cast<double>(level0.GetNumFaces()),
-             {0, 0}};
-    for (int e = 0; e < level0.GetNumEdges(); ++e) {
-        c.edges[level0.GetEdgeDirection(e)] += 1;
-    }
-    return c;
-}
-
-// The counts of the level an n x m refinement makes of a level with counts `c`.
-Counts CountChild(const Counts& c, double n, double m) {
-    Counts next;
-    next.vertices =
-        c.vertices + c.faces * (n - 1) * (m - 1) + c.edges[0] * (n - 1) + c.edges[1] * (m - 1);
-    next.faces = c.faces * n * m;
-    next.edges[0] = c.edges[0] * n + c.faces * n * (m - 1);
-    next.edges[1] = c.edges[1] * m + c.faces * m * (n - 1);
-    return next;
-}
-
-// The bytes of a level's topology (faces, edges, adjacency, one-rings) and of the
-// refinement's vertex homes and offsets.
-double TopologyBytes(const Counts& k) {
-    return k.faces * 4 * sizeof(int) * 5 + (k.edges[0] + k.edges[1]) * 16 +
-           k.vertices * sizeof(int) * 8;
-}
 
 // What the levels of a build need: their topology, the peak of composing them, and the
 // entries and stencils they leave in the table.
@@ -523,9 +496,7 @@ std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme
     const double tables = EstimateTables(levels, level0, o);
     // Saturates: deep levels overflow every count (a double reaches infinity, and a cast of
     // a double past 2^64 to an integer is undefined).
-    const double bytes = levels.topologyBytes + std::max(levels.peak, tables);
-    const double most = 1.8e19; // just below 2^64
-    return bytes < most ? static_cast<std::uint64_t>(bytes) : UINT64_MAX;
+    return internal::SaturateBytes(levels.topologyBytes + std::max(levels.peak, tables));
 }
 
 void StencilTableFactory::CheckMemory(const stencils::Scheme& scheme,

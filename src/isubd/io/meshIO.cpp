@@ -8,6 +8,8 @@
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -89,21 +91,83 @@ PolygonMesh ReadWithOpenMesh(std::istream& in, const std::string& format, const 
     return mesh;
 }
 
-void WriteObj(std::ostream& out, const PolygonMesh& mesh) {
+// Appends the shortest text that reads back as the same value: of a float when the data
+// was computed in float (a float is not written as a 17-digit double), else of a double.
+void AppendNumber(std::string& out, double x, Precision precision) {
+    char text[32];
+    const std::to_chars_result r = precision == Precision::Float
+                                       ? std::to_chars(text, text + sizeof text, float(x))
+                                       : std::to_chars(text, text + sizeof text, x);
+    out.append(text, r.ptr);
+}
+
+void AppendIndex(std::string& out, int i) {
+    char text[16];
+    const std::to_chars_result r = std::to_chars(text, text + sizeof text, i);
+    out.append(text, r.ptr);
+}
+
+// OBJ text in blocks of lines, formatted in parallel (std::to_chars, no stream) and written
+// in order: writing is a large part of a one-shot refinement's time otherwise.
+template <class FORMAT>
+void WriteBlocks(std::ostream& out, long long numLines, FORMAT format) {
+    const long long block = 1 << 14;
+    const long long numBlocks = (numLines + block - 1) / block;
+    const long long perBatch = 64; // blocks formatted at once, then written
+    std::vector<std::string> texts(static_cast<std::size_t>(std::min(numBlocks, perBatch)));
+    for (long long first = 0; first < numBlocks; first += perBatch) {
+        const long long count = std::min(perBatch, numBlocks - first);
+#pragma omp parallel for schedule(dynamic, 1)
+        for (long long b = 0; b < count; ++b) {
+            std::string& text = texts[static_cast<std::size_t>(b)];
+            text.clear();
+            const long long begin = (first + b) * block;
+            const long long end = std::min(numLines, begin + block);
+            for (long long i = begin; i < end; ++i) {
+                format(text, i);
+            }
+        }
+        for (long long b = 0; b < count; ++b) {
+            out.write(texts[static_cast<std::size_t>(b)].data(),
+                      static_cast<std::streamsize>(texts[static_cast<std::size_t>(b)].size()));
+        }
+    }
+}
+
+void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
+    const topology::MeshTopology& t = mesh.topology;
     out << "# written by isubd: " << mesh.points.size() << " vertices, " << mesh.GetNumFaces()
         << " faces\n";
-    out << std::setprecision(std::numeric_limits<double>::max_digits10);
-    for (const stencils::Point3d& p : mesh.points) {
-        out << "v " << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
-    }
-    std::size_t k = 0;
-    for (int size : mesh.topology.faceSizes) {
-        out << 'f';
-        for (int i = 0; i < size; ++i) {
-            out << ' ' << mesh.topology.faceVertices[k++] + 1;
+    WriteBlocks(out, static_cast<long long>(mesh.points.size()),
+                [&](std::string& text, long long v) {
+                    const stencils::Point3d& p = mesh.points[static_cast<std::size_t>(v)];
+                    text += "v ";
+                    AppendNumber(text, p[0], precision);
+                    text += ' ';
+                    AppendNumber(text, p[1], precision);
+                    text += ' ';
+                    AppendNumber(text, p[2], precision);
+                    text += '\n';
+                });
+    // Face f's first index, for blocks that start anywhere.
+    std::vector<long long> offsets;
+    const bool allQuads = t.IsAllQuads();
+    if (!allQuads) {
+        offsets.resize(t.faceSizes.size() + 1, 0);
+        for (std::size_t f = 0; f < t.faceSizes.size(); ++f) {
+            offsets[f + 1] = offsets[f] + t.faceSizes[f];
         }
-        out << '\n';
     }
+    WriteBlocks(out, t.GetNumFaces(), [&](std::string& text, long long f) {
+        const long long first = allQuads ? 4 * f : offsets[static_cast<std::size_t>(f)];
+        const int size = t.faceSizes[static_cast<std::size_t>(f)];
+        text += 'f';
+        for (int k = 0; k < size; ++k) {
+            text += ' ';
+            AppendIndex(text, t.faceVertices[static_cast<std::size_t>(first + k)] + 1);
+        }
+        text += '\n';
+    });
 }
 
 } // namespace
@@ -232,7 +296,7 @@ PolygonMesh ReadMesh(std::istream& in, const std::string& format, const std::str
     return mesh;
 }
 
-void WriteMesh(const std::string& path, const PolygonMesh& mesh) {
+void WriteMesh(const std::string& path, const PolygonMesh& mesh, Precision precision) {
     // Never a non-finite value in a file: refused before anything is written.
     try {
         CheckPositions(mesh, "the mesh");
@@ -241,7 +305,7 @@ void WriteMesh(const std::string& path, const PolygonMesh& mesh) {
     }
     const std::string ext = Extension(path);
     if (ext == "obj" || ext.empty()) {
-        WriteFileAtomically(path, [&](std::ostream& out) { WriteObj(out, mesh); });
+        WriteFileAtomically(path, [&](std::ostream& out) { WriteObj(out, mesh, precision); });
         return;
     }
     OmMesh om;

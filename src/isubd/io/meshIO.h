@@ -32,11 +32,16 @@ topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::ve
                              int numVertices, const std::string& path,
                              std::vector<std::string>* warnings);
 
-/// Writes positions and faces; the format follows the extension (OBJ written by isubd,
-/// others through OpenMesh). Written to a temporary file and renamed, so that a failure
-/// leaves no partial file. Throws std::runtime_error naming the path, and the first vertex
-/// if a coordinate is not finite (nothing is written then).
-void WriteMesh(const std::string& path, const PolygonMesh& mesh);
+/// The precision the positions were computed in: OBJ output writes the shortest text that
+/// reads back as the same value of that type.
+enum class Precision { Double, Float };
+
+/// Writes positions and faces; the format follows the extension (OBJ written by isubd, in
+/// `precision`; others through OpenMesh, in float). Written to a temporary file and renamed, so
+/// that a failure leaves no partial file. Throws std::runtime_error naming the path, and the first
+/// vertex if a coordinate is not finite (nothing is written then).
+void WriteMesh(const std::string& path, const PolygonMesh& mesh,
+               Precision precision = Precision::Double);
 
 } // namespace io
 } // namespace isubd

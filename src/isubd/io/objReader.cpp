@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -15,13 +16,68 @@ namespace {
     throw std::runtime_error(path + ":" + std::to_string(line) + ": " + reason);
 }
 
+// A token of a line: [begin, end).
+struct Token {
+    const char* begin;
+    const char* end;
+    std::string Str() const { return std::string(begin, end); }
+    bool Is(const char* word) const {
+        const std::size_t n = std::strlen(word);
+        return static_cast<std::size_t>(end - begin) == n && std::memcmp(begin, word, n) == 0;
+    }
+};
+
+// The whitespace of the C++ stream extractors (std::isspace in the "C" locale).
+bool IsSpace(char c) {
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+// Splits a line (no newline in it) into tokens without a stream: reading is most of the
+// time of a large mesh's refinement otherwise.
+class Tokens {
+public:
+    Tokens(const char* begin, const char* end)
+        : _at(begin)
+        , _end(end) {}
+
+    bool Next(Token& t) {
+        while (_at != _end && IsSpace(*_at)) {
+            ++_at;
+        }
+        if (_at == _end) {
+            return false;
+        }
+        t.begin = _at;
+        while (_at != _end && !IsSpace(*_at)) {
+            ++_at;
+        }
+        t.end = _at;
+        return true;
+    }
+    // The rest of the line after the last token, without its leading blanks.
+    std::string Rest() const {
+        const char* at = _at;
+        while (at != _end && (*at == ' ' || *at == '\t')) {
+            ++at;
+        }
+        return std::string(at, _end);
+    }
+
+private:
+    const char* _at;
+    const char* _end;
+};
+
 // "7", "-1", "7/3", "7//2" -> a 0-based vertex index.
-int ParseIndex(const std::string& path, int line, const std::string& token, int numVertices) {
-    const std::string head = token.substr(0, token.find('/'));
+int ParseIndex(const std::string& path, int line, const Token& token, int numVertices) {
+    const char* slash =
+        static_cast<const char*>(std::memchr(token.begin, '/', token.end - token.begin));
+    const char* headEnd = slash ? slash : token.end;
+    const std::string head(token.begin, headEnd);
     char* end = nullptr;
     const long value = std::strtol(head.c_str(), &end, 10);
     if (head.empty() || *end != '\0' || value == 0) {
-        Fail(path, line, "bad vertex index '" + token + "'");
+        Fail(path, line, "bad vertex index '" + token.Str() + "'");
     }
     const long index = value > 0 ? value - 1 : numVertices + value;
     if (index < 0 || index >= numVertices) {
@@ -32,10 +88,68 @@ int ParseIndex(const std::string& path, int line, const std::string& token, int 
     return static_cast<int>(index);
 }
 
+// A coordinate: the whole token, as strtod reads it, and finite.
+double ParseCoordinate(const std::string& path, int line, const Token& token) {
+    // strtod stops at the blank or the end of the buffer (which is null-terminated) after
+    // the token, so the token needs no copy.
+    char* end = nullptr;
+    const double x = std::strtod(token.begin, &end);
+    if (end == token.begin || end != token.end) {
+        Fail(path, line, "bad coordinate '" + token.Str() + "'");
+    }
+    if (!std::isfinite(x)) {
+        Fail(path, line, "coordinate '" + token.Str() + "' is not finite");
+    }
+    return x;
+}
+
+void ParseLine(const std::string& path, int line, const char* begin, const char* end, ObjData& data,
+               std::vector<int>& indices) {
+    Tokens tokens(begin, end);
+    Token keyword{};
+    if (!tokens.Next(keyword) || *keyword.begin == '#') {
+        return;
+    }
+    const int numVertices = static_cast<int>(data.vertices.size());
+    Token token{};
+    if (keyword.Is("v")) {
+        stencils::Point3d p;
+        for (int i = 0; i < 3; ++i) {
+            if (!tokens.Next(token)) {
+                Fail(path, line, "a 'v' line needs three coordinates");
+            }
+            p[i] = ParseCoordinate(path, line, token);
+        }
+        data.vertices.push_back(p);
+    } else if (keyword.Is("f") || keyword.Is("l")) {
+        indices.clear();
+        while (tokens.Next(token)) {
+            indices.push_back(ParseIndex(path, line, token, numVertices));
+        }
+        if (keyword.Is("f")) {
+            if (indices.size() < 3) {
+                Fail(path, line, "a face needs at least three vertices");
+            }
+            data.faceSizes.push_back(static_cast<int>(indices.size()));
+            data.faceVertices.insert(data.faceVertices.end(), indices.begin(), indices.end());
+            data.faceLines.push_back(line);
+        } else {
+            if (indices.size() < 2) {
+                Fail(path, line, "an 'l' line needs at least two vertices");
+            }
+            data.polylines.push_back(indices);
+            data.polylineLines.push_back(line);
+        }
+    } else if (keyword.Is("t")) {
+        data.tags.push_back(tokens.Rest());
+        data.tagLines.push_back(line);
+    }
+}
+
 } // namespace
 
 ObjData ReadObj(const std::string& path) {
-    std::ifstream in(path);
+    std::ifstream in(path, std::ios::binary);
     if (!in) {
         throw std::runtime_error(path + ": cannot open file");
     }
@@ -43,63 +157,25 @@ ObjData ReadObj(const std::string& path) {
 }
 
 ObjData ReadObj(std::istream& in, const std::string& path) {
-    ObjData data;
-    std::string text;
-    for (int line = 1; std::getline(in, text); ++line) {
-        std::istringstream words(text);
-        std::string keyword;
-        if (!(words >> keyword) || keyword[0] == '#') {
-            continue;
-        }
-        const int numVertices = static_cast<int>(data.vertices.size());
-        if (keyword == "v") {
-            stencils::Point3d p;
-            std::string token;
-            for (int i = 0; i < 3; ++i) {
-                if (!(words >> token)) {
-                    Fail(path, line, "a 'v' line needs three coordinates");
-                }
-                char* end = nullptr;
-                p[i] = std::strtod(token.c_str(), &end);
-                if (end == token.c_str() || *end != '\0') {
-                    Fail(path, line, "bad coordinate '" + token + "'");
-                }
-                if (!std::isfinite(p[i])) {
-                    Fail(path, line, "coordinate '" + token + "' is not finite");
-                }
-            }
-            data.vertices.push_back(p);
-        } else if (keyword == "f" || keyword == "l") {
-            std::vector<int> indices;
-            std::string token;
-            while (words >> token) {
-                indices.push_back(ParseIndex(path, line, token, numVertices));
-            }
-            if (keyword == "f") {
-                if (indices.size() < 3) {
-                    Fail(path, line, "a face needs at least three vertices");
-                }
-                data.faceSizes.push_back(static_cast<int>(indices.size()));
-                data.faceVertices.insert(data.faceVertices.end(), indices.begin(), indices.end());
-                data.faceLines.push_back(line);
-            } else {
-                if (indices.size() < 2) {
-                    Fail(path, line, "an 'l' line needs at least two vertices");
-                }
-                data.polylines.push_back(indices);
-                data.polylineLines.push_back(line);
-            }
-        } else if (keyword == "t") {
-            std::string rest;
-            std::getline(words, rest);
-            data.tags.push_back(rest.substr(rest.find_first_not_of(" \t") == std::string::npos
-                                                ? rest.size()
-                                                : rest.find_first_not_of(" \t")));
-            data.tagLines.push_back(line);
-        }
+    // The whole file at once, then lines by pointer (a stream per line costs more than the
+    // parsing).
+    std::ostringstream buffer;
+    if (in.peek() != std::char_traits<char>::eof()) {
+        buffer << in.rdbuf();
     }
     if (in.bad()) {
         throw std::runtime_error(path + ": read error");
+    }
+    const std::string text = buffer.str();
+    ObjData data;
+    std::vector<int> indices;
+    const char* at = text.c_str();
+    const char* const end = at + text.size();
+    for (int line = 1; at < end; ++line) {
+        const char* newline = static_cast<const char*>(std::memchr(at, '\n', end - at));
+        const char* lineEnd = newline ? newline : end;
+        ParseLine(path, line, at, lineEnd, data, indices);
+        at = newline ? newline + 1 : end;
     }
     return data;
 }

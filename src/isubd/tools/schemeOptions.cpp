@@ -119,11 +119,11 @@ TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
     job.options.maxLevel = o.levels;
     job.options.generateIntermediateLevels = false;
     job.options.progress = ProgressReporter(command);
-    far::StencilTableFactory::CheckMemory(*job.scheme, job.refiner->GetLevel(0), job.options);
     return job;
 }
 
 far::StencilTableFactory::Result BuildTable(TableJob& job) {
+    far::StencilTableFactory::CheckMemory(*job.scheme, job.refiner->GetLevel(0), job.options);
     job.refiner->RefineUniform(job.options.maxLevel);
     return far::StencilTableFactory::Create(*job.refiner, job.options);
 }

@@ -90,12 +90,11 @@ void ParsePair(const std::string& option, const std::string& text, int out[2]);
 int RunMain(const char* program, int (*run)(int, char**), int argc, char** argv);
 
 /// Reads the mesh, creates the scheme and the refiner at level 0 (warnings on stderr), and
-/// checks the request against the level and memory limits before any refinement. Throws
-/// std::exception with a one-line reason.
+/// checks the level count. Throws std::exception with a one-line reason.
 TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command);
 
-/// Refines the job's refiner to its levels and builds its table (the last level,
-/// factorized).
+/// Checks the memory estimate, refines the job's refiner to its levels and builds its
+/// table (the last level, factorized, unless the options say otherwise).
 far::StencilTableFactory::Result BuildTable(TableJob& job);
 
 /// Progress lines on stderr for long work, only when stderr is a terminal (the CLI

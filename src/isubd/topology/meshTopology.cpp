@@ -1,6 +1,7 @@
 #include "isubd/topology/meshTopology.h"
 
 #include <algorithm>
+#include <climits>
 #include <cstdint>
 #include <stdexcept>
 #include <unordered_map>
@@ -33,6 +34,120 @@ int Find(std::vector<int>& parent, int x) {
     return x;
 }
 
+// Face f's corners are [faceOffsets[f], faceOffsets[f + 1]) of faceVertices; the corner
+// after corner i in its face (the other end of the edge that starts at corner i).
+int NextCorner(const std::vector<int>& faceOffsets, int i) {
+    const int f = static_cast<int>(std::upper_bound(faceOffsets.begin(), faceOffsets.end(), i) -
+                                   faceOffsets.begin() - 1);
+    return i + 1 < faceOffsets[f + 1] ? i + 1 : faceOffsets[f];
+}
+
+// Calls visit(uses, count) once per edge with the corners that start it, in face order:
+// half-edges bucketed by their lower vertex (no hashing: linear in the mesh, and this runs
+// on every mesh a scheme refines). \pre every face is valid (CheckFace).
+template <class VISIT>
+void ForEachEdge(const MeshTopology& mesh, const std::vector<int>& faceOffsets, VISIT visit) {
+    const int numCorners = static_cast<int>(mesh.faceVertices.size());
+    std::vector<int> next(numCorners), offsets(mesh.numVertices + 1, 0);
+    for (int f = 0; f < mesh.GetNumFaces(); ++f) {
+        for (int i = faceOffsets[f]; i < faceOffsets[f + 1]; ++i) {
+            next[i] = i + 1 < faceOffsets[f + 1] ? i + 1 : faceOffsets[f];
+            const int a = mesh.faceVertices[i], b = mesh.faceVertices[next[i]];
+            ++offsets[std::min(a, b) + 1];
+        }
+    }
+    for (int v = 0; v < mesh.numVertices; ++v) {
+        offsets[v + 1] += offsets[v];
+    }
+    std::vector<int> bucket(numCorners), fill(offsets.begin(), offsets.end() - 1);
+    for (int i = 0; i < numCorners; ++i) {
+        const int a = mesh.faceVertices[i], b = mesh.faceVertices[next[i]];
+        bucket[fill[std::min(a, b)]++] = i; // corner order within a bucket
+    }
+    std::vector<int> uses;
+    std::vector<char> done;
+    for (int v = 0; v < mesh.numVertices; ++v) {
+        const int begin = offsets[v], end = offsets[v + 1];
+        done.assign(end - begin, 0);
+        for (int j = begin; j < end; ++j) {
+            if (done[j - begin]) {
+                continue;
+            }
+            const int i = bucket[j];
+            const int other = std::max(mesh.faceVertices[i], mesh.faceVertices[next[i]]);
+            uses.clear();
+            for (int k = j; k < end; ++k) {
+                const int c = bucket[k];
+                if (!done[k - begin] &&
+                    std::max(mesh.faceVertices[c], mesh.faceVertices[next[c]]) == other) {
+                    done[k - begin] = 1;
+                    uses.push_back(c);
+                }
+            }
+            visit(uses.data(), static_cast<int>(uses.size()));
+        }
+    }
+}
+
+// The errors of edges, as a face-by-face walk meets them: an edge's second use in the
+// direction of its first (inconsistent orientation), else its third use (non-manifold).
+// The first in face order is thrown; a bad face (CheckFace) counts where its face starts.
+void CheckEdges(const MeshTopology& mesh, const std::vector<int>& faceOffsets) {
+    int badFace = mesh.GetNumFaces();
+    std::string faceError;
+    for (int f = 0; f < mesh.GetNumFaces(); ++f) {
+        try {
+            CheckFace(f, &mesh.faceVertices[faceOffsets[f]], mesh.faceSizes[f], mesh.numVertices);
+        } catch (const std::invalid_argument& e) {
+            badFace = f;
+            faceError = e.what();
+            break;
+        }
+    }
+    // The faces before the bad one, alone: they are valid.
+    MeshTopology valid;
+    const MeshTopology* checked = &mesh;
+    if (badFace < mesh.GetNumFaces()) {
+        valid.numVertices = mesh.numVertices;
+        valid.faceSizes.assign(mesh.faceSizes.begin(), mesh.faceSizes.begin() + badFace);
+        valid.faceVertices.assign(mesh.faceVertices.begin(),
+                                  mesh.faceVertices.begin() + faceOffsets[badFace]);
+        checked = &valid;
+    }
+    int first = -1; // the corner where the first error shows
+    std::string error;
+    auto face = [&](int corner) {
+        return static_cast<int>(std::upper_bound(faceOffsets.begin(), faceOffsets.end(), corner) -
+                                faceOffsets.begin() - 1);
+    };
+    ForEachEdge(*checked, faceOffsets, [&](const int* uses, int count) {
+        if (count < 2) {
+            return;
+        }
+        const std::vector<int>& fv = checked->faceVertices;
+        const bool sameWay = fv[uses[0]] == fv[uses[1]];
+        const int at = sameWay ? uses[1] : count > 2 ? uses[2] : -1;
+        if (at < 0 || (first >= 0 && at > first)) {
+            return;
+        }
+        first = at;
+        const int a = fv[at], b = fv[NextCorner(faceOffsets, at)];
+        const std::string name = "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+        error = sameWay ? "faces " + std::to_string(face(uses[0])) + " and " +
+                              std::to_string(face(at)) + " traverse " + name +
+                              " in the same direction (inconsistent orientation)"
+                        : "non-manifold " + name + ": faces " + std::to_string(face(uses[0])) +
+                              ", " + std::to_string(face(uses[1])) + " and " +
+                              std::to_string(face(at)) + " share it";
+    });
+    if (first >= 0) {
+        throw std::invalid_argument(error);
+    }
+    if (badFace < mesh.GetNumFaces()) {
+        throw std::invalid_argument(faceError);
+    }
+}
+
 } // namespace
 
 std::vector<std::string> ValidateTopology(const MeshTopology& mesh) {
@@ -41,18 +156,21 @@ std::vector<std::string> ValidateTopology(const MeshTopology& mesh) {
         throw std::invalid_argument("the vertex count " + std::to_string(numVertices) +
                                     " is negative");
     }
-    std::size_t numCorners = 0;
+    std::vector<int> faceOffsets(mesh.GetNumFaces() + 1, 0);
     for (int f = 0; f < mesh.GetNumFaces(); ++f) {
         if (mesh.faceSizes[f] < 3) {
             throw std::invalid_argument("face " + std::to_string(f) + " has " +
                                         std::to_string(mesh.faceSizes[f]) +
                                         " vertices (a face needs at least 3)");
         }
-        numCorners += static_cast<std::size_t>(mesh.faceSizes[f]);
+        if (faceOffsets[f] > INT_MAX - mesh.faceSizes[f]) {
+            throw std::invalid_argument("the faces have more than 2^31 vertex indices");
+        }
+        faceOffsets[f + 1] = faceOffsets[f] + mesh.faceSizes[f];
     }
-    if (numCorners != mesh.faceVertices.size()) {
-        throw std::invalid_argument("the face sizes add up to " + std::to_string(numCorners) +
-                                    " vertex indices, but " +
+    if (static_cast<std::size_t>(faceOffsets.back()) != mesh.faceVertices.size()) {
+        throw std::invalid_argument("the face sizes add up to " +
+                                    std::to_string(faceOffsets.back()) + " vertex indices, but " +
                                     std::to_string(mesh.faceVertices.size()) + " are given");
     }
     for (int h : mesh.holes) {
@@ -62,56 +180,29 @@ std::vector<std::string> ValidateTopology(const MeshTopology& mesh) {
                                         std::to_string(mesh.GetNumFaces()) + ")");
         }
     }
+    CheckEdges(mesh, faceOffsets);
     // Each face corner is a node; corners at one vertex that share an edge are joined, so a
     // manifold vertex has a single group.
-    std::vector<int> cornerParent(mesh.faceVertices.size());
-    for (std::size_t i = 0; i < cornerParent.size(); ++i) {
+    const std::size_t numCorners = mesh.faceVertices.size();
+    std::vector<int> cornerParent(numCorners);
+    for (std::size_t i = 0; i < numCorners; ++i) {
         cornerParent[i] = static_cast<int>(i);
     }
-    struct EdgeUse {
-        int face, from, cornerFrom, cornerTo;
-    };
-    std::unordered_map<std::uint64_t, std::vector<EdgeUse>> edges;
+    ForEachEdge(mesh, faceOffsets, [&](const int* uses, int count) {
+        if (count == 2) {
+            // The second face runs b -> a: its corner at a is the one after its corner at b.
+            const int u0 = uses[0], u1 = uses[1];
+            const int next0 = NextCorner(faceOffsets, u0);
+            const int next1 = NextCorner(faceOffsets, u1);
+            cornerParent[Find(cornerParent, u0)] = Find(cornerParent, next1);
+            cornerParent[Find(cornerParent, next0)] = Find(cornerParent, u1);
+        }
+    });
     std::vector<char> used(numVertices, 0);
-    int offset = 0;
-    for (int f = 0; f < mesh.GetNumFaces(); ++f) {
-        const int size = mesh.faceSizes[f];
-        const int* fv = &mesh.faceVertices[offset];
-        CheckFace(f, fv, size, numVertices);
-        for (int k = 0; k < size; ++k) {
-            used[fv[k]] = 1;
-        }
-        for (int k = 0; k < size; ++k) {
-            const int a = fv[k], b = fv[(k + 1) % size];
-            std::vector<EdgeUse>& uses = edges[EdgeKey(a, b)];
-            const std::string name = "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
-            if (uses.size() == 2) {
-                throw std::invalid_argument(
-                    "non-manifold " + name + ": faces " + std::to_string(uses[0].face) + ", " +
-                    std::to_string(uses[1].face) + " and " + std::to_string(f) + " share it");
-            }
-            if (uses.size() == 1 && uses[0].from == a) {
-                throw std::invalid_argument("faces " + std::to_string(uses[0].face) + " and " +
-                                            std::to_string(f) + " traverse " + name +
-                                            " in the same direction (inconsistent orientation)");
-            }
-            uses.push_back(EdgeUse{f, a, offset + k, offset + (k + 1) % size});
-        }
-        offset += size;
-    }
-    for (const auto& entry : edges) {
-        const std::vector<EdgeUse>& uses = entry.second;
-        if (uses.size() == 2) {
-            // The second face runs b -> a: its corner at a is cornerTo.
-            cornerParent[Find(cornerParent, uses[0].cornerFrom)] =
-                Find(cornerParent, uses[1].cornerTo);
-            cornerParent[Find(cornerParent, uses[0].cornerTo)] =
-                Find(cornerParent, uses[1].cornerFrom);
-        }
-    }
     std::vector<int> group(numVertices, -1);
-    for (std::size_t i = 0; i < mesh.faceVertices.size(); ++i) {
+    for (std::size_t i = 0; i < numCorners; ++i) {
         const int v = mesh.faceVertices[i];
+        used[v] = 1;
         const int root = Find(cornerParent, static_cast<int>(i));
         if (group[v] < 0) {
             group[v] = root;

@@ -43,6 +43,14 @@ RefinedCounts CountRefined(const QuadTopology& parent, int arity0, int arity1) {
     return c;
 }
 
+void QuadRefinement::ReleaseRules() {
+    std::vector<Home>().swap(_homes);
+    std::vector<int>().swap(_faceChildVertexOffsets);
+    std::vector<int>().swap(_faceChildEdgeOffsets);
+    std::vector<int>().swap(_edgeChildVertexOffsets);
+    std::vector<int>().swap(_edgeChildEdgeOffsets);
+}
+
 int QuadRefinement::GetFaceArityA(int face) const {
     return _arity[_parent->GetEdgeDirection(_parent->GetFaceEdges(face)[0])];
 }

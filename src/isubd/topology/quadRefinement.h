@@ -45,6 +45,15 @@ public:
     const QuadTopology& GetChild() const { return _child; }
     /// Derives the rest of the child's topology, to refine it further.
     void CompleteChild() { _child.Complete(); }
+    /// Frees what only the rules of this refinement use (the vertex homes and child
+    /// offsets), keeping the child: once the child's vertex data exists, only a further
+    /// refinement of the child needs anything of it.
+    void ReleaseRules();
+    /// Frees the child topology too (QuadTopology::Release), once it has been refined.
+    void ReleaseChild() {
+        ReleaseRules();
+        _child.Release();
+    }
 
     int GetArity(int directionClass) const { return _arity[directionClass]; }
     /// na, nb of a parent face.

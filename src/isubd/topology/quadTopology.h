@@ -47,6 +47,13 @@ public:
     bool IsComplete() const { return _complete; }
     /// Derives edge-faces, adjacency and one-rings if they are missing.
     void Complete();
+    /// Frees everything but the vertex count (e.g. a level whose children exist and whose
+    /// vertex data has been refined); the topology is then empty.
+    void Release() {
+        const int numVertices = _numVertices;
+        *this = QuadTopology();
+        _numVertices = numVertices;
+    }
 
     int GetNumVertices() const { return _numVertices; }
     int GetNumFaces() const { return static_cast<int>(_faceVerts.size() / 4); }

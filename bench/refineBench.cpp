@@ -1,0 +1,135 @@
+// One-shot refinement, whole programs (read, refine, write), each in a process of its own so
+// that its peak memory can be taken (wait4's ru_maxrss): `isubd refine` (direct, no table)
+// on one and on two threads, against bench/osdRefine.cpp, the same with OpenSubdiv's
+// Far::PrimvarRefiner on Catmull-Clark at the same level (same output vertex count for a
+// binary scheme). scripts/refine_report.py turns the JSON into ratios.
+
+#include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct ChildResult {
+    double seconds;
+    double peakBytes;
+};
+
+// Runs argv in a child with OMP_NUM_THREADS = threads, output to /dev/null.
+ChildResult RunChild(const std::vector<std::string>& argv, int threads) {
+    const auto start = std::chrono::steady_clock::now();
+    const pid_t pid = fork();
+    if (pid < 0) {
+        throw std::runtime_error("fork failed");
+    }
+    if (pid == 0) {
+        const std::string omp = std::to_string(threads);
+        setenv("OMP_NUM_THREADS", omp.c_str(), 1);
+        const int null = open("/dev/null", O_WRONLY);
+        dup2(null, 1);
+        dup2(null, 2);
+        std::vector<char*> args;
+        for (const std::string& a : argv) {
+            args.push_back(const_cast<char*>(a.c_str()));
+        }
+        args.push_back(nullptr);
+        execv(args[0], args.data());
+        _exit(127);
+    }
+    int status = 0;
+    rusage usage{};
+    wait4(pid, &status, 0, &usage);
+    const auto stop = std::chrono::steady_clock::now();
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        throw std::runtime_error(argv[0] + " failed");
+    }
+    return {std::chrono::duration<double>(stop - start).count(),
+            static_cast<double>(usage.ru_maxrss) * 1024.0};
+}
+
+void Measure(benchmark::State& state, const std::vector<std::string>& argv, int threads,
+             const std::string& output) {
+    double peak = 0;
+    for (auto _ : state) {
+        try {
+            const ChildResult r = RunChild(argv, threads);
+            state.SetIterationTime(r.seconds);
+            peak = std::max(peak, r.peakBytes);
+        } catch (const std::exception& e) {
+            state.SkipWithError(e.what());
+            break;
+        }
+        std::remove(output.c_str());
+    }
+    state.counters["peak_MiB"] = peak / (1 << 20);
+    state.counters["threads"] = threads;
+}
+
+struct Mesh {
+    const char* name;
+    std::string spec;
+};
+
+std::string Output() {
+    return "/tmp/isubd-refine-bench-" + std::to_string(getpid()) + ".obj";
+}
+
+void Register() {
+    const std::vector<Mesh> meshes = {
+        {"grid512", "grid:512x512"}, // 262,144 quads
+        {"valences1k", std::string(ISUBD_ASSETS) + "/closed-valences-1k.obj"},
+    };
+    struct Level {
+        const char* mesh;
+        int level;
+    };
+    const Level levels[] = {{"grid512", 1}, {"grid512", 2}, {"valences1k", 3}, {"valences1k", 4}};
+    for (const Level& l : levels) {
+        std::string spec;
+        for (const Mesh& m : meshes) {
+            if (std::string(m.name) == l.mesh) {
+                spec = m.spec;
+            }
+        }
+        const std::string level = std::to_string(l.level);
+        const std::string out = Output();
+        const std::string suffix = std::string(l.mesh) + "/" + level;
+        for (int threads : {1, 2}) {
+            const std::vector<std::string> isubd = {
+                ISUBD_CLI, "refine", spec, "--scheme", "kobbelt", "--levels", level, "-o", out};
+            benchmark::RegisterBenchmark(
+                ("BM_Refine/kobbelt/" + suffix + "/threads:" + std::to_string(threads)).c_str(),
+                [isubd, threads, out](benchmark::State& s) { Measure(s, isubd, threads, out); })
+                ->UseManualTime()
+                ->Unit(benchmark::kMillisecond)
+                ->Iterations(3);
+        }
+        const std::vector<std::string> osd = {ISUBD_OSD_REFINE, spec, level, out};
+        benchmark::RegisterBenchmark(("BM_Refine/catmark-far/" + suffix + "/threads:1").c_str(),
+                                     [osd, out](benchmark::State& s) { Measure(s, osd, 1, out); })
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(3);
+    }
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    Register();
+    benchmark::Initialize(&argc, argv);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

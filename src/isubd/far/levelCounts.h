@@ -1,0 +1,61 @@
+#ifndef ISUBD_FAR_LEVEL_COUNTS_H
+#define ISUBD_FAR_LEVEL_COUNTS_H
+
+// Counts of the levels of a refinement, without building them: what the memory estimates
+// of the table factory and of one-shot refinement are made of. Internal (not installed).
+
+#include "isubd/topology/quadTopology.h"
+
+#include <cstdint>
+
+namespace isubd {
+namespace far {
+namespace internal {
+
+// Counts of vertices, faces and edges of each direction class, level by level (doubles:
+// deep levels overflow every integer).
+struct Counts {
+    double vertices, faces, edges[2];
+};
+
+// The counts of level 0.
+inline Counts CountLevel0(const topology::QuadTopology& level0) {
+    Counts c{static_cast<double>(level0.GetNumVertices()),
+             static_cast<double>(level0.GetNumFaces()),
+             {0, 0}};
+    for (int e = 0; e < level0.GetNumEdges(); ++e) {
+        c.edges[level0.GetEdgeDirection(e)] += 1;
+    }
+    return c;
+}
+
+// The counts of the level an n x m refinement makes of a level with counts `c`.
+inline Counts CountChild(const Counts& c, double n, double m) {
+    Counts next;
+    next.vertices =
+        c.vertices + c.faces * (n - 1) * (m - 1) + c.edges[0] * (n - 1) + c.edges[1] * (m - 1);
+    next.faces = c.faces * n * m;
+    next.edges[0] = c.edges[0] * n + c.faces * n * (m - 1);
+    next.edges[1] = c.edges[1] * m + c.faces * m * (n - 1);
+    return next;
+}
+
+// The bytes of a level's topology (faces, edges, adjacency, one-rings) and of the
+// refinement's vertex homes and offsets.
+inline double TopologyBytes(const Counts& k) {
+    return k.faces * 4 * sizeof(int) * 5 + (k.edges[0] + k.edges[1]) * 16 +
+           k.vertices * sizeof(int) * 8;
+}
+
+/// Saturating conversion of a byte estimate (a double past 2^64 cast to an integer is
+/// undefined).
+inline std::uint64_t SaturateBytes(double bytes) {
+    const double most = 1.8e19; // just below 2^64
+    return bytes < most ? static_cast<std::uint64_t>(bytes) : UINT64_MAX;
+}
+
+} // namespace internal
+} // namespace far
+} // namespace isubd
+
+#endif // ISUBD_FAR_LEVEL_COUNTS_H

@@ -1,0 +1,82 @@
+#include "isubd/far/oneShotRefinement.h"
+
+#include "isubd/far/levelCounts.h"
+#include "isubd/far/primvarRefiner.h"
+#include "isubd/far/stencilTableFactory.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace isubd {
+namespace far {
+
+std::uint64_t EstimateOneShotMemory(const stencils::Scheme& scheme,
+                                    const topology::QuadTopology& level0, int maxLevel) {
+    using internal::Counts;
+    const double n = scheme.GetArity(0), m = scheme.GetArity(1);
+    const double pointBytes = sizeof(stencils::Point3d);
+    Counts c = internal::CountLevel0(level0);
+    // Level 0 is held until level 1's positions exist: it is part of the first peak.
+    double peak = 0;
+    for (int level = 1; level <= maxLevel; ++level) {
+        const Counts next = internal::CountChild(c, n, m);
+        // The last level keeps faces and edges only (about a third of its full topology).
+        const double child =
+            level == maxLevel ? next.faces * 8 * sizeof(int) : internal::TopologyBytes(next);
+        peak = std::max(peak, internal::TopologyBytes(c) + child +
+                                  (c.vertices + next.vertices) * pointBytes);
+        c = next;
+    }
+    // After the last level: its faces and positions, and the copy of both the writer gets.
+    const double output =
+        c.faces * (8 * sizeof(int) + 4 * sizeof(int)) + 2 * c.vertices * pointBytes;
+    return internal::SaturateBytes(std::max(peak, output));
+}
+
+void CheckOneShotMemory(const stencils::Scheme& scheme, const topology::QuadTopology& level0,
+                        const OneShotOptions& o) {
+    const int limit = GetMaxLevelLimit(scheme.GetArity(0), scheme.GetArity(1));
+    if (o.maxLevel > limit) {
+        throw std::length_error(std::to_string(o.maxLevel) + " levels of " + scheme.GetName() +
+                                " are more than any mesh can hold (at most " +
+                                std::to_string(limit) + ")");
+    }
+    const std::uint64_t estimate = EstimateOneShotMemory(scheme, level0, o.maxLevel);
+    if (estimate > o.memoryLimit) {
+        throw std::length_error(std::to_string(o.maxLevel) + " level(s) of " + scheme.GetName() +
+                                " on " + std::to_string(level0.GetNumFaces()) +
+                                " faces would need about " + FormatBytes(estimate) +
+                                ", over the memory limit of " + FormatBytes(o.memoryLimit));
+    }
+}
+
+std::vector<stencils::Point3d> RefineOneShot(Refiner& refiner,
+                                             const std::vector<stencils::Point3d>& control,
+                                             const OneShotOptions& o) {
+    if (refiner.GetMaxLevel() != 0) {
+        throw std::invalid_argument("one-shot refinement needs an unrefined refiner");
+    }
+    if (static_cast<int>(control.size()) != refiner.GetNumControlVertices()) {
+        throw std::invalid_argument(std::to_string(control.size()) + " control points for " +
+                                    std::to_string(refiner.GetNumControlVertices()) +
+                                    " control vertices");
+    }
+    CheckOneShotMemory(refiner.GetScheme(), refiner.GetLevel(0), o);
+    const PrimvarRefiner primvar(refiner);
+    std::vector<stencils::Point3d> points(refiner.GetLevel(0).GetNumVertices());
+    primvar.InterpolateControl(control.data(), points.data());
+    for (int level = 1; level <= o.maxLevel; ++level) {
+        if (o.progress) {
+            o.progress(level, o.maxLevel);
+        }
+        refiner.RefineUniform(level); // completes level - 1, builds level minimally
+        std::vector<stencils::Point3d> next(refiner.GetLevel(level).GetNumVertices());
+        primvar.Interpolate(level, points.data(), next.data());
+        points = std::move(next);
+        refiner.ReleaseLevel(level - 1);
+    }
+    return points;
+}
+
+} // namespace far
+} // namespace isubd

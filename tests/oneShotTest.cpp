@@ -1,0 +1,126 @@
+// One-shot refinement (far::RefineOneShot, the default of `isubd refine`) against the
+// factorized stencil table of the same last level, on every scheme: the two paths run the
+// same rules, the table composes them first.
+
+#include "isubd/far/oneShotRefinement.h"
+#include "isubd/far/refiner.h"
+#include "isubd/io/meshIO.h"
+#include "isubd/io/shapes.h"
+#include "isubd/mask/lagrangeMask.h"
+#include "isubd/stencils/kobbelt.h"
+#include "isubd/stencils/lagrangeSurface.h"
+
+#include "testHelpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+using isubd::far::OneShotOptions;
+using isubd::far::Refiner;
+using isubd::io::PolygonMesh;
+using isubd::stencils::Point3d;
+using isubd::test::Apply;
+using isubd::test::Asset;
+using isubd::test::BuildTables;
+using isubd::test::LastLevel;
+
+namespace {
+
+struct Case {
+    std::string what;
+    std::shared_ptr<isubd::stencils::Scheme> scheme;
+    PolygonMesh mesh;
+    int levels;
+};
+
+std::vector<Case> Cases() {
+    using isubd::stencils::EndMode;
+    using isubd::stencils::LagrangeSurface;
+    const isubd::mask::LagrangeMask six(2, 6), ternary(3, 4);
+    return {
+        {"binary 4-point, open grid", std::make_shared<LagrangeSurface>(2, 2, 4, 4),
+         isubd::io::CreateGrid(6, 5), 3},
+        {"ternary 4-point, open grid", std::make_shared<LagrangeSurface>(3, 3, 4, 4),
+         isubd::io::ReadMesh(Asset("grid-open.obj")), 2},
+        {"2 x 3, 6 x 4 points, torus, polynomial ends",
+         std::make_shared<LagrangeSurface>(six, ternary, EndMode::Polynomial),
+         isubd::io::CreateTorus(8, 6), 2},
+        {"kobbelt, irregular closed mesh", std::make_shared<isubd::stencils::Kobbelt>(1.0),
+         isubd::io::ReadMesh(Asset("closed-valences.obj")), 3},
+        {"kobbelt, mixed polygons (split)", std::make_shared<isubd::stencils::Kobbelt>(1.5),
+         isubd::io::ReadMesh(Asset("prism-mixed.obj")), 2},
+        {"kobbelt, creases and boundaries", std::make_shared<isubd::stencils::Kobbelt>(1.0),
+         isubd::io::ReadMesh(Asset("creased-grid.obj")), 3},
+    };
+}
+
+} // namespace
+
+TEST(OneShot, EqualsTheFactorizedTableOnEveryScheme) {
+    for (const Case& c : Cases()) {
+        auto tabled = Refiner::Create(*c.scheme, c.mesh.topology);
+        const auto tables = BuildTables(*tabled, LastLevel(c.levels));
+        const std::vector<Point3d> expected = Apply(*tables.tableDouble, c.mesh.points);
+
+        auto direct = Refiner::Create(*c.scheme, c.mesh.topology);
+        OneShotOptions options;
+        options.maxLevel = c.levels;
+        int progress = 0;
+        options.progress = [&progress](int level, int maxLevel) {
+            EXPECT_EQ(level, ++progress);
+            EXPECT_GE(maxLevel, level);
+        };
+        const std::vector<Point3d> points =
+            isubd::far::RefineOneShot(*direct, c.mesh.points, options);
+        EXPECT_EQ(progress, c.levels) << c.what;
+        ASSERT_EQ(points.size(), expected.size()) << c.what;
+        double worst = 0;
+        for (std::size_t v = 0; v < points.size(); ++v) {
+            for (int i = 0; i < 3; ++i) {
+                worst = std::max(worst, std::abs(points[v][i] - expected[v][i]));
+            }
+        }
+        // Composition reorders the sums: differences of rounding only.
+        EXPECT_LT(worst, 1e-12) << c.what;
+        // The faces the output needs are there, numbered as the table's.
+        EXPECT_EQ(direct->GetLevel(c.levels).GetFaceVertexIndices(),
+                  tabled->GetLevel(c.levels).GetFaceVertexIndices())
+            << c.what;
+        // And the levels below were released.
+        for (int level = 0; level < c.levels; ++level) {
+            EXPECT_EQ(direct->GetLevel(level).GetNumFaces(), 0) << c.what << " level " << level;
+        }
+    }
+}
+
+TEST(OneShot, RefusesBeforeAnyWork) {
+    const isubd::stencils::Kobbelt kobbelt(1.0);
+    const PolygonMesh grid = isubd::io::CreateGrid(64, 64);
+    auto refiner = Refiner::Create(kobbelt, grid.topology);
+    OneShotOptions options;
+    options.maxLevel = 6;
+    options.memoryLimit = 1 << 20;
+    EXPECT_THROW(isubd::far::RefineOneShot(*refiner, grid.points, options), std::length_error);
+    options.maxLevel = 16;
+    options.memoryLimit = UINT64_MAX;
+    EXPECT_THROW(isubd::far::RefineOneShot(*refiner, grid.points, options), std::length_error);
+    EXPECT_EQ(refiner->GetMaxLevel(), 0);
+    const std::vector<Point3d> tooFew(3);
+    options.maxLevel = 1;
+    EXPECT_THROW(isubd::far::RefineOneShot(*refiner, tooFew, options), std::invalid_argument);
+    // The estimate grows with the levels, and stays below the table's.
+    std::uint64_t previous = 0;
+    for (int level = 1; level <= 5; ++level) {
+        const std::uint64_t estimate =
+            isubd::far::EstimateOneShotMemory(kobbelt, refiner->GetLevel(0), level);
+        EXPECT_GT(estimate, previous);
+        EXPECT_LT(estimate, isubd::far::StencilTableFactory::EstimateMemory(
+                                kobbelt, refiner->GetLevel(0), LastLevel(level)));
+        previous = estimate;
+    }
+}
