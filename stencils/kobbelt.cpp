@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -176,11 +175,11 @@ double CheckOmega(double omega) {
 
 struct Kobbelt::Regular {
     explicit Regular(double omega)
-        : curve(mask::LagrangeMask(2, 4, {mask::Rational(-omega / 16)})) {}
+        : curve(mask::LagrangeMask(2, 4, {mask::Rational(-omega / 16)}))
+        , sizes(curve) {}
 
     LagrangeCurve<double> curve;
-    std::once_flag once;
-    std::vector<double> sizes;
+    StencilSizeSeries sizes;
 };
 
 Kobbelt::Kobbelt(double omega)
@@ -215,9 +214,7 @@ std::vector<std::string> Kobbelt::GetWarnings(const topology::QuadTopology& mesh
 }
 
 double Kobbelt::GetFactorizedStencilSize(int level) const {
-    std::call_once(_regular->once,
-                   [this] { _regular->sizes = GetAverageStencilSizes(_regular->curve); });
-    const double curve = GetAverageStencilSize(_regular->sizes, level);
+    const double curve = _regular->sizes.Get(level);
     return curve * curve; // a regular region's tensor-product stencil
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 namespace isubd {
 namespace stencils {
@@ -28,34 +29,51 @@ std::vector<std::vector<mask::Rational>> GetAuxiliaryWeights(int halfWidth, EndM
     return aux;
 }
 
-std::vector<double> GetAverageStencilSizes(const LagrangeCurve<double>& curve) {
+struct StencilSizeSeries::State {
+    explicit State(const LagrangeCurve<double>& c)
+        : curve(c) {}
+
+    const LagrangeCurve<double>& curve;
+    std::mutex mutex;
+    std::vector<SparseStencil<double>> stencils; // the deepest level refined so far
+    std::vector<double> sizes{1.0};              // sizes[level]
+    bool settled = false;                        // no deeper level stays small
+};
+
+StencilSizeSeries::StencilSizeSeries(const LagrangeCurve<double>& curve)
+    : _state(std::make_unique<State>(curve)) {
     // Long enough not to wrap: the support radius of the basis is (n(N+2) - 1)/(n - 1).
     const double n = curve.GetArity(), halfWidth = curve.GetNumAuxiliary() - 1;
     const int numPoints = 2 * static_cast<int>(std::ceil((n * (halfWidth + 2) - 1) / (n - 1))) + 3;
-    using Stencil = stencils::SparseStencil<double>;
-    std::vector<Stencil> stencils(numPoints);
     for (int i = 0; i < numPoints; ++i) {
-        stencils[i] = Stencil::Control(i);
+        _state->stencils.push_back(SparseStencil<double>::Control(i));
     }
-    std::vector<double> sizes{1.0};
-    while (stencils.size() * curve.GetArity() <= 200000) {
-        const int count = static_cast<int>(stencils.size());
-        std::vector<Stencil> next(curve.GetNumRefinedPoints(count, true));
-        curve.Refine(stencils.data(), count, true, next.data());
-        double total = 0;
-        for (Stencil& s : next) {
-            s.Finalize();
-            total += static_cast<double>(s.GetEntries().size());
-        }
-        stencils.swap(next);
-        sizes.push_back(total / static_cast<double>(stencils.size()));
-    }
-    return sizes;
 }
 
-double GetAverageStencilSize(const std::vector<double>& sizes, int level) {
-    return sizes[std::min<std::size_t>(static_cast<std::size_t>(std::max(level, 0)),
-                                       sizes.size() - 1)];
+StencilSizeSeries::~StencilSizeSeries() = default;
+
+double StencilSizeSeries::Get(int level) {
+    State& s = *_state;
+    const std::lock_guard<std::mutex> lock(s.mutex);
+    while (static_cast<int>(s.sizes.size()) <= level && !s.settled) {
+        if (s.stencils.size() * s.curve.GetArity() > 200000) {
+            s.settled = true;
+            s.stencils = {};
+            break;
+        }
+        const int count = static_cast<int>(s.stencils.size());
+        std::vector<SparseStencil<double>> next(s.curve.GetNumRefinedPoints(count, true));
+        s.curve.Refine(s.stencils.data(), count, true, next.data());
+        double total = 0;
+        for (SparseStencil<double>& stencil : next) {
+            stencil.Finalize();
+            total += static_cast<double>(stencil.GetEntries().size());
+        }
+        s.stencils.swap(next);
+        s.sizes.push_back(total / static_cast<double>(s.stencils.size()));
+    }
+    return s.sizes[std::min<std::size_t>(static_cast<std::size_t>(std::max(level, 0)),
+                                         s.sizes.size() - 1)];
 }
 
 template <class REAL>

@@ -4,6 +4,7 @@
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/endMode.h"
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -68,14 +69,24 @@ private:
     std::vector<std::vector<REAL>> _aux;   // [m - 1][k]
 };
 
-/// The average number of entries of the factorized stencils after `level` levels of a
-/// curve scheme on a closed polygon, composed as stencil tables are (for memory
-/// estimates). Sizes settle after a few levels, so deep levels reuse the deepest one that
-/// stays small.
-/// Entry `level` is the average for that level (entry 0: 1); computed in one pass.
-std::vector<double> GetAverageStencilSizes(const LagrangeCurve<double>& curve);
-/// An entry of GetAverageStencilSizes(), the last one for deeper levels.
-double GetAverageStencilSize(const std::vector<double>& sizes, int level);
+/// \brief The average number of entries of the factorized stencils after `level` levels
+/// of a curve scheme on a closed polygon, composed as stencil tables are (for memory
+/// estimates). Levels are refined only as far as asked, and kept: asking for levels 1, 2,
+/// ... costs one pass. Sizes settle after a few levels, so deep levels reuse the deepest one
+/// that stays small. Thread-safe.
+class StencilSizeSeries {
+public:
+    explicit StencilSizeSeries(const LagrangeCurve<double>& curve);
+    ~StencilSizeSeries();
+    StencilSizeSeries(const StencilSizeSeries&) = delete;
+    StencilSizeSeries& operator=(const StencilSizeSeries&) = delete;
+
+    double Get(int level);
+
+private:
+    struct State;
+    std::unique_ptr<State> _state;
+};
 
 /// Exact weights to REAL, each correctly rounded (kept exact for REAL = mask::Rational).
 template <class REAL>

@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <exception>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -275,14 +274,15 @@ struct LagrangeSurface::Rules {
                     maskU.GetTensions() == maskV.GetTensions() &&
                     maskU.GetVertexParameter() == maskV.GetVertexParameter())
         , curveU(maskU, ends)
-        , curveV(maskV, ends) {}
+        , curveV(maskV, ends)
+        , sizesU(curveU)
+        , sizesV(curveV) {}
 
     mask::LagrangeMask masks[2];
     bool sameRules; // both directions use the same curve scheme
     LagrangeCurve<double> curveU, curveV;
-    // The curves' average factorized stencil sizes per level (memory estimates), on first use.
-    std::once_flag once;
-    std::vector<double> sizesU, sizesV;
+    // The curves' average factorized stencil sizes per level (memory estimates).
+    StencilSizeSeries sizesU, sizesV;
 };
 
 LagrangeSurface::LagrangeSurface(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
@@ -349,12 +349,7 @@ double LagrangeSurface::GetFactorizedReach(int directionClass) const {
 
 double LagrangeSurface::GetFactorizedStencilSize(int level) const {
     // A tensor-product stencil is the product of the two curve stencils.
-    Rules& r = *_rules;
-    std::call_once(r.once, [&r] {
-        r.sizesU = GetAverageStencilSizes(r.curveU);
-        r.sizesV = GetAverageStencilSizes(r.curveV);
-    });
-    return GetAverageStencilSize(r.sizesU, level) * GetAverageStencilSize(r.sizesV, level);
+    return _rules->sizesU.Get(level) * _rules->sizesV.Get(level);
 }
 
 void LagrangeSurface::Refine(const topology::QuadRefinement& refinement, const Point3d* src,

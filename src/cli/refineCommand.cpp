@@ -23,9 +23,9 @@ struct RefineOptions {
 
 // The last level's faces (holes left out) beside its positions; the refiner is released
 // first, so that its topology and the output are not held at once for long.
-io::PolygonMesh TakeOutput(TableJob& job, int levels, std::vector<stencils::Point3d> points) {
+io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points) {
     io::PolygonMesh out;
-    out.topology.faceVertices = job.refiner->GetLevel(levels).GetEmittedFaceVertices();
+    out.topology.faceVertices = job.refiner->TakeLastLevelFaces();
     job.refiner.reset();
     out.points = std::move(points);
     out.topology.numVertices = static_cast<int>(out.points.size());
@@ -46,7 +46,7 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
     for (std::size_t i = 0; i < points.size(); ++i) {
         points[i] = {{refined[3 * i], refined[3 * i + 1], refined[3 * i + 2]}};
     }
-    const io::PolygonMesh out = TakeOutput(job, o.job.levels, std::move(points));
+    const io::PolygonMesh out = TakeOutput(job, std::move(points));
     tools::CheckRefinedPositions(out, o.job.scheme);
     io::WriteMesh(o.output, out, io::Precision::Float);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
@@ -66,7 +66,7 @@ int RefineDirectly(const RefineOptions& o, TableJob& job) {
     std::vector<stencils::Point3d> points =
         far::RefineOneShot(*job.refiner, job.mesh.points, options);
     job.mesh = io::PolygonMesh(); // the control mesh is not needed any more
-    const io::PolygonMesh out = TakeOutput(job, o.job.levels, std::move(points));
+    const io::PolygonMesh out = TakeOutput(job, std::move(points));
     tools::CheckRefinedPositions(out, o.job.scheme);
     io::WriteMesh(o.output, out, io::Precision::Double);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels

@@ -148,6 +148,13 @@ void Refiner::ReleaseLevel(int level) {
     }
 }
 
+std::vector<int> Refiner::TakeLastLevelFaces() {
+    if (_refinements.empty()) {
+        throw std::out_of_range("the refiner holds no refined level");
+    }
+    return _refinements.back()->TakeChildFaceVertices();
+}
+
 const topology::QuadTopology& Refiner::GetLevel(int level) const {
     return level == 0 ? *_level0 : _refinements.at(level - 1)->GetChild();
 }

@@ -76,6 +76,10 @@ public:
     /// \pre level + 1 <= GetMaxLevel().
     void ReleaseLevel(int level);
 
+    /// The last level's emitted faces (holes left out), moved out of the refiner, which is
+    /// then empty: for one-shot output. \pre GetMaxLevel() >= 1.
+    std::vector<int> TakeLastLevelFaces();
+
     /// The deepest level this scheme may refine to: kMaxLevel for binary schemes, fewer
     /// for higher arities, so that one face's children still fit int indices.
     int GetMaxLevelLimit() const;

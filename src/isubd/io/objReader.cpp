@@ -1,5 +1,6 @@
 #include "isubd/io/objReader.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -73,10 +74,14 @@ int ParseIndex(const std::string& path, int line, const Token& token, int numVer
     const char* slash =
         static_cast<const char*>(std::memchr(token.begin, '/', token.end - token.begin));
     const char* headEnd = slash ? slash : token.end;
+    long value = 0;
+    const std::from_chars_result fast = std::from_chars(token.begin, headEnd, value);
     const std::string head(token.begin, headEnd);
     char* end = nullptr;
-    const long value = std::strtol(head.c_str(), &end, 10);
-    if (head.empty() || *end != '\0' || value == 0) {
+    if (fast.ec != std::errc() || fast.ptr != headEnd) {
+        value = std::strtol(head.c_str(), &end, 10); // what from_chars does not take ("+7")
+    }
+    if (head.empty() || (end && *end != '\0') || value == 0) {
         Fail(path, line, "bad vertex index '" + token.Str() + "'");
     }
     const long index = value > 0 ? value - 1 : numVertices + value;
@@ -92,8 +97,15 @@ int ParseIndex(const std::string& path, int line, const Token& token, int numVer
 double ParseCoordinate(const std::string& path, int line, const Token& token) {
     // strtod stops at the blank or the end of the buffer (which is null-terminated) after
     // the token, so the token needs no copy.
-    char* end = nullptr;
-    const double x = std::strtod(token.begin, &end);
+    double x = 0;
+    const std::from_chars_result fast = std::from_chars(token.begin, token.end, x);
+    const char* end = fast.ptr;
+    if (fast.ec != std::errc() || fast.ptr != token.end) {
+        // What from_chars does not take as strtod does: "+1", hex, out of range.
+        char* stop = nullptr;
+        x = std::strtod(token.begin, &stop);
+        end = stop;
+    }
     if (end == token.begin || end != token.end) {
         Fail(path, line, "bad coordinate '" + token.Str() + "'");
     }

@@ -49,6 +49,8 @@ public:
     /// offsets), keeping the child: once the child's vertex data exists, only a further
     /// refinement of the child needs anything of it.
     void ReleaseRules();
+    /// The child's emitted faces, moved out (QuadTopology::TakeEmittedFaceVertices).
+    std::vector<int> TakeChildFaceVertices() { return _child.TakeEmittedFaceVertices(); }
     /// Frees the child topology too (QuadTopology::Release), once it has been refined.
     void ReleaseChild() {
         ReleaseRules();

@@ -36,29 +36,57 @@ QuadTopology QuadTopology::Create(int numVertices, const std::vector<int>& faceV
         throw std::invalid_argument("quad topology needs four vertices per face");
     }
     const int numFaces = static_cast<int>(faceVertices.size() / 4);
-    std::vector<std::vector<int>> vertexEdges(numVertices);
-    std::vector<int> faceEdges(faceVertices.size());
-    std::vector<int> edgeVertices;
     for (int f = 0; f < numFaces; ++f) {
-        const int* fv = &faceVertices[4 * f];
-        CheckFace(f, fv, 4, numVertices);
-        for (int k = 0; k < 4; ++k) {
-            const int v0 = fv[k], v1 = fv[(k + 1) % 4];
-            int edge = -1;
-            for (int e : vertexEdges[v0]) {
-                if (edgeVertices[2 * e] == v1 || edgeVertices[2 * e + 1] == v1) {
-                    edge = e;
-                    break;
+        CheckFace(f, &faceVertices[4 * f], 4, numVertices);
+    }
+    // Half-edges bucketed by their lower vertex, then matched within the bucket (no
+    // per-vertex vectors and no hashing: linear, and cache-friendly). Corner i starts the
+    // half-edge from faceVertices[i] to the next corner of its face.
+    const int numCorners = static_cast<int>(faceVertices.size());
+    auto to = [&](int i) { return faceVertices[(i & ~3) | ((i + 1) & 3)]; };
+    std::vector<int> offsets(numVertices + 1, 0);
+    for (int i = 0; i < numCorners; ++i) {
+        ++offsets[std::min(faceVertices[i], to(i)) + 1];
+    }
+    for (int v = 0; v < numVertices; ++v) {
+        offsets[v + 1] += offsets[v];
+    }
+    std::vector<int> bucket(numCorners);
+    {
+        std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+        for (int i = 0; i < numCorners; ++i) {
+            bucket[fill[std::min(faceVertices[i], to(i))]++] = i; // corner order
+        }
+    }
+    // Each corner's edge is named by the first corner (in face order) that has it, so that
+    // numbering edges in the order of those corners is Far's first-appearance order.
+    std::vector<int> firstCorner(numCorners, -1);
+#pragma omp parallel for schedule(dynamic, 4096)
+    for (int v = 0; v < numVertices; ++v) {
+        for (int j = offsets[v]; j < offsets[v + 1]; ++j) {
+            const int i = bucket[j];
+            if (firstCorner[i] >= 0) {
+                continue;
+            }
+            const int other = std::max(faceVertices[i], to(i));
+            for (int k = j; k < offsets[v + 1]; ++k) {
+                const int c = bucket[k];
+                if (std::max(faceVertices[c], to(c)) == other) {
+                    firstCorner[c] = i;
                 }
             }
-            if (edge < 0) {
-                edge = static_cast<int>(edgeVertices.size() / 2);
-                edgeVertices.push_back(v0);
-                edgeVertices.push_back(v1);
-                vertexEdges[v0].push_back(edge);
-                vertexEdges[v1].push_back(edge);
-            }
-            faceEdges[4 * f + k] = edge;
+        }
+    }
+    std::vector<int> faceEdges(faceVertices.size());
+    std::vector<int> edgeVertices;
+    edgeVertices.reserve(faceVertices.size() + 8);
+    for (int i = 0; i < numCorners; ++i) {
+        if (firstCorner[i] == i) {
+            faceEdges[i] = static_cast<int>(edgeVertices.size() / 2);
+            edgeVertices.push_back(faceVertices[i]);
+            edgeVertices.push_back(to(i));
+        } else {
+            faceEdges[i] = faceEdges[firstCorner[i]];
         }
     }
     return CreateWithEdges(numVertices, faceVertices, std::move(faceEdges), std::move(edgeVertices),
@@ -254,6 +282,12 @@ std::vector<int> QuadTopology::GetEmittedFaceVertices() const {
             out.insert(out.end(), _faceVerts.begin() + 4 * f, _faceVerts.begin() + 4 * f + 4);
         }
     }
+    return out;
+}
+
+std::vector<int> QuadTopology::TakeEmittedFaceVertices() {
+    std::vector<int> out = HasHoles() ? GetEmittedFaceVertices() : std::move(_faceVerts);
+    Release();
     return out;
 }
 

@@ -111,6 +111,8 @@ public:
     bool HasHoles() const { return !_faceHole.empty(); }
     /// Four vertices per face that is not a hole: the faces a refined mesh emits.
     std::vector<int> GetEmittedFaceVertices() const;
+    /// The same, moved out (no copy when there are no holes); the topology is released.
+    std::vector<int> TakeEmittedFaceVertices();
 
     /// Direction class of an edge (0 or 1).
     int GetEdgeDirection(int edge) const { return _edgeDirections[edge]; }
