@@ -39,6 +39,6 @@ endif()
 # Large-mesh memory check, run by run_tests.sh on the Release build (not under sanitizers,
 # whose shadow memory would dwarf the estimate).
 add_executable(isubd_scale_check scaleCheck.cpp)
-target_link_libraries(isubd_scale_check PRIVATE isubd)
+target_link_libraries(isubd_scale_check PRIVATE isubd isubd_tools)
 target_compile_definitions(isubd_scale_check PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 isubd_set_warnings(isubd_scale_check)

@@ -15,11 +15,13 @@
 // ones. Prints a table (docs/reliability.md has one); exits 1 if any check fails.
 // Usage: isubd_scale_check [--quick]   (--quick: without the 1,000,000-face cases)
 
+#include "isubd/far/oneShotRefinement.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/shapes.h"
 #include "isubd/stencils/schemeRegistry.h"
+#include "isubd/tools/schemeOptions.h"
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -45,6 +47,7 @@ struct Case {
     bool refuse; // must be refused: over the default limit, or else run with a limit just
                  // below the estimate
     const char* mesh = nullptr; // an asset instead of the grid (irregular vertices)
+    bool oneShot = false;       // refined directly (far::RefineOneShot), no table
 };
 
 isubd::io::PolygonMesh GetMesh(const Case& c) {
@@ -66,6 +69,36 @@ std::uint64_t PeakRssBytes() {
     return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024; // Linux: kilobytes
 }
 
+// One-shot refinement: the positions level by level, two levels at a time.
+Report RunOneShot(const Case& c, const isubd::stencils::Scheme& scheme,
+                  const isubd::io::PolygonMesh& mesh, isubd::far::Refiner& refiner) {
+    Report r{};
+    r.faces = mesh.GetNumFaces();
+    isubd::far::OneShotOptions options; // the CLI's default: 3/4 of the physical memory
+    options.maxLevel = c.levels;
+    options.memoryLimit = isubd::tools::GetDefaultMemoryLimit();
+    r.estimate = isubd::far::EstimateOneShotMemory(scheme, refiner.GetLevel(0), c.levels);
+    if (c.refuse && r.estimate <= options.memoryLimit) {
+        options.memoryLimit = r.estimate - 1;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    try {
+        const std::vector<isubd::stencils::Point3d> points =
+            isubd::far::RefineOneShot(refiner, mesh.points, options);
+        const std::vector<int> faces = refiner.TakeLastLevelFaces(); // what a writer gets
+        r.stencils = points.size(); // vertices, in the stencils column
+        r.ok = !c.refuse;
+        std::snprintf(r.message, sizeof r.message, "%s (%zu faces)",
+                      c.refuse ? "not refused" : "refined, one shot", faces.size() / 4);
+    } catch (const std::length_error& e) {
+        r.ok = c.refuse;
+        std::snprintf(r.message, sizeof r.message, "%s", e.what());
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.peak = PeakRssBytes();
+    return r;
+}
+
 Report Run(const Case& c) {
     Report r{};
     isubd::stencils::SchemeOptions o;
@@ -75,6 +108,9 @@ Report Run(const Case& c) {
     r.faces = mesh.GetNumFaces();
     const std::unique_ptr<isubd::far::Refiner> refiner =
         isubd::far::Refiner::Create(*scheme, mesh.topology);
+    if (c.oneShot) {
+        return RunOneShot(c, *scheme, mesh, *refiner);
+    }
     isubd::far::StencilTableFactory::Options options; // the CLI's: last level, 4 GiB
     options.maxLevel = c.levels;
     options.generateIntermediateLevels = false;
@@ -146,9 +182,15 @@ int main(int argc, char** argv) {
         // Irregular vertices (valences 3 to 8) make larger Kobbelt stencils than a grid's.
         {"kobbelt", 0, 5, false, "closed-valences-1k.obj"},
         {"kobbelt", 0, 5, false, "closed-valences.obj"},
+        // One shot (isubd refine's default): 1M quads to level 3 is 64M faces; level 5 is
+        // over the limit.
+        {"kobbelt", 1000, 3, false, nullptr, true},
+        {"kobbelt", 1000, 5, true, nullptr, true},
+        {"kobbelt", 0, 5, false, "closed-valences-1k.obj", true},
     };
     if (quick) {
-        cases.erase(cases.begin() + 2, cases.begin() + 5); // no 1M-face cases
+        cases.erase(cases.begin() + 8, cases.begin() + 10); // no 1M-face cases
+        cases.erase(cases.begin() + 2, cases.begin() + 5);
     }
     std::printf("%-9s %-22s %9s %6s %11s %12s %9s %12s %12s %6s  %s\n", "scheme", "mesh", "faces",
                 "levels", "stencils", "weights", "seconds", "estimate MiB", "peak MiB", "ratio",
@@ -168,8 +210,9 @@ int main(int argc, char** argv) {
         const bool ok = r.ok && withinEstimate && (!c.refuse || r.seconds < 0.1);
         failures += ok ? 0 : 1;
         std::printf("%-9s %-22s %9llu %6d %11llu %12llu %9.2f %12.1f %12.1f %6.2f  %s%s\n",
-                    c.scheme, c.mesh ? c.mesh : "grid", static_cast<unsigned long long>(r.faces),
-                    c.levels, static_cast<unsigned long long>(r.stencils),
+                    c.oneShot ? "kob-1shot" : c.scheme, c.mesh ? c.mesh : "grid",
+                    static_cast<unsigned long long>(r.faces), c.levels,
+                    static_cast<unsigned long long>(r.stencils),
                     static_cast<unsigned long long>(r.weights), r.seconds, MiB(r.estimate),
                     MiB(r.peak), ratio, ok ? "" : "FAILED: ", r.message);
     }

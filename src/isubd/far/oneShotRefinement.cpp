@@ -20,9 +20,10 @@ std::uint64_t EstimateOneShotMemory(const stencils::Scheme& scheme,
     double peak = 0;
     for (int level = 1; level <= maxLevel; ++level) {
         const Counts next = internal::CountChild(c, n, m);
-        // The last level keeps faces and edges only (about a third of its full topology).
-        const double child =
-            level == maxLevel ? next.faces * 8 * sizeof(int) : internal::TopologyBytes(next);
+        // The last level gets its faces only, and the rules' homes of its vertices.
+        const double child = level == maxLevel
+                                 ? next.faces * 4 * sizeof(int) + next.vertices * 3 * sizeof(int)
+                                 : internal::TopologyBytes(next);
         peak = std::max(peak, internal::TopologyBytes(c) + child +
                                   (c.vertices + next.vertices) * pointBytes);
         c = next;
@@ -69,7 +70,9 @@ std::vector<stencils::Point3d> RefineOneShot(Refiner& refiner,
         if (o.progress) {
             o.progress(level, o.maxLevel);
         }
-        refiner.RefineUniform(level); // completes level - 1, builds level minimally
+        // In full but for the last level (faces only): completing a level later would need
+        // the level before it, which is released below.
+        refiner.RefineUniform(level, level < o.maxLevel);
         std::vector<stencils::Point3d> next(refiner.GetLevel(level).GetNumVertices());
         primvar.Interpolate(level, points.data(), next.data());
         points = std::move(next);

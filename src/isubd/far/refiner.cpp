@@ -140,11 +140,10 @@ void Refiner::ReleaseLevel(int level) {
         throw std::out_of_range("level " + std::to_string(level) + " cannot be released (" +
                                 std::to_string(GetMaxLevel()) + " levels)");
     }
-    _refinements[level]->ReleaseRules();
     if (level == 0) {
         _level0->Release();
     } else {
-        _refinements[level - 1]->ReleaseChild();
+        _refinements[level - 1]->ReleaseChild(); // the level and the rules that made it
     }
 }
 

@@ -65,11 +65,11 @@ public:
                                            std::vector<std::string>* warnings = nullptr);
 
     /// Refines to maxLevel (adds the missing levels). As in Far, the last level gets only
-    /// faces and edges unless fullTopologyInLastLevel; refining further completes it.
+    /// its faces unless fullTopologyInLastLevel; refining further completes it.
     /// \throw std::length_error, before any work, if maxLevel > GetMaxLevelLimit().
     void RefineUniform(int maxLevel, bool fullTopologyInLastLevel = false);
 
-    /// Frees the topology of `level` and the rules' data of the refinement to level + 1, for
+    /// Frees the topology of `level` and the rules' data of the refinement that made it, for
     /// one-shot refinement that keeps two levels at a time: call it once the vertex data
     /// of level + 1 exists. GetLevel(level) is empty afterwards, and neither tables nor
     /// PrimvarRefiner may use levels <= level + 1 again.

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
@@ -91,45 +92,45 @@ PolygonMesh ReadWithOpenMesh(std::istream& in, const std::string& format, const 
     return mesh;
 }
 
-// Appends the shortest text that reads back as the same value: of a float when the data
+// Writes the shortest text that reads back as the same value: of a float when the data
 // was computed in float (a float is not written as a 17-digit double), else of a double.
-void AppendNumber(std::string& out, double x, Precision precision) {
-    char text[32];
-    const std::to_chars_result r = precision == Precision::Float
-                                       ? std::to_chars(text, text + sizeof text, float(x))
-                                       : std::to_chars(text, text + sizeof text, x);
-    out.append(text, r.ptr);
+// Returns the end of what was written (at most 32 characters).
+char* PutNumber(char* at, double x, Precision precision) {
+    return precision == Precision::Float ? std::to_chars(at, at + 32, float(x)).ptr
+                                         : std::to_chars(at, at + 32, x).ptr;
 }
 
-void AppendIndex(std::string& out, int i) {
-    char text[16];
-    const std::to_chars_result r = std::to_chars(text, text + sizeof text, i);
-    out.append(text, r.ptr);
-}
-
-// OBJ text in blocks of lines, formatted in parallel (std::to_chars, no stream) and written
-// in order: writing is a large part of a one-shot refinement's time otherwise.
+// OBJ text in blocks of lines, formatted in parallel into buffers sized for the longest
+// lines (no stream, no zero-filling, no growth) and written in order: formatting was most
+// of a one-shot refinement's writing time otherwise.
 template <class FORMAT>
-void WriteBlocks(std::ostream& out, long long numLines, FORMAT format) {
+void WriteBlocks(std::ostream& out, long long numLines, std::size_t maxLineBytes, FORMAT format) {
     const long long block = 1 << 14;
     const long long numBlocks = (numLines + block - 1) / block;
     const long long perBatch = 64; // blocks formatted at once, then written
-    std::vector<std::string> texts(static_cast<std::size_t>(std::min(numBlocks, perBatch)));
+    const std::size_t blockBytes = static_cast<std::size_t>(block) * maxLineBytes;
+    std::vector<std::unique_ptr<char[]>> buffers(
+        static_cast<std::size_t>(std::min(numBlocks, perBatch)));
+    std::vector<std::size_t> sizes(buffers.size());
     for (long long first = 0; first < numBlocks; first += perBatch) {
         const long long count = std::min(perBatch, numBlocks - first);
 #pragma omp parallel for schedule(dynamic, 1)
         for (long long b = 0; b < count; ++b) {
-            std::string& text = texts[static_cast<std::size_t>(b)];
-            text.clear();
+            std::unique_ptr<char[]>& buffer = buffers[static_cast<std::size_t>(b)];
+            if (!buffer) {
+                buffer.reset(new char[blockBytes]);
+            }
+            char* at = buffer.get();
             const long long begin = (first + b) * block;
             const long long end = std::min(numLines, begin + block);
             for (long long i = begin; i < end; ++i) {
-                format(text, i);
+                at = format(at, i);
             }
+            sizes[static_cast<std::size_t>(b)] = static_cast<std::size_t>(at - buffer.get());
         }
         for (long long b = 0; b < count; ++b) {
-            out.write(texts[static_cast<std::size_t>(b)].data(),
-                      static_cast<std::streamsize>(texts[static_cast<std::size_t>(b)].size()));
+            out.write(buffers[static_cast<std::size_t>(b)].get(),
+                      static_cast<std::streamsize>(sizes[static_cast<std::size_t>(b)]));
         }
     }
 }
@@ -138,36 +139,41 @@ void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
     const topology::MeshTopology& t = mesh.topology;
     out << "# written by isubd: " << mesh.points.size() << " vertices, " << mesh.GetNumFaces()
         << " faces\n";
-    WriteBlocks(out, static_cast<long long>(mesh.points.size()),
-                [&](std::string& text, long long v) {
+    WriteBlocks(out, static_cast<long long>(mesh.points.size()), 2 + 3 * 33,
+                [&](char* at, long long v) {
                     const stencils::Point3d& p = mesh.points[static_cast<std::size_t>(v)];
-                    text += "v ";
-                    AppendNumber(text, p[0], precision);
-                    text += ' ';
-                    AppendNumber(text, p[1], precision);
-                    text += ' ';
-                    AppendNumber(text, p[2], precision);
-                    text += '\n';
+                    *at++ = 'v';
+                    for (int i = 0; i < 3; ++i) {
+                        *at++ = ' ';
+                        at = PutNumber(at, p[i], precision);
+                    }
+                    *at++ = '\n';
+                    return at;
                 });
     // Face f's first index, for blocks that start anywhere.
     std::vector<long long> offsets;
     const bool allQuads = t.IsAllQuads();
+    int largest = 4;
     if (!allQuads) {
         offsets.resize(t.faceSizes.size() + 1, 0);
         for (std::size_t f = 0; f < t.faceSizes.size(); ++f) {
             offsets[f + 1] = offsets[f] + t.faceSizes[f];
+            largest = std::max(largest, t.faceSizes[f]);
         }
     }
-    WriteBlocks(out, t.GetNumFaces(), [&](std::string& text, long long f) {
-        const long long first = allQuads ? 4 * f : offsets[static_cast<std::size_t>(f)];
-        const int size = t.faceSizes[static_cast<std::size_t>(f)];
-        text += 'f';
-        for (int k = 0; k < size; ++k) {
-            text += ' ';
-            AppendIndex(text, t.faceVertices[static_cast<std::size_t>(first + k)] + 1);
-        }
-        text += '\n';
-    });
+    WriteBlocks(out, t.GetNumFaces(), 2 + 12 * static_cast<std::size_t>(largest),
+                [&](char* at, long long f) {
+                    const long long first = allQuads ? 4 * f : offsets[static_cast<std::size_t>(f)];
+                    const int size = t.faceSizes[static_cast<std::size_t>(f)];
+                    *at++ = 'f';
+                    for (int k = 0; k < size; ++k) {
+                        *at++ = ' ';
+                        const int index = t.faceVertices[static_cast<std::size_t>(first + k)] + 1;
+                        at = std::to_chars(at, at + 11, index).ptr;
+                    }
+                    *at++ = '\n';
+                    return at;
+                });
 }
 
 } // namespace

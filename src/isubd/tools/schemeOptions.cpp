@@ -75,12 +75,25 @@ void SchemeCliOptions::AddTo(CLI::App& app) {
         ->capture_default_str();
 }
 
+std::uint64_t GetDefaultMemoryLimit() {
+    const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGESIZE);
+    if (pages <= 0 || pageSize <= 0) {
+        return std::uint64_t(4) << 30;
+    }
+    return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(pageSize) / 4 * 3;
+}
+
+TableJobOptions::TableJobOptions()
+    : memoryLimitGiB(static_cast<double>(GetDefaultMemoryLimit()) / double(1ull << 30)) {}
+
 void TableJobOptions::AddTo(CLI::App& app) {
     app.add_option("IN", input, "input mesh file or generator spec (grid:NxM, torus:NxM)")
         ->required();
     scheme.AddTo(app);
     app.add_option("--levels", levels, "number of refinement levels")->capture_default_str();
-    app.add_option("--memory-limit", memoryLimitGiB, "refuse requests estimated to need more (GiB)")
+    app.add_option("--memory-limit", memoryLimitGiB,
+                   "refuse requests estimated to need more (GiB; default: 3/4 of this machine's "
+                   "memory)")
         ->capture_default_str();
 }
 

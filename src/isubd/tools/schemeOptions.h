@@ -55,10 +55,16 @@ struct TableJobOptions {
     std::string input;
     SchemeCliOptions scheme;
     int levels = 1;
-    double memoryLimitGiB = 4.0;
+    double memoryLimitGiB; ///< default: GetDefaultMemoryLimit()
+
+    TableJobOptions();
 
     void AddTo(CLI::App& app);
 };
+
+/// The default of --memory-limit: three quarters of the machine's physical memory (4 GiB
+/// where it cannot be read), so that what the machine can hold runs.
+std::uint64_t GetDefaultMemoryLimit();
 
 /// --memory-limit in GiB to bytes; throws std::invalid_argument unless it is a finite
 /// number > 0 (saturates at the largest byte count).

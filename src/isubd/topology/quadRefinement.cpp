@@ -105,15 +105,44 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
     }
     const std::vector<int> childFaceOffsets = PopulateChildOffsets();
     PopulateVertexHomes();
+    if (fullChildTopology) {
+        BuildChild(childFaceOffsets);
+        return;
+    }
+    // Faces only (the last level of a refinement: what its output needs), as Far's minimal
+    // last level; CompleteChild() adds the rest.
+    std::vector<int> faceVerts;
+    PopulateChildFaces(childFaceOffsets, faceVerts, nullptr);
+    _child =
+        QuadTopology::CreateWithEdges(_numChildVertices, std::move(faceVerts), {}, {}, {}, false);
+    _childFacesOnly = true;
+    PropagateTags(childFaceOffsets);
+}
+
+// The complete child: edges, faces with their edges, derived relations, tags.
+void QuadRefinement::BuildChild(const std::vector<int>& childFaceOffsets) {
     std::vector<int> edgeVerts;
     std::vector<unsigned char> edgeDirs;
     PopulateChildEdges(edgeVerts, edgeDirs);
     std::vector<int> faceVerts, faceEdges;
-    PopulateChildFaces(childFaceOffsets, faceVerts, faceEdges);
+    PopulateChildFaces(childFaceOffsets, faceVerts, &faceEdges);
     _child =
         QuadTopology::CreateWithEdges(_numChildVertices, std::move(faceVerts), std::move(faceEdges),
-                                      std::move(edgeVerts), std::move(edgeDirs), fullChildTopology);
+                                      std::move(edgeVerts), std::move(edgeDirs), true);
+    _childFacesOnly = false;
     PropagateTags(childFaceOffsets);
+}
+
+void QuadRefinement::CompleteChild() {
+    if (_childFacesOnly) {
+        std::vector<int> childFaceOffsets(_parent->GetNumFaces() + 1, 0);
+        for (int f = 0; f < _parent->GetNumFaces(); ++f) {
+            childFaceOffsets[f + 1] = childFaceOffsets[f] + GetFaceArityA(f) * GetFaceArityB(f);
+        }
+        BuildChild(childFaceOffsets);
+    } else {
+        _child.Complete();
+    }
 }
 
 // Offsets of each component's children.
@@ -254,11 +283,14 @@ void QuadRefinement::PopulateChildEdgesFromEdges(std::vector<int>& edgeVerts,
 // Child faces, cell by cell; faces are independent, so they run in parallel.
 void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets,
                                         std::vector<int>& faceVerts,
-                                        std::vector<int>& faceEdges) const {
+                                        std::vector<int>* faceEdgesOrNull) const {
     const int numFaces = _parent->GetNumFaces();
     const int numChildFaces = childFaceOffsets.back();
     faceVerts.assign(4 * static_cast<std::size_t>(numChildFaces), 0);
-    faceEdges.assign(4 * static_cast<std::size_t>(numChildFaces), 0);
+    std::vector<int> noEdges;
+    std::vector<int>& faceEdges = faceEdgesOrNull ? *faceEdgesOrNull : noEdges;
+    faceEdges.assign(faceEdgesOrNull ? 4 * static_cast<std::size_t>(numChildFaces) : 0, 0);
+    const bool withEdges = faceEdgesOrNull != nullptr;
 #pragma omp parallel for schedule(static)
     for (int f = 0; f < numFaces; ++f) {
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
@@ -284,13 +316,15 @@ void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets
         for (int b = 0; b < nb; ++b) {
             for (int i = 0; i < na; ++i) {
                 const int a = (b % 2 == 0) ? i : na - 1 - i;
-                const int v[4] = {GetGridVertex(f, a, b), GetGridVertex(f, a + 1, b),
-                                  GetGridVertex(f, a + 1, b + 1), GetGridVertex(f, a, b + 1)};
-                const int e[4] = {horizontal(a, b), vertical(a + 1, b), horizontal(a, b + 1),
-                                  vertical(a, b)};
-                for (int k = 0; k < 4; ++k) {
-                    faceVerts[out + k] = v[k];
-                    faceEdges[out + k] = e[k];
+                faceVerts[out] = GetGridVertex(f, a, b);
+                faceVerts[out + 1] = GetGridVertex(f, a + 1, b);
+                faceVerts[out + 2] = GetGridVertex(f, a + 1, b + 1);
+                faceVerts[out + 3] = GetGridVertex(f, a, b + 1);
+                if (withEdges) {
+                    faceEdges[out] = horizontal(a, b);
+                    faceEdges[out + 1] = vertical(a + 1, b);
+                    faceEdges[out + 2] = horizontal(a, b + 1);
+                    faceEdges[out + 3] = vertical(a, b);
                 }
                 out += 4;
             }
@@ -302,7 +336,7 @@ void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets
 // Interior segments of faces are smooth. The children of a hole are holes.
 void QuadRefinement::PropagateTags(const std::vector<int>& childFaceOffsets) {
     const QuadTopology& parent = *_parent;
-    if (parent.HasSharpEdges()) {
+    if (parent.HasSharpEdges() && !_childFacesOnly) {
         for (int e = 0; e < parent.GetNumEdges(); ++e) {
             if (parent.IsEdgeSharp(e)) {
                 const int k = _arity[parent.GetEdgeDirection(e)];

@@ -37,14 +37,14 @@ public:
     };
 
     /// The parent must be complete (QuadTopology::IsComplete). With fullChildTopology =
-    /// false the child keeps only faces and edges until QuadTopology::Complete().
+    /// false the child has only its faces (no edges) until CompleteChild().
     QuadRefinement(const QuadTopology& parent, int arity0, int arity1,
                    bool fullChildTopology = true);
 
     const QuadTopology& GetParent() const { return *_parent; }
     const QuadTopology& GetChild() const { return _child; }
     /// Derives the rest of the child's topology, to refine it further.
-    void CompleteChild() { _child.Complete(); }
+    void CompleteChild();
     /// Frees what only the rules of this refinement use (the vertex homes and child
     /// offsets), keeping the child: once the child's vertex data exists, only a further
     /// refinement of the child needs anything of it.
@@ -88,7 +88,9 @@ private:
                                      std::vector<unsigned char>& edgeDirs) const;
     // The child's face vertices and face edges, sized here.
     void PopulateChildFaces(const std::vector<int>& childFaceOffsets, std::vector<int>& faceVerts,
-                            std::vector<int>& faceEdges) const;
+                            std::vector<int>* faceEdgesOrNull) const;
+    // _child in full from the offsets and homes.
+    void BuildChild(const std::vector<int>& childFaceOffsets);
     // The child's sharp edges, corners and holes, from the parent's.
     void PropagateTags(const std::vector<int>& childFaceOffsets);
 
@@ -105,6 +107,7 @@ private:
     int _numChildVertices = 0, _numChildEdges = 0;
     std::vector<Home> _homes;
     QuadTopology _child;
+    bool _childFacesOnly = false;
 };
 
 /// Number of child vertices, faces and edges of an n x m refinement, without building it.
