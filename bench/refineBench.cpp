@@ -40,6 +40,7 @@ ChildResult RunChild(const std::vector<std::string>& argv, int threads) {
         dup2(null, 1);
         dup2(null, 2);
         std::vector<char*> args;
+        args.reserve(argv.size() + 1);
         for (const std::string& a : argv) {
             args.push_back(const_cast<char*>(a.c_str()));
         }
