@@ -4,9 +4,13 @@
 // Counts of the levels of a refinement, without building them: what the memory estimates
 // of the table factory and of one-shot refinement are made of. Internal (not installed).
 
+#include "isubd/far/refiner.h"
+#include "isubd/far/stencilTableFactory.h"
 #include "isubd/topology/quadTopology.h"
 
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace isubd {
 namespace far {
@@ -52,6 +56,28 @@ inline double TopologyBytes(const Counts& k) {
 inline std::uint64_t SaturateBytes(double bytes) {
     const double most = 1.8e19; // just below 2^64
     return bytes < most ? static_cast<std::uint64_t>(bytes) : UINT64_MAX;
+}
+
+/// The refusals of the table factory and of one-shot refinement, worded once: throws
+/// std::length_error if maxLevel is more than any mesh can hold (GetMaxLevelLimit)...
+inline void CheckLevelLimit(const stencils::Scheme& scheme, int maxLevel) {
+    const int limit = GetMaxLevelLimit(scheme.GetArity(0), scheme.GetArity(1));
+    if (maxLevel > limit) {
+        throw std::length_error(std::to_string(maxLevel) + " levels of " + scheme.GetName() +
+                                " are more than any mesh can hold (at most " +
+                                std::to_string(limit) + ")");
+    }
+}
+
+/// ... or if the estimate exceeds the limit (with both in the message).
+inline void CheckEstimate(const stencils::Scheme& scheme, const topology::QuadTopology& level0,
+                          int maxLevel, std::uint64_t estimate, std::uint64_t limit) {
+    if (estimate > limit) {
+        throw std::length_error(std::to_string(maxLevel) + " level(s) of " + scheme.GetName() +
+                                " on " + std::to_string(level0.GetNumFaces()) +
+                                " faces would need about " + FormatBytes(estimate) +
+                                ", over the memory limit of " + FormatBytes(limit));
+    }
 }
 
 } // namespace internal

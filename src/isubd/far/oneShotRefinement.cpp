@@ -36,19 +36,9 @@ std::uint64_t EstimateOneShotMemory(const stencils::Scheme& scheme,
 
 void CheckOneShotMemory(const stencils::Scheme& scheme, const topology::QuadTopology& level0,
                         const OneShotOptions& o) {
-    const int limit = GetMaxLevelLimit(scheme.GetArity(0), scheme.GetArity(1));
-    if (o.maxLevel > limit) {
-        throw std::length_error(std::to_string(o.maxLevel) + " levels of " + scheme.GetName() +
-                                " are more than any mesh can hold (at most " +
-                                std::to_string(limit) + ")");
-    }
-    const std::uint64_t estimate = EstimateOneShotMemory(scheme, level0, o.maxLevel);
-    if (estimate > o.memoryLimit) {
-        throw std::length_error(std::to_string(o.maxLevel) + " level(s) of " + scheme.GetName() +
-                                " on " + std::to_string(level0.GetNumFaces()) +
-                                " faces would need about " + FormatBytes(estimate) +
-                                ", over the memory limit of " + FormatBytes(o.memoryLimit));
-    }
+    internal::CheckLevelLimit(scheme, o.maxLevel);
+    internal::CheckEstimate(scheme, level0, o.maxLevel,
+                            EstimateOneShotMemory(scheme, level0, o.maxLevel), o.memoryLimit);
 }
 
 std::vector<stencils::Point3d> RefineOneShot(Refiner& refiner,

@@ -1,5 +1,7 @@
 #include "isubd/far/refiner.h"
 
+#include "isubd/far/levelCounts.h"
+
 #include <opensubdiv/far/topologyDescriptor.h>
 
 #include <algorithm>
@@ -159,11 +161,7 @@ const topology::QuadTopology& Refiner::GetLevel(int level) const {
 }
 
 void Refiner::RefineUniform(int maxLevel, bool fullTopologyInLastLevel) {
-    if (maxLevel > GetMaxLevelLimit()) {
-        throw std::length_error(std::to_string(maxLevel) + " levels of " + _scheme->GetName() +
-                                " are more than any mesh can hold (at most " +
-                                std::to_string(GetMaxLevelLimit()) + ")");
-    }
+    internal::CheckLevelLimit(*_scheme, maxLevel);
     while (GetMaxLevel() < maxLevel) {
         if (!_refinements.empty()) {
             _refinements.back()->CompleteChild();

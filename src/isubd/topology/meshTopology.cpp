@@ -1,5 +1,7 @@
 #include "isubd/topology/meshTopology.h"
 
+#include "isubd/topology/halfEdges.h"
+
 #include <algorithm>
 #include <climits>
 #include <cstdint>
@@ -34,112 +36,61 @@ int Find(std::vector<int>& parent, int x) {
     return x;
 }
 
-// Face f's corners are [faceOffsets[f], faceOffsets[f + 1]) of faceVertices; the corner
-// after corner i in its face (the other end of the edge that starts at corner i).
-int NextCorner(const std::vector<int>& faceOffsets, int i) {
-    const int f = static_cast<int>(std::upper_bound(faceOffsets.begin(), faceOffsets.end(), i) -
-                                   faceOffsets.begin() - 1);
-    return i + 1 < faceOffsets[f + 1] ? i + 1 : faceOffsets[f];
-}
-
-// Calls visit(uses, count) once per edge with the corners that start it, in face order:
-// half-edges bucketed by their lower vertex (no hashing: linear in the mesh, and this runs
-// on every mesh a scheme refines). \pre every face is valid (CheckFace).
-template <class VISIT>
-void ForEachEdge(const MeshTopology& mesh, const std::vector<int>& faceOffsets, VISIT visit) {
-    const int numCorners = static_cast<int>(mesh.faceVertices.size());
-    std::vector<int> next(numCorners), offsets(mesh.numVertices + 1, 0);
-    for (int f = 0; f < mesh.GetNumFaces(); ++f) {
-        for (int i = faceOffsets[f]; i < faceOffsets[f + 1]; ++i) {
-            next[i] = i + 1 < faceOffsets[f + 1] ? i + 1 : faceOffsets[f];
-            const int a = mesh.faceVertices[i], b = mesh.faceVertices[next[i]];
-            ++offsets[std::min(a, b) + 1];
-        }
-    }
-    for (int v = 0; v < mesh.numVertices; ++v) {
-        offsets[v + 1] += offsets[v];
-    }
-    std::vector<int> bucket(numCorners), fill(offsets.begin(), offsets.end() - 1);
-    for (int i = 0; i < numCorners; ++i) {
-        const int a = mesh.faceVertices[i], b = mesh.faceVertices[next[i]];
-        bucket[fill[std::min(a, b)]++] = i; // corner order within a bucket
-    }
-    std::vector<int> uses;
-    std::vector<char> done;
-    for (int v = 0; v < mesh.numVertices; ++v) {
-        const int begin = offsets[v], end = offsets[v + 1];
-        done.assign(end - begin, 0);
-        for (int j = begin; j < end; ++j) {
-            if (done[j - begin]) {
-                continue;
-            }
-            const int i = bucket[j];
-            const int other = std::max(mesh.faceVertices[i], mesh.faceVertices[next[i]]);
-            uses.clear();
-            for (int k = j; k < end; ++k) {
-                const int c = bucket[k];
-                if (!done[k - begin] &&
-                    std::max(mesh.faceVertices[c], mesh.faceVertices[next[c]]) == other) {
-                    done[k - begin] = 1;
-                    uses.push_back(c);
-                }
-            }
-            visit(uses.data(), static_cast<int>(uses.size()));
-        }
-    }
-}
-
-// The errors of edges, as a face-by-face walk meets them: an edge's second use in the
-// direction of its first (inconsistent orientation), else its third use (non-manifold).
-// The first in face order is thrown; a bad face (CheckFace) counts where its face starts.
-void CheckEdges(const MeshTopology& mesh, const std::vector<int>& faceOffsets) {
-    int badFace = mesh.GetNumFaces();
-    std::string faceError;
+// The first bad face (CheckFace) in face order, or the number of faces; its message.
+int FindBadFace(const MeshTopology& mesh, const std::vector<int>& faceOffsets, std::string& error) {
     for (int f = 0; f < mesh.GetNumFaces(); ++f) {
         try {
             CheckFace(f, &mesh.faceVertices[faceOffsets[f]], mesh.faceSizes[f], mesh.numVertices);
         } catch (const std::invalid_argument& e) {
-            badFace = f;
-            faceError = e.what();
-            break;
+            error = e.what();
+            return f;
         }
     }
-    // The faces before the bad one, alone: they are valid.
-    MeshTopology valid;
-    const MeshTopology* checked = &mesh;
-    if (badFace < mesh.GetNumFaces()) {
-        valid.numVertices = mesh.numVertices;
-        valid.faceSizes.assign(mesh.faceSizes.begin(), mesh.faceSizes.begin() + badFace);
-        valid.faceVertices.assign(mesh.faceVertices.begin(),
-                                  mesh.faceVertices.begin() + faceOffsets[badFace]);
-        checked = &valid;
-    }
-    int first = -1; // the corner where the first error shows
-    std::string error;
+    return mesh.GetNumFaces();
+}
+
+// One pass over the edges of the faces before the first bad one. It finds the first edge
+// error a face-by-face walk meets (an edge's second use in the direction of its first:
+// inconsistent orientation; else its third use: non-manifold) and throws it, else the bad
+// face's error; and it joins the corners at either end of each manifold edge, so that a
+// manifold vertex's corners end in one group (cornerParent).
+void CheckEdges(const MeshTopology& mesh, const std::vector<int>& faceOffsets,
+                std::vector<int>& cornerParent) {
+    std::string faceError;
+    const int badFace = FindBadFace(mesh, faceOffsets, faceError);
+    const std::vector<int> next = internal::NextCorners(faceOffsets);
+    const std::vector<int>& fv = mesh.faceVertices;
     auto face = [&](int corner) {
         return static_cast<int>(std::upper_bound(faceOffsets.begin(), faceOffsets.end(), corner) -
                                 faceOffsets.begin() - 1);
     };
-    ForEachEdge(*checked, faceOffsets, [&](const int* uses, int count) {
-        if (count < 2) {
-            return;
-        }
-        const std::vector<int>& fv = checked->faceVertices;
-        const bool sameWay = fv[uses[0]] == fv[uses[1]];
-        const int at = sameWay ? uses[1] : count > 2 ? uses[2] : -1;
-        if (at < 0 || (first >= 0 && at > first)) {
-            return;
-        }
-        first = at;
-        const int a = fv[at], b = fv[NextCorner(faceOffsets, at)];
-        const std::string name = "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
-        error = sameWay ? "faces " + std::to_string(face(uses[0])) + " and " +
-                              std::to_string(face(at)) + " traverse " + name +
-                              " in the same direction (inconsistent orientation)"
-                        : "non-manifold " + name + ": faces " + std::to_string(face(uses[0])) +
-                              ", " + std::to_string(face(uses[1])) + " and " +
-                              std::to_string(face(at)) + " share it";
-    });
+    int first = -1; // the corner where the first error shows
+    std::string error;
+    internal::ForEachEdge(
+        fv, next, faceOffsets[badFace], mesh.numVertices, [&](const int* uses, int count) {
+            if (count == 2 && fv[uses[0]] != fv[uses[1]]) {
+                // The second face runs b -> a: its corner at a is the one after its corner at b.
+                cornerParent[Find(cornerParent, uses[0])] = Find(cornerParent, next[uses[1]]);
+                cornerParent[Find(cornerParent, next[uses[0]])] = Find(cornerParent, uses[1]);
+            }
+            if (count < 2) {
+                return;
+            }
+            const bool sameWay = fv[uses[0]] == fv[uses[1]];
+            const int at = sameWay ? uses[1] : count > 2 ? uses[2] : -1;
+            if (at < 0 || (first >= 0 && at > first)) {
+                return;
+            }
+            first = at;
+            const std::string name =
+                "edge (" + std::to_string(fv[at]) + ", " + std::to_string(fv[next[at]]) + ")";
+            error = sameWay ? "faces " + std::to_string(face(uses[0])) + " and " +
+                                  std::to_string(face(at)) + " traverse " + name +
+                                  " in the same direction (inconsistent orientation)"
+                            : "non-manifold " + name + ": faces " + std::to_string(face(uses[0])) +
+                                  ", " + std::to_string(face(uses[1])) + " and " +
+                                  std::to_string(face(at)) + " share it";
+        });
     if (first >= 0) {
         throw std::invalid_argument(error);
     }
@@ -180,24 +131,13 @@ std::vector<std::string> ValidateTopology(const MeshTopology& mesh) {
                                         std::to_string(mesh.GetNumFaces()) + ")");
         }
     }
-    CheckEdges(mesh, faceOffsets);
-    // Each face corner is a node; corners at one vertex that share an edge are joined, so a
-    // manifold vertex has a single group.
+    // Each face corner is a node; corners at one vertex that share an edge are joined.
     const std::size_t numCorners = mesh.faceVertices.size();
     std::vector<int> cornerParent(numCorners);
     for (std::size_t i = 0; i < numCorners; ++i) {
         cornerParent[i] = static_cast<int>(i);
     }
-    ForEachEdge(mesh, faceOffsets, [&](const int* uses, int count) {
-        if (count == 2) {
-            // The second face runs b -> a: its corner at a is the one after its corner at b.
-            const int u0 = uses[0], u1 = uses[1];
-            const int next0 = NextCorner(faceOffsets, u0);
-            const int next1 = NextCorner(faceOffsets, u1);
-            cornerParent[Find(cornerParent, u0)] = Find(cornerParent, next1);
-            cornerParent[Find(cornerParent, next0)] = Find(cornerParent, u1);
-        }
-    });
+    CheckEdges(mesh, faceOffsets, cornerParent);
     std::vector<char> used(numVertices, 0);
     std::vector<int> group(numVertices, -1);
     for (std::size_t i = 0; i < numCorners; ++i) {

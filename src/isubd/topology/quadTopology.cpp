@@ -1,5 +1,7 @@
 #include "isubd/topology/quadTopology.h"
 
+#include "isubd/topology/halfEdges.h"
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -39,44 +41,21 @@ QuadTopology QuadTopology::Create(int numVertices, const std::vector<int>& faceV
     for (int f = 0; f < numFaces; ++f) {
         CheckFace(f, &faceVertices[4 * f], 4, numVertices);
     }
-    // Half-edges bucketed by their lower vertex, then matched within the bucket (no
-    // per-vertex vectors and no hashing: linear, and cache-friendly). Corner i starts the
-    // half-edge from faceVertices[i] to the next corner of its face.
-    const int numCorners = static_cast<int>(faceVertices.size());
-    auto to = [&](int i) { return faceVertices[(i & ~3) | ((i + 1) & 3)]; };
-    std::vector<int> offsets(numVertices + 1, 0);
-    for (int i = 0; i < numCorners; ++i) {
-        ++offsets[std::min(faceVertices[i], to(i)) + 1];
-    }
-    for (int v = 0; v < numVertices; ++v) {
-        offsets[v + 1] += offsets[v];
-    }
-    std::vector<int> bucket(numCorners);
-    {
-        std::vector<int> fill(offsets.begin(), offsets.end() - 1);
-        for (int i = 0; i < numCorners; ++i) {
-            bucket[fill[std::min(faceVertices[i], to(i))]++] = i; // corner order
-        }
-    }
     // Each corner's edge is named by the first corner (in face order) that has it, so that
     // numbering edges in the order of those corners is Far's first-appearance order.
-    std::vector<int> firstCorner(numCorners, -1);
-#pragma omp parallel for schedule(dynamic, 4096)
-    for (int v = 0; v < numVertices; ++v) {
-        for (int j = offsets[v]; j < offsets[v + 1]; ++j) {
-            const int i = bucket[j];
-            if (firstCorner[i] >= 0) {
-                continue;
-            }
-            const int other = std::max(faceVertices[i], to(i));
-            for (int k = j; k < offsets[v + 1]; ++k) {
-                const int c = bucket[k];
-                if (std::max(faceVertices[c], to(c)) == other) {
-                    firstCorner[c] = i;
-                }
-            }
-        }
+    const int numCorners = static_cast<int>(faceVertices.size());
+    std::vector<int> faceOffsets(numFaces + 1);
+    for (int f = 0; f <= numFaces; ++f) {
+        faceOffsets[f] = 4 * f;
     }
+    const std::vector<int> next = internal::NextCorners(faceOffsets);
+    std::vector<int> firstCorner(numCorners);
+    internal::ForEachEdge(faceVertices, next, numCorners, numVertices,
+                          [&](const int* uses, int count) {
+                              for (int k = 0; k < count; ++k) {
+                                  firstCorner[uses[k]] = uses[0];
+                              }
+                          });
     std::vector<int> faceEdges(faceVertices.size());
     std::vector<int> edgeVertices;
     edgeVertices.reserve(faceVertices.size() + 8);
@@ -84,7 +63,7 @@ QuadTopology QuadTopology::Create(int numVertices, const std::vector<int>& faceV
         if (firstCorner[i] == i) {
             faceEdges[i] = static_cast<int>(edgeVertices.size() / 2);
             edgeVertices.push_back(faceVertices[i]);
-            edgeVertices.push_back(to(i));
+            edgeVertices.push_back(faceVertices[next[i]]);
         } else {
             faceEdges[i] = faceEdges[firstCorner[i]];
         }
