@@ -2,7 +2,7 @@
 // that its peak memory can be taken (wait4's ru_maxrss): `isubd refine` (direct, no table)
 // on one and on two threads, against bench/osdRefine.cpp, the same with OpenSubdiv's
 // Far::PrimvarRefiner on Catmull-Clark at the same level (same output vertex count for a
-// binary scheme). scripts/refine_report.py turns the JSON into ratios.
+// binary scheme). The ratios in docs/performance.md are the printed times divided.
 
 #include <benchmark/benchmark.h>
 
