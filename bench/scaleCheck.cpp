@@ -85,8 +85,9 @@ Report RunOneShot(const Case& c, const isubd::stencils::Scheme& scheme,
     try {
         const std::vector<isubd::stencils::Point3d> points =
             isubd::far::RefineOneShot(refiner, mesh.points, options);
-        const std::vector<int> faces = refiner.TakeLastLevelFaces(); // what a writer gets
-        r.stencils = points.size(); // vertices, in the stencils column
+        const std::vector<int> faces =
+            refiner.TakeLastLevelMesh().faceVertices; // what a writer gets
+        r.stencils = points.size();                   // vertices, in the stencils column
         r.ok = !c.refuse;
         std::snprintf(r.message, sizeof r.message, "%s (%zu faces)",
                       c.refuse ? "not refused" : "refined, one shot", faces.size() / 4);

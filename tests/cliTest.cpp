@@ -354,19 +354,43 @@ TEST(Cli, RefineKobbeltOnAnyMesh) {
     EXPECT_NE(r.err.find("valence 3"), std::string::npos) << r.err;
 }
 
+TEST(Cli, RefineKobbeltRefinesNonManifoldMeshesWithAWarning) {
+    const std::string out = Temp("nonmanifold.obj");
+    const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+    const std::string fin = Write("nme.obj", quad + "v 0 0 1\nv 1 0 1\nv 0 0 -1\nv 1 0 -1\n"
+                                                    "f 1 2 3 4\nf 2 1 5 6\nf 1 2 8 7\n");
+    Result r = RunIsubd("refine " + fin + " --scheme kobbelt --levels 1 -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("1 edge(s) (the first: edge (0, 1), faces 0, 1 and 2 share it) and 2 "
+                         "vertex(es) with more than one fan (the first: vertex 0, 3 fans)"),
+              std::string::npos)
+        << r.err;
+    // Three quads, each with one face point and three edge points of its own, and the fin
+    // edge's point once: 8 + 3 + 9 + 1 vertices.
+    EXPECT_NE(r.err.find("wrote 21 vertices and 12 faces"), std::string::npos) << r.err;
+    const std::string bowtie =
+        Write("bowtie.obj", quad + "v -1 0 0\nv -1 -1 0\nv 0 -1 0\nf 1 2 3 4\nf 1 5 6 7\n");
+    r = RunIsubd("refine " + bowtie + " --scheme kobbelt -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("0 edge(s) and 1 vertex(es) with more than one fan (the first: vertex "
+                         "0, 2 fans)"),
+              std::string::npos)
+        << r.err;
+    // Grid schemes need a manifold mesh.
+    ExpectCleanFailure("refine " + bowtie + " --scheme lagrange -o " + Temp("never.obj"),
+                       "non-manifold vertex 0", Temp("never.obj"));
+    // A collapsed edge is taken away.
+    const std::string collapsed = Write("collapsed.obj", quad + "f 1 2 2 3 4\n");
+    r = RunIsubd("refine " + collapsed + " --scheme kobbelt -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("1 face(s) with a collapsed edge"), std::string::npos) << r.err;
+}
+
 TEST(Cli, RefineKobbeltRefusesBadMeshes) {
     const std::string out = Temp("never.obj");
     const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
-    const std::string nonManifoldEdge =
-        Write("nme.obj", quad + "v 0 0 1\nv 1 0 1\nv 0 0 -1\nv 1 0 -1\n"
-                                "f 1 2 3 4\nf 2 1 5 6\nf 1 2 8 7\n");
-    ExpectCleanFailure("refine " + nonManifoldEdge + " --scheme kobbelt -o " + out,
-                       "non-manifold edge (0, 1)", out);
-    const std::string bowtie =
-        Write("bowtie.obj", quad + "v -1 0 0\nv -1 -1 0\nv 0 -1 0\nf 1 2 3 4\nf 1 5 6 7\n");
-    ExpectCleanFailure("refine " + bowtie + " --scheme kobbelt -o " + out, "non-manifold vertex 0",
-                       out);
-    const std::string repeated = Write("repeat.obj", quad + "f 1 2 2 4\n");
+    // A figure eight: a vertex repeated with area on both sides.
+    const std::string repeated = Write("repeat.obj", quad + "v 2 0 0\nv 2 1 0\nf 1 2 3 4 2 5 6\n");
     ExpectCleanFailure("refine " + repeated + " --scheme kobbelt -o " + out,
                        "face 0 repeats vertex 1", out);
     const std::string inf = Write("inf.obj", "v 0 0 0\nv 1 0 inf\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");

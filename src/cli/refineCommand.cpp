@@ -21,13 +21,22 @@ struct RefineOptions {
     std::string output, evaluator; // no evaluator: refined directly, without a table
 };
 
-// The last level's faces (holes left out) beside its positions; the refiner is released
-// first, so that its topology and the output are not held at once for long.
+// The last level's faces (holes left out) beside its positions (copies that non-manifold
+// input needed written once); the refiner is released first, so that its topology and the
+// output are not held at once for long.
 io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points) {
     io::PolygonMesh out;
-    out.topology.faceVertices = job.refiner->TakeLastLevelFaces();
+    topology::QuadTopology::EmittedMesh emitted = job.refiner->TakeLastLevelMesh();
     job.refiner.reset();
-    out.points = std::move(points);
+    out.topology.faceVertices = std::move(emitted.faceVertices);
+    if (emitted.vertices.empty()) {
+        out.points = std::move(points);
+    } else {
+        out.points.reserve(emitted.vertices.size());
+        for (int v : emitted.vertices) {
+            out.points.push_back(points[v]);
+        }
+    }
     out.topology.numVertices = static_cast<int>(out.points.size());
     out.topology.faceSizes.assign(out.topology.faceVertices.size() / 4, 4);
     return out;

@@ -1,6 +1,7 @@
 #include "isubd/far/refiner.h"
 
 #include "isubd/far/levelCounts.h"
+#include "isubd/topology/nonManifold.h"
 
 #include <opensubdiv/far/topologyDescriptor.h>
 
@@ -95,21 +96,64 @@ Refiner::Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, 
     _scheme->Prepare(*_level0);
 }
 
-std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
-                                         const topology::MeshTopology& mesh,
-                                         std::vector<std::string>* warnings) {
-    std::vector<std::string> notes = topology::ValidateTopology(mesh);
+namespace {
+
+// Level 0 over the control vertices when it has vertices of its own: the split's rows,
+// and for each copy of the cut the row of the vertex it copies.
+ControlMap MakeControlMap(int numControl, const topology::SplitMesh* split,
+                          const topology::ManifoldCut& cut) {
     ControlMap map;
-    topology::MeshTopology split;
+    if (!split && cut.IsIdentity()) {
+        return map;
+    }
+    map.numControlVertices = numControl;
+    if (split) {
+        map.offsets = split->offsets;
+        map.indices = split->controlIndices;
+        map.weights = split->controlWeights;
+    } else {
+        for (int v = 0; v < numControl; ++v) {
+            map.offsets.push_back(v);
+            map.indices.push_back(v);
+            map.weights.push_back(1.0);
+        }
+        map.offsets.push_back(numControl);
+    }
+    for (std::size_t v = cut.numInputVertices; v < cut.origin.size(); ++v) {
+        const int o = cut.origin[v];
+        for (int k = map.offsets[o]; k < map.offsets[o + 1]; ++k) {
+            map.indices.push_back(map.indices[k]);
+            map.weights.push_back(map.weights[k]);
+        }
+        map.offsets.push_back(static_cast<int>(map.indices.size()));
+    }
+    return map;
+}
+
+} // namespace
+
+std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
+                                         const topology::MeshTopology& input,
+                                         std::vector<std::string>* warnings) {
+    const bool anyTopology = scheme.AcceptsAnyPolygons();
+    topology::MeshTopology mesh = input;
+    std::vector<std::string> notes = topology::CollapseRepeatedVertices(mesh);
+    Append(notes, topology::ValidateTopology(mesh, anyTopology ? topology::NonManifold::Allow
+                                                               : topology::NonManifold::Refuse));
+    std::unique_ptr<topology::SplitMesh> split;
     const topology::MeshTopology* quads = &mesh;
-    if (!mesh.IsAllQuads() && scheme.AcceptsAnyPolygons()) {
-        topology::SplitMesh s = topology::SplitLinear(mesh);
-        map.numControlVertices = mesh.numVertices;
-        map.offsets = std::move(s.offsets);
-        map.indices = std::move(s.controlIndices);
-        map.weights = std::move(s.controlWeights);
-        split = std::move(s.mesh);
-        quads = &split;
+    if (!mesh.IsAllQuads() && anyTopology) {
+        split = std::make_unique<topology::SplitMesh>(topology::SplitLinear(mesh));
+        quads = &split->mesh;
+    }
+    topology::ManifoldCut cut;
+    if (anyTopology) {
+        cut = topology::CutNonManifold(*quads);
+        if (!cut.IsIdentity()) {
+            // Named on the input, whose vertices the user knows (the split adds some).
+            notes.push_back(split ? topology::CutNonManifold(mesh).warning : cut.warning);
+            quads = &cut.mesh;
+        }
     }
     topology::QuadTopology level0 = topology::ToQuadTopology(*quads, scheme.GetName());
     if (!quads->tags.IsEmpty()) {
@@ -119,8 +163,12 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
             notes.push_back("crease and corner tags are ignored by " + scheme.GetName());
         }
     }
+    if (!cut.IsIdentity()) {
+        topology::MarkCut(cut, level0);
+    }
     Append(notes, scheme.GetWarnings(level0));
-    auto refiner = std::make_unique<Refiner>(scheme, std::move(level0), std::move(map));
+    auto refiner = std::make_unique<Refiner>(scheme, std::move(level0),
+                                             MakeControlMap(input.numVertices, split.get(), cut));
     if (warnings) {
         Append(*warnings, notes);
     }
@@ -149,11 +197,11 @@ void Refiner::ReleaseLevel(int level) {
     }
 }
 
-std::vector<int> Refiner::TakeLastLevelFaces() {
+topology::QuadTopology::EmittedMesh Refiner::TakeLastLevelMesh() {
     if (_refinements.empty()) {
         throw std::out_of_range("the refiner holds no refined level");
     }
-    return _refinements.back()->TakeChildFaceVertices();
+    return _refinements.back()->TakeChildMesh();
 }
 
 const topology::QuadTopology& Refiner::GetLevel(int level) const {

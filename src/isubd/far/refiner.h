@@ -47,11 +47,13 @@ public:
     /// cannot refine it.
     Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, ControlMap map = {});
 
-    /// From a polygon mesh's topology (positions are not needed): validates it
-    /// (topology::ValidateTopology), splits it linearly if it is not all quads and the scheme
-    /// takes any polygons, applies its tags if the scheme models them, marks its holes and
-    /// prepares level 0. Warnings (isolated vertices, ignored tags, parameters outside the
-    /// scheme's proven range) are appended to `warnings`.
+    /// From a polygon mesh's topology (positions are not needed): takes faces with a
+    /// collapsed edge without the repeat, validates it (topology::ValidateTopology), and if
+    /// the scheme takes any topology splits it linearly unless it is all quads and cuts its
+    /// non-manifold parts open (topology::CutNonManifold); applies its tags if the scheme
+    /// models them, marks its holes and prepares level 0. Warnings (isolated vertices,
+    /// collapsed edges, non-manifold parts, ignored tags, parameters outside the scheme's
+    /// proven range) are appended to `warnings`.
     /// \throw std::invalid_argument naming the element the scheme cannot refine.
     static std::unique_ptr<Refiner> Create(const stencils::Scheme& scheme,
                                            const topology::MeshTopology& mesh,
@@ -76,9 +78,9 @@ public:
     /// \pre level + 1 <= GetMaxLevel().
     void ReleaseLevel(int level);
 
-    /// The last level's emitted faces (holes left out), moved out of the refiner, which is
-    /// then empty: for one-shot output. \pre GetMaxLevel() >= 1.
-    std::vector<int> TakeLastLevelFaces();
+    /// The last level's emitted mesh (holes left out, twins emitted once), moved out of the
+    /// refiner, which is then empty: for one-shot output. \pre GetMaxLevel() >= 1.
+    topology::QuadTopology::EmittedMesh TakeLastLevelMesh();
 
     /// The deepest level this scheme may refine to: kMaxLevel for binary schemes, fewer
     /// for higher arities, so that one face's children still fit int indices.
@@ -92,7 +94,7 @@ public:
         return *_refinements.at(level - 1);
     }
 
-    /// The control vertices: those of the input mesh (before any split).
+    /// The control vertices: those of the input mesh (before any split or cut).
     int GetNumControlVertices() const {
         return _map.IsIdentity() ? GetLevel(0).GetNumVertices() : _map.numControlVertices;
     }

@@ -5,6 +5,7 @@
 // QuadTopology::Create (both run on every mesh a scheme refines). Internal: not installed.
 
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
 namespace isubd {
@@ -63,6 +64,30 @@ void ForEachEdge(const std::vector<int>& faceVertices, const std::vector<int>& n
             visit(uses.data(), static_cast<int>(uses.size()));
         }
     }
+}
+
+/// A key for the edge joining two vertices, whichever way round.
+inline std::uint64_t EdgeKey(int a, int b) {
+    const std::uint32_t lo = static_cast<std::uint32_t>(std::min(a, b));
+    const std::uint32_t hi = static_cast<std::uint32_t>(std::max(a, b));
+    return (std::uint64_t(hi) << 32) | lo;
+}
+
+/// Union-find over face corners, so that the corners of one fan at a vertex end in one
+/// group: FindFan gives a corner's group.
+inline int FindFan(std::vector<int>& parent, int x) {
+    while (parent[x] != x) {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    return x;
+}
+
+/// Joins the fans across a manifold edge: uses[0] and uses[1] start it and traverse it
+/// oppositely, so the second face's corner at a is the one after its corner at b.
+inline void JoinAcross(const std::vector<int>& next, const int* uses, std::vector<int>& parent) {
+    parent[FindFan(parent, uses[0])] = FindFan(parent, next[uses[1]]);
+    parent[FindFan(parent, next[uses[0]])] = FindFan(parent, uses[1]);
 }
 
 } // namespace internal

@@ -22,19 +22,7 @@ bool MeshTopology::IsAllQuads() const {
 
 namespace {
 
-std::uint64_t EdgeKey(int a, int b) {
-    const std::uint32_t lo = static_cast<std::uint32_t>(std::min(a, b));
-    const std::uint32_t hi = static_cast<std::uint32_t>(std::max(a, b));
-    return (std::uint64_t(hi) << 32) | lo;
-}
-
-int Find(std::vector<int>& parent, int x) {
-    while (parent[x] != x) {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-    }
-    return x;
-}
+using internal::EdgeKey;
 
 // The first bad face (CheckFace) in face order, or the number of faces; its message.
 int FindBadFace(const MeshTopology& mesh, const std::vector<int>& faceOffsets, std::string& error) {
@@ -55,7 +43,7 @@ int FindBadFace(const MeshTopology& mesh, const std::vector<int>& faceOffsets, s
 // face's error; and it joins the corners at either end of each manifold edge, so that a
 // manifold vertex's corners end in one group (cornerParent).
 void CheckEdges(const MeshTopology& mesh, const std::vector<int>& faceOffsets,
-                std::vector<int>& cornerParent) {
+                std::vector<int>& cornerParent, NonManifold policy) {
     std::string faceError;
     const int badFace = FindBadFace(mesh, faceOffsets, faceError);
     const std::vector<int> next = internal::NextCorners(faceOffsets);
@@ -69,9 +57,7 @@ void CheckEdges(const MeshTopology& mesh, const std::vector<int>& faceOffsets,
     internal::ForEachEdge(
         fv, next, faceOffsets[badFace], mesh.numVertices, [&](const int* uses, int count) {
             if (count == 2 && fv[uses[0]] != fv[uses[1]]) {
-                // The second face runs b -> a: its corner at a is the one after its corner at b.
-                cornerParent[Find(cornerParent, uses[0])] = Find(cornerParent, next[uses[1]]);
-                cornerParent[Find(cornerParent, next[uses[0]])] = Find(cornerParent, uses[1]);
+                internal::JoinAcross(next, uses, cornerParent);
             }
             if (count < 2) {
                 return;
@@ -91,7 +77,7 @@ void CheckEdges(const MeshTopology& mesh, const std::vector<int>& faceOffsets,
                                   ", " + std::to_string(face(uses[1])) + " and " +
                                   std::to_string(face(at)) + " share it";
         });
-    if (first >= 0) {
+    if (first >= 0 && policy == NonManifold::Refuse) {
         throw std::invalid_argument(error);
     }
     if (badFace < mesh.GetNumFaces()) {
@@ -101,7 +87,7 @@ void CheckEdges(const MeshTopology& mesh, const std::vector<int>& faceOffsets,
 
 } // namespace
 
-std::vector<std::string> ValidateTopology(const MeshTopology& mesh) {
+std::vector<std::string> ValidateTopology(const MeshTopology& mesh, NonManifold policy) {
     const int numVertices = mesh.numVertices;
     if (numVertices < 0) {
         throw std::invalid_argument("the vertex count " + std::to_string(numVertices) +
@@ -137,16 +123,16 @@ std::vector<std::string> ValidateTopology(const MeshTopology& mesh) {
     for (std::size_t i = 0; i < numCorners; ++i) {
         cornerParent[i] = static_cast<int>(i);
     }
-    CheckEdges(mesh, faceOffsets, cornerParent);
+    CheckEdges(mesh, faceOffsets, cornerParent, policy);
     std::vector<char> used(numVertices, 0);
     std::vector<int> group(numVertices, -1);
     for (std::size_t i = 0; i < numCorners; ++i) {
         const int v = mesh.faceVertices[i];
         used[v] = 1;
-        const int root = Find(cornerParent, static_cast<int>(i));
+        const int root = internal::FindFan(cornerParent, static_cast<int>(i));
         if (group[v] < 0) {
             group[v] = root;
-        } else if (group[v] != root) {
+        } else if (group[v] != root && policy == NonManifold::Refuse) {
             throw std::invalid_argument("non-manifold vertex " + std::to_string(v) +
                                         ": its faces form more than one fan");
         }

@@ -43,11 +43,16 @@ struct MeshTopology {
     bool IsAllQuads() const;
 };
 
+/// Whether ValidateTopology refuses non-manifold edges and vertices: schemes of arbitrary
+/// topology refine them (topology/nonManifold.h), grid schemes cannot.
+enum class NonManifold { Refuse, Allow };
+
 /// Refuses, with a message naming the element: a face index out of range, a face that
-/// repeats a vertex, an edge with more than two faces or traversed the same way by two
-/// faces, a vertex whose faces form more than one fan, a hole index out of range.
-/// Returns one warning per isolated vertex (they are kept and copied).
-std::vector<std::string> ValidateTopology(const MeshTopology& mesh);
+/// repeats a vertex, a hole index out of range, and unless allowed an edge with more than
+/// two faces or traversed the same way by two faces and a vertex whose faces form more than
+/// one fan. Returns one warning per isolated vertex (they are kept and copied).
+std::vector<std::string> ValidateTopology(const MeshTopology& mesh,
+                                          NonManifold policy = NonManifold::Refuse);
 
 /// Linear split of every face (quads included, so that no edge is left with a hanging
 /// midpoint): a k-gon becomes k quads through its centroid and its edge midpoints, in Far's

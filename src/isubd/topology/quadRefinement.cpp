@@ -1,6 +1,7 @@
 #include "isubd/topology/quadRefinement.h"
 
 #include <stdexcept>
+#include <unordered_map>
 
 namespace isubd {
 namespace topology {
@@ -362,6 +363,46 @@ void QuadRefinement::PropagateTags(const std::vector<int>& childFaceOffsets) {
             }
         }
     }
+    if (parent.HasTwins()) {
+        PropagateTwins();
+    }
+}
+
+// Vertex twins stay; the children of twin edges are twins, matched along the edges'
+// directions (a twin may run the other way). Every child of a cut edge is a corner of each
+// of its fans (docs/kobbelt.md section 7), so its children's curves end there too.
+void QuadRefinement::PropagateTwins() {
+    const QuadTopology& parent = *_parent;
+    std::unordered_map<int, int> original;
+    for (const auto& t : parent.GetVertexTwins()) {
+        original.emplace(t[0], t[1]);
+    }
+    auto originalOf = [&](int v) {
+        auto it = original.find(v);
+        return it == original.end() ? v : it->second;
+    };
+    std::vector<std::array<int, 2>> vertexTwins = parent.GetVertexTwins(), edgeTwins;
+    for (const auto& t : parent.GetEdgeTwins()) {
+        const int e = t[0], o = t[1];
+        const int k = _arity[parent.GetEdgeDirection(e)];
+        if (k != _arity[parent.GetEdgeDirection(o)]) {
+            throw std::invalid_argument("the copies of a cut edge have different arities");
+        }
+        const bool same =
+            originalOf(parent.GetEdgeVertices(e)[0]) == originalOf(parent.GetEdgeVertices(o)[0]);
+        for (int p = 1; p < k; ++p) {
+            const int twin = _edgeChildVertexOffsets[e] + p - 1;
+            const int of = _edgeChildVertexOffsets[o] + (same ? p : k - p) - 1;
+            vertexTwins.push_back({twin, of});
+            _child.SetVertexCorner(twin, true);
+            _child.SetVertexCorner(of, true);
+        }
+        for (int s = 0; s < k; ++s) {
+            edgeTwins.push_back(
+                {_edgeChildEdgeOffsets[e] + s, _edgeChildEdgeOffsets[o] + (same ? s : k - 1 - s)});
+        }
+    }
+    _child.SetTwins(std::move(vertexTwins), std::move(edgeTwins));
 }
 
 } // namespace topology

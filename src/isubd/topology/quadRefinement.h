@@ -49,8 +49,8 @@ public:
     /// offsets), keeping the child: once the child's vertex data exists, only a further
     /// refinement of the child needs anything of it.
     void ReleaseRules();
-    /// The child's emitted faces, moved out (QuadTopology::TakeEmittedFaceVertices).
-    std::vector<int> TakeChildFaceVertices() { return _child.TakeEmittedFaceVertices(); }
+    /// The child's emitted mesh, moved out (QuadTopology::TakeEmittedMesh).
+    QuadTopology::EmittedMesh TakeChildMesh() { return _child.TakeEmittedMesh(); }
     /// Frees the child topology too (QuadTopology::Release), once it has been refined.
     void ReleaseChild() {
         ReleaseRules();
@@ -93,6 +93,8 @@ private:
     void BuildChild(const std::vector<int>& childFaceOffsets);
     // The child's sharp edges, corners and holes, from the parent's.
     void PropagateTags(const std::vector<int>& childFaceOffsets);
+    // The child's twins, from the parent's: they and their originals are corners.
+    void PropagateTwins();
 
     int EdgeChildVertex(int face, int localEdge, int param) const;
     int EdgeChildSegment(int face, int localEdge, int segmentFromCorner) const;

@@ -250,24 +250,71 @@ void QuadTopology::SetFaceHole(int face, bool hole) {
     _faceHole[face] = hole ? 1 : 0;
 }
 
+void QuadTopology::SetTwins(std::vector<std::array<int, 2>> vertexTwins,
+                            std::vector<std::array<int, 2>> edgeTwins) {
+    _vertexTwins = std::move(vertexTwins);
+    _edgeTwins = std::move(edgeTwins);
+}
+
 std::vector<int> QuadTopology::GetEmittedFaceVertices() const {
-    if (!HasHoles()) {
+    if (!HasHoles() && !HasTwins()) {
         return _faceVerts;
+    }
+    std::vector<int> original;
+    if (HasTwins()) {
+        original.resize(_numVertices);
+        for (int v = 0; v < _numVertices; ++v) {
+            original[v] = v;
+        }
+        for (const auto& t : _vertexTwins) {
+            original[t[0]] = t[1];
+        }
     }
     std::vector<int> out;
     out.reserve(_faceVerts.size());
     for (int f = 0; f < GetNumFaces(); ++f) {
         if (!IsFaceHole(f)) {
-            out.insert(out.end(), _faceVerts.begin() + 4 * f, _faceVerts.begin() + 4 * f + 4);
+            for (int k = 0; k < 4; ++k) {
+                const int v = _faceVerts[4 * f + k];
+                out.push_back(original.empty() ? v : original[v]);
+            }
         }
     }
     return out;
 }
 
-std::vector<int> QuadTopology::TakeEmittedFaceVertices() {
-    std::vector<int> out = HasHoles() ? GetEmittedFaceVertices() : std::move(_faceVerts);
+QuadTopology::EmittedMesh QuadTopology::GetEmittedMesh() const {
+    EmittedMesh mesh;
+    mesh.faceVertices = GetEmittedFaceVertices();
+    if (!HasTwins()) {
+        return mesh;
+    }
+    // The twins' originals stand for them; the rest keep their order.
+    std::vector<int> index(_numVertices, 0);
+    for (const auto& t : _vertexTwins) {
+        index[t[0]] = -1;
+    }
+    for (int v = 0; v < _numVertices; ++v) {
+        if (index[v] == 0) {
+            index[v] = static_cast<int>(mesh.vertices.size());
+            mesh.vertices.push_back(v);
+        }
+    }
+    for (int& v : mesh.faceVertices) {
+        v = index[v];
+    }
+    return mesh;
+}
+
+QuadTopology::EmittedMesh QuadTopology::TakeEmittedMesh() {
+    EmittedMesh mesh;
+    if (HasHoles() || HasTwins()) {
+        mesh = GetEmittedMesh();
+    } else {
+        mesh.faceVertices = std::move(_faceVerts);
+    }
     Release();
-    return out;
+    return mesh;
 }
 
 void QuadTopology::SetVertexCorner(int vertex, bool corner) {

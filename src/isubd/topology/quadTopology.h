@@ -109,10 +109,28 @@ public:
     bool IsFaceHole(int face) const { return !_faceHole.empty() && _faceHole[face] != 0; }
     void SetFaceHole(int face, bool hole);
     bool HasHoles() const { return !_faceHole.empty(); }
-    /// Four vertices per face that is not a hole: the faces a refined mesh emits.
+    /// Twins: vertices and edges that copy another one, (twin, original) pairs with
+    /// original < twin, made where non-manifold input is cut open (topology/nonManifold.h).
+    /// Refinement passes them on; a refined mesh emits a vertex and its twins once.
+    void SetTwins(std::vector<std::array<int, 2>> vertexTwins,
+                  std::vector<std::array<int, 2>> edgeTwins);
+    const std::vector<std::array<int, 2>>& GetVertexTwins() const { return _vertexTwins; }
+    const std::vector<std::array<int, 2>>& GetEdgeTwins() const { return _edgeTwins; }
+    bool HasTwins() const { return !_vertexTwins.empty(); }
+
+    /// Four vertices per face that is not a hole, twins replaced by their originals: the
+    /// faces a refined mesh emits, over this level's vertices (e.g. a stencil table's rows).
     std::vector<int> GetEmittedFaceVertices() const;
-    /// The same, moved out (no copy when there are no holes); the topology is released.
-    std::vector<int> TakeEmittedFaceVertices();
+
+    /// The mesh a level emits: its vertices but the twins, and the faces that are not holes
+    /// over them.
+    struct EmittedMesh {
+        std::vector<int> vertices; ///< emitted vertex i is vertex vertices[i]; empty: all
+        std::vector<int> faceVertices;
+    };
+    EmittedMesh GetEmittedMesh() const;
+    /// The same, moved out (no copy without holes and twins); the topology is released.
+    EmittedMesh TakeEmittedMesh();
 
     /// Direction class of an edge (0 or 1).
     int GetEdgeDirection(int edge) const { return _edgeDirections[edge]; }
@@ -138,6 +156,7 @@ private:
     std::vector<unsigned char> _vertBoundary;
     std::vector<unsigned char> _edgeDirections;
     std::vector<unsigned char> _edgeSharp, _vertexCorner, _faceHole; // empty: none
+    std::vector<std::array<int, 2>> _vertexTwins, _edgeTwins;
 };
 
 } // namespace topology
