@@ -48,9 +48,10 @@ echo "== Refining the bundled closed mesh assets/closed-valences.obj (valences 3
 echo
 echo "== Rendering it headless with isubd-viewer (OSMesa, isophotes) =="
 env -u DISPLAY build/release/viewer/isubd-viewer assets/closed-valences.obj --scheme kobbelt \
-    --levels 3 --size 800x600 --cage --offscreen out/closed-valences-kobbelt.png
+    --levels 3 --size 800x600 --cage --up z --offscreen out/closed-valences-kobbelt.png
 env -u DISPLAY build/release/viewer/isubd-viewer assets/closed-valences.obj --scheme kobbelt \
-    --levels 3 --size 800x600 --shading isophote --offscreen out/closed-valences-isophotes.png
+    --levels 3 --size 800x600 --shading isophote --up z \
+    --offscreen out/closed-valences-isophotes.png
 
 echo
 echo "run_demo: wrote, in out/:"

@@ -187,6 +187,13 @@ isubd asset: an open 6 x 4 quad grid with a crease along the line x = 3 (OpenSub
 t crease tag, 0-based vertex pairs) and a t corner at its middle vertex (3, 2).
 Written by scripts/make_assets.py.""", points, faces, tags)
 
+    # The same turned to y up, (x, y, z) -> (x, z, -y), as most OBJ files have it: the
+    # viewer's default --up y shows it as --up z shows creased-grid.obj (a golden case).
+    write_obj("assets/creased-grid-yup.obj", """
+isubd asset: creased-grid.obj turned from z up to y up, (x, y, z) -> (x, z, -y); the same
+faces and tags. Written by scripts/make_assets.py.""",
+              [[x, z, 0.0 - y] for x, y, z in points], faces, tags)
+
 
 if __name__ == "__main__":
     main()

@@ -8,7 +8,8 @@ viewer="$build/viewer/isubd-viewer"
 [ -x "$viewer" ] || { echo "render_readme_images: no viewer at $viewer (build first)" >&2; exit 1; }
 cd "$root"
 mkdir -p docs/images
-render() { env -u DISPLAY "$viewer" "$@" --size 480x360; }
+# The assets have z up.
+render() { env -u DISPLAY "$viewer" "$@" --size 480x360 --up z; }
 render assets/closed-valences.obj --scheme kobbelt --levels 3 --cage \
     --offscreen docs/images/kobbelt-valences.png
 render assets/closed-valences.obj --scheme kobbelt --levels 3 --shading isophote \

@@ -138,6 +138,117 @@ TEST(ViewerCamera, EyeLooksAtTheFramedBoxFromTheGivenAngles) {
     EXPECT_NEAR(target[2], -9, 1e-5);
 }
 
+TEST(ViewerCamera, ParsesTheUpAxisAndRefusesOthers) {
+    EXPECT_EQ(viewer::ParseUpAxis("y"), viewer::UpAxis::Y);
+    EXPECT_EQ(viewer::ParseUpAxis("z"), viewer::UpAxis::Z);
+    EXPECT_EQ(viewer::Camera().up, viewer::UpAxis::Y); // most OBJ files have y up
+    for (const char* bad : {"", "x", "Y", "-z", "yz", " y"}) {
+        EXPECT_THROW(viewer::ParseUpAxis(bad), std::invalid_argument) << bad;
+    }
+    try {
+        viewer::ParseUpAxis("x");
+        FAIL();
+    } catch (const std::invalid_argument& e) {
+        EXPECT_EQ(std::string(e.what()), "--up 'x': expected y or z");
+    }
+}
+
+namespace {
+
+// The view's right, up and backward unit vectors are the rows of its rotation.
+void ExpectViewBasis(const viewer::Camera& c, const Eigen::Vector3d& right,
+                     const Eigen::Vector3d& up, const Eigen::Vector3d& back, double tolerance) {
+    const Eigen::Matrix3d rotation = c.GetView().block<3, 3>(0, 0).cast<double>();
+    EXPECT_LT((rotation.row(0).transpose() - right).norm(), tolerance) << rotation;
+    EXPECT_LT((rotation.row(1).transpose() - up).norm(), tolerance) << rotation;
+    EXPECT_LT((rotation.row(2).transpose() - back).norm(), tolerance) << rotation;
+}
+
+viewer::Camera FramedCamera(viewer::UpAxis up, double azimuth, double elevation) {
+    viewer::Camera c;
+    c.up = up;
+    c.azimuth = azimuth;
+    c.elevation = elevation;
+    c.distance = 2;
+    c.Frame(Eigen::Vector3d(-1, 0, 1), Eigen::Vector3d(3, 4, 3)); // centre (1, 2, 2), radius 3
+    return c;
+}
+
+} // namespace
+
+TEST(ViewerCamera, AnglesAreAboutTheUpAxis) {
+    using viewer::UpAxis;
+    const Eigen::Vector3d x(1, 0, 0), y(0, 1, 0), z(0, 0, 1);
+    // z up: azimuth 0 is on -y looking along +y, x to the right, z up on the screen.
+    viewer::Camera c = FramedCamera(UpAxis::Z, 0, 0);
+    EXPECT_LT((c.GetEye() - Eigen::Vector3d(1, -4, 2)).norm(), 1e-12) << c.GetEye();
+    ExpectViewBasis(c, x, z, -y, 1e-6);
+    // y up: azimuth 0 is on +z looking along -z (OpenGL's front view), y up on the screen.
+    c = FramedCamera(UpAxis::Y, 0, 0);
+    EXPECT_LT((c.GetEye() - Eigen::Vector3d(1, 2, 8)).norm(), 1e-12) << c.GetEye();
+    ExpectViewBasis(c, x, y, z, 1e-6);
+    // Azimuth 90 is on +x for both; looking along -x with y up, -z is to the right.
+    c = FramedCamera(UpAxis::Z, 90, 0);
+    EXPECT_LT((c.GetEye() - Eigen::Vector3d(7, 2, 2)).norm(), 1e-12) << c.GetEye();
+    ExpectViewBasis(c, y, z, x, 1e-6);
+    c = FramedCamera(UpAxis::Y, 90, 0);
+    EXPECT_LT((c.GetEye() - Eigen::Vector3d(7, 2, 2)).norm(), 1e-12) << c.GetEye();
+    ExpectViewBasis(c, -z, y, x, 1e-6);
+    // Elevation 30 raises the eye along the up axis: 6 sin 30 = 3 above the centre.
+    c = FramedCamera(UpAxis::Y, 0, 30);
+    EXPECT_LT((c.GetEye() - Eigen::Vector3d(1, 5, 2 + 3 * std::sqrt(3.0))).norm(), 1e-12);
+    ExpectViewBasis(c, x, Eigen::Vector3d(0, std::sqrt(3.0) / 2, -0.5),
+                    Eigen::Vector3d(0, 0.5, std::sqrt(3.0) / 2), 1e-6);
+    c = FramedCamera(UpAxis::Z, 0, 30);
+    EXPECT_LT((c.GetEye() - Eigen::Vector3d(1, 2 - 3 * std::sqrt(3.0), 5)).norm(), 1e-12);
+    // Looking (almost) straight down the up axis, the far side is up on the screen.
+    ExpectViewBasis(FramedCamera(UpAxis::Z, 0, 89), x, y, z, 0.02);
+    ExpectViewBasis(FramedCamera(UpAxis::Y, 0, 89), x, -z, y, 0.02);
+    // The target sits on the view axis at the framed distance for both.
+    for (UpAxis up : {UpAxis::Y, UpAxis::Z}) {
+        const Eigen::Vector4f target =
+            FramedCamera(up, 30, 25).GetView() * Eigen::Vector4f(1, 2, 2, 1);
+        EXPECT_LT((target - Eigen::Vector4f(0, 0, -6, 1)).norm(), 1e-5) << target;
+    }
+}
+
+TEST(ViewerCamera, YUpShowsTheTurnedMeshAsZUpShowsTheMesh) {
+    // A z-up mesh turned to y up, p -> turn p = (x, z, -y), framed and seen with the same
+    // angles (and panned alike), lands on the same view coordinates.
+    Eigen::Matrix3d turn;
+    turn << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+    const Eigen::Vector3d lo(-1, 0, 1), hi(3, 4, 3);
+    for (const double azimuth : {0.0, 30.0, 135.0, -100.0}) {
+        for (const double elevation : {-89.0, -40.0, 0.0, 25.0, 88.0, 89.0}) {
+            viewer::Camera z, y;
+            z.up = viewer::UpAxis::Z;
+            y.up = viewer::UpAxis::Y;
+            for (viewer::Camera* c : {&z, &y}) {
+                c->azimuth = azimuth;
+                c->elevation = elevation;
+            }
+            z.Frame(lo, hi);
+            y.Frame((turn * lo).cwiseMin(turn * hi), (turn * lo).cwiseMax(turn * hi));
+            z.Pan(0.1, -0.2);
+            y.Pan(0.1, -0.2);
+            EXPECT_LT((y.target - turn * z.target).norm(), 1e-12);
+            EXPECT_LT((y.GetEye() - turn * z.GetEye()).norm(), 1e-12);
+            const Eigen::Matrix4d viewZ = z.GetView().cast<double>();
+            const Eigen::Matrix4d viewY = y.GetView().cast<double>();
+            EXPECT_LT((viewY.block<3, 3>(0, 0) * turn - viewZ.block<3, 3>(0, 0)).norm(), 1e-6)
+                << azimuth << "," << elevation;
+            EXPECT_LT((viewY.col(3) - viewZ.col(3)).norm(), 1e-5) << azimuth << "," << elevation;
+        }
+    }
+    // The isophotes' direction turns with the mesh, exactly.
+    viewer::Camera z, y;
+    z.up = viewer::UpAxis::Z;
+    const Eigen::Vector3d direction(0.3, -0.5, 0.8);
+    EXPECT_EQ(z.ToWorld(direction), direction);
+    const Eigen::Vector3d turned = turn * direction;
+    EXPECT_EQ(y.ToWorld(direction), turned);
+}
+
 namespace {
 
 viewer::ViewerSettings Settings(const std::string& mesh, const std::string& scheme, int level) {
@@ -287,6 +398,8 @@ TEST(ViewerCli, BadInputGivesOneLineAndNoFile) {
         {"", "assets/cube.obj --size 640 --offscreen '" + out + "'", "--size '640'", 1},
         {"", "assets/cube.obj --size 99999x10 --offscreen '" + out + "'", "--size", 1},
         {"", "assets/cube.obj --camera 1,2 --offscreen '" + out + "'", "--camera '1,2'", 1},
+        {"", "assets/cube.obj --up x --offscreen '" + out + "'", "--up 'x': expected y or z", 1},
+        {"", "assets/cube.obj --up x", "--up 'x': expected y or z", 1}, // before any window
         {"", "assets/cube.obj --shading flat --offscreen '" + out + "'", "--shading 'flat'", 1},
         {"", "assets/cube.obj --levels -1 --offscreen '" + out + "'", "--levels -1", 1},
         {"", "assets/cube.obj --scheme lagrange --offscreen '" + out + "'", "vertex 0", 1},

@@ -22,21 +22,27 @@ void Camera::Frame(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
     radius = std::max(0.5 * (hi - lo).norm(), 1e-9);
 }
 
+Eigen::Vector3d Camera::ToWorld(const Eigen::Vector3d& zUp) const {
+    return up == UpAxis::Z ? zUp : Eigen::Vector3d(zUp[0], zUp[2], -zUp[1]);
+}
+
 Eigen::Vector3d Camera::GetEye() const {
-    // z is up; at azimuth 0 the eye is on -y looking along +y.
+    // As if z were up: at azimuth 0 the eye is on -y looking along +y.
     const double a = Radians(azimuth), e = Radians(elevation);
     const Eigen::Vector3d direction(std::cos(e) * std::sin(a), -std::cos(e) * std::cos(a),
                                     std::sin(e));
-    return target + distance * radius * direction;
+    return target + distance * radius * ToWorld(direction);
 }
 
-void Camera::GetBasis(Eigen::Vector3d& side, Eigen::Vector3d& up, Eigen::Vector3d& forward) const {
+void Camera::GetBasis(Eigen::Vector3d& side, Eigen::Vector3d& screenUp,
+                      Eigen::Vector3d& forward) const {
     forward = (target - GetEye()).normalized();
-    // z is up, except when looking straight along it.
+    // The up axis is up on the screen, except when looking straight along it.
+    const Eigen::Vector3d upAxis = ToWorld(Eigen::Vector3d(0, 0, 1));
     const Eigen::Vector3d worldUp =
-        std::abs(forward[2]) > 0.999 ? Eigen::Vector3d(0, 1, 0) : Eigen::Vector3d(0, 0, 1);
+        std::abs(forward.dot(upAxis)) > 0.999 ? ToWorld(Eigen::Vector3d(0, 1, 0)) : upAxis;
     side = forward.cross(worldUp).normalized();
-    up = side.cross(forward);
+    screenUp = side.cross(forward);
 }
 
 Eigen::Matrix4f Camera::GetView() const {
@@ -98,6 +104,16 @@ void ParseCamera(const std::string& text, Camera& camera) {
     camera.azimuth = values[0];
     camera.elevation = values[1];
     camera.distance = values[2];
+}
+
+UpAxis ParseUpAxis(const std::string& text) {
+    if (text == "y") {
+        return UpAxis::Y;
+    }
+    if (text == "z") {
+        return UpAxis::Z;
+    }
+    throw std::invalid_argument("--up '" + text + "': expected y or z");
 }
 
 } // namespace viewer

@@ -8,10 +8,16 @@
 namespace isubd {
 namespace viewer {
 
-/// An orbit camera around a target. Angles in degrees; distance in units of the framed
-/// bounding box's radius, so that the same --camera means the same view of any mesh.
+/// The world axis that points up on the screen (--up): y, as most OBJ files have it, or z.
+enum class UpAxis { Y, Z };
+
+/// An orbit camera around a target. Angles in degrees, about the up axis; distance in units
+/// of the framed bounding box's radius, so that the same --camera means the same view of any
+/// mesh. With z up, azimuth 0 looks along +y; with y up, along -z: a mesh turned from z up
+/// to y up, (x, y, z) -> (x, z, -y), looks the same under the same angles.
 struct Camera {
     double azimuth = 30, elevation = 25, distance = 3.3; // 3.3 radii: the sphere fits
+    UpAxis up = UpAxis::Y;
     Eigen::Vector3d target = Eigen::Vector3d::Zero();
     double radius = 1;       ///< of the framed bounding box
     double fieldOfView = 35; ///< vertical, degrees
@@ -28,13 +34,20 @@ struct Camera {
     void Pan(double dx, double dy);
     void Zoom(double factor);
 
+    /// A direction given as if z were up, in the world of `up`: itself with z up,
+    /// (x, z, -y) with y up.
+    Eigen::Vector3d ToWorld(const Eigen::Vector3d& zUp) const;
+
 private:
     /// The view's right, up and forward unit vectors.
-    void GetBasis(Eigen::Vector3d& side, Eigen::Vector3d& up, Eigen::Vector3d& forward) const;
+    void GetBasis(Eigen::Vector3d& side, Eigen::Vector3d& screenUp, Eigen::Vector3d& forward) const;
 };
 
 /// Parses "azimuth,elevation,distance"; throws std::invalid_argument with a one-line reason.
 void ParseCamera(const std::string& text, Camera& camera);
+
+/// Parses "y" or "z"; throws std::invalid_argument with a one-line reason.
+UpAxis ParseUpAxis(const std::string& text);
 
 } // namespace viewer
 } // namespace isubd

@@ -21,8 +21,8 @@ using namespace isubd;
 
 struct ViewerCliOptions {
     viewer::ViewerSettings settings;
-    std::string evaluator = "isubd", offscreen, size = "800x600", camera, shading = "smooth",
-                screenshot;
+    std::string evaluator = "isubd", offscreen, size = "800x600", camera, up = "y",
+                shading = "smooth", screenshot;
     double tensionScale = 1;
     bool cage = false, wireframe = false, animate = false;
     int stripes = 16, frames = 0;
@@ -64,6 +64,7 @@ int Run(ViewerCliOptions& o) {
     int width = 0, height = 0;
     ParseSize(o.size, width, height);
     viewer::Camera camera;
+    camera.up = viewer::ParseUpAxis(o.up);
     if (!o.camera.empty()) {
         viewer::ParseCamera(o.camera, camera);
     }
@@ -122,7 +123,10 @@ int RunViewer(int argc, char** argv) {
     app.add_option("--offscreen", o.offscreen, "render one image to this PNG and exit (OSMesa)");
     app.add_option("--size", o.size, "image or window size WxH")->capture_default_str();
     app.add_option("--camera", o.camera,
-                   "azimuth,elevation,distance (degrees, bounding-box radii); default 30,25,3.3");
+                   "azimuth,elevation,distance (degrees about the --up axis, bounding-box "
+                   "radii); default 30,25,3.3");
+    app.add_option("--up", o.up, "the mesh's up axis, y (most OBJ files) or z")
+        ->capture_default_str();
     app.add_option("--shading", o.shading, "smooth, isophote or none")->capture_default_str();
     app.add_option("--stripes", o.stripes, "isophote stripes over 180 degrees")
         ->capture_default_str();

@@ -38,10 +38,11 @@ in vec3 viewNormal;
 in vec3 worldNormal;
 uniform int isophotes;
 uniform float stripes;
+uniform mat3 toZUp; // world to the frame where z is up: the isophotes follow --up
 out vec4 color;
 void main() {
     vec3 n = normalize(viewNormal);
-    vec3 w = normalize(worldNormal);
+    vec3 w = normalize(toZUp * worldNormal);
     if (!gl_FrontFacing) { n = -n; w = -w; }
     vec3 v = normalize(-viewPosition);
     if (isophotes == 1) {
@@ -347,6 +348,13 @@ void Renderer::Draw(const Camera& camera, int width, int height, const RenderSet
                     settings.shading == Shading::Isophote ? 1 : 0);
         glUniform1f(glGetUniformLocation(_impl->surfaceProgram, "stripes"),
                     float(settings.stripes));
+        // A signed permutation: its inverse is its transpose, and it maps normals exactly.
+        Eigen::Matrix3f toZUp;
+        for (int i = 0; i < 3; ++i) {
+            toZUp.row(i) = camera.ToWorld(Eigen::Vector3d::Unit(i)).cast<float>().transpose();
+        }
+        glUniformMatrix3fv(glGetUniformLocation(_impl->surfaceProgram, "toZUp"), 1, GL_FALSE,
+                           toZUp.data());
         // Push the surface back so that lines on it win the depth test.
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(1.0f, 1.0f);
