@@ -194,6 +194,90 @@ isubd asset: creased-grid.obj turned from z up to y up, (x, y, z) -> (x, z, -y);
 faces and tags. Written by scripts/make_assets.py.""",
               [[x, z, 0.0 - y] for x, y, z in points], faces, tags)
 
+    non_manifold_assets()
+
+
+def grid(x0, y0, nu, nv, height, points, flip=False):
+    """Quads of an nu x nv unit grid at (x0, y0), z = height(x, y), appended to points."""
+    base = len(points)
+    for j in range(nv + 1):
+        for i in range(nu + 1):
+            points.append([x0 + i, y0 + j, height(x0 + i, y0 + j)])
+    faces = []
+    for j in range(nv):
+        for i in range(nu):
+            a = base + j * (nu + 1) + i
+            quad = [a, a + 1, a + nu + 2, a + nu + 1]
+            faces.append(quad[::-1] if flip else quad)
+    return faces
+
+
+def weld(points, faces):
+    """Merges coincident points (the shared vertex or seam of a non-manifold asset)."""
+    index, out, remap = {}, [], []
+    for p in points:
+        key = tuple(round(c, 9) for c in p)
+        if key not in index:
+            index[key] = len(out)
+            out.append(p)
+        remap.append(index[key])
+    return out, [[remap[v] for v in f] for f in faces]
+
+
+def non_manifold_assets():
+    """Meshes for kobbelt.md section 7: each is non-manifold in one way."""
+    def bump(x, y):
+        return 0.15 * math.sin(1.3 * x + 0.4) * math.cos(0.9 * y - 0.2)
+
+    # Two cubes sharing one corner: a closed mesh whose vertex (1, 1, 1) has two closed fans.
+    points, faces = [], []
+    for offset in (0.0, 1.0):
+        base = len(points)
+        for i in range(8):
+            points.append([offset + (i & 1), offset + ((i >> 1) & 1), offset + ((i >> 2) & 1)])
+        faces += [[base + v for v in f] for f in
+                  [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]]]
+    points, faces = weld(points, faces)
+    write_obj("assets/pinched-cubes.obj", """
+isubd asset: two unit cubes that share the corner (1, 1, 1): a closed mesh with a pinched
+vertex (two closed fans). Written by scripts/make_assets.py.""", points, faces)
+
+    # Two open 3 x 3 grids touching at one corner: a bowtie, the vertex (0, 0) with two open fans.
+    points = []
+    faces = grid(0, 0, 3, 3, bump, points) + grid(-3, -3, 3, 3, bump, points)
+    points, faces = weld(points, faces)
+    write_obj("assets/bowtie.obj", """
+isubd asset: two open 3 x 3 grids with a gentle height that touch at the vertex (0, 0): an
+open bowtie (two open fans). Written by scripts/make_assets.py.""", points, faces)
+
+    # A 4 x 3 grid and a 2 x 3 fin standing on its line x = 2: three faces on each of its
+    # three edges there.
+    points = []
+    faces = grid(0, 0, 4, 3, bump, points)
+    base = len(points)
+    for j in range(4):
+        for k in range(3):
+            points.append([2.0 + 0.1 * k * k, float(j), bump(2, j) + k])
+    for j in range(3):
+        for k in range(2):
+            a = base + j * 3 + k
+            faces.append([a, a + 3, a + 4, a + 1])
+    points, faces = weld(points, faces)
+    write_obj("assets/fin.obj", """
+isubd asset: a 4 x 3 quad grid with a gentle height and a curved 3 x 2 fin standing on its
+line x = 2: three faces on each of the three edges there (non-manifold edges).
+Written by scripts/make_assets.py.""", points, faces)
+
+    # A 4 x 3 grid whose right half is oriented the other way: the faces on either side of
+    # the line x = 2 traverse its edges in the same direction.
+    points = []
+    faces = grid(0, 0, 2, 3, bump, points) + grid(2, 0, 2, 3, bump, points, flip=True)
+    points, faces = weld(points, faces)
+    write_obj("assets/flipped-half.obj", """
+isubd asset: a 4 x 3 quad grid with a gentle height whose right half (x >= 2) is oriented
+the other way: inconsistently oriented face pairs along x = 2. Written by
+scripts/make_assets.py.""", points, faces)
+
 
 if __name__ == "__main__":
     main()

@@ -18,3 +18,5 @@ render assets/grid-open.obj --scheme lagrange --arity 3 --points 4 --levels 2 --
     --offscreen docs/images/lagrange-ternary-grid.png
 render assets/creased-grid.obj --scheme kobbelt --levels 4 --shading isophote \
     --camera 10,50,3 --offscreen docs/images/kobbelt-crease-isophotes.png
+render assets/fin.obj --scheme kobbelt --levels 3 --shading isophote --camera 35,30,3 \
+    --offscreen docs/images/kobbelt-fin-isophotes.png

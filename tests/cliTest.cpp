@@ -376,6 +376,13 @@ TEST(Cli, RefineKobbeltRefinesNonManifoldMeshesWithAWarning) {
                          "0, 2 fans)"),
               std::string::npos)
         << r.err;
+    // An exported table writes each vertex once too: applied, it is the refined mesh.
+    const std::string table = Temp("fin.stencils"), applied = Temp("fin-applied.obj");
+    r = RunIsubd("stencils " + fin + " --scheme kobbelt --levels 1 -o " + table);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = RunIsubd("apply " + table + " " + fin + " -o " + applied);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("wrote 21 vertices and 12 faces"), std::string::npos) << r.err;
     // Grid schemes need a manifold mesh.
     ExpectCleanFailure("refine " + bowtie + " --scheme lagrange -o " + Temp("never.obj"),
                        "non-manifold vertex 0", Temp("never.obj"));

@@ -55,10 +55,24 @@ int RunStencils(const StencilsOptions& o) {
     options.generateIntermediateLevels = o.perLevel;
     options.factorizeIntermediateLevels = !o.perLevel;
     options.generateDoubleTable = o.precision == "double";
-    const auto tables = tools::BuildTable(job);
+    auto tables = tools::BuildTable(job);
     io::StencilFileContents contents;
     contents.metadataJson = Metadata(o, *job.scheme, job.mesh);
-    const std::vector<int> faces = job.refiner->GetLevel(o.job.levels).GetEmittedFaceVertices();
+    // A factorized table keeps the vertices the mesh emits, each once; a per-level one every
+    // vertex of every level (levels cascade), its faces over the last level's.
+    topology::QuadTopology::EmittedMesh emitted =
+        job.refiner->GetLevel(o.job.levels).GetEmittedMesh();
+    if (!emitted.vertices.empty() && !o.perLevel) {
+        tables.table = std::make_unique<far::StencilTable>(
+            far::SelectStencils(*tables.table, emitted.vertices));
+        if (tables.tableDouble) {
+            tables.tableDouble = std::make_unique<far::StencilTableDouble>(
+                far::SelectStencils(*tables.tableDouble, emitted.vertices));
+        }
+    } else if (!emitted.vertices.empty()) {
+        emitted.faceVertices = job.refiner->GetLevel(o.job.levels).GetEmittedFaceVertices();
+    }
+    const std::vector<int>& faces = emitted.faceVertices;
     contents.lastLevelFaces = &faces;
     const bool json = o.format == "json";
     if (o.precision == "double") {

@@ -66,6 +66,30 @@ private:
 using StencilTable = StencilTableReal<float>;
 using StencilTableDouble = StencilTableReal<double>;
 
+/// The stencils `rows` of a factorized table of one level, in that order: e.g. the
+/// vertices a refined mesh emits (topology::QuadTopology::GetEmittedMesh), without the
+/// copies that non-manifold input needs.
+template <class REAL>
+StencilTableReal<REAL> SelectStencils(const StencilTableReal<REAL>& table,
+                                      const std::vector<int>& rows) {
+    std::vector<int> sizes, offsets, sources;
+    std::vector<REAL> weights;
+    for (int r : rows) {
+        const int begin = table.GetOffsets()[r], size = table.GetSizes()[r];
+        sizes.push_back(size);
+        offsets.push_back(static_cast<int>(sources.size()));
+        sources.insert(sources.end(), table.GetControlIndices().begin() + begin,
+                       table.GetControlIndices().begin() + begin + size);
+        weights.insert(weights.end(), table.GetWeights().begin() + begin,
+                       table.GetWeights().begin() + begin + size);
+    }
+    StencilLayout layout = table.GetLayout();
+    layout.levelBegin = {0, static_cast<int>(rows.size())};
+    return StencilTableReal<REAL>(table.GetNumControlVertices(), std::move(sizes),
+                                  std::move(offsets), std::move(sources), std::move(weights),
+                                  std::move(layout));
+}
+
 } // namespace far
 } // namespace isubd
 
