@@ -151,7 +151,7 @@ TEST(Kobbelt, CreaseAcrossAGridEqualsTheTwoHalves) {
     // A 6 x 4 grid creased along x = 3 refines as the two 3 x 4 halves do separately.
     PolygonMesh mesh = isubd::io::CreateGrid(6, 4);
     for (int j = 0; j < 4; ++j) {
-        mesh.topology.tags.creases.push_back({j * 7 + 3, (j + 1) * 7 + 3, 5.0, 0});
+        mesh.topology.tags.creases.push_back({j * 7 + 3, (j + 1) * 7 + 3, 10.0, 0});
     }
     const Kobbelt scheme(1.0);
     auto whole =
@@ -182,7 +182,7 @@ TEST(Kobbelt, CreaseLoopAroundATorusEqualsTheCutTorus) {
     const int nu = 8, nv = 6;
     PolygonMesh torus = isubd::io::CreateTorus(nu, nv);
     for (int i = 0; i < nu; ++i) {
-        torus.topology.tags.creases.push_back({i, (i + 1) % nu, 1.0, 0});
+        torus.topology.tags.creases.push_back({i, (i + 1) % nu, 10.0, 0});
     }
     PolygonMesh cylinder; // rows j = 0 .. nv, row nv a copy of row 0
     for (int j = 0; j <= nv; ++j) {

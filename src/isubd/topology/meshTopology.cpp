@@ -228,6 +228,7 @@ SplitMesh SplitLinear(const MeshTopology& mesh) {
         out.tags.creases.push_back(CreaseTag{it->second, t.b, t.sharpness, t.line});
     }
     out.tags.corners = mesh.tags.corners;
+    out.tags.chaikin = mesh.tags.chaikin;
     return split;
 }
 
@@ -236,6 +237,12 @@ namespace {
 // Where a tag came from: its line in a file, or nothing (a descriptor's tag).
 std::string Where(int line) {
     return line > 0 ? "line " + std::to_string(line) + ": t " : "";
+}
+
+// A tag's sharpness as the topology stores it: in float, as Sdc; not above 0 (negative,
+// NaN from a descriptor) is smooth.
+float Sharpness(double s) {
+    return s > 0 ? static_cast<float>(s) : 0.0f;
 }
 
 } // namespace
@@ -248,16 +255,17 @@ std::vector<std::string> ApplyTags(const MeshTags& tags, QuadTopology& topology)
             throw std::invalid_argument(Where(t.line) + "crease names " + std::to_string(t.a) +
                                         " and " + std::to_string(t.b) + ", which share no edge");
         }
-        topology.SetEdgeSharp(e, t.sharpness > 0);
+        topology.SetEdgeSharpness(e, Sharpness(t.sharpness));
     }
     for (const CornerTag& t : tags.corners) {
-        topology.SetVertexCorner(t.vertex, t.sharpness > 0);
+        topology.SetVertexSharpness(t.vertex, Sharpness(t.sharpness));
     }
+    topology.SetChaikin(tags.chaikin);
     for (const CornerTag& t : tags.corners) {
         bool onCurve = false;
         for (int i = 0; i < topology.GetNumVertexEdges(t.vertex); ++i) {
             const int e = topology.GetVertexEdge(t.vertex, i);
-            onCurve = onCurve || topology.IsEdgeSharp(e) || topology.IsEdgeBoundary(e);
+            onCurve = onCurve || topology.GetEdgeSharpness(e) > 0 || topology.IsEdgeBoundary(e);
         }
         if (!onCurve && t.sharpness > 0) {
             warnings.push_back(Where(t.line) + "corner on vertex " + std::to_string(t.vertex) +

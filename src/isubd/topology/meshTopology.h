@@ -9,8 +9,10 @@
 namespace isubd {
 namespace topology {
 
-/// OpenSubdiv's OBJ tags that isubd models: `t crease` (sharp edges) and `t corner`.
-/// Indices are 0-based vertices; `line` is the tag's line in its file (0 if none).
+/// OpenSubdiv's OBJ tags that isubd models: `t crease` (sharp edges), `t corner` and
+/// `t creasemethod` (`t hole` goes to MeshTopology::holes). Indices are 0-based vertices;
+/// `line` is the tag's line in its file (0 if none); sharpness as docs/kobbelt.md
+/// section 8 gives it meaning.
 struct CreaseTag {
     int a, b;
     double sharpness;
@@ -24,6 +26,10 @@ struct CornerTag {
 struct MeshTags {
     std::vector<CreaseTag> creases;
     std::vector<CornerTag> corners;
+    /// `t creasemethod chaikin`: OpenSubdiv's Chaikin rule for the children's sharpness
+    /// along crease curves (else uniform, `normal`).
+    bool chaikin = false;
+    /// No crease and no corner (the crease method alone changes nothing).
     bool IsEmpty() const { return creases.empty() && corners.empty(); }
 };
 
@@ -53,7 +59,8 @@ std::vector<std::string> ValidateTopology(const MeshTopology& mesh);
 /// midpoint): a k-gon becomes k quads through its centroid and its edge midpoints, in Far's
 /// order (original vertices, then one centroid per face, then one midpoint per edge in the
 /// order edges first appear). The result's `controlWeights` express each of its vertices
-/// over the original ones; sharp tags carry over to both halves of an edge, and the quads
+/// over the original ones; crease tags carry over to both halves of an edge with their
+/// sharpness (the split is not a level: nothing is decremented), and the quads
 /// of a hole are holes.
 struct SplitMesh {
     MeshTopology mesh;
@@ -68,8 +75,9 @@ SplitMesh SplitLinear(const MeshTopology& mesh);
 /// QuadTopology::Create refuses.
 QuadTopology ToQuadTopology(const MeshTopology& mesh, const std::string& why);
 
-/// Marks the tagged edges sharp (sharpness > 0) and the tagged vertices corners on the quad
-/// topology of the same vertices. Repeated tags: the last wins. Throws
+/// Sets the tagged edges' and vertices' sharpness (as given, in float; not above 0 is 0)
+/// and the crease method on the quad topology of the same vertices. Repeated tags: the
+/// last wins. Throws
 /// std::invalid_argument, naming the tag's line, for a crease on two vertices that share no
 /// edge (even at sharpness 0). Returns warnings: a corner on a vertex with no sharp or
 /// boundary edge has no effect.

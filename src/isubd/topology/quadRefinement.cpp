@@ -332,25 +332,72 @@ void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets
     }
 }
 
-// Tags passed to the child: sharp edges stay sharp in every segment; corners stay corners.
-// Interior segments of faces are smooth. The children of a hole are holes.
+namespace {
+
+// Sdc's uniform rule: one level less, fractional sharpness ends, infinite stays.
+float Decrement(float s) {
+    if (s >= QuadTopology::kInfiniteSharpness) {
+        return QuadTopology::kInfiniteSharpness;
+    }
+    return s > 1.0f ? s - 1.0f : 0.0f;
+}
+
+// OpenSubdiv's Chaikin rule (Sdc::Crease::SubdivideEdgeSharpnessAtVertex) for the child
+// segment of `edge` at its end `vertex`: 3/4 of its sharpness plus 1/4 of the mean of the
+// other semi-sharp edges there, less one.
+float ChaikinAtVertex(const QuadTopology& parent, int edge, int vertex) {
+    const float s = parent.GetEdgeSharpness(edge);
+    const int n = parent.GetNumVertexEdges(vertex);
+    if (n < 2 || s <= 0.0f || s >= QuadTopology::kInfiniteSharpness) {
+        return Decrement(s);
+    }
+    float sum = 0.0f;
+    int count = 0;
+    for (int i = 0; i < n; ++i) {
+        const float x = parent.GetEdgeSharpness(parent.GetVertexEdge(vertex, i));
+        if (x > 0.0f && x < QuadTopology::kInfiniteSharpness) {
+            sum += x;
+            ++count;
+        }
+    }
+    float child = s;
+    if (count > 1) {
+        child = 0.75f * s + 0.25f * ((sum - s) / static_cast<float>(count - 1));
+    }
+    child -= 1.0f;
+    return child > 0.0f ? child : 0.0f;
+}
+
+} // namespace
+
+// Tags passed to the child: every segment of an edge gets its sharpness decremented (Sdc's
+// uniform rule; with Chaikin, the end segments follow OpenSubdiv's rule at their parent
+// vertex and the middle segments of an edge of arity > 2, which touch no parent vertex,
+// the uniform one); vertices keep theirs, decremented. Interior segments of faces are
+// smooth. The children of a hole are holes.
 void QuadRefinement::PropagateTags(const std::vector<int>& childFaceOffsets) {
     const QuadTopology& parent = *_parent;
+    _child.SetChaikin(parent.IsChaikin());
     if (parent.HasSharpEdges() && !_childFacesOnly) {
         for (int e = 0; e < parent.GetNumEdges(); ++e) {
-            if (parent.IsEdgeSharp(e)) {
-                const int k = _arity[parent.GetEdgeDirection(e)];
-                for (int t = 0; t < k; ++t) {
-                    _child.SetEdgeSharp(_edgeChildEdgeOffsets[e] + t, true);
+            const float s = parent.GetEdgeSharpness(e);
+            if (!(s > 0.0f)) {
+                continue;
+            }
+            const int k = _arity[parent.GetEdgeDirection(e)];
+            const auto ev = parent.GetEdgeVertices(e);
+            for (int t = 0; t < k; ++t) {
+                float child = Decrement(s);
+                if (parent.IsChaikin() && (t == 0 || t == k - 1)) {
+                    child = ChaikinAtVertex(parent, e, ev[t == 0 ? 0 : 1]);
                 }
+                _child.SetEdgeSharpness(_edgeChildEdgeOffsets[e] + t, child);
             }
         }
     }
     if (parent.HasCornerVertices()) {
         for (int v = 0; v < parent.GetNumVertices(); ++v) {
-            if (parent.IsVertexCorner(v)) {
-                _child.SetVertexCorner(v, true);
-            }
+            _child.SetVertexSharpness(v, Decrement(parent.GetVertexSharpness(v)));
         }
     }
     if (parent.HasHoles()) {

@@ -230,14 +230,34 @@ int QuadTopology::FindEdge(int a, int b) const {
     return -1;
 }
 
-void QuadTopology::SetEdgeSharp(int edge, bool sharp) {
-    if (_edgeSharp.empty()) {
-        if (!sharp) {
+namespace {
+
+bool IsFractional(float sharpness) {
+    return sharpness > 0.0f && sharpness < 1.0f;
+}
+
+// Sets one element's sharpness, sizing the vector on the first non-zero value and keeping
+// the count of fractional elements.
+void SetSharpness(std::vector<float>& values, int size, int index, float sharpness,
+                  int& numFractional) {
+    if (values.empty()) {
+        if (!(sharpness > 0.0f)) {
             return;
         }
-        _edgeSharp.assign(GetNumEdges(), 0);
+        values.assign(size, 0.0f);
     }
-    _edgeSharp[edge] = sharp ? 1 : 0;
+    numFractional += int(IsFractional(sharpness)) - int(IsFractional(values[index]));
+    values[index] = sharpness;
+}
+
+} // namespace
+
+void QuadTopology::SetEdgeSharpness(int edge, float sharpness) {
+    SetSharpness(_edgeSharpness, GetNumEdges(), edge, sharpness, _numFractional);
+}
+
+void QuadTopology::SetVertexSharpness(int vertex, float sharpness) {
+    SetSharpness(_vertexSharpness, _numVertices, vertex, sharpness, _numFractional);
 }
 
 void QuadTopology::SetFaceHole(int face, bool hole) {
@@ -268,16 +288,6 @@ std::vector<int> QuadTopology::TakeEmittedFaceVertices() {
     std::vector<int> out = HasHoles() ? GetEmittedFaceVertices() : std::move(_faceVerts);
     Release();
     return out;
-}
-
-void QuadTopology::SetVertexCorner(int vertex, bool corner) {
-    if (_vertexCorner.empty()) {
-        if (!corner) {
-            return;
-        }
-        _vertexCorner.assign(_numVertices, 0);
-    }
-    _vertexCorner[vertex] = corner ? 1 : 0;
 }
 
 bool QuadTopology::AssignDirections(int* clashFace) {

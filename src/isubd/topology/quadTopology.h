@@ -94,16 +94,40 @@ public:
     /// The edge joining two vertices, or -1.
     int FindEdge(int a, int b) const;
 
-    /// Sharp edges (creases) and corner vertices, as OpenSubdiv's OBJ tags `t crease` and
-    /// `t corner` mark them; schemes that model them read these, refinement passes them on.
-    bool IsEdgeSharp(int edge) const { return !_edgeSharp.empty() && _edgeSharp[edge] != 0; }
-    void SetEdgeSharp(int edge, bool sharp);
-    bool IsVertexCorner(int vertex) const {
-        return !_vertexCorner.empty() && _vertexCorner[vertex] != 0;
+    /// Sharpness of edges (creases) and vertices (corners), as OpenSubdiv's `t crease` /
+    /// `t corner` tags and Far's weights give it, in float as Sdc keeps it: s says for how
+    /// many more levels the sharp rules apply (docs/kobbelt.md section 8). Empty (all 0)
+    /// until one is set; refinement passes it on, decremented.
+    static constexpr float kInfiniteSharpness = 10.0f; // Sdc::Crease::SHARPNESS_INFINITE
+    float GetEdgeSharpness(int edge) const {
+        return _edgeSharpness.empty() ? 0.0f : _edgeSharpness[edge];
     }
-    void SetVertexCorner(int vertex, bool corner);
-    bool HasSharpEdges() const { return !_edgeSharp.empty(); }
-    bool HasCornerVertices() const { return !_vertexCorner.empty(); }
+    void SetEdgeSharpness(int edge, float sharpness);
+    float GetVertexSharpness(int vertex) const {
+        return _vertexSharpness.empty() ? 0.0f : _vertexSharpness[vertex];
+    }
+    void SetVertexSharpness(int vertex, float sharpness);
+    /// Sharp in this level's rules (s >= 1); 0 < s < 1 blends the level (see below).
+    bool IsEdgeSharp(int edge) const { return GetEdgeSharpness(edge) >= 1.0f; }
+    bool IsVertexCorner(int vertex) const { return GetVertexSharpness(vertex) >= 1.0f; }
+    /// Convenience for callers that know only sharp or smooth: true is infinitely sharp.
+    void SetEdgeSharp(int edge, bool sharp) {
+        SetEdgeSharpness(edge, sharp ? kInfiniteSharpness : 0.0f);
+    }
+    void SetVertexCorner(int vertex, bool corner) {
+        SetVertexSharpness(vertex, corner ? kInfiniteSharpness : 0.0f);
+    }
+    /// Whether any edge (vertex) sharpness has been set, even if it is 0 now.
+    bool HasSharpEdges() const { return !_edgeSharpness.empty(); }
+    bool HasCornerVertices() const { return !_vertexSharpness.empty(); }
+    /// Whether an edge or vertex has 0 < s < 1: the schemes then blend this level's points
+    /// between the rules with those elements smooth and sharp. Kept as a count by the
+    /// setters, so that asking costs nothing.
+    bool HasFractionalSharpness() const { return _numFractional > 0; }
+    /// OpenSubdiv's Chaikin crease method (`t creasemethod chaikin`) for the children's
+    /// edge sharpness, else uniform; children inherit it.
+    bool IsChaikin() const { return _chaikin; }
+    void SetChaikin(bool chaikin) { _chaikin = chaikin; }
 
     /// Holes (Far's): faces that take part in their neighbours' rules but are not emitted.
     bool IsFaceHole(int face) const { return !_faceHole.empty() && _faceHole[face] != 0; }
@@ -137,7 +161,10 @@ private:
     std::vector<int> _vertEdgeOffsets, _vertEdges;
     std::vector<unsigned char> _vertBoundary;
     std::vector<unsigned char> _edgeDirections;
-    std::vector<unsigned char> _edgeSharp, _vertexCorner, _faceHole; // empty: none
+    std::vector<float> _edgeSharpness, _vertexSharpness; // empty: none
+    int _numFractional = 0;                              // elements with 0 < s < 1
+    bool _chaikin = false;
+    std::vector<unsigned char> _faceHole; // empty: none
 };
 
 } // namespace topology
