@@ -26,23 +26,41 @@ int Other(const QuadTopology& mesh, int edge, int vertex) {
     return ev[0] == vertex ? ev[1] : ev[0];
 }
 
+// How one evaluation of a level's rules sees the tags: an element is sharp at s >= 1, and
+// in the sharp evaluation of a level with fractional elements (0 < s < 1) at any s > 0
+// (docs/kobbelt.md section 8).
+struct Rules {
+    const QuadTopology& mesh;
+    bool fractionalSharp;
+
+    bool IsSharp(int edge) const {
+        const float s = mesh.GetEdgeSharpness(edge);
+        return s >= 1.0f || (fractionalSharp && s > 0.0f);
+    }
+    bool IsCorner(int vertex) const {
+        const float s = mesh.GetVertexSharpness(vertex);
+        return s >= 1.0f || (fractionalSharp && s > 0.0f);
+    }
+};
+
 // Boundary and sharp edges carry the curve rule; everything else is interior.
-bool IsCurveEdge(const QuadTopology& mesh, int edge) {
-    return mesh.IsEdgeBoundary(edge) || mesh.IsEdgeSharp(edge);
+bool IsCurveEdge(const Rules& rules, int edge) {
+    return rules.mesh.IsEdgeBoundary(edge) || rules.IsSharp(edge);
 }
 
-int CountCurveEdges(const QuadTopology& mesh, int v) {
+int CountCurveEdges(const Rules& rules, int v) {
     int count = 0;
-    for (int i = 0; i < mesh.GetNumVertexEdges(v); ++i) {
-        count += IsCurveEdge(mesh, mesh.GetVertexEdge(v, i));
+    for (int i = 0; i < rules.mesh.GetNumVertexEdges(v); ++i) {
+        count += IsCurveEdge(rules, rules.mesh.GetVertexEdge(v, i));
     }
     return count;
 }
 
 // A curve ends at a vertex with other than two curve edges, a tagged corner, and a
 // boundary vertex with a single face (docs/kobbelt.md section 3).
-bool EndsCurve(const QuadTopology& mesh, int v) {
-    return CountCurveEdges(mesh, v) != 2 || mesh.IsVertexCorner(v) ||
+bool EndsCurve(const Rules& rules, int v) {
+    const QuadTopology& mesh = rules.mesh;
+    return CountCurveEdges(rules, v) != 2 || rules.IsCorner(v) ||
            (mesh.IsVertexBoundary(v) && mesh.GetNumVertexFaces(v) == 1);
 }
 
@@ -81,7 +99,8 @@ void AddVirtualPoint(const QuadTopology& mesh, int p, int k, double c, double sc
 
 // P = 2p - m, m the mean of p's neighbours across the interior edges of the sector (the
 // fan between two curve edges) that holds interior edge `k` of p's ring.
-void AddSectorReflection(const QuadTopology& mesh, int p, int k, double scale, Terms& out) {
+void AddSectorReflection(const Rules& rules, int p, int k, double scale, Terms& out) {
+    const QuadTopology& mesh = rules.mesh;
     const int m = mesh.GetNumVertexEdges(p);
     const bool cyclic = !mesh.IsVertexBoundary(p);
     std::vector<int> sector = {mesh.GetVertexEdge(p, k)};
@@ -91,7 +110,7 @@ void AddSectorReflection(const QuadTopology& mesh, int p, int k, double scale, T
                 break;
             }
             const int e = mesh.GetVertexEdge(p, ((i % m) + m) % m);
-            if (IsCurveEdge(mesh, e)) {
+            if (IsCurveEdge(rules, e)) {
                 break;
             }
             sector.push_back(e);
@@ -107,25 +126,26 @@ void AddSectorReflection(const QuadTopology& mesh, int p, int k, double scale, T
 }
 
 // The point behind p on the line through q and p (q the other end of `edge`).
-void AddBehind(const QuadTopology& mesh, int p, int edge, double c, double scale, Terms& out) {
+void AddBehind(const Rules& rules, int p, int edge, double c, double scale, Terms& out) {
+    const QuadTopology& mesh = rules.mesh;
     const int q = Other(mesh, edge, p);
-    if (IsCurveEdge(mesh, edge)) {
-        if (EndsCurve(mesh, p)) {
+    if (IsCurveEdge(rules, edge)) {
+        if (EndsCurve(rules, p)) {
             out.emplace_back(p, 2 * scale); // f_-1 = 2 f_0 - f_1
             out.emplace_back(q, -scale);
             return;
         }
         for (int i = 0; i < mesh.GetNumVertexEdges(p); ++i) {
             const int e = mesh.GetVertexEdge(p, i);
-            if (e != edge && IsCurveEdge(mesh, e)) {
+            if (e != edge && IsCurveEdge(rules, e)) {
                 out.emplace_back(Other(mesh, e, p), scale); // the curve goes on
                 return;
             }
         }
     }
     const int k = IndexInRing(mesh, p, edge);
-    if (CountCurveEdges(mesh, p) > 0) {
-        AddSectorReflection(mesh, p, k, scale, out);
+    if (CountCurveEdges(rules, p) > 0) {
+        AddSectorReflection(rules, p, k, scale, out);
     } else if (mesh.GetNumVertexEdges(p) == 4) {
         out.emplace_back(Other(mesh, mesh.GetVertexEdge(p, (k + 2) % 4), p), scale);
     } else {
@@ -202,7 +222,7 @@ std::vector<std::string> Kobbelt::GetWarnings(const topology::QuadTopology& mesh
     if (_omega > 1.66) {
         for (int v = 0; v < mesh.GetNumVertices(); ++v) {
             if (mesh.GetNumVertexFaces(v) == 3 && !mesh.IsVertexBoundary(v) &&
-                CountCurveEdges(mesh, v) == 0) {
+                CountCurveEdges(Rules{mesh, false}, v) == 0) {
                 warnings.push_back("omega " + Format(_omega) + " > 1.66 with vertex " +
                                    std::to_string(v) +
                                    " of valence 3: the necessary C^1 condition fails there");
@@ -218,6 +238,74 @@ double Kobbelt::GetFactorizedStencilSize(int level) const {
     return curve * curve; // a regular region's tensor-product stencil
 }
 
+namespace {
+
+// The part of a sharpness that blends a level: s if 0 < s < 1, else 0.
+float Fractional(float s) {
+    return s > 0.0f && s < 1.0f ? s : 0.0f;
+}
+
+// What a level with fractional elements blends (docs/kobbelt.md section 8): per edge
+// point and face point the largest fractional s among the elements its rule reads (0 where
+// it reads none, so that its two evaluations agree), and per edge a slot in the two
+// evaluations of the edge points that are blended (-1 for the others).
+struct Blend {
+    std::vector<float> edge, face;
+    std::vector<int> slot;
+    int numSlots = 0;
+};
+
+// An edge point (p, q) reads the edges at p and q and the corners p and q; a face point
+// reads its four edges and the edge points it combines (its own and those across its
+// edges), so it takes the largest s of theirs too: then a level whose fractional elements
+// all have one s is (1 - s) smooth + s sharp at every point.
+Blend MakeBlend(const QuadTopology& mesh) {
+    Blend blend;
+    std::vector<float> vertex(mesh.GetNumVertices());
+    for (int v = 0; v < mesh.GetNumVertices(); ++v) {
+        vertex[v] = Fractional(mesh.GetVertexSharpness(v));
+    }
+    for (int e = 0; e < mesh.GetNumEdges(); ++e) {
+        const float s = Fractional(mesh.GetEdgeSharpness(e));
+        for (int v : mesh.GetEdgeVertices(e)) {
+            vertex[v] = std::max(vertex[v], s);
+        }
+    }
+    blend.edge.resize(mesh.GetNumEdges());
+    blend.slot.assign(mesh.GetNumEdges(), -1);
+    for (int e = 0; e < mesh.GetNumEdges(); ++e) {
+        const auto ev = mesh.GetEdgeVertices(e);
+        blend.edge[e] = std::max(vertex[ev[0]], vertex[ev[1]]);
+        if (blend.edge[e] > 0.0f) {
+            blend.slot[e] = blend.numSlots++;
+        }
+    }
+    blend.face.resize(mesh.GetNumFaces());
+    for (int f = 0; f < mesh.GetNumFaces(); ++f) {
+        float s = 0.0f;
+        for (int k = 0; k < 4; ++k) {
+            s = std::max(s, blend.edge[mesh.GetFaceEdges(f)[k]]);
+            if (mesh.HasFaceNeighbor(f, k)) {
+                const int g = mesh.GetFaceNeighbor(f, k);
+                s = std::max(
+                    s, blend.edge[mesh.GetFaceEdges(g)[(mesh.GetFaceNeighborEdge(f, k) + 2) & 3]]);
+            }
+        }
+        blend.face[f] = s;
+    }
+    return blend;
+}
+
+// out = sum of weight * point(index) over merged terms.
+template <class T, class Lookup>
+void Accumulate(const Terms& terms, const Lookup& point, T& out) {
+    for (const auto& t : terms) {
+        out.AddWithWeight(point(t.first), t.second);
+    }
+}
+
+} // namespace
+
 template <class T>
 void Kobbelt::RefineLevel(const QuadRefinement& refinement, const T* src, T* dst) const {
     const QuadTopology& mesh = refinement.GetParent();
@@ -226,10 +314,58 @@ void Kobbelt::RefineLevel(const QuadRefinement& refinement, const T* src, T* dst
     const int numFaces = mesh.GetNumFaces();
     const int firstEdgeChild = refinement.GetFirstChildVertexFromEdges();
     const int firstFaceChild = refinement.GetFirstChildVertexFromFaces();
+    const Rules smooth{mesh, false}, sharp{mesh, true};
+    // Only levels with fractional elements evaluate twice (the others: smooth == sharp).
+    const Blend blend = mesh.HasFractionalSharpness() ? MakeBlend(mesh) : Blend();
+    std::vector<T> smoothEdges(blend.numSlots), sharpEdges(blend.numSlots);
+    auto fromSrc = [&](int i) -> const T& { return src[i]; };
+    auto fromDst = [&](int i) -> const T& { return dst[i]; };
+    // The edge point of edge e, times weight, as weighted parent vertices.
+    auto edgeTerms = [&](const Rules& rules, int e, double weight, Terms& terms) {
+        const auto ev = mesh.GetEdgeVertices(e);
+        terms.emplace_back(ev[0], weight * _a0);
+        terms.emplace_back(ev[1], weight * _a0);
+        AddBehind(rules, ev[0], e, _c, weight * _a1, terms);
+        AddBehind(rules, ev[1], e, _c, weight * _a1, terms);
+    };
+    // The face point of face f, times weight, as weighted child edge points: the mean of
+    // the 4-point rule on the new edge points across the face in its two directions.
+    auto faceTerms = [&](const Rules& rules, int f, double weight, Terms& terms) {
+        const int* fe = mesh.GetFaceEdges(f);
+        // The edge point across local edge k, on the line through the face, or -1.
+        auto across = [&](int k) {
+            if (!mesh.HasFaceNeighbor(f, k) || rules.IsSharp(fe[k])) {
+                return -1;
+            }
+            const int g = mesh.GetFaceNeighbor(f, k);
+            return firstEdgeChild + mesh.GetFaceEdges(g)[(mesh.GetFaceNeighborEdge(f, k) + 2) & 3];
+        };
+        for (int direction = 0; direction < 2; ++direction) {
+            const int k0 = direction, k1 = direction + 2;
+            const int e0 = firstEdgeChild + fe[k0], e1 = firstEdgeChild + fe[k1];
+            const int before = across(k0), after = across(k1);
+            // E_-1 = 2 E_0 - E_1 and E_2 = 2 E_1 - E_0 where the line ends.
+            double w0 = _a0, w1 = _a0;
+            if (before >= 0) {
+                terms.emplace_back(before, 0.5 * weight * _a1);
+            } else {
+                w0 += 2 * _a1;
+                w1 -= _a1;
+            }
+            if (after >= 0) {
+                terms.emplace_back(after, 0.5 * weight * _a1);
+            } else {
+                w1 += 2 * _a1;
+                w0 -= _a1;
+            }
+            terms.emplace_back(e0, 0.5 * weight * w0);
+            terms.emplace_back(e1, 0.5 * weight * w1);
+        }
+    };
     std::exception_ptr error;
 #pragma omp parallel
     {
-        Terms terms;
+        Terms terms, other;
 #pragma omp for schedule(static)
         for (int v = 0; v < numVertices; ++v) {
             dst[v].Clear();
@@ -239,18 +375,31 @@ void Kobbelt::RefineLevel(const QuadRefinement& refinement, const T* src, T* dst
 #pragma omp for schedule(dynamic, 1024)
         for (int e = 0; e < numEdges; ++e) {
             try {
-                const auto ev = mesh.GetEdgeVertices(e);
-                terms.clear();
-                terms.emplace_back(ev[0], _a0);
-                terms.emplace_back(ev[1], _a0);
-                AddBehind(mesh, ev[0], e, _c, _a1, terms);
-                AddBehind(mesh, ev[1], e, _c, _a1, terms);
-                Merge(terms);
                 T& out = dst[firstEdgeChild + e];
                 out.Clear();
-                for (const auto& t : terms) {
-                    out.AddWithWeight(src[t.first], t.second);
+                terms.clear();
+                const int slot = blend.slot.empty() ? -1 : blend.slot[e];
+                if (slot < 0) {
+                    edgeTerms(smooth, e, 1.0, terms);
+                    Merge(terms);
+                    Accumulate(terms, fromSrc, out);
+                    continue;
                 }
+                // Both evaluations (the face points read them), then the blend.
+                const double s = blend.edge[e];
+                for (const Rules* rules : {&smooth, &sharp}) {
+                    other.clear();
+                    edgeTerms(*rules, e, 1.0, other);
+                    Merge(other);
+                    T& evaluation = rules == &smooth ? smoothEdges[slot] : sharpEdges[slot];
+                    evaluation.Clear();
+                    Accumulate(other, fromSrc, evaluation);
+                    for (const auto& t : other) {
+                        terms.emplace_back(t.first, t.second * (rules == &smooth ? 1 - s : s));
+                    }
+                }
+                Merge(terms);
+                Accumulate(terms, fromSrc, out);
             } catch (...) {
 #pragma omp critical
                 if (!error) {
@@ -258,46 +407,31 @@ void Kobbelt::RefineLevel(const QuadRefinement& refinement, const T* src, T* dst
                 }
             }
         }
-        // Face points from the new edge points: the mean of the two directions.
+        // Face points from the new edge points.
 #pragma omp for schedule(static)
         for (int f = 0; f < numFaces; ++f) {
-            const int* fe = mesh.GetFaceEdges(f);
-            // The edge point across local edge k, on the line through the face, or -1.
-            auto across = [&](int k) {
-                if (!mesh.HasFaceNeighbor(f, k) || mesh.IsEdgeSharp(fe[k])) {
-                    return -1;
-                }
-                const int g = mesh.GetFaceNeighbor(f, k);
-                return firstEdgeChild +
-                       mesh.GetFaceEdges(g)[(mesh.GetFaceNeighborEdge(f, k) + 2) & 3];
-            };
-            terms.clear();
-            for (int direction = 0; direction < 2; ++direction) {
-                const int k0 = direction, k1 = direction + 2;
-                const int e0 = firstEdgeChild + fe[k0], e1 = firstEdgeChild + fe[k1];
-                const int before = across(k0), after = across(k1);
-                // E_-1 = 2 E_0 - E_1 and E_2 = 2 E_1 - E_0 where the line ends.
-                double w0 = _a0, w1 = _a0;
-                if (before >= 0) {
-                    terms.emplace_back(before, 0.5 * _a1);
-                } else {
-                    w0 += 2 * _a1;
-                    w1 -= _a1;
-                }
-                if (after >= 0) {
-                    terms.emplace_back(after, 0.5 * _a1);
-                } else {
-                    w1 += 2 * _a1;
-                    w0 -= _a1;
-                }
-                terms.emplace_back(e0, 0.5 * w0);
-                terms.emplace_back(e1, 0.5 * w1);
-            }
-            Merge(terms);
             T& out = dst[firstFaceChild + f];
             out.Clear();
-            for (const auto& t : terms) {
-                out.AddWithWeight(dst[t.first], t.second);
+            terms.clear();
+            const double s = blend.face.empty() ? 0.0 : blend.face[f];
+            if (s == 0.0) {
+                faceTerms(smooth, f, 1.0, terms);
+                Merge(terms);
+                Accumulate(terms, fromDst, out);
+                continue;
+            }
+            for (const Rules* rules : {&smooth, &sharp}) {
+                const std::vector<T>& evaluation = rules == &smooth ? smoothEdges : sharpEdges;
+                terms.clear();
+                faceTerms(*rules, f, rules == &smooth ? 1 - s : s, terms);
+                Merge(terms);
+                Accumulate(
+                    terms,
+                    [&](int i) -> const T& {
+                        const int slot = blend.slot[i - firstEdgeChild];
+                        return slot < 0 ? dst[i] : evaluation[slot];
+                    },
+                    out);
             }
         }
     }
