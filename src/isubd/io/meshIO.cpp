@@ -178,10 +178,10 @@ void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
 
 } // namespace
 
-topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::vector<int>& lines,
-                             int numVertices, const std::string& path,
-                             std::vector<std::string>* warnings) {
-    topology::MeshTags out;
+void ParseTags(const std::vector<std::string>& tags, const std::vector<int>& lines,
+               const std::string& path, topology::MeshTopology& mesh,
+               std::vector<std::string>* warnings) {
+    topology::MeshTags& out = mesh.tags;
     auto warn = [&](int line, const std::string& text) {
         if (warnings) {
             warnings->push_back(path + ":" + std::to_string(line) + ": " + text);
@@ -195,22 +195,31 @@ topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::ve
         std::istringstream words(tags[t]);
         std::string name, counts;
         words >> name >> counts;
-        if (name != "crease" && name != "corner") {
-            warn(line, "tag '" + name + "' is ignored (isubd models crease and corner)");
+        const bool isHole = name == "hole", isMethod = name == "creasemethod";
+        if (name != "crease" && name != "corner" && !isHole && !isMethod) {
+            warn(line, "tag '" + name +
+                           "' is ignored (isubd models crease, corner, hole and creasemethod)");
             continue;
         }
         int numInts = -1, numFloats = -1, numStrings = -1;
         char s1 = 0, s2 = 0, tail = 0;
+        const int wantStrings = isMethod ? 1 : 0;
         if (std::sscanf(counts.c_str(), "%d%c%d%c%d%c", &numInts, &s1, &numFloats, &s2, &numStrings,
                         &tail) != 5 ||
-            s1 != '/' || s2 != '/' || numInts < 0 || numFloats < 0 || numStrings != 0) {
-            fail("tag '" + name + "' needs counts of the form ints/floats/0, got '" + counts + "'");
+            s1 != '/' || s2 != '/' || numInts < 0 || numFloats < 0 || numStrings != wantStrings) {
+            fail("tag '" + name + "' needs counts of the form ints/floats/" +
+                 std::to_string(wantStrings) + ", got '" + counts + "'");
         }
         const int perItem = name == "crease" ? 2 : 1;
         const int numItems = numInts / perItem;
-        if (numInts % perItem != 0 || numInts == 0 || (numFloats != 1 && numFloats != numItems)) {
+        if (isMethod ? numInts != 0 || numFloats != 0
+                     : numInts % perItem != 0 || numInts == 0 ||
+                           (isHole ? numFloats != 0 : numFloats != 1 && numFloats != numItems)) {
             fail("tag '" + name + " " + counts + "': expected " +
-                 (perItem == 2 ? "2k/1/0 or 2k/k/0 (k edges as vertex pairs)" : "k/1/0 or k/k/0"));
+                 (isMethod       ? "0/0/1 (chaikin or normal)"
+                  : isHole       ? "k/0/0 (k face indices)"
+                  : perItem == 2 ? "2k/1/0 or 2k/k/0 (k edges as vertex pairs)"
+                                 : "k/1/0 or k/k/0"));
         }
         // The counts are checked against the words present before anything is sized by
         // them: a tag line of a few bytes may claim two billion values.
@@ -218,11 +227,22 @@ topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::ve
         for (std::string token; words >> token;) {
             tokens.push_back(token);
         }
-        if (tokens.size() <
-            static_cast<std::size_t>(numInts) + static_cast<std::size_t>(numFloats)) {
+        if (tokens.size() < static_cast<std::size_t>(numInts) +
+                                static_cast<std::size_t>(numFloats) +
+                                static_cast<std::size_t>(numStrings)) {
             fail("tag '" + name + " " + counts + "' has " + std::to_string(tokens.size()) +
                  " values, fewer than its counts say");
         }
+        if (isMethod) {
+            if (tokens[0] != "chaikin" && tokens[0] != "normal") {
+                fail("tag 'creasemethod' takes chaikin or normal, not '" + tokens[0] + "'");
+            }
+            out.chaikin = tokens[0] == "chaikin";
+            continue;
+        }
+        // Vertex indices, or face indices for a hole; 0-based as OpenSubdiv's shapes.
+        const std::string element = isHole ? "face" : "vertex";
+        const long limit = isHole ? mesh.GetNumFaces() : mesh.numVertices;
         std::size_t next = 0;
         std::vector<long> ints(numInts);
         for (long& v : ints) {
@@ -230,12 +250,17 @@ topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::ve
             char* end = nullptr;
             v = std::strtol(token.c_str(), &end, 10);
             if (*end != '\0') {
-                fail("tag '" + name + "': bad vertex index '" + token + "'");
+                fail("tag '" + name + "': bad " + element + " index '" + token + "'");
             }
-            if (v < 0 || v >= numVertices) {
-                fail("tag '" + name + "' names vertex " + std::to_string(v) + ", out of range (" +
-                     std::to_string(numVertices) + " vertices; tags are 0-based)");
+            if (v < 0 || v >= limit) {
+                fail("tag '" + name + "' names " + element + " " + std::to_string(v) +
+                     ", out of range (" + std::to_string(limit) +
+                     (isHole ? " faces" : " vertices") + "; tags are 0-based)");
             }
+        }
+        if (isHole) {
+            mesh.holes.insert(mesh.holes.end(), ints.begin(), ints.end());
+            continue;
         }
         std::vector<double> sharpness(numFloats);
         for (double& x : sharpness) {
@@ -263,7 +288,6 @@ topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::ve
             }
         }
     }
-    return out;
 }
 
 PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>* warnings) {
@@ -292,7 +316,7 @@ PolygonMesh ReadMesh(std::istream& in, const std::string& format, const std::str
         t.numVertices = static_cast<int>(mesh.points.size());
         t.faceSizes = std::move(obj.faceSizes);
         t.faceVertices = std::move(obj.faceVertices);
-        t.tags = ParseTags(obj.tags, obj.tagLines, t.numVertices, name, warnings);
+        ParseTags(obj.tags, obj.tagLines, name, t, warnings);
     } else {
         mesh = ReadWithOpenMesh(in, format, name);
     }

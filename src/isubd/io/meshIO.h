@@ -23,14 +23,16 @@ PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>* warnings
 PolygonMesh ReadMesh(std::istream& in, const std::string& format, const std::string& name,
                      std::vector<std::string>* warnings = nullptr);
 
-/// Parses the text of OBJ `t` lines (after the "t "): `crease 2k/1/0 a1 b1 .. ak bk s` or
-/// `2k/k/0` with one sharpness per edge, and `corner k/1/0 v1 .. vk s` (0-based
-/// vertices). Other tags are ignored with a warning each; negative sharpness counts as 0
-/// with a warning; NaN sharpness, malformed tags and vertex indices out of range throw
-/// std::runtime_error with "file:line: reason".
-topology::MeshTags ParseTags(const std::vector<std::string>& tags, const std::vector<int>& lines,
-                             int numVertices, const std::string& path,
-                             std::vector<std::string>* warnings);
+/// Parses the text of OBJ `t` lines (after the "t ") into mesh.tags and mesh.holes, for
+/// the mesh's vertices and faces (read first): `crease 2k/1/0 a1 b1 .. ak bk s` or `2k/k/0`
+/// with one sharpness per edge, `corner k/1/0 v1 .. vk s` (0-based vertices), `hole k/0/0
+/// f1 .. fk` (0-based faces, as OpenSubdiv's shapes) and `creasemethod 0/0/1 chaikin` (or
+/// `normal`, uniform). Other tags are ignored with a warning each; negative sharpness
+/// counts as 0 with a warning; NaN sharpness, malformed tags, indices out of range and
+/// other crease methods throw std::runtime_error with "file:line: reason".
+void ParseTags(const std::vector<std::string>& tags, const std::vector<int>& lines,
+               const std::string& path, topology::MeshTopology& mesh,
+               std::vector<std::string>* warnings);
 
 /// The precision the positions were computed in: OBJ output writes the shortest text that
 /// reads back as the same value of that type.
