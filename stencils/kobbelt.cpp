@@ -255,10 +255,11 @@ struct Blend {
     int numSlots = 0;
 };
 
-// An edge point (p, q) reads the edges at p and q and the corners p and q; a face point
-// reads its four edges and the edge points it combines (its own and those across its
-// edges), so it takes the largest s of theirs too: then a level whose fractional elements
-// all have one s is (1 - s) smooth + s sharp at every point.
+// An edge point (p, q) reads the edges at p and q and the corners p and q; a face point's
+// own rule reads its four edges. A face point with a fractional edge blends its two
+// evaluations, each from the edge points of the same evaluation; one without combines the
+// blended edge points (its rule is the same in both). Either way a level whose fractional
+// elements all have one s is (1 - s) smooth + s sharp at every point.
 Blend MakeBlend(const QuadTopology& mesh) {
     Blend blend;
     std::vector<float> vertex(mesh.GetNumVertices());
@@ -284,12 +285,7 @@ Blend MakeBlend(const QuadTopology& mesh) {
     for (int f = 0; f < mesh.GetNumFaces(); ++f) {
         float s = 0.0f;
         for (int k = 0; k < 4; ++k) {
-            s = std::max(s, blend.edge[mesh.GetFaceEdges(f)[k]]);
-            if (mesh.HasFaceNeighbor(f, k)) {
-                const int g = mesh.GetFaceNeighbor(f, k);
-                s = std::max(
-                    s, blend.edge[mesh.GetFaceEdges(g)[(mesh.GetFaceNeighborEdge(f, k) + 2) & 3]]);
-            }
+            s = std::max(s, Fractional(mesh.GetEdgeSharpness(mesh.GetFaceEdges(f)[k])));
         }
         blend.face[f] = s;
     }
