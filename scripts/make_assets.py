@@ -124,6 +124,22 @@ def fan_patch(sectors, rings, angle):
     return points, faces
 
 
+def grid(nu, nv, z):
+    """An open nu x nv quad grid, vertex (i, j) at (i, j, z(i, j)), index j * (nu + 1) + i."""
+    points = [[i, j, z(i, j)] for j in range(nv + 1) for i in range(nu + 1)]
+    faces = [[j * (nu + 1) + i, j * (nu + 1) + i + 1, (j + 1) * (nu + 1) + i + 1,
+              (j + 1) * (nu + 1) + i] for j in range(nv) for i in range(nu)]
+    return points, faces
+
+
+def column(nu, i, j0, j1):
+    """The 0-based vertex pairs of the grid edges along x = i from y = j0 to y = j1."""
+    pairs = []
+    for j in range(j0, j1):
+        pairs += [j * (nu + 1) + i, (j + 1) * (nu + 1) + i]
+    return pairs
+
+
 def main():
     prism_points, prism_faces = decagon_prism()
     write_obj("assets/prism-mixed.obj", """
@@ -186,6 +202,33 @@ Written by scripts/make_assets.py.""", torus,
 isubd asset: an open 6 x 4 quad grid with a crease along the line x = 3 (OpenSubdiv's
 t crease tag, 0-based vertex pairs) and a t corner at its middle vertex (3, 2).
 Written by scripts/make_assets.py.""", points, faces, tags)
+
+    # Semi-sharp creases: one vertical curve per sharpness, 3 columns apart so that their
+    # rules never meet at level 0, each ending in two darts; the last varies along its
+    # length (Chaikin differs there); a fractional corner on the 2.5 curve.
+    nu, nv = 16, 10
+    points, faces = grid(nu, nv, lambda i, j: 0.3 * math.sin(0.7 * i) * math.cos(0.5 * j))
+    tags = []
+    for i, s in ((2, "1"), (5, "2"), (8, "2.5"), (11, "10")):
+        pairs = column(nu, i, 2, 8)
+        tags.append("crease %d/1/0 %s %s" % (len(pairs), " ".join(map(str, pairs)), s))
+    pairs = column(nu, 14, 2, 8)
+    tags.append("crease %d/%d/0 %s 0.5 1 1.5 2 3 4" % (len(pairs), len(pairs) // 2,
+                                                        " ".join(map(str, pairs))))
+    tags.append("corner 1/1/0 %d 0.5" % (5 * (nu + 1) + 8))
+    write_obj("assets/semisharp-creases.obj", """
+isubd asset: an open 16 x 10 quad grid (187 vertices, 160 quads) with semi-sharp creases
+along x = 2, 5, 8, 11 from y = 2 to 8, of sharpness 1, 2, 2.5 and 10 (OpenSubdiv's t crease
+tag, 0-based vertex pairs), one along x = 14 whose six edges have sharpness 0.5, 1, 1.5, 2,
+3 and 4, and a t corner of sharpness 0.5 at (8, 5). Written by scripts/make_assets.py.""",
+              points, faces, tags)
+
+    # A hole: the middle face of a 3 x 3 grid (0-based face index, as OpenSubdiv's shapes).
+    points, faces = grid(3, 3, lambda i, j: 0.2 * (i - 1.5) * (j - 1.5))
+    write_obj("assets/hole.obj", """
+isubd asset: an open 3 x 3 quad grid whose middle face (face 4, 0-based) is a hole (t hole
+tag): it takes part in its neighbours' rules but is not emitted.
+Written by scripts/make_assets.py.""", points, faces, ["hole 1/0/0 4"])
 
 
 if __name__ == "__main__":
