@@ -22,6 +22,11 @@ namespace stencils {
 ///    boundary and crease curves the next curve vertex (or 2p - q where the curve ends);
 ///  - face points are the mean of the 4-point rule applied to the new edge points across
 ///    the face in each of its two directions.
+/// Crease and corner sharpness s (QuadTopology) selects the sharp rules while s >= 1; a
+/// level with elements of 0 < s < 1 blends each point that reads them, (1 - s) smooth +
+/// s sharp, with the largest such s its rule reads (an edge point: the edges and corners
+/// at its two ends; a face point: its four edges), as docs/schemes.md details. Levels
+/// without fractional sharpness take a single pass.
 /// Preconditions: a manifold, consistently oriented mesh; non-quad input is split linearly
 /// first (Refiner::Create). On a regular grid it equals the tensor-product binary 4-point
 /// scheme with tension omega/16. Smoothness (C^1) is proven for 0 < omega < 2(sqrt5 - 1)

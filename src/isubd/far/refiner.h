@@ -58,8 +58,8 @@ public:
                                            std::vector<std::string>* warnings = nullptr);
 
     /// The same from the descriptor a renderer fills for OpenSubdiv: faces, crease edges
-    /// and corner vertices with their sharpness (any sharpness > 0 is sharp; see
-    /// docs/surfaces.md), and holes. Face-varying channels are not read.
+    /// and corner vertices with their sharpness (OpenSubdiv's semi-sharp semantics; see
+    /// docs/schemes.md), and holes. Face-varying channels are not read.
     static std::unique_ptr<Refiner> Create(const stencils::Scheme& scheme,
                                            const OpenSubdiv::Far::TopologyDescriptor& descriptor,
                                            std::vector<std::string>* warnings = nullptr);

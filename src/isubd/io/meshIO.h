@@ -11,8 +11,9 @@ namespace isubd {
 namespace io {
 
 /// Reads a polygon mesh: OBJ with isubd's own reader (which names the line of any error,
-/// and reads OpenSubdiv's `t crease` / `t corner` tags that OpenMesh ignores), PLY, OFF,
-/// STL and OM through OpenMesh, or a generator spec ("grid:8x8", "torus:16x8").
+/// and reads OpenSubdiv's `t crease`, `t corner`, `t hole` and `t creasemethod` tags that
+/// OpenMesh ignores), PLY, OFF, STL and OM through OpenMesh, or a generator spec
+/// ("grid:8x8", "torus:16x8").
 /// Throws std::runtime_error naming the file and, where known, the line. Warnings (tags
 /// that are ignored, negative sharpness) are appended to `warnings` if given.
 PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>* warnings = nullptr);
