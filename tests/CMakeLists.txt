@@ -16,7 +16,8 @@ add_executable(isubd_tests
     meshReaderTest.cpp
     entryPointsTest.cpp
     oneShotTest.cpp
-    nonManifoldTest.cpp)
+    nonManifoldTest.cpp
+    semiSharpTest.cpp)
 # OpenMesh directly too: meshReaderTest checks the OpenMesh behaviour the reader guards against.
 # (The same GCC 12 warning about OpenMesh's PropertyT::push_back as for src/isubd/io/meshIO.cpp.)
 set_source_files_properties(meshReaderTest.cpp PROPERTIES

@@ -312,7 +312,11 @@ void MarkCut(const ManifoldCut& cut, QuadTopology& level0) {
         }
     }
     for (const auto& e : cut.sharpEdges) {
-        level0.SetEdgeSharp(level0.FindEdge(e[0], e[1]), true);
+        const int edge = level0.FindEdge(e[0], e[1]);
+        if (edge < 0) {
+            throw std::logic_error("a shared cut edge is not an edge of the cut mesh");
+        }
+        level0.SetEdgeSharp(edge, true);
     }
     // The copies of a cut edge join copies of its ends; the first edge found is the original.
     std::unordered_map<std::uint64_t, int> firstEdge;
