@@ -237,6 +237,23 @@ isubd asset: an open 3 x 3 quad grid whose middle face (face 4, 0-based) is a ho
 tag): it takes part in its neighbours' rules but is not emitted.
 Written by scripts/make_assets.py.""", points, faces, ["hole 1/0/0 4"])
 
+    # Five unit cubes in a row with every edge creased at sharpness 0, 1, 1.5, 2 and 10:
+    # sharp for that many levels, then smooth (the docs' picture of semi-sharp creases).
+    points, faces, tags = [], [], []
+    for c, s in enumerate(("0", "1", "1.5", "2", "10")):
+        base = len(points)
+        for i in range(8):
+            points.append([1.6 * c + (i & 1), (i >> 1) & 1, (i >> 2) & 1])
+        cube = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [2, 6, 7, 3], [0, 4, 6, 2], [1, 3, 7, 5]]
+        faces += [[base + v for v in f] for f in cube]
+        edges = sorted({(min(f[k], f[(k + 1) % 4]), max(f[k], f[(k + 1) % 4]))
+                        for f in cube for k in range(4)})
+        tags.append("crease %d/1/0 %s %s" % (2 * len(edges), " ".join(
+            "%d %d" % (base + a, base + b) for a, b in edges), s))
+    write_obj("assets/semisharp-cubes.obj", """
+isubd asset: five unit cubes in a row, every edge of each creased (t crease) at sharpness
+0, 1, 1.5, 2 and 10. Written by scripts/make_assets.py.""", points, faces, tags)
+
     non_manifold_assets()
 
 

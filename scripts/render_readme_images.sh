@@ -20,3 +20,5 @@ render assets/creased-grid.obj --scheme kobbelt --levels 4 --shading isophote \
     --camera 10,50,3 --offscreen docs/images/kobbelt-crease-isophotes.png
 render assets/fin.obj --scheme kobbelt --levels 3 --shading isophote --camera 35,30,3 \
     --offscreen docs/images/kobbelt-fin-isophotes.png
+render assets/semisharp-cubes.obj --scheme kobbelt --levels 4 --camera 15,25,2.2 \
+    --offscreen docs/images/kobbelt-semisharp-cubes.png

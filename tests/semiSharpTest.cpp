@@ -336,8 +336,9 @@ TEST(SemiSharp, ChaikinDiffersOnlyNearACurveOfVaryingSharpness) {
 
 TEST(SemiSharp, TablesEqualDirectRefinementAndInterpolateAtEveryLevel) {
     const Kobbelt kobbelt(1.0);
-    for (bool chaikin : {false, true}) {
-        const PolygonMesh mesh = WithMethod(SemiSharp(), chaikin);
+    for (const PolygonMesh& mesh : {WithMethod(SemiSharp(), false), WithMethod(SemiSharp(), true),
+                                    isubd::io::ReadMesh(Asset("semisharp-cubes.obj")),
+                                    isubd::io::ReadMesh(Asset("hole.obj"))}) {
         const int levels = 3;
         auto refiner = Refiner::Create(kobbelt, mesh.topology);
         auto tables = BuildTables(*refiner, LastLevel(levels));

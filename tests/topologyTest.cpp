@@ -197,3 +197,17 @@ TEST(QuadRefinement, ChildCountsAndGeometryForEveryArity) {
         }
     }
 }
+
+TEST(ValidateTopology, IsolatedVerticesGetOneWarningCountingThem) {
+    isubd::topology::MeshTopology mesh;
+    mesh.numVertices = 7;
+    mesh.faceSizes = {4};
+    mesh.faceVertices = {1, 2, 4, 3};
+    const std::vector<std::string> warnings = isubd::topology::ValidateTopology(mesh);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0],
+              "3 vertices belong to no face (the first: vertex 0); they are kept as they are");
+    mesh.numVertices = 5;
+    EXPECT_EQ(isubd::topology::ValidateTopology(mesh),
+              std::vector<std::string>{"vertex 0 belongs to no face; it is kept as it is"});
+}

@@ -138,11 +138,15 @@ std::vector<std::string> ValidateTopology(const MeshTopology& mesh, NonManifold 
         }
     }
     std::vector<std::string> warnings;
-    for (int v = 0; v < numVertices; ++v) {
-        if (!used[v]) {
-            warnings.push_back("vertex " + std::to_string(v) +
-                               " belongs to no face; it is kept as it is");
-        }
+    const int numIsolated = static_cast<int>(std::count(used.begin(), used.end(), 0));
+    const int first = static_cast<int>(std::find(used.begin(), used.end(), 0) - used.begin());
+    if (numIsolated == 1) {
+        warnings.push_back("vertex " + std::to_string(first) +
+                           " belongs to no face; it is kept as it is");
+    } else if (numIsolated > 1) {
+        warnings.push_back(std::to_string(numIsolated) +
+                           " vertices belong to no face (the first: vertex " +
+                           std::to_string(first) + "); they are kept as they are");
     }
     return warnings;
 }

@@ -56,7 +56,7 @@ enum class NonManifold { Refuse, Allow };
 /// Refuses, with a message naming the element: a face index out of range, a face that
 /// repeats a vertex, a hole index out of range, and unless allowed an edge with more than
 /// two faces or traversed the same way by two faces and a vertex whose faces form more than
-/// one fan. Returns one warning per isolated vertex (they are kept and copied).
+/// one fan. Returns one warning for the isolated vertices (they are kept and copied).
 std::vector<std::string> ValidateTopology(const MeshTopology& mesh,
                                           NonManifold policy = NonManifold::Refuse);
 
