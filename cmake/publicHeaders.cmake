@@ -22,6 +22,7 @@ set(ISUBD_PUBLIC_HEADERS
     topology/quadTopology.h
     topology/quadRefinement.h
     topology/meshTopology.h
+    topology/faceVarying.h
     stencils/point.h
     stencils/sparseStencil.h
     stencils/endMode.h

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <unistd.h>
 
@@ -391,6 +392,35 @@ TEST(Cli, RefineKobbeltRefinesNonManifoldMeshesWithAWarning) {
     r = RunIsubd("refine " + collapsed + " --scheme kobbelt -o " + out);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find("1 face(s) with a collapsed edge"), std::string::npos) << r.err;
+}
+
+TEST(Cli, RefineWritesTextureCoordinates) {
+    // A unit square of two quads whose right quad is its own island (a seam down the
+    // middle): 2 levels give 5 x 5 values per island, and the faces index them.
+    const std::string in =
+        Write("uv.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 0 1 0\nv 1 1 0\nv 2 1 0\n"
+                        "vt 0 0\nvt 0.5 0\nvt 0.5 1\nvt 0 1\nvt 0.6 0\nvt 1 0\nvt 1 1\nvt 0.6 1\n"
+                        "f 1/1 2/2 5/3 4/4\nf 2/5 3/6 6/7 5/8\n");
+    const std::string out = Temp("uv-refined.obj");
+    for (const std::string evaluator : {"", " --evaluator isubd"}) {
+        Result r = RunIsubd("refine " + in + " --scheme kobbelt --levels 2 -o " + out + evaluator);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const std::string text = Slurp(out);
+        int vt = 0, withSlash = 0;
+        std::istringstream lines(text);
+        for (std::string line; std::getline(lines, line);) {
+            vt += line.rfind("vt ", 0) == 0;
+            withSlash += line.rfind("f ", 0) == 0 && line.find('/') != std::string::npos;
+        }
+        EXPECT_EQ(vt, 2 * 25) << evaluator;
+        EXPECT_EQ(withSlash, 2 * 16) << evaluator;
+        // The island's corner values are kept (interpolation).
+        EXPECT_NE(text.find("vt 0.6 0\n"), std::string::npos);
+    }
+    ExpectCleanFailure("refine " + in + " --scheme kobbelt --fvar-linear linear -o " +
+                           Temp("never.obj"),
+                       "--fvar-linear 'linear': expected none, corners-only, boundaries or all",
+                       Temp("never.obj"));
 }
 
 TEST(Cli, RefineKobbeltRefusesBadMeshes) {

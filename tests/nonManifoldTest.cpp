@@ -33,27 +33,13 @@ using isubd::topology::MeshTopology;
 
 namespace {
 
-// What `isubd refine` writes: the emitted vertices' positions and the faces over them.
-struct Refined {
-    std::vector<Point3d> points;
-    std::vector<int> faces;
-    std::vector<std::string> warnings;
-};
+using Refined = isubd::test::Emitted;
 
 Refined RefineOneShot(const PolygonMesh& mesh, int levels) {
-    Refined r;
-    auto refiner = Refiner::Create(Kobbelt(), mesh.topology, &r.warnings);
-    isubd::far::OneShotOptions o;
-    o.maxLevel = levels;
-    const std::vector<Point3d> all = isubd::far::RefineOneShot(*refiner, mesh.points, o);
-    auto emitted = refiner->TakeLastLevelMesh();
-    r.faces = std::move(emitted.faceVertices);
-    if (emitted.vertices.empty()) {
-        r.points = all;
-    }
-    for (int v : emitted.vertices) {
-        r.points.push_back(all[v]);
-    }
+    std::vector<std::string> warnings;
+    auto refiner = Refiner::Create(Kobbelt(), mesh.topology, &warnings);
+    Refined r = isubd::test::RefineAndEmit(*refiner, mesh.points, levels);
+    r.warnings = std::move(warnings);
     return r;
 }
 

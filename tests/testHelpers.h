@@ -27,6 +27,7 @@
 
 #if __has_include("isubd/far/primvarRefiner.h")
 #define ISUBD_TEST_HELPERS_LIBRARY 1
+#include "isubd/far/oneShotRefinement.h"
 #include "isubd/far/primvarRefiner.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTable.h"
@@ -148,6 +149,32 @@ inline std::vector<Point3d> RefineDirect(const far::Refiner& refiner,
         points.swap(next);
     }
     return points;
+}
+
+/// What `isubd refine` writes of a refined level: the emitted points (each vertex once) and
+/// the faces over them, and the refiner's warnings.
+struct Emitted {
+    std::vector<Point3d> points;
+    std::vector<int> faces;
+    std::vector<std::string> warnings;
+};
+
+/// One-shot refinement of an unrefined refiner, then its last level as a mesh emits it.
+inline Emitted RefineAndEmit(far::Refiner& refiner, const std::vector<Point3d>& control,
+                             int levels) {
+    far::OneShotOptions o;
+    o.maxLevel = levels;
+    const std::vector<Point3d> all = far::RefineOneShot(refiner, control, o);
+    auto emitted = refiner.TakeLastLevelMesh();
+    Emitted e;
+    e.faces = std::move(emitted.faceVertices);
+    if (emitted.vertices.empty()) {
+        e.points = all;
+    }
+    for (int v : emitted.vertices) {
+        e.points.push_back(all[v]);
+    }
+    return e;
 }
 
 /// A table applied to points in double (Far's UpdateValues).

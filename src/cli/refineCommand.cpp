@@ -19,12 +19,63 @@ namespace {
 struct RefineOptions {
     TableJobOptions job;
     std::string output, evaluator; // no evaluator: refined directly, without a table
+    std::string fvarLinear = "none";
 };
+
+topology::FVarLinear ParseFVarLinear(const std::string& name) {
+    if (name == "none") {
+        return topology::FVarLinear::None;
+    }
+    if (name == "corners-only") {
+        return topology::FVarLinear::CornersOnly;
+    }
+    if (name == "boundaries") {
+        return topology::FVarLinear::Boundaries;
+    }
+    if (name == "all") {
+        return topology::FVarLinear::All;
+    }
+    throw std::invalid_argument("--fvar-linear '" + name +
+                                "': expected none, corners-only, boundaries or all");
+}
+
+// Texture coordinates refined on their own topology by the same scheme, directly (in both
+// paths: they are not what a table is asked for): values and faces over them.
+struct RefinedUvs {
+    std::vector<std::array<double, 2>> values;
+    std::vector<int> faceValues;
+};
+
+RefinedUvs RefineUvs(const RefineOptions& o, const TableJob& job) {
+    RefinedUvs out;
+    if (job.mesh.uvs.empty()) {
+        return out;
+    }
+    auto refiner = far::Refiner::CreateFaceVarying(*job.scheme, job.mesh.topology, 0,
+                                                   ParseFVarLinear(o.fvarLinear));
+    std::vector<stencils::Point3d> control;
+    control.reserve(job.mesh.uvs.size());
+    for (const auto& uv : job.mesh.uvs) {
+        control.push_back({{uv[0], uv[1], 0.0}});
+    }
+    far::OneShotOptions options;
+    options.maxLevel = o.job.levels;
+    options.memoryLimit = job.options.memoryLimit;
+    const std::vector<stencils::Point3d> values = far::RefineOneShot(*refiner, control, options);
+    topology::QuadTopology::EmittedMesh emitted = refiner->TakeLastLevelMesh();
+    out.faceValues = std::move(emitted.faceVertices);
+    for (std::size_t i = 0;
+         i < (emitted.vertices.empty() ? values.size() : emitted.vertices.size()); ++i) {
+        const stencils::Point3d& p = values[emitted.vertices.empty() ? i : emitted.vertices[i]];
+        out.values.push_back({p[0], p[1]});
+    }
+    return out;
+}
 
 // The last level's faces (holes left out) beside its positions (copies that non-manifold
 // input needed written once); the refiner is released first, so that its topology and the
 // output are not held at once for long.
-io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points) {
+io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points, RefinedUvs uvs) {
     io::PolygonMesh out;
     topology::QuadTopology::EmittedMesh emitted = job.refiner->TakeLastLevelMesh();
     job.refiner.reset();
@@ -39,12 +90,23 @@ io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points)
     }
     out.topology.numVertices = static_cast<int>(out.points.size());
     out.topology.faceSizes.assign(out.topology.faceVertices.size() / 4, 4);
+    if (!uvs.values.empty()) {
+        if (uvs.faceValues.size() != out.topology.faceVertices.size()) {
+            throw std::logic_error("the texture coordinates' faces are not the vertices'");
+        }
+        out.uvs = std::move(uvs.values);
+        topology::FVarChannel channel;
+        channel.numValues = static_cast<int>(out.uvs.size());
+        channel.valueIndices = std::move(uvs.faceValues);
+        out.topology.fvarChannels.push_back(std::move(channel));
+    }
     return out;
 }
 
 // Through a factorized stencil table of the last level and an evaluator (float).
 int RefineWithTable(const RefineOptions& o, TableJob& job) {
     const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
+    RefinedUvs uvs = RefineUvs(o, job);
     const far::StencilTableFactory::Result tables = tools::BuildTable(job);
     std::vector<float> control;
     for (const stencils::Point3d& p : job.mesh.points) {
@@ -55,7 +117,7 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
     for (std::size_t i = 0; i < points.size(); ++i) {
         points[i] = {{refined[3 * i], refined[3 * i + 1], refined[3 * i + 2]}};
     }
-    const io::PolygonMesh out = TakeOutput(job, std::move(points));
+    const io::PolygonMesh out = TakeOutput(job, std::move(points), std::move(uvs));
     tools::CheckRefinedPositions(out, o.job.scheme);
     io::WriteMesh(o.output, out, io::Precision::Float);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
@@ -68,6 +130,7 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
 
 // One shot: the rules level by level on the positions (double), two levels at a time.
 int RefineDirectly(const RefineOptions& o, TableJob& job) {
+    RefinedUvs uvs = RefineUvs(o, job);
     far::OneShotOptions options;
     options.maxLevel = o.job.levels;
     options.memoryLimit = job.options.memoryLimit;
@@ -75,7 +138,7 @@ int RefineDirectly(const RefineOptions& o, TableJob& job) {
     std::vector<stencils::Point3d> points =
         far::RefineOneShot(*job.refiner, job.mesh.points, options);
     job.mesh = io::PolygonMesh(); // the control mesh is not needed any more
-    const io::PolygonMesh out = TakeOutput(job, std::move(points));
+    const io::PolygonMesh out = TakeOutput(job, std::move(points), std::move(uvs));
     tools::CheckRefinedPositions(out, o.job.scheme);
     io::WriteMesh(o.output, out, io::Precision::Double);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels
@@ -88,6 +151,7 @@ int RunRefine(const RefineOptions& o) {
     if (!o.evaluator.empty()) {
         osd::ParseEvaluator(o.evaluator); // refuse a bad name before reading the mesh
     }
+    ParseFVarLinear(o.fvarLinear);
     TableJob job = tools::PrepareTableJob(o.job, "refine");
     return o.evaluator.empty() ? RefineDirectly(o, job) : RefineWithTable(o, job);
 }
@@ -103,6 +167,11 @@ Command AddRefineCommand(CLI::App& app) {
                     "build the last level's stencil table and apply it with isubd (isubd's "
                     "evaluator, all cores), osd-cpu, osd-omp or far; without it the rules "
                     "refine the positions directly, level by level, in double precision");
+    sub->add_option("--fvar-linear", options->fvarLinear,
+                    "texture coordinates (OBJ vt) where their topology has seams and boundaries, "
+                    "as OpenSubdiv's FVarLinearInterpolation: none (the scheme everywhere, seams "
+                    "are boundaries; default), corners-only (the same for isubd's schemes), "
+                    "boundaries (linear along seams and boundaries) or all (bilinear)");
     sub->add_option("-o,--output", options->output, "output mesh (.obj, .ply, .off)")->required();
     return {sub, [options]() { return RunRefine(*options); }};
 }

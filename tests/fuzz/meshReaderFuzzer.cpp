@@ -48,6 +48,12 @@ void TryScheme(const isubd::stencils::SchemeOptions& options, const isubd::io::P
     factory.maxLevel = 1;
     factory.memoryLimit = std::uint64_t(64) << 20;
     isubd::test::BuildTables(*refiner, factory);
+    // Texture coordinates: refined on their own topology, one level.
+    if (!mesh.topology.fvarChannels.empty()) {
+        auto uvs = isubd::far::Refiner::CreateFaceVarying(*scheme, mesh.topology, 0,
+                                                          isubd::topology::FVarLinear::None);
+        isubd::test::BuildTables(*uvs, factory);
+    }
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 #include "isubd/far/refiner.h"
 
 #include "isubd/far/levelCounts.h"
+#include "isubd/stencils/kobbelt.h"
 #include "isubd/topology/nonManifold.h"
 
 #include <opensubdiv/far/topologyDescriptor.h>
@@ -35,19 +36,19 @@ topology::MeshTopology FromDescriptor(const OpenSubdiv::Far::TopologyDescriptor&
         }
         numIndices += size;
     }
-    mesh.faceVertices.assign(d.vertIndicesPerFace, d.vertIndicesPerFace + numIndices);
-    if (d.isLeftHanded) {
-        // Clockwise faces: reversed, keeping each face's first vertex first (as Far does).
+    // Clockwise faces: reversed, keeping each face's first corner first (as Far does).
+    auto readCorners = [&](const int* indices, std::vector<int>& out) {
+        out.assign(indices, indices + numIndices);
         std::size_t offset = 0;
         for (int size : mesh.faceSizes) {
-            if (size < 3) {
+            if (size < 3 || !d.isLeftHanded) {
                 break;
             }
-            std::reverse(mesh.faceVertices.begin() + offset + 1,
-                         mesh.faceVertices.begin() + offset + size);
+            std::reverse(out.begin() + offset + 1, out.begin() + offset + size);
             offset += size;
         }
-    }
+    };
+    readCorners(d.vertIndicesPerFace, mesh.faceVertices);
     auto checkVertex = [&](const char* what, int i, int v) {
         if (v < 0 || v >= d.numVertices) {
             throw std::invalid_argument(std::string(what) + " " + std::to_string(i) +
@@ -68,6 +69,20 @@ topology::MeshTopology FromDescriptor(const OpenSubdiv::Far::TopologyDescriptor&
             topology::CornerTag{d.cornerVertexIndices[i], d.cornerWeights[i], 0});
     }
     mesh.holes.assign(d.holeIndices, d.holeIndices + d.numHoles);
+    if (d.numFVarChannels < 0 || (d.numFVarChannels > 0 && !d.fvarChannels)) {
+        throw std::invalid_argument("the topology descriptor has a bad face-varying channel count");
+    }
+    for (int c = 0; c < d.numFVarChannels; ++c) {
+        const auto& in = d.fvarChannels[c];
+        if (in.numValues < 0 || (numIndices > 0 && !in.valueIndices)) {
+            throw std::invalid_argument("face-varying channel " + std::to_string(c) +
+                                        " of the topology descriptor has no values or indices");
+        }
+        topology::FVarChannel channel;
+        channel.numValues = in.numValues;
+        readCorners(in.valueIndices, channel.valueIndices);
+        mesh.fvarChannels.push_back(std::move(channel));
+    }
     return mesh;
 }
 
@@ -179,6 +194,44 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
                                          const OpenSubdiv::Far::TopologyDescriptor& descriptor,
                                          std::vector<std::string>* warnings) {
     return Create(scheme, FromDescriptor(descriptor), warnings);
+}
+
+std::unique_ptr<Refiner> Refiner::CreateFaceVarying(const stencils::Scheme& scheme,
+                                                    const topology::MeshTopology& input,
+                                                    int channel, topology::FVarLinear mode) {
+    if (channel < 0 || channel >= static_cast<int>(input.fvarChannels.size())) {
+        throw std::invalid_argument("the mesh has no face-varying channel " +
+                                    std::to_string(channel));
+    }
+    // Faces degenerate as the vertices make them, channels in step.
+    topology::MeshTopology mesh = input;
+    topology::CollapseRepeatedVertices(mesh);
+    topology::ValidateTopology(mesh, topology::NonManifold::Allow);
+    const topology::MeshTopology values = topology::GetChannelTopology(mesh, channel, mode);
+    const std::string name = "face-varying channel " + std::to_string(channel);
+    try {
+        std::unique_ptr<Refiner> refiner = mode == topology::FVarLinear::All
+                                               ? Create(stencils::Kobbelt(0.0), values)
+                                               : Create(scheme, values);
+        // The vertices' level 0: their faces, split into quads unless all are quads.
+        long long expected = mesh.GetNumFaces();
+        if (!mesh.IsAllQuads() && scheme.AcceptsAnyPolygons()) {
+            expected = static_cast<long long>(mesh.faceVertices.size());
+        }
+        if (refiner->GetLevel(0).GetNumFaces() != expected) {
+            throw std::invalid_argument("its faces degenerate where the vertices' do not");
+        }
+        return refiner;
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(name + ": " + e.what());
+    }
+}
+
+std::unique_ptr<Refiner>
+Refiner::CreateFaceVarying(const stencils::Scheme& scheme,
+                           const OpenSubdiv::Far::TopologyDescriptor& descriptor, int channel,
+                           topology::FVarLinear mode) {
+    return CreateFaceVarying(scheme, FromDescriptor(descriptor), channel, mode);
 }
 
 int Refiner::GetMaxLevelLimit() const {

@@ -2,6 +2,7 @@
 #define ISUBD_FAR_REFINER_H
 
 #include "isubd/stencils/scheme.h"
+#include "isubd/topology/faceVarying.h"
 #include "isubd/topology/meshTopology.h"
 #include "isubd/topology/quadRefinement.h"
 
@@ -61,10 +62,28 @@ public:
 
     /// The same from the descriptor a renderer fills for OpenSubdiv: faces, crease edges
     /// and corner vertices with their sharpness (OpenSubdiv's semi-sharp semantics; see
-    /// docs/schemes.md), and holes. Face-varying channels are not read.
+    /// docs/schemes.md), holes, and face-varying channels (which CreateFaceVarying refines;
+    /// this refiner ignores them).
     static std::unique_ptr<Refiner> Create(const stencils::Scheme& scheme,
                                            const OpenSubdiv::Far::TopologyDescriptor& descriptor,
                                            std::vector<std::string>* warnings = nullptr);
+
+    /// The refiner of face-varying channel `channel` of `mesh` (e.g. UVs): the same scheme on
+    /// the channel's own topology (topology::GetChannelTopology), whose seams are boundaries,
+    /// with the channel's values as its control vertices; FVarLinear::All refines with
+    /// Kobbelt's rules at omega = 0 (bilinear) instead. Its levels have the faces of the
+    /// vertex refiner's levels in the same order, so a face's corners index both.
+    /// \throw std::invalid_argument naming the element if the channel cannot be refined
+    /// (e.g. a grid scheme on a channel with seams), or if it does not keep the vertices'
+    /// faces (a face that degenerates in one of them only).
+    static std::unique_ptr<Refiner> CreateFaceVarying(const stencils::Scheme& scheme,
+                                                      const topology::MeshTopology& mesh,
+                                                      int channel, topology::FVarLinear mode);
+    /// The same from a descriptor's FVarChannel (reversed with its faces if left-handed).
+    static std::unique_ptr<Refiner>
+    CreateFaceVarying(const stencils::Scheme& scheme,
+                      const OpenSubdiv::Far::TopologyDescriptor& descriptor, int channel,
+                      topology::FVarLinear mode);
 
     /// Refines to maxLevel (adds the missing levels). As in Far, the last level gets only
     /// its faces unless fullTopologyInLastLevel; refining further completes it.

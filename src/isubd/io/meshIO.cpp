@@ -150,6 +150,23 @@ void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
                     *at++ = '\n';
                     return at;
                 });
+    // Texture coordinates: channel 0's values, indexed beside the vertices ("f v/vt").
+    const std::vector<int>* uvIndices =
+        !mesh.uvs.empty() && !t.fvarChannels.empty() ? &t.fvarChannels[0].valueIndices : nullptr;
+    if (uvIndices) {
+        WriteBlocks(out, static_cast<long long>(mesh.uvs.size()), 3 + 2 * 33,
+                    [&](char* at, long long v) {
+                        const std::array<double, 2>& uv = mesh.uvs[static_cast<std::size_t>(v)];
+                        *at++ = 'v';
+                        *at++ = 't';
+                        for (int i = 0; i < 2; ++i) {
+                            *at++ = ' ';
+                            at = PutNumber(at, uv[i], precision);
+                        }
+                        *at++ = '\n';
+                        return at;
+                    });
+    }
     // Face f's first index, for blocks that start anywhere.
     std::vector<long long> offsets;
     const bool allQuads = t.IsAllQuads();
@@ -161,15 +178,19 @@ void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
             largest = std::max(largest, t.faceSizes[f]);
         }
     }
-    WriteBlocks(out, t.GetNumFaces(), 2 + 12 * static_cast<std::size_t>(largest),
+    WriteBlocks(out, t.GetNumFaces(), 2 + (uvIndices ? 24 : 12) * static_cast<std::size_t>(largest),
                 [&](char* at, long long f) {
                     const long long first = allQuads ? 4 * f : offsets[static_cast<std::size_t>(f)];
                     const int size = t.faceSizes[static_cast<std::size_t>(f)];
                     *at++ = 'f';
                     for (int k = 0; k < size; ++k) {
                         *at++ = ' ';
-                        const int index = t.faceVertices[static_cast<std::size_t>(first + k)] + 1;
-                        at = std::to_chars(at, at + 11, index).ptr;
+                        const std::size_t corner = static_cast<std::size_t>(first + k);
+                        at = std::to_chars(at, at + 11, t.faceVertices[corner] + 1).ptr;
+                        if (uvIndices) {
+                            *at++ = '/';
+                            at = std::to_chars(at, at + 11, (*uvIndices)[corner] + 1).ptr;
+                        }
                     }
                     *at++ = '\n';
                     return at;
@@ -316,6 +337,13 @@ PolygonMesh ReadMesh(std::istream& in, const std::string& format, const std::str
         t.numVertices = static_cast<int>(mesh.points.size());
         t.faceSizes = std::move(obj.faceSizes);
         t.faceVertices = std::move(obj.faceVertices);
+        if (!obj.faceTexcoords.empty()) {
+            mesh.uvs = std::move(obj.texcoords);
+            topology::FVarChannel uv;
+            uv.numValues = static_cast<int>(mesh.uvs.size());
+            uv.valueIndices = std::move(obj.faceTexcoords);
+            t.fvarChannels.push_back(std::move(uv));
+        }
         ParseTags(obj.tags, obj.tagLines, name, t, warnings);
     } else {
         mesh = ReadWithOpenMesh(in, format, name);

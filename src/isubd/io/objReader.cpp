@@ -69,28 +69,50 @@ private:
     const char* _end;
 };
 
-// "7", "-1", "7/3", "7//2" -> a 0-based vertex index.
-int ParseIndex(const std::string& path, int line, const Token& token, int numVertices) {
+// One index of a face token: "7" or "-1" (relative) -> 0-based, checked against `count`.
+int ParseOneIndex(const std::string& path, int line, const Token& token, const char* begin,
+                  const char* end, int count, const char* what, const char* plural) {
+    long value = 0;
+    const std::from_chars_result fast = std::from_chars(begin, end, value);
+    const std::string head(begin, end);
+    char* stop = nullptr;
+    if (fast.ec != std::errc() || fast.ptr != end) {
+        value = std::strtol(head.c_str(), &stop, 10); // what from_chars does not take ("+7")
+    }
+    if (head.empty() || (stop && *stop != '\0') || value == 0) {
+        Fail(path, line, std::string("bad ") + what + " index '" + token.Str() + "'");
+    }
+    const long index = value > 0 ? value - 1 : count + value;
+    if (index < 0 || index >= count) {
+        Fail(path, line,
+             std::string(what) + " index " + head + " is out of range (" + std::to_string(count) +
+                 " " + plural + " so far)");
+    }
+    return static_cast<int>(index);
+}
+
+// "7", "-1", "7/3", "7//2", "7/3/2" -> a 0-based vertex index, and the texture coordinate
+// index (-1 if none) when `texcoord` is asked for.
+int ParseIndex(const std::string& path, int line, const Token& token, int numVertices,
+               int numTexcoords = 0, int* texcoord = nullptr) {
     const char* slash =
         static_cast<const char*>(std::memchr(token.begin, '/', token.end - token.begin));
     const char* headEnd = slash ? slash : token.end;
-    long value = 0;
-    const std::from_chars_result fast = std::from_chars(token.begin, headEnd, value);
-    const std::string head(token.begin, headEnd);
-    char* end = nullptr;
-    if (fast.ec != std::errc() || fast.ptr != headEnd) {
-        value = std::strtol(head.c_str(), &end, 10); // what from_chars does not take ("+7")
+    const int vertex =
+        ParseOneIndex(path, line, token, token.begin, headEnd, numVertices, "vertex", "vertices");
+    if (texcoord) {
+        *texcoord = -1;
+        if (slash) {
+            const char* second =
+                static_cast<const char*>(std::memchr(slash + 1, '/', token.end - slash - 1));
+            const char* secondEnd = second ? second : token.end;
+            if (secondEnd != slash + 1) {
+                *texcoord = ParseOneIndex(path, line, token, slash + 1, secondEnd, numTexcoords,
+                                          "texture coordinate", "texture coordinates");
+            }
+        }
     }
-    if (head.empty() || (end && *end != '\0') || value == 0) {
-        Fail(path, line, "bad vertex index '" + token.Str() + "'");
-    }
-    const long index = value > 0 ? value - 1 : numVertices + value;
-    if (index < 0 || index >= numVertices) {
-        Fail(path, line,
-             "vertex index " + head + " is out of range (" + std::to_string(numVertices) +
-                 " vertices so far)");
-    }
-    return static_cast<int>(index);
+    return vertex;
 }
 
 // A coordinate: the whole token, as strtod reads it, and finite.
@@ -116,7 +138,7 @@ double ParseCoordinate(const std::string& path, int line, const Token& token) {
 }
 
 void ParseLine(const std::string& path, int line, const char* begin, const char* end, ObjData& data,
-               std::vector<int>& indices) {
+               std::vector<int>& indices, std::vector<int>& texcoords) {
     Tokens tokens(begin, end);
     Token keyword{};
     if (!tokens.Next(keyword) || *keyword.begin == '#') {
@@ -133,14 +155,46 @@ void ParseLine(const std::string& path, int line, const char* begin, const char*
             p[i] = ParseCoordinate(path, line, token);
         }
         data.vertices.push_back(p);
-    } else if (keyword.Is("f") || keyword.Is("l")) {
-        indices.clear();
-        while (tokens.Next(token)) {
-            indices.push_back(ParseIndex(path, line, token, numVertices));
+    } else if (keyword.Is("vt")) {
+        std::array<double, 2> uv{};
+        for (int i = 0; i < 2; ++i) {
+            if (!tokens.Next(token)) {
+                Fail(path, line, "a 'vt' line needs two coordinates");
+            }
+            uv[i] = ParseCoordinate(path, line, token);
         }
-        if (keyword.Is("f")) {
+        data.texcoords.push_back(uv);
+    } else if (keyword.Is("f") || keyword.Is("l")) {
+        const bool face = keyword.Is("f");
+        indices.clear();
+        texcoords.clear();
+        const int numTexcoords = static_cast<int>(data.texcoords.size());
+        while (tokens.Next(token)) {
+            int texcoord = -1;
+            indices.push_back(ParseIndex(path, line, token, numVertices, numTexcoords,
+                                         face ? &texcoord : nullptr));
+            texcoords.push_back(texcoord);
+        }
+        if (face) {
             if (indices.size() < 3) {
                 Fail(path, line, "a face needs at least three vertices");
+            }
+            // Texture coordinates on every corner of every face, or on none.
+            const bool with = texcoords[0] >= 0;
+            for (int t : texcoords) {
+                if ((t >= 0) != with) {
+                    Fail(path, line, "a face gives texture coordinates for some corners only");
+                }
+            }
+            const bool before = !data.faceTexcoords.empty();
+            if (!data.faceSizes.empty() && with != before) {
+                Fail(path, line,
+                     with ? "this face has texture coordinates, the faces before it have none"
+                          : "this face has no texture coordinates, the faces before it have");
+            }
+            if (with) {
+                data.faceTexcoords.insert(data.faceTexcoords.end(), texcoords.begin(),
+                                          texcoords.end());
             }
             data.faceSizes.push_back(static_cast<int>(indices.size()));
             data.faceVertices.insert(data.faceVertices.end(), indices.begin(), indices.end());
@@ -180,13 +234,13 @@ ObjData ReadObj(std::istream& in, const std::string& path) {
     }
     const std::string text = buffer.str();
     ObjData data;
-    std::vector<int> indices;
+    std::vector<int> indices, texcoords;
     const char* at = text.c_str();
     const char* const end = at + text.size();
     for (int line = 1; at < end; ++line) {
         const char* newline = static_cast<const char*>(std::memchr(at, '\n', end - at));
         const char* lineEnd = newline ? newline : end;
-        ParseLine(path, line, at, lineEnd, data, indices);
+        ParseLine(path, line, at, lineEnd, data, indices, texcoords);
         at = newline ? newline + 1 : end;
     }
     return data;

@@ -3,6 +3,7 @@
 
 #include "isubd/stencils/point.h"
 
+#include <array>
 #include <istream>
 #include <string>
 #include <vector>
@@ -18,16 +19,21 @@ struct ObjData {
     std::vector<int> faceSizes;
     std::vector<int> faceVertices;
     std::vector<int> faceLines;
+    /// `vt` values (u, v; a third coordinate is read and dropped) and, if any face has
+    /// them, one texture coordinate index per face corner (faceVertices' layout).
+    std::vector<std::array<double, 2>> texcoords;
+    std::vector<int> faceTexcoords;
     std::vector<std::vector<int>> polylines;
     std::vector<int> polylineLines;
     std::vector<std::string> tags; ///< the text after "t ", one per tag line
     std::vector<int> tagLines;
 };
 
-/// Reads `v`, `f`, `l` and `t` lines (`v/vt/vn` index forms and negative, relative indices
-/// accepted); other statements are ignored. Throws std::runtime_error with
+/// Reads `v`, `vt`, `f`, `l` and `t` lines (`v/vt/vn` index forms and negative, relative
+/// indices accepted); other statements are ignored. Throws std::runtime_error with
 /// "file:line: reason" for a missing file, a malformed line, a non-finite coordinate, an
-/// index out of range, or a face with fewer than three vertices.
+/// index out of range, a face with fewer than three vertices, or faces that give texture
+/// coordinates next to faces that do not.
 ObjData ReadObj(const std::string& path);
 
 /// The same from a stream; `name` stands for the file in messages.

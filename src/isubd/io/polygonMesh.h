@@ -4,6 +4,7 @@
 #include "isubd/stencils/point.h"
 #include "isubd/topology/meshTopology.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@ namespace io {
 struct PolygonMesh {
     std::vector<stencils::Point3d> points;
     topology::MeshTopology topology;
+    /// Texture coordinates (OBJ `vt`), the values of face-varying channel 0 when there is one
+    /// (topology.fvarChannels[0]).
+    std::vector<std::array<double, 2>> uvs;
 
     int GetNumFaces() const { return topology.GetNumFaces(); }
 };

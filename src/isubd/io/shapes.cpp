@@ -87,6 +87,27 @@ void CheckPositions(const PolygonMesh& mesh, const std::string& what) {
             }
         }
     }
+    if (mesh.uvs.empty()) {
+        return;
+    }
+    const std::vector<topology::FVarChannel>& channels = mesh.topology.fvarChannels;
+    if (channels.empty() || channels[0].valueIndices.size() != mesh.topology.faceVertices.size() ||
+        channels[0].numValues != static_cast<int>(mesh.uvs.size())) {
+        throw std::invalid_argument(what + " has texture coordinates without an index per face "
+                                           "corner");
+    }
+    for (int i : channels[0].valueIndices) {
+        if (i < 0 || i >= channels[0].numValues) {
+            throw std::invalid_argument(what + " indexes texture coordinate " + std::to_string(i) +
+                                        " of " + std::to_string(channels[0].numValues));
+        }
+    }
+    for (std::size_t v = 0; v < mesh.uvs.size(); ++v) {
+        if (!std::isfinite(mesh.uvs[v][0]) || !std::isfinite(mesh.uvs[v][1])) {
+            throw std::invalid_argument("texture coordinate " + std::to_string(v) + " of " + what +
+                                        " is not finite");
+        }
+    }
 }
 
 } // namespace io

@@ -117,6 +117,27 @@ std::vector<std::string> ValidateTopology(const MeshTopology& mesh, NonManifold 
                                         std::to_string(mesh.GetNumFaces()) + ")");
         }
     }
+    for (std::size_t c = 0; c < mesh.fvarChannels.size(); ++c) {
+        const FVarChannel& channel = mesh.fvarChannels[c];
+        const std::string name = "face-varying channel " + std::to_string(c);
+        if (channel.valueIndices.size() != mesh.faceVertices.size()) {
+            throw std::invalid_argument(
+                name + " has " + std::to_string(channel.valueIndices.size()) +
+                " value indices for " + std::to_string(mesh.faceVertices.size()) + " face corners");
+        }
+        for (std::size_t i = 0; i < channel.valueIndices.size(); ++i) {
+            const int value = channel.valueIndices[i];
+            if (value < 0 || value >= channel.numValues) {
+                const int f = static_cast<int>(
+                    std::upper_bound(faceOffsets.begin(), faceOffsets.end(), static_cast<int>(i)) -
+                    faceOffsets.begin() - 1);
+                throw std::invalid_argument("face " + std::to_string(f) + ": " + name +
+                                            " value index " + std::to_string(value) +
+                                            " is out of range (" +
+                                            std::to_string(channel.numValues) + " values)");
+            }
+        }
+    }
     // Each face corner is a node; corners at one vertex that share an edge are joined.
     const std::size_t numCorners = mesh.faceVertices.size();
     std::vector<int> cornerParent(numCorners);

@@ -33,6 +33,14 @@ struct MeshTags {
     bool IsEmpty() const { return creases.empty() && corners.empty(); }
 };
 
+/// Face-varying data (e.g. UVs): values of their own, indexed per face corner in the order
+/// of MeshTopology::faceVertices, as Far::TopologyDescriptor::FVarChannel holds them. Where
+/// two faces that share an edge index different values there, the channel has a seam.
+struct FVarChannel {
+    int numValues = 0;
+    std::vector<int> valueIndices;
+};
+
 /// \brief The topology of a polygon mesh, without positions: what a Far::TopologyDescriptor
 /// holds, in arrays that own their data. Mesh files, generators and
 /// far::Refiner::Create(scheme, const Far::TopologyDescriptor&) all produce one.
@@ -44,6 +52,8 @@ struct MeshTopology {
     /// Faces that take part in the rules of their neighbours but are not emitted (Far's
     /// holes): their children are holes at every level.
     std::vector<int> holes;
+    /// Face-varying channels (topology::GetChannelTopology refines each on its own).
+    std::vector<FVarChannel> fvarChannels;
 
     int GetNumFaces() const { return static_cast<int>(faceSizes.size()); }
     bool IsAllQuads() const;
@@ -56,7 +66,9 @@ enum class NonManifold { Refuse, Allow };
 /// Refuses, with a message naming the element: a face index out of range, a face that
 /// repeats a vertex, a hole index out of range, and unless allowed an edge with more than
 /// two faces or traversed the same way by two faces and a vertex whose faces form more than
-/// one fan. Returns one warning for the isolated vertices (they are kept and copied).
+/// one fan, a face-varying channel with an index count other than the faces' or a value
+/// index out of range. Returns one warning for the isolated vertices (they are kept and
+/// copied).
 std::vector<std::string> ValidateTopology(const MeshTopology& mesh,
                                           NonManifold policy = NonManifold::Refuse);
 

@@ -13,18 +13,26 @@ using internal::EdgeKey;
 
 namespace {
 
-// A face's corners without its degenerate parts: consecutive repeats (a collapsed edge)
-// and spikes a, b, a (an edge walked there and back), cyclically, until none is left.
-void RemoveDegenerateCorners(std::vector<int>& corners) {
+// The corners (positions 0 .. size-1 in a face) kept without the face's degenerate parts:
+// consecutive repeats (a collapsed edge) and spikes a, b, a (an edge walked there and back),
+// cyclically, until none is left.
+std::vector<int> KeptCorners(const int* vertices, int size) {
+    std::vector<int> corners(size);
+    for (int k = 0; k < size; ++k) {
+        corners[k] = k;
+    }
+    auto same = [&](std::size_t i, std::size_t j) {
+        return vertices[corners[i]] == vertices[corners[j]];
+    };
     bool changed = true;
     while (changed && corners.size() >= 2) {
         changed = false;
         const std::size_t n = corners.size();
         for (std::size_t i = 0; i < n && !changed; ++i) {
-            if (corners[i] == corners[(i + 1) % n]) {
+            if (same(i, (i + 1) % n)) {
                 corners.erase(corners.begin() + static_cast<std::ptrdiff_t>((i + 1) % n));
                 changed = true;
-            } else if (n >= 3 && corners[i] == corners[(i + 2) % n]) {
+            } else if (n >= 3 && same(i, (i + 2) % n)) {
                 const std::size_t b = (i + 1) % n, c = (i + 2) % n;
                 corners.erase(corners.begin() + static_cast<std::ptrdiff_t>(std::max(b, c)));
                 corners.erase(corners.begin() + static_cast<std::ptrdiff_t>(std::min(b, c)));
@@ -32,6 +40,7 @@ void RemoveDegenerateCorners(std::vector<int>& corners) {
             }
         }
     }
+    return corners;
 }
 
 bool RepeatsAVertex(const int* corners, int size) {
@@ -60,20 +69,31 @@ std::vector<std::string> CollapseRepeatedVertices(MeshTopology& mesh) {
     int firstCollapsed = -1, numCollapsed = 0, firstDropped = -1, numDropped = 0;
     std::vector<int> newIndex(mesh.GetNumFaces(), -1), corners;
     int numFaces = 0;
+    // Face-varying indices move with their corners (a channel of the wrong size is left
+    // for ValidateTopology).
+    std::vector<std::vector<int>*> channels;
+    for (FVarChannel& c : mesh.fvarChannels) {
+        if (c.valueIndices.size() == fv.size()) {
+            channels.push_back(&c.valueIndices);
+        }
+    }
     for (int f = 0; f < mesh.GetNumFaces(); ++f) {
         const int size = mesh.faceSizes[f];
-        int kept = size;
-        if (RepeatsAVertex(&fv[in], size)) {
-            corners.assign(fv.begin() + static_cast<std::ptrdiff_t>(in),
-                           fv.begin() + static_cast<std::ptrdiff_t>(in + size));
-            RemoveDegenerateCorners(corners);
-            kept = static_cast<int>(corners.size());
-            std::copy(corners.begin(), corners.end(),
-                      fv.begin() + static_cast<std::ptrdiff_t>(out));
-        } else if (out != in) {
-            std::copy(fv.begin() + static_cast<std::ptrdiff_t>(in),
-                      fv.begin() + static_cast<std::ptrdiff_t>(in + size),
-                      fv.begin() + static_cast<std::ptrdiff_t>(out));
+        const bool degenerate = RepeatsAVertex(&fv[in], size);
+        if (degenerate) {
+            corners = KeptCorners(&fv[in], size);
+        }
+        const int kept = degenerate ? static_cast<int>(corners.size()) : size;
+        auto move = [&](std::vector<int>& data) {
+            for (int k = 0; k < kept; ++k) {
+                data[out + k] = data[in + (degenerate ? corners[k] : k)];
+            }
+        };
+        if (degenerate || out != in) {
+            move(fv);
+            for (std::vector<int>* c : channels) {
+                move(*c);
+            }
         }
         in += size;
         if (kept < 3) {
@@ -93,6 +113,9 @@ std::vector<std::string> CollapseRepeatedVertices(MeshTopology& mesh) {
         return {};
     }
     fv.resize(out);
+    for (std::vector<int>* c : channels) {
+        c->resize(out);
+    }
     mesh.faceSizes.resize(numFaces);
     std::vector<int> holes;
     for (int h : mesh.holes) {
