@@ -88,6 +88,8 @@ void ExpectSame(const std::vector<Point3d>& a, const std::vector<Point3d>& b, do
     }
 }
 
+} // namespace
+
 TEST(FaceVarying, AChannelWithoutSeamsIsTheVertexRefinementOfTheSameData) {
     for (const char* asset : {"closed-valences.obj", "prism-mixed.obj", "creased-grid.obj",
                               "fin.obj", "semisharp-creases.obj", "hole.obj"}) {
@@ -312,5 +314,3 @@ TEST(FaceVarying, DescriptorChannelsGiveTheSameAsTheMeshTopology) {
     EXPECT_THROW(Refiner::CreateFaceVarying(Kobbelt(), d, 1, FVarLinear::None),
                  std::invalid_argument);
 }
-
-} // namespace

@@ -138,6 +138,8 @@ std::vector<int> Seam(const PolygonMesh& mesh) {
     return seam;
 }
 
+} // namespace
+
 TEST(NonManifold, PinchedVertexEqualsTheTwoClosedMeshesWithACorner) {
     const PolygonMesh mesh = isubd::io::ReadMesh(Asset("pinched-cubes.obj"));
     ASSERT_EQ(mesh.topology.GetNumFaces(), 12);
@@ -318,5 +320,3 @@ TEST(NonManifold, NonQuadNonManifoldInputIsSplitThenCutAndNamedOnTheInput) {
         }
     }
 }
-
-} // namespace
