@@ -201,6 +201,42 @@ TEST(FaceVarying, IslandsThatTouchAtAValueAreRefinedAsANonManifoldChannel) {
     }
 }
 
+TEST(FaceVarying, AFaceCollapsedInUvSpaceKeepsItsValue) {
+    // OpenSubdiv's hole_test4 writes every corner as vt 1: one value for the whole mesh. Each
+    // face repeats its value, its vertices do not: the channel keeps the faces (with a copy
+    // per repeat) and every refined value is that value.
+    PolygonMesh mesh = Cube();
+    FVarChannel c;
+    c.numValues = 2;
+    c.valueIndices.assign(24, 0);
+    for (int k = 0; k < 4; ++k) {
+        c.valueIndices[4 * 5 + k] = k % 2; // the last face: two values, each twice
+    }
+    mesh.topology.fvarChannels = {c};
+    const std::vector<Point3d> values = {{{0.25, 0.75, 0.0}}, {{1.0, 0.5, 0.0}}};
+    const Refined r = RefineChannel(mesh, values, 2);
+    EXPECT_EQ(r.faces.size(), RefineVertices(mesh, 2).faces.size());
+    for (std::size_t f = 0; f < r.faces.size() / 4; ++f) {
+        for (int k = 0; k < 4; ++k) {
+            const Point3d& p = r.points[r.faces[4 * f + k]];
+            if (f < 5 * 16) {
+                EXPECT_NEAR(p[0], 0.25, 1e-15);
+                EXPECT_NEAR(p[1], 0.75, 1e-15);
+            } else {
+                EXPECT_GE(p[0], 0.25 - 1e-12); // between the two values (a bilinear island)
+                EXPECT_LE(p[0], 1.0 + 1e-12);
+                EXPECT_NEAR(p[1], 0.75 - (p[0] - 0.25) / 3, 1e-12);
+            }
+        }
+    }
+    // Its table is over the channel's two values.
+    auto refiner = Refiner::CreateFaceVarying(Kobbelt(), mesh.topology, 0, FVarLinear::None);
+    EXPECT_EQ(refiner->GetNumControlVertices(), 2);
+    const auto tables = isubd::test::BuildTables(*refiner, isubd::test::LastLevel(2));
+    ExpectSame(isubd::test::Apply(*tables.tableDouble, values),
+               isubd::test::RefineDirect(*refiner, values, 2), 1e-12);
+}
+
 TEST(FaceVarying, LinearModesGiveMidpoints) {
     PolygonMesh mesh = isubd::io::ReadMesh(Asset("grid-open.obj"));
     const std::vector<Point3d> values = WithoutSeams(mesh);

@@ -113,6 +113,17 @@ Refiner::Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, 
 
 namespace {
 
+// A row per vertex, for the vertex itself.
+void IdentityRows(ControlMap& map, int count) {
+    map.offsets.clear();
+    for (int v = 0; v < count; ++v) {
+        map.offsets.push_back(v);
+        map.indices.push_back(v);
+        map.weights.push_back(1.0);
+    }
+    map.offsets.push_back(count);
+}
+
 // Level 0 over the control vertices when it has vertices of its own: the split's rows,
 // and for each copy of the cut the row of the vertex it copies.
 ControlMap MakeControlMap(int numControl, const topology::SplitMesh* split,
@@ -127,12 +138,7 @@ ControlMap MakeControlMap(int numControl, const topology::SplitMesh* split,
         map.indices = split->controlIndices;
         map.weights = split->controlWeights;
     } else {
-        for (int v = 0; v < numControl; ++v) {
-            map.offsets.push_back(v);
-            map.indices.push_back(v);
-            map.weights.push_back(1.0);
-        }
-        map.offsets.push_back(numControl);
+        IdentityRows(map, numControl);
     }
     for (std::size_t v = cut.numInputVertices; v < cut.origin.size(); ++v) {
         const int o = cut.origin[v];
@@ -207,12 +213,26 @@ std::unique_ptr<Refiner> Refiner::CreateFaceVarying(const stencils::Scheme& sche
     topology::MeshTopology mesh = input;
     topology::CollapseRepeatedVertices(mesh);
     topology::ValidateTopology(mesh, topology::NonManifold::Allow);
-    const topology::MeshTopology values = topology::GetChannelTopology(mesh, channel, mode);
+    std::vector<int> copyOf;
+    const topology::MeshTopology values =
+        topology::GetChannelTopology(mesh, channel, mode, &copyOf);
     const std::string name = "face-varying channel " + std::to_string(channel);
     try {
         std::unique_ptr<Refiner> refiner = mode == topology::FVarLinear::All
                                                ? Create(stencils::Kobbelt(0.0), values)
                                                : Create(scheme, values);
+        if (!copyOf.empty()) {
+            // The copies of repeated values are those values: over the channel's own.
+            const int numValues = mesh.fvarChannels[channel].numValues;
+            ControlMap& map = refiner->_map;
+            if (map.IsIdentity()) {
+                IdentityRows(map, values.numVertices);
+            }
+            map.numControlVertices = numValues;
+            for (int& i : map.indices) {
+                i = i < numValues ? i : copyOf[i - numValues];
+            }
+        }
         // The vertices' level 0: their faces, split into quads unless all are quads.
         long long expected = mesh.GetNumFaces();
         if (!mesh.IsAllQuads() && scheme.AcceptsAnyPolygons()) {

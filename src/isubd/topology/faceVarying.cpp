@@ -10,8 +10,40 @@ namespace topology {
 
 using internal::EdgeKey;
 
-MeshTopology GetChannelTopology(const MeshTopology& mesh, int channel, FVarLinear mode) {
-    const FVarChannel& c = mesh.fvarChannels.at(static_cast<std::size_t>(channel));
+namespace {
+
+// The channel's value per face corner, a repeat within a face replaced by a new copy.
+std::vector<int> CornerValues(const MeshTopology& mesh, const FVarChannel& c,
+                              std::vector<int>& copyOf) {
+    std::vector<int> values = c.valueIndices;
+    std::size_t offset = 0;
+    for (int size : mesh.faceSizes) {
+        for (int k = 1; k < size; ++k) {
+            for (int j = 0; j < k; ++j) {
+                if (values[offset + j] == values[offset + k]) {
+                    copyOf.push_back(values[offset + k]);
+                    values[offset + k] = c.numValues + static_cast<int>(copyOf.size()) - 1;
+                    break;
+                }
+            }
+        }
+        offset += size;
+    }
+    return values;
+}
+
+} // namespace
+
+MeshTopology GetChannelTopology(const MeshTopology& mesh, int channel, FVarLinear mode,
+                                std::vector<int>* copyOf) {
+    const FVarChannel& input = mesh.fvarChannels.at(static_cast<std::size_t>(channel));
+    std::vector<int> copies;
+    FVarChannel c;
+    c.valueIndices = CornerValues(mesh, input, copies);
+    c.numValues = input.numValues + static_cast<int>(copies.size());
+    if (copyOf) {
+        *copyOf = std::move(copies);
+    }
     MeshTopology out;
     out.numVertices = c.numValues;
     out.faceSizes = mesh.faceSizes;
