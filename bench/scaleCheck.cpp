@@ -69,11 +69,27 @@ std::uint64_t PeakRssBytes() {
     return static_cast<std::uint64_t>(usage.ru_maxrss) * 1024; // Linux: kilobytes
 }
 
+// Times `work` (which fills r's counts and returns its message), expecting a refusal
+// (std::length_error, before any work) exactly when the case says so; then the peak memory.
+template <class WORK>
+void Measure(const Case& c, Report& r, WORK work) {
+    const auto start = std::chrono::steady_clock::now();
+    try {
+        const std::string message = work();
+        r.ok = !c.refuse;
+        std::snprintf(r.message, sizeof r.message, "%s",
+                      c.refuse ? "not refused" : message.c_str());
+    } catch (const std::length_error& e) {
+        r.ok = c.refuse;
+        std::snprintf(r.message, sizeof r.message, "%s", e.what());
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.peak = PeakRssBytes();
+}
+
 // One-shot refinement: the positions level by level, two levels at a time.
-Report RunOneShot(const Case& c, const isubd::stencils::Scheme& scheme,
-                  const isubd::io::PolygonMesh& mesh, isubd::far::Refiner& refiner) {
-    Report r{};
-    r.faces = mesh.GetNumFaces();
+void RunOneShot(const Case& c, const isubd::stencils::Scheme& scheme,
+                const isubd::io::PolygonMesh& mesh, isubd::far::Refiner& refiner, Report& r) {
     isubd::far::OneShotOptions options; // the CLI's default: 3/4 of the physical memory
     options.maxLevel = c.levels;
     options.memoryLimit = isubd::tools::GetDefaultMemoryLimit();
@@ -81,23 +97,36 @@ Report RunOneShot(const Case& c, const isubd::stencils::Scheme& scheme,
     if (c.refuse && r.estimate <= options.memoryLimit) {
         options.memoryLimit = r.estimate - 1;
     }
-    const auto start = std::chrono::steady_clock::now();
-    try {
+    Measure(c, r, [&] {
         const std::vector<isubd::stencils::Point3d> points =
             isubd::far::RefineOneShot(refiner, mesh.points, options);
         const std::vector<int> faces =
             refiner.TakeLastLevelMesh().faceVertices; // what a writer gets
         r.stencils = points.size();                   // vertices, in the stencils column
-        r.ok = !c.refuse;
-        std::snprintf(r.message, sizeof r.message, "%s (%zu faces)",
-                      c.refuse ? "not refused" : "refined, one shot", faces.size() / 4);
-    } catch (const std::length_error& e) {
-        r.ok = c.refuse;
-        std::snprintf(r.message, sizeof r.message, "%s", e.what());
+        return "refined, one shot (" + std::to_string(faces.size() / 4) + " faces)";
+    });
+}
+
+// A factorized table of the last level: refinement and the factory, timed (a refusal must
+// come before any work).
+void RunTable(const Case& c, const isubd::stencils::Scheme& scheme, isubd::far::Refiner& refiner,
+              Report& r) {
+    isubd::far::StencilTableFactory::Options options; // the CLI's: last level, 4 GiB
+    options.maxLevel = c.levels;
+    options.generateIntermediateLevels = false;
+    r.estimate =
+        isubd::far::StencilTableFactory::EstimateMemory(scheme, refiner.GetLevel(0), options);
+    if (c.refuse && r.estimate <= options.memoryLimit) {
+        options.memoryLimit = r.estimate - 1;
     }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    r.peak = PeakRssBytes();
-    return r;
+    Measure(c, r, [&] {
+        isubd::far::StencilTableFactory::CheckMemory(scheme, refiner.GetLevel(0), options);
+        refiner.RefineUniform(options.maxLevel);
+        const auto result = isubd::far::StencilTableFactory::Create(refiner, options);
+        r.stencils = static_cast<std::uint64_t>(result.table->GetNumStencils());
+        r.weights = result.table->GetNumWeights();
+        return std::string("built");
+    });
 }
 
 Report Run(const Case& c) {
@@ -110,32 +139,10 @@ Report Run(const Case& c) {
     const std::unique_ptr<isubd::far::Refiner> refiner =
         isubd::far::Refiner::Create(*scheme, mesh.topology);
     if (c.oneShot) {
-        return RunOneShot(c, *scheme, mesh, *refiner);
+        RunOneShot(c, *scheme, mesh, *refiner, r);
+    } else {
+        RunTable(c, *scheme, *refiner, r);
     }
-    isubd::far::StencilTableFactory::Options options; // the CLI's: last level, 4 GiB
-    options.maxLevel = c.levels;
-    options.generateIntermediateLevels = false;
-    r.estimate =
-        isubd::far::StencilTableFactory::EstimateMemory(*scheme, refiner->GetLevel(0), options);
-    if (c.refuse && r.estimate <= options.memoryLimit) {
-        options.memoryLimit = r.estimate - 1;
-    }
-    // Timed: refinement and the factory (a refusal must come before any work).
-    const auto start = std::chrono::steady_clock::now();
-    try {
-        isubd::far::StencilTableFactory::CheckMemory(*scheme, refiner->GetLevel(0), options);
-        refiner->RefineUniform(options.maxLevel);
-        const auto result = isubd::far::StencilTableFactory::Create(*refiner, options);
-        r.stencils = static_cast<std::uint64_t>(result.table->GetNumStencils());
-        r.weights = result.table->GetNumWeights();
-        r.ok = !c.refuse;
-        std::snprintf(r.message, sizeof r.message, "%s", c.refuse ? "not refused" : "built");
-    } catch (const std::length_error& e) {
-        r.ok = c.refuse;
-        std::snprintf(r.message, sizeof r.message, "%s", e.what());
-    }
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    r.peak = PeakRssBytes();
     return r;
 }
 

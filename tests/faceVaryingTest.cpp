@@ -61,9 +61,9 @@ std::vector<Point3d> WithoutSeams(PolygonMesh& mesh) {
     return values;
 }
 
-// The cube with each face its own island of 4 values (every edge a seam); face f's
-// corner k has the value (k & 1 ^ k >> 1, k >> 1) + (2 f, 0) with a small twist, so that
-// no two islands overlap and the quads are not parallelograms.
+// The cube with each face its own island of 4 values (every edge a seam): face f's island
+// is a quad at (2 f, 0), twisted so that no two islands overlap and none is a
+// parallelogram (where bilinear and the scheme would agree anyway).
 std::vector<Point3d> Islands(PolygonMesh& mesh) {
     FVarChannel c;
     c.numValues = 24;
@@ -120,10 +120,7 @@ TEST(FaceVarying, SeamsAreBoundariesSoAOneFaceIslandIsBilinear) {
                isubd::test::RefineDirect(*tableRefiner, values, levels), 1e-12);
     const Refined vertices = RefineVertices(mesh, levels);
     ASSERT_EQ(r.faces.size(), vertices.faces.size());
-    // Each child face of face f: its corners are bilinear in f's four values. Find (s, t) of
-    // a corner from the vertex refinement, which is not bilinear: from the child's position
-    // in f's grid instead, walking the children's shared corners is too much; so check that
-    // every value of face f's children lies on the bilinear grid of f, at a grid point.
+    // Every corner of face f's children is a point of f's bilinear grid at spacing 1/n.
     for (int f = 0; f < 6; ++f) {
         const Point3d* q = &values[4 * f];
         for (int c = 0; c < (1 << (2 * levels)); ++c) {

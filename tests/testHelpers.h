@@ -164,16 +164,11 @@ inline Emitted RefineAndEmit(far::Refiner& refiner, const std::vector<Point3d>& 
                              int levels) {
     far::OneShotOptions o;
     o.maxLevel = levels;
-    const std::vector<Point3d> all = far::RefineOneShot(refiner, control, o);
+    std::vector<Point3d> all = far::RefineOneShot(refiner, control, o);
     auto emitted = refiner.TakeLastLevelMesh();
     Emitted e;
     e.faces = std::move(emitted.faceVertices);
-    if (emitted.vertices.empty()) {
-        e.points = all;
-    }
-    for (int v : emitted.vertices) {
-        e.points.push_back(all[v]);
-    }
+    e.points = emitted.Select(std::move(all));
     return e;
 }
 

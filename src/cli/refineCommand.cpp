@@ -61,12 +61,10 @@ RefinedUvs RefineUvs(const RefineOptions& o, const TableJob& job) {
     far::OneShotOptions options;
     options.maxLevel = o.job.levels;
     options.memoryLimit = job.options.memoryLimit;
-    const std::vector<stencils::Point3d> values = far::RefineOneShot(*refiner, control, options);
+    std::vector<stencils::Point3d> values = far::RefineOneShot(*refiner, control, options);
     topology::QuadTopology::EmittedMesh emitted = refiner->TakeLastLevelMesh();
     out.faceValues = std::move(emitted.faceVertices);
-    for (std::size_t i = 0;
-         i < (emitted.vertices.empty() ? values.size() : emitted.vertices.size()); ++i) {
-        const stencils::Point3d& p = values[emitted.vertices.empty() ? i : emitted.vertices[i]];
+    for (const stencils::Point3d& p : emitted.Select(std::move(values))) {
         out.values.push_back({p[0], p[1]});
     }
     return out;
@@ -80,14 +78,7 @@ io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points,
     topology::QuadTopology::EmittedMesh emitted = job.refiner->TakeLastLevelMesh();
     job.refiner.reset();
     out.topology.faceVertices = std::move(emitted.faceVertices);
-    if (emitted.vertices.empty()) {
-        out.points = std::move(points);
-    } else {
-        out.points.reserve(emitted.vertices.size());
-        for (int v : emitted.vertices) {
-            out.points.push_back(points[v]);
-        }
-    }
+    out.points = emitted.Select(std::move(points));
     out.topology.numVertices = static_cast<int>(out.points.size());
     out.topology.faceSizes.assign(out.topology.faceVertices.size() / 4, 4);
     if (!uvs.values.empty()) {

@@ -151,6 +151,21 @@ public:
     struct EmittedMesh {
         std::vector<int> vertices; ///< emitted vertex i is vertex vertices[i]; empty: all
         std::vector<int> faceVertices;
+
+        /// The emitted vertices' data from data of every vertex of the level (moved through
+        /// when every vertex is emitted).
+        template <class T>
+        std::vector<T> Select(std::vector<T> all) const {
+            if (vertices.empty()) {
+                return all;
+            }
+            std::vector<T> out;
+            out.reserve(vertices.size());
+            for (int v : vertices) {
+                out.push_back(all[v]);
+            }
+            return out;
+        }
     };
     EmittedMesh GetEmittedMesh() const;
     /// The same, moved out (no copy without holes and twins); the topology is released.
