@@ -64,7 +64,8 @@ RefinedUvs RefineUvs(const RefineOptions& o, const TableJob& job) {
     std::vector<stencils::Point3d> values = far::RefineOneShot(*refiner, control, options);
     topology::QuadTopology::EmittedMesh emitted = refiner->TakeLastLevelMesh();
     out.faceValues = std::move(emitted.faceVertices);
-    for (const stencils::Point3d& p : emitted.Select(std::move(values))) {
+    const std::vector<stencils::Point3d> kept = emitted.Select(std::move(values));
+    for (const stencils::Point3d& p : kept) {
         out.values.push_back({p[0], p[1]});
     }
     return out;
