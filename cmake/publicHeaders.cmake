@@ -5,6 +5,7 @@
 set(ISUBD_RENDERER_HEADERS
     topology/meshTopology.h
     stencils/point.h
+    stencils/limitTangents.h
     stencils/scheme.h
     stencils/kobbelt.h
     stencils/lagrangeSurface.h
@@ -12,6 +13,8 @@ set(ISUBD_RENDERER_HEADERS
     far/primvarRefiner.h
     far/stencilTable.h
     far/stencilTableFactory.h
+    far/limitStencilTable.h
+    far/limitStencilTableFactory.h
     osd/evaluator.h
     osd/stencilEvaluator.h
     io/stencilReader.h)
@@ -19,12 +22,14 @@ set(ISUBD_PUBLIC_HEADERS
     mask/rational.h
     mask/laurentPolynomial.h
     mask/lagrangeMask.h
+    mask/derivativeMask.h
     topology/quadTopology.h
     topology/quadRefinement.h
     topology/meshTopology.h
     topology/faceVarying.h
     stencils/point.h
     stencils/sparseStencil.h
+    stencils/limitTangents.h
     stencils/endMode.h
     stencils/scheme.h
     stencils/lagrangeCurve.h
@@ -35,6 +40,8 @@ set(ISUBD_PUBLIC_HEADERS
     far/primvarRefiner.h
     far/stencilTable.h
     far/stencilTableFactory.h
+    far/limitStencilTable.h
+    far/limitStencilTableFactory.h
     far/farTopology.h
     osd/evaluator.h
     osd/stencilEvaluator.h

@@ -1,11 +1,14 @@
 #include "isubd/stencils/kobbelt.h"
 
+#include "isubd/mask/derivativeMask.h"
 #include "isubd/stencils/lagrangeCurve.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -196,11 +199,152 @@ double CheckOmega(double omega) {
 struct Kobbelt::Regular {
     explicit Regular(double omega)
         : curve(mask::LagrangeMask(2, 4, {mask::Rational(-omega / 16)}))
-        , sizes(curve) {}
+        , sizes(curve)
+        , derivative(mask::GetDerivativeMaskOrDifference(
+                         mask::LagrangeMask(2, 4, {mask::Rational(-omega / 16)}).GetSymbol(), 2)
+                         .ToDouble()) {}
+
+    // The fan masks of one fan size, derived on first use (shared by the scheme's copies).
+    const FanMasks& GetFan(const Kobbelt& scheme, int wedges, bool closed) {
+        std::lock_guard<std::mutex> lock(fansMutex);
+        auto it = fans.find({wedges, closed});
+        if (it == fans.end()) {
+            it = fans.emplace(std::make_pair(wedges, closed),
+                              ComputeFanMasks(scheme, wedges, closed))
+                     .first;
+        }
+        return it->second;
+    }
 
     LagrangeCurve<double> curve;
     StencilSizeSeries sizes;
+    // The limit curve's derivative at a vertex, along curves and regular grid lines.
+    std::vector<double> derivative;
+    std::mutex fansMutex;
+    std::map<std::pair<int, bool>, FanMasks> fans;
 };
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The across tangent of one side of a curve at v: the sector of `wedges` faces from ring
+// edge `first` on, pointing into it.
+void AddAcross(const Kobbelt& scheme, Kobbelt::Regular& regular, const QuadTopology& mesh, int v,
+               int first, int wedges, double scale, LimitTangents& t) {
+    if (wedges >= 2) {
+        const FanMasks& fan = regular.GetFan(scheme, wedges, false);
+        if (AddFanMasks(mesh, v, first, wedges, fan.dv, scale, t.dv)) {
+            return;
+        }
+    }
+    t.exact = false;
+    // One-ring differences over the sector's spokes (or its one face's far corner).
+    const int spokes = mesh.GetNumVertexEdges(v);
+    if (wedges == 1) {
+        const int i = first % mesh.GetNumVertexFaces(v);
+        const int corner = mesh.GetVertexFaceCorner(v, i);
+        t.dv.emplace_back(mesh.GetFaceVertices(mesh.GetVertexFace(v, i))[(corner + 2) % 4], scale);
+        t.dv.emplace_back(v, -scale);
+        return;
+    }
+    for (int j = 1; j < wedges; ++j) {
+        const double w = scale * std::sin(kPi * j / wedges);
+        t.dv.emplace_back(Other(mesh, mesh.GetVertexEdge(v, (first + j) % spokes), v), w);
+        t.dv.emplace_back(v, -w);
+    }
+}
+
+} // namespace
+
+// Whether every vertex a mask reads but v is an interior valence-4 vertex off every curve
+// (or on the curve through v), as in the model neighbourhood the mask was derived on.
+bool ReadsModelNeighbourhood(const Rules& rules, int v, const LimitTangents& t) {
+    const QuadTopology& mesh = rules.mesh;
+    for (const TangentTerms* terms : {&t.du, &t.dv}) {
+        for (const auto& term : *terms) {
+            const int w = term.first;
+            if (w == v) {
+                continue;
+            }
+            const int curves = CountCurveEdges(rules, w);
+            const bool onCurve = curves == 2 && !EndsCurve(rules, w);
+            const bool regularInside =
+                !mesh.IsVertexBoundary(w) && mesh.GetNumVertexFaces(w) == 4 && curves == 0;
+            const bool regularOnCurve =
+                onCurve && mesh.GetNumVertexEdges(w) == (mesh.IsVertexBoundary(w) ? 3 : 4);
+            if (!regularInside && !regularOnCurve) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+LimitTangents Kobbelt::GetLimitTangents(const QuadTopology& mesh, int v) const {
+    const Rules rules{mesh, false};
+    const int faces = mesh.GetNumVertexFaces(v);
+    const bool boundary = mesh.IsVertexBoundary(v);
+    const int curves = faces == 0 ? 0 : CountCurveEdges(rules, v);
+    // Interior vertices off every curve (and dart ends): the fan's eigenvectors.
+    if (!boundary && curves <= 1 && faces >= 3) {
+        const FanMasks& fan = _regular->GetFan(*this, faces, true);
+        LimitTangents t;
+        if (AddFanMasks(mesh, v, 0, faces, fan.du, 1.0, t.du) &&
+            AddFanMasks(mesh, v, 0, faces, fan.dv, 1.0, t.dv)) {
+            Compact(t.du);
+            Compact(t.dv);
+            t.exact = curves == 0 && fan.converged && ReadsModelNeighbourhood(rules, v, t);
+            return t;
+        }
+        return GetRingTangents(mesh, v, kPi);
+    }
+    if (faces == 0 || curves != 2 || EndsCurve(rules, v)) {
+        // Curve ends, corners, junctions: one-ring differences.
+        return GetRingTangents(mesh, v, boundary && EndsCurve(rules, v) ? kPi / 2 : kPi);
+    }
+    // On a boundary or crease curve: along it the curve's derivative, across it each
+    // side's fan eigenvector (the mean of the two sides on a crease).
+    const int spokes = mesh.GetNumVertexEdges(v);
+    int first = -1, second = -1;
+    for (int i = 0; i < spokes; ++i) {
+        if (IsCurveEdge(rules, mesh.GetVertexEdge(v, i))) {
+            (first < 0 ? first : second) = i;
+        }
+    }
+    LimitTangents t;
+    t.exact = true;
+    auto along = [&](int w, int edge) {
+        if (EndsCurve(rules, w)) {
+            return -1;
+        }
+        for (int i = 0; i < mesh.GetNumVertexEdges(w); ++i) {
+            const int e = mesh.GetVertexEdge(w, i);
+            if (e != edge && IsCurveEdge(rules, e)) {
+                return e;
+            }
+        }
+        return -1;
+    };
+    const int h = static_cast<int>(_regular->derivative.size() - 1) / 2;
+    if (!AddLineMask(_regular->derivative, WalkLine(mesh, v, second, h, along), v,
+                     WalkLine(mesh, v, first, h, along), 1.0, t.du)) {
+        t.exact = false;
+        t.du.clear();
+        t.du.emplace_back(Other(mesh, mesh.GetVertexEdge(v, first), v), 0.5);
+        t.du.emplace_back(Other(mesh, mesh.GetVertexEdge(v, second), v), -0.5);
+    }
+    if (boundary) {
+        AddAcross(*this, *_regular, mesh, v, 0, faces, 1.0, t);
+    } else {
+        AddAcross(*this, *_regular, mesh, v, first, second - first, 0.5, t);
+        AddAcross(*this, *_regular, mesh, v, second, faces - (second - first), -0.5, t);
+    }
+    Compact(t.du);
+    Compact(t.dv);
+    t.exact = t.exact && ReadsModelNeighbourhood(rules, v, t);
+    return t;
+}
 
 Kobbelt::Kobbelt(double omega)
     : _omega(CheckOmega(omega))

@@ -52,8 +52,16 @@ public:
                 Point3d* dst) const override;
     void Refine(const topology::QuadRefinement& refinement, const SparseStencil<double>* src,
                 SparseStencil<double>* dst) const override;
+    /// Inside: the left eigenvectors of the subdominant pair of the local subdivision
+    /// matrix of the vertex's fan; on boundary and crease curves: the curve's exact
+    /// derivative along, each side's eigenvector across; one-ring differences at curve ends
+    /// and where the neighbourhood is not a fan's (docs/limit.md).
+    LimitTangents GetLimitTangents(const topology::QuadTopology& level, int vertex) const override;
 
     double GetOmega() const { return _omega; }
+
+    /// The curve rule's data and the derived tangent masks (kobbelt.cpp).
+    struct Regular;
 
 private:
     // The rules, for any point type T (the one implementation; kobbelt.cpp).
@@ -64,7 +72,6 @@ private:
     // The binary 4-point curve rule with this tension and its stencil sizes (for memory
     // estimates, computed on first use); shared by copies, and held by pointer so that this
     // header needs no exact arithmetic (GMP).
-    struct Regular;
     std::shared_ptr<Regular> _regular;
 };
 

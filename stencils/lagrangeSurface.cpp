@@ -1,5 +1,6 @@
 #include "isubd/stencils/lagrangeSurface.h"
 
+#include "isubd/mask/derivativeMask.h"
 #include "isubd/stencils/lagrangeCurve.h"
 
 #include <array>
@@ -276,14 +277,25 @@ struct LagrangeSurface::Rules {
         , curveU(maskU, ends)
         , curveV(maskV, ends)
         , sizesU(curveU)
-        , sizesV(curveV) {}
+        , sizesV(curveV)
+        , derivatives{
+              mask::GetDerivativeMaskOrDifference(maskU.GetSymbol(), maskU.GetArity()).ToDouble(),
+              mask::GetDerivativeMaskOrDifference(maskV.GetSymbol(), maskV.GetArity())
+                  .ToDouble()} {}
 
     mask::LagrangeMask masks[2];
     bool sameRules; // both directions use the same curve scheme
     LagrangeCurve<double> curveU, curveV;
     // The curves' average factorized stencil sizes per level (memory estimates).
     StencilSizeSeries sizesU, sizesV;
+    // The limit curves' derivative at a vertex, per direction class.
+    std::vector<double> derivatives[2];
 };
+
+LimitTangents LagrangeSurface::GetLimitTangents(const topology::QuadTopology& level,
+                                                int vertex) const {
+    return GetGridTangents(level, vertex, _rules->derivatives);
+}
 
 LagrangeSurface::LagrangeSurface(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
                                  EndMode ends)

@@ -52,6 +52,10 @@ public:
                 Point3d* dst) const override;
     void Refine(const topology::QuadRefinement& refinement, const SparseStencil<double>* src,
                 SparseStencil<double>* dst) const override;
+    /// The curve schemes' exact derivative masks along both grid lines (mask/
+    /// derivativeMask.h) where the lines reach far enough, one-ring differences near the
+    /// sides of an open grid.
+    LimitTangents GetLimitTangents(const topology::QuadTopology& level, int vertex) const override;
 
 private:
     // The masks and their curve rules (lagrangeSurface.cpp), shared by copies and held by

@@ -1,6 +1,7 @@
 #ifndef ISUBD_STENCILS_SCHEME_H
 #define ISUBD_STENCILS_SCHEME_H
 
+#include "isubd/stencils/limitTangents.h"
 #include "isubd/stencils/point.h"
 #include "isubd/stencils/sparseStencil.h"
 #include "isubd/topology/quadRefinement.h"
@@ -58,6 +59,12 @@ public:
                         Point3d* dst) const = 0;
     virtual void Refine(const topology::QuadRefinement& refinement,
                         const SparseStencil<double>* src, SparseStencil<double>* dst) const = 0;
+
+    /// The limit tangents at `vertex` of a refined level (complete topology), as weights
+    /// over the level's vertices (limitTangents.h, docs/limit.md). The schemes interpolate,
+    /// so the vertex is its own limit position.
+    virtual LimitTangents GetLimitTangents(const topology::QuadTopology& level,
+                                           int vertex) const = 0;
 };
 
 } // namespace stencils

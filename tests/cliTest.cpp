@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -487,4 +488,51 @@ TEST(Cli, ApplyRefusesBadTablesAndControlPoints) {
                                                 "as a header by a careless reader....\n");
     ExpectCleanFailure("apply " + text + " grid:2x2 -o " + out, "bad magic", out);
     ExpectCleanFailure("stencils grid:2x2 --precision half -o " + out, "--precision", out);
+}
+
+// Lines "tag x y z" of an OBJ file as numbers.
+static std::vector<std::array<double, 3>> ReadTriples(const std::string& path,
+                                                      const std::string& tag) {
+    std::vector<std::array<double, 3>> out;
+    std::istringstream in(Slurp(path));
+    std::string line;
+    while (std::getline(in, line)) {
+        std::istringstream fields(line);
+        std::string t;
+        std::array<double, 3> x{};
+        if (fields >> t && t == tag && fields >> x[0] >> x[1] >> x[2]) {
+            out.push_back(x);
+        }
+    }
+    return out;
+}
+
+TEST(Cli, RefineNormalsWritesUnitOutwardLimitNormalsOnBothPaths) {
+    const std::string direct = Temp("normals-direct.obj"), table = Temp("normals-table.obj");
+    Result r = RunIsubd("refine " + Asset("cube.obj") +
+                        " --scheme kobbelt --levels 2 --normals -o " + direct);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    r = RunIsubd("refine " + Asset("cube.obj") +
+                 " --scheme kobbelt --levels 2 --normals --evaluator osd-omp -o " + table);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const auto v = ReadTriples(direct, "v"), n = ReadTriples(direct, "vn");
+    const auto n2 = ReadTriples(table, "vn");
+    ASSERT_EQ(v.size(), 98u); // 96 quads, closed: V = 2 + E - F = 2 + 192 - 96
+    ASSERT_EQ(n.size(), v.size());
+    ASSERT_EQ(n2.size(), v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        double length = 0, outward = 0;
+        for (int k = 0; k < 3; ++k) {
+            length += n[i][k] * n[i][k];
+            outward += n[i][k] * (v[i][k] - 0.5); // the unit cube's centre
+            EXPECT_NEAR(n[i][k], n2[i][k], 1e-5) << i;
+        }
+        EXPECT_NEAR(length, 1, 1e-12) << i;
+        EXPECT_GT(outward, 0) << i;
+    }
+    // Faces name each vertex's normal.
+    EXPECT_NE(Slurp(direct).find("\nf 1//1 "), std::string::npos);
+    ExpectCleanFailure("refine " + Asset("cube.obj") + " --scheme kobbelt --normals -o " +
+                           Temp("normals.ply"),
+                       "normals.ply: normals are written to .obj output only", Temp("normals.ply"));
 }

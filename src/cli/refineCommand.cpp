@@ -3,6 +3,7 @@
 
 #include "commands.h"
 
+#include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/far/oneShotRefinement.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
@@ -20,6 +21,7 @@ struct RefineOptions {
     TableJobOptions job;
     std::string output, evaluator; // no evaluator: refined directly, without a table
     std::string fvarLinear = "none";
+    bool normals = false;
 };
 
 topology::FVarLinear ParseFVarLinear(const std::string& name) {
@@ -74,12 +76,16 @@ RefinedUvs RefineUvs(const RefineOptions& o, const TableJob& job) {
 // The last level's faces (holes left out) beside its positions (copies that non-manifold
 // input needed written once); the refiner is released first, so that its topology and the
 // output are not held at once for long.
-io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points, RefinedUvs uvs) {
+io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points, RefinedUvs uvs,
+                           std::vector<stencils::Point3d> normals = {}) {
     io::PolygonMesh out;
     topology::QuadTopology::EmittedMesh emitted = job.refiner->TakeLastLevelMesh();
     job.refiner.reset();
     out.topology.faceVertices = std::move(emitted.faceVertices);
     out.points = emitted.Select(std::move(points));
+    if (!normals.empty()) {
+        out.normals = emitted.Select(std::move(normals));
+    }
     out.topology.numVertices = static_cast<int>(out.points.size());
     out.topology.faceSizes.assign(out.topology.faceVertices.size() / 4, 4);
     if (!uvs.values.empty()) {
@@ -120,6 +126,51 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
     return 0;
 }
 
+// --normals through a table: the limit table gives positions and tangents at once (its
+// stencils are the emitted vertices, in order).
+int RefineWithLimitTable(const RefineOptions& o, TableJob& job) {
+    const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
+    RefinedUvs uvs = RefineUvs(o, job);
+    far::LimitStencilTableFactory::Options options;
+    options.maxLevel = o.job.levels;
+    options.memoryLimit = job.options.memoryLimit;
+    const far::LimitStencilTableFactory::Result tables =
+        far::LimitStencilTableFactory::Create(*job.refiner, options);
+    std::vector<float> control;
+    for (const stencils::Point3d& p : job.mesh.points) {
+        control.insert(control.end(), {float(p[0]), float(p[1]), float(p[2])});
+    }
+    const osd::LimitEvaluation limit =
+        osd::EvaluateLimitStencils(*tables.table, evaluator, control);
+    const std::size_t n = limit.positions.size() / 3;
+    std::vector<stencils::Point3d> points(n), du(n), dv(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        for (int k = 0; k < 3; ++k) {
+            points[i][k] = limit.positions[3 * i + k];
+            du[i][k] = limit.du[3 * i + k];
+            dv[i][k] = limit.dv[3 * i + k];
+        }
+    }
+    // Scatter to every vertex of the level, as TakeOutput expects.
+    const int numVertices = job.refiner->GetLevel(o.job.levels).GetNumVertices();
+    std::vector<stencils::Point3d> all(static_cast<std::size_t>(numVertices));
+    std::vector<stencils::Point3d> normals(all.size());
+    const std::vector<stencils::Point3d> unit = far::GetNormals(du, dv);
+    for (std::size_t i = 0; i < n; ++i) {
+        all[std::size_t(tables.vertices[i])] = points[i];
+        normals[std::size_t(tables.vertices[i])] = unit[i];
+    }
+    const io::PolygonMesh out = TakeOutput(job, std::move(all), std::move(uvs), std::move(normals));
+    tools::CheckRefinedPositions(out, o.job.scheme);
+    io::WriteMesh(o.output, out, io::Precision::Float);
+    std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
+              << o.evaluator << ": limit table of " << tables.table->GetNumStencils()
+              << " stencils (" << tables.numExact << " with exact tangent masks); wrote "
+              << out.points.size() << " vertices with normals and " << out.GetNumFaces()
+              << " faces to " << o.output << "\n";
+    return 0;
+}
+
 // One shot: the rules level by level on the positions (double), two levels at a time.
 int RefineDirectly(const RefineOptions& o, TableJob& job) {
     RefinedUvs uvs = RefineUvs(o, job);
@@ -127,15 +178,24 @@ int RefineDirectly(const RefineOptions& o, TableJob& job) {
     options.maxLevel = o.job.levels;
     options.memoryLimit = job.options.memoryLimit;
     options.progress = job.options.progress;
+    options.fullTopologyInLastLevel = o.normals;
     std::vector<stencils::Point3d> points =
         far::RefineOneShot(*job.refiner, job.mesh.points, options);
     job.mesh = io::PolygonMesh(); // the control mesh is not needed any more
-    const io::PolygonMesh out = TakeOutput(job, std::move(points), std::move(uvs));
+    std::vector<stencils::Point3d> normals;
+    if (o.normals) {
+        std::vector<stencils::Point3d> du, dv;
+        far::EvaluateLimitTangents(*job.refiner, points, {}, du, dv);
+        normals = far::GetNormals(du, dv);
+    }
+    const io::PolygonMesh out =
+        TakeOutput(job, std::move(points), std::move(uvs), std::move(normals));
     tools::CheckRefinedPositions(out, o.job.scheme);
     io::WriteMesh(o.output, out, io::Precision::Double);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels
-              << " level(s), directly (no table); wrote " << out.points.size() << " vertices and "
-              << out.GetNumFaces() << " faces to " << o.output << "\n";
+              << " level(s), directly (no table); wrote " << out.points.size() << " vertices"
+              << (o.normals ? " with limit normals" : "") << " and " << out.GetNumFaces()
+              << " faces to " << o.output << "\n";
     return 0;
 }
 
@@ -144,8 +204,19 @@ int RunRefine(const RefineOptions& o) {
         osd::ParseEvaluator(o.evaluator); // refuse a bad name before reading the mesh
     }
     ParseFVarLinear(o.fvarLinear);
+    if (o.normals) {
+        const std::size_t dot = o.output.rfind('.');
+        const std::string ext = dot == std::string::npos ? "" : o.output.substr(dot + 1);
+        if (ext != "obj" && ext != "OBJ") {
+            throw std::invalid_argument("--normals: " + o.output +
+                                        ": normals are written to .obj output only");
+        }
+    }
     TableJob job = tools::PrepareTableJob(o.job, "refine");
-    return o.evaluator.empty() ? RefineDirectly(o, job) : RefineWithTable(o, job);
+    if (o.evaluator.empty()) {
+        return RefineDirectly(o, job);
+    }
+    return o.normals ? RefineWithLimitTable(o, job) : RefineWithTable(o, job);
 }
 
 } // namespace
@@ -164,6 +235,10 @@ Command AddRefineCommand(CLI::App& app) {
                     "as OpenSubdiv's FVarLinearInterpolation: none (the scheme everywhere, seams "
                     "are boundaries; default), corners-only (the same for isubd's schemes), "
                     "boundaries (linear along seams and boundaries) or all (bilinear)");
+    sub->add_flag("--normals", options->normals,
+                  "write the limit surface's normals (OBJ vn, one per vertex, from the "
+                  "scheme's limit tangents: docs/limit.md); with --evaluator through a limit "
+                  "stencil table");
     sub->add_option("-o,--output", options->output, "output mesh (.obj, .ply, .off)")->required();
     return {sub, [options]() { return RunRefine(*options); }};
 }

@@ -2,6 +2,7 @@
 
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
+#include "isubd/stencils/starPatch.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -15,63 +16,7 @@
 namespace isubd {
 namespace analysis {
 
-namespace {
-
-// The vertices of n quad sectors around one vertex, sector s spanning the spokes s and
-// s + 1; a vertex is labelled by (sector, a, b) on the sector's grid, a along spoke s.
-class StarPatch {
-public:
-    StarPatch(int valence, int rings)
-        : _n(valence)
-        , _rings(rings) {}
-
-    // The canonical label of grid point (a, b) of sector s: the centre, a spoke, or inside.
-    std::tuple<int, int, int> Label(int s, int a, int b) const {
-        if (a == 0 && b == 0) {
-            return {0, 0, 0};
-        }
-        if (a == 0) {
-            return {(s + 1) % _n, b, 0};
-        }
-        return {s % _n, a, b};
-    }
-
-    int Id(int s, int a, int b) {
-        auto key = Label(s, a, b);
-        auto it = _ids.find(key);
-        if (it != _ids.end()) {
-            return it->second;
-        }
-        const int id = static_cast<int>(_ids.size());
-        _ids.emplace(key, id);
-        return id;
-    }
-
-    // The patch's topology (its stencils do not depend on positions).
-    topology::MeshTopology Build() {
-        topology::MeshTopology mesh;
-        for (int s = 0; s < _n; ++s) {
-            for (int a = 0; a < _rings; ++a) {
-                for (int b = 0; b < _rings; ++b) {
-                    mesh.faceSizes.push_back(4);
-                    mesh.faceVertices.insert(
-                        mesh.faceVertices.end(),
-                        {Id(s, a, b), Id(s, a + 1, b), Id(s, a + 1, b + 1), Id(s, a, b + 1)});
-                }
-            }
-        }
-        mesh.numVertices = static_cast<int>(_ids.size());
-        return mesh;
-    }
-
-    int GetRings() const { return _rings; }
-
-private:
-    int _n, _rings;
-    std::map<std::tuple<int, int, int>, int> _ids;
-};
-
-} // namespace
+using stencils::StarPatch;
 
 std::vector<std::complex<double>> GetEigenvaluesByModulus(const std::vector<double>& rowMajor,
                                                           int size) {

@@ -62,7 +62,7 @@ std::vector<stencils::Point3d> RefineOneShot(Refiner& refiner,
         }
         // In full but for the last level (faces only): completing a level later would need
         // the level before it, which is released below.
-        refiner.RefineUniform(level, level < o.maxLevel);
+        refiner.RefineUniform(level, level < o.maxLevel || o.fullTopologyInLastLevel);
         std::vector<stencils::Point3d> next(refiner.GetLevel(level).GetNumVertices());
         primvar.Interpolate(level, points.data(), next.data());
         points = std::move(next);

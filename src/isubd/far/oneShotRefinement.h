@@ -18,6 +18,9 @@ struct OneShotOptions {
     std::uint64_t memoryLimit = std::uint64_t(4) << 30;
     /// Called before each level is refined, with the level and maxLevel; may be empty.
     std::function<void(int level, int maxLevel)> progress;
+    /// Keep the last level's full topology (edges, rings), e.g. for its limit tangents
+    /// (far::EvaluateLimitTangents); else it gets only its faces.
+    bool fullTopologyInLastLevel = false;
 };
 
 /// The peak memory RefineOneShot() is estimated to need, in bytes (saturating): two

@@ -167,6 +167,22 @@ void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
                         return at;
                     });
     }
+    // Normals: one per vertex, so "vn" shares the vertex index ("f v//v" or "f v/vt/v").
+    const bool normals = !mesh.normals.empty();
+    if (normals) {
+        WriteBlocks(out, static_cast<long long>(mesh.normals.size()), 3 + 3 * 33,
+                    [&](char* at, long long v) {
+                        const stencils::Point3d& n = mesh.normals[static_cast<std::size_t>(v)];
+                        *at++ = 'v';
+                        *at++ = 'n';
+                        for (int i = 0; i < 3; ++i) {
+                            *at++ = ' ';
+                            at = PutNumber(at, n[i], precision);
+                        }
+                        *at++ = '\n';
+                        return at;
+                    });
+    }
     // Face f's first index, for blocks that start anywhere.
     std::vector<long long> offsets;
     const bool allQuads = t.IsAllQuads();
@@ -178,7 +194,9 @@ void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
             largest = std::max(largest, t.faceSizes[f]);
         }
     }
-    WriteBlocks(out, t.GetNumFaces(), 2 + (uvIndices ? 24 : 12) * static_cast<std::size_t>(largest),
+    WriteBlocks(out, t.GetNumFaces(),
+                2 + (12 + (uvIndices ? 12 : 0) + (normals ? 13 : 0)) *
+                        static_cast<std::size_t>(largest),
                 [&](char* at, long long f) {
                     const long long first = allQuads ? 4 * f : offsets[static_cast<std::size_t>(f)];
                     const int size = t.faceSizes[static_cast<std::size_t>(f)];
@@ -190,6 +208,13 @@ void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
                         if (uvIndices) {
                             *at++ = '/';
                             at = std::to_chars(at, at + 11, (*uvIndices)[corner] + 1).ptr;
+                        }
+                        if (normals) {
+                            *at++ = '/';
+                            if (!uvIndices) {
+                                *at++ = '/';
+                            }
+                            at = std::to_chars(at, at + 11, t.faceVertices[corner] + 1).ptr;
                         }
                     }
                     *at++ = '\n';

@@ -84,6 +84,14 @@ void EvalRange(const far::StencilTable& table, EvaluatorKind kind, CpuVertexBuff
     }
 }
 
+void CheckControlPoints(const std::vector<float>& controlPoints, int numControl, int dim) {
+    if (controlPoints.size() != static_cast<std::size_t>(numControl) * dim) {
+        throw std::invalid_argument("the table needs " + std::to_string(numControl) +
+                                    " control points, got " +
+                                    std::to_string(controlPoints.size() / dim));
+    }
+}
+
 } // namespace
 
 const char* GetEvaluatorName(EvaluatorKind kind) {
@@ -138,11 +146,7 @@ void StencilTableEvaluation::Evaluate(EvaluatorKind kind, const std::vector<floa
     const far::StencilLayout& layout = _table.GetLayout();
     const int numControl = _table.GetNumControlVertices();
     const int numStencils = _table.GetNumStencils();
-    if (controlPoints.size() != static_cast<std::size_t>(numControl) * _dim) {
-        throw std::invalid_argument("the table needs " + std::to_string(numControl) +
-                                    " control points, got " +
-                                    std::to_string(controlPoints.size() / _dim));
-    }
+    CheckControlPoints(controlPoints, numControl, _dim);
     CpuVertexBuffer* buffer = _buffer->vertices.get();
     buffer->UpdateData(controlPoints.data(), 0, numControl);
     const BufferDescriptor src(0, _dim, _dim);
@@ -164,6 +168,59 @@ std::vector<float> EvaluateStencils(const far::StencilTable& table, EvaluatorKin
     std::vector<float> refined;
     StencilTableEvaluation(table, dim).Evaluate(kind, controlPoints, refined);
     return refined;
+}
+
+LimitEvaluation EvaluateLimitStencils(const far::LimitStencilTable& table, EvaluatorKind kind,
+                                      const std::vector<float>& controlPoints, int dim) {
+    const int numControl = table.GetNumControlVertices();
+    const int n = table.GetNumStencils();
+    CheckControlPoints(controlPoints, numControl, dim);
+    LimitEvaluation out;
+    const std::size_t size = static_cast<std::size_t>(n) * dim;
+    out.positions.assign(size, 0.0f);
+    out.du.assign(size, 0.0f);
+    out.dv.assign(size, 0.0f);
+    if (n == 0) {
+        return out;
+    }
+    const BufferDescriptor desc(0, dim, dim);
+    const float* src = controlPoints.data();
+    const int* sizes = &table.GetSizes()[0];
+    const int* offsets = &table.GetOffsets()[0];
+    const int* indices = &table.GetControlIndices()[0];
+    const float* w = &table.GetWeights()[0];
+    const float* wu = &table.GetDuWeights()[0];
+    const float* wv = &table.GetDvWeights()[0];
+    switch (kind) {
+    case EvaluatorKind::OsdCpu:
+        OpenSubdiv::Osd::CpuEvaluator::EvalStencils(src, desc, out.positions.data(), desc,
+                                                    out.du.data(), desc, out.dv.data(), desc, sizes,
+                                                    offsets, indices, w, wu, wv, 0, n);
+        break;
+    case EvaluatorKind::OsdOmp:
+        OpenSubdiv::Osd::OmpEvaluator::EvalStencils(src, desc, out.positions.data(), desc,
+                                                    out.du.data(), desc, out.dv.data(), desc, sizes,
+                                                    offsets, indices, w, wu, wv, 0, n);
+        break;
+    case EvaluatorKind::Isubd: {
+        const float* weights[3] = {w, wu, wv};
+        float* dst[3] = {out.positions.data(), out.du.data(), out.dv.data()};
+        for (int i = 0; i < 3; ++i) {
+            StencilEvaluator::EvalStencils(src, desc, dst[i], desc, sizes, offsets, indices,
+                                           weights[i], 0, n, 0);
+        }
+        break;
+    }
+    case EvaluatorKind::FarUpdateValues: {
+        std::vector<float> control(controlPoints);
+        PrimvarArray srcValues(control.data(), dim);
+        PrimvarArray p(out.positions.data(), dim), u(out.du.data(), dim), v(out.dv.data(), dim);
+        table.UpdateValues(srcValues, p);
+        table.UpdateDerivs(srcValues, u, v);
+        break;
+    }
+    }
+    return out;
 }
 
 } // namespace osd

@@ -1,6 +1,7 @@
 #ifndef ISUBD_OSD_EVALUATOR_H
 #define ISUBD_OSD_EVALUATOR_H
 
+#include "isubd/far/limitStencilTable.h"
 #include "isubd/far/stencilTable.h"
 
 #include <memory>
@@ -31,6 +32,17 @@ EvaluatorKind ParseEvaluator(const std::string& name);
 /// part after the control points.
 std::vector<float> EvaluateStencils(const far::StencilTable& table, EvaluatorKind kind,
                                     const std::vector<float>& controlPoints, int dim = 3);
+
+/// Limit positions and the two tangents, dim floats per vertex each.
+struct LimitEvaluation {
+    std::vector<float> positions, du, dv;
+};
+
+/// \brief Applies a limit stencil table (far::LimitStencilTableFactory) through the chosen
+/// evaluator: Osd::CpuEvaluator and Osd::OmpEvaluator with their du/dv outputs, Far's
+/// UpdateValues and UpdateDerivs, or isubd's StencilEvaluator (one pass per output).
+LimitEvaluation EvaluateLimitStencils(const far::LimitStencilTable& table, EvaluatorKind kind,
+                                      const std::vector<float>& controlPoints, int dim = 3);
 
 /// \brief EvaluateStencils for a table applied again and again (a renderer animating its
 /// control points): the vertex buffer is made once, not on every call.

@@ -1,0 +1,194 @@
+#include "isubd/far/limitStencilTableFactory.h"
+
+#include "isubd/far/stencilTableFactory.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace isubd {
+namespace far {
+
+namespace {
+
+// The masks of the emitted vertices, scaled to the control mesh's parameter.
+struct Masks {
+    std::vector<stencils::LimitTangents> tangents;
+    int numExact = 0;
+};
+
+Masks GatherMasks(const Refiner& refiner, const std::vector<int>& rows) {
+    const int L = refiner.GetMaxLevel();
+    const topology::QuadTopology& level = refiner.GetLevel(L);
+    const stencils::Scheme& scheme = refiner.GetScheme();
+    const double scale[2] = {std::pow(double(scheme.GetArity(0)), L),
+                             std::pow(double(scheme.GetArity(1)), L)};
+    const int n = rows.empty() ? level.GetNumVertices() : static_cast<int>(rows.size());
+    Masks masks;
+    masks.tangents.resize(std::size_t(n));
+    int exact = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : exact)
+    for (int i = 0; i < n; ++i) {
+        stencils::LimitTangents t = scheme.GetLimitTangents(level, rows.empty() ? i : rows[i]);
+        for (auto& term : t.du) {
+            term.second *= scale[t.duClass];
+        }
+        for (auto& term : t.dv) {
+            term.second *= scale[t.dvClass];
+        }
+        exact += t.exact ? 1 : 0;
+        masks.tangents[std::size_t(i)] = std::move(t);
+    }
+    masks.numExact = exact;
+    return masks;
+}
+
+template <class REAL>
+std::unique_ptr<LimitStencilTableReal<REAL>>
+Compose(const StencilTableDouble& vertexTable, const std::vector<int>& rows, const Masks& masks) {
+    const int n = static_cast<int>(rows.size());
+    const int numControl = vertexTable.GetNumControlVertices();
+    struct Row {
+        std::vector<int> sources;
+        std::vector<REAL> w, du, dv;
+    };
+    std::vector<Row> out(static_cast<std::size_t>(n));
+#pragma omp parallel
+    {
+        // Dense accumulators over the control vertices, cleared through `touched`.
+        std::vector<double> acc(std::size_t(numControl) * 3, 0.0);
+        std::vector<char> seen(std::size_t(numControl), 0);
+        std::vector<int> touched;
+        auto add = [&](int vertex, int which, double weight) {
+            const int begin = vertexTable.GetOffsets()[vertex];
+            const int size = vertexTable.GetSizes()[vertex];
+            for (int k = 0; k < size; ++k) {
+                const int c = vertexTable.GetControlIndices()[begin + k];
+                if (!seen[std::size_t(c)]) {
+                    seen[std::size_t(c)] = 1;
+                    touched.push_back(c);
+                }
+                acc[std::size_t(c) * 3 + which] += weight * vertexTable.GetWeights()[begin + k];
+            }
+        };
+#pragma omp for schedule(dynamic, 256)
+        for (int i = 0; i < n; ++i) {
+            touched.clear();
+            add(rows[i], 0, 1.0);
+            for (const auto& term : masks.tangents[std::size_t(i)].du) {
+                add(term.first, 1, term.second);
+            }
+            for (const auto& term : masks.tangents[std::size_t(i)].dv) {
+                add(term.first, 2, term.second);
+            }
+            std::sort(touched.begin(), touched.end());
+            Row& row = out[std::size_t(i)];
+            for (int c : touched) {
+                double* a = &acc[std::size_t(c) * 3];
+                row.sources.push_back(c);
+                row.w.push_back(REAL(a[0]));
+                row.du.push_back(REAL(a[1]));
+                row.dv.push_back(REAL(a[2]));
+                a[0] = a[1] = a[2] = 0;
+                seen[std::size_t(c)] = 0;
+            }
+        }
+    }
+    std::vector<int> sizes, offsets, sources;
+    std::vector<REAL> w, du, dv;
+    sizes.reserve(std::size_t(n));
+    offsets.reserve(std::size_t(n));
+    for (Row& row : out) {
+        offsets.push_back(static_cast<int>(sources.size()));
+        sizes.push_back(static_cast<int>(row.sources.size()));
+        sources.insert(sources.end(), row.sources.begin(), row.sources.end());
+        w.insert(w.end(), row.w.begin(), row.w.end());
+        du.insert(du.end(), row.du.begin(), row.du.end());
+        dv.insert(dv.end(), row.dv.begin(), row.dv.end());
+        row = Row();
+    }
+    return std::make_unique<LimitStencilTableReal<REAL>>(numControl, sizes, offsets, sources, w, du,
+                                                         dv);
+}
+
+} // namespace
+
+LimitStencilTableFactory::Result LimitStencilTableFactory::Create(Refiner& refiner,
+                                                                  const Options& options) {
+    if (options.maxLevel < 1) {
+        throw std::invalid_argument("limit stencils need at least one level of refinement");
+    }
+    StencilTableFactory::Options vertexOptions;
+    vertexOptions.maxLevel = options.maxLevel;
+    vertexOptions.generateIntermediateLevels = false;
+    vertexOptions.generateDoubleTable = true;
+    vertexOptions.memoryLimit = options.memoryLimit;
+    StencilTableFactory::CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), vertexOptions);
+    refiner.RefineUniform(options.maxLevel, true);
+    const StencilTableFactory::Result vertexTables =
+        StencilTableFactory::Create(refiner, vertexOptions);
+
+    Result result;
+    const topology::QuadTopology& level = refiner.GetLevel(options.maxLevel);
+    result.vertices = level.GetEmittedMesh().vertices;
+    if (result.vertices.empty()) {
+        result.vertices.resize(std::size_t(level.GetNumVertices()));
+        for (int v = 0; v < level.GetNumVertices(); ++v) {
+            result.vertices[std::size_t(v)] = v;
+        }
+    }
+    const Masks masks = GatherMasks(refiner, result.vertices);
+    result.numExact = masks.numExact;
+    result.table = Compose<float>(*vertexTables.tableDouble, result.vertices, masks);
+    if (options.generateDoubleTable) {
+        result.tableDouble = Compose<double>(*vertexTables.tableDouble, result.vertices, masks);
+    }
+    return result;
+}
+
+void EvaluateLimitTangents(const Refiner& refiner, const std::vector<stencils::Point3d>& points,
+                           const std::vector<int>& rows, std::vector<stencils::Point3d>& du,
+                           std::vector<stencils::Point3d>& dv) {
+    const Masks masks = GatherMasks(refiner, rows);
+    const int n = static_cast<int>(masks.tangents.size());
+    du.assign(std::size_t(n), stencils::Point3d{});
+    dv.assign(std::size_t(n), stencils::Point3d{});
+#pragma omp parallel for schedule(static)
+    for (int i = 0; i < n; ++i) {
+        const stencils::LimitTangents& t = masks.tangents[std::size_t(i)];
+        for (const auto& term : t.du) {
+            for (int d = 0; d < 3; ++d) {
+                du[std::size_t(i)][d] += term.second * points[std::size_t(term.first)][d];
+            }
+        }
+        for (const auto& term : t.dv) {
+            for (int d = 0; d < 3; ++d) {
+                dv[std::size_t(i)][d] += term.second * points[std::size_t(term.first)][d];
+            }
+        }
+    }
+}
+
+std::vector<stencils::Point3d> GetNormals(const std::vector<stencils::Point3d>& du,
+                                          const std::vector<stencils::Point3d>& dv) {
+    std::vector<stencils::Point3d> normals(du.size());
+    for (std::size_t i = 0; i < du.size(); ++i) {
+        const stencils::Point3d& a = du[i];
+        const stencils::Point3d& b = dv[i];
+        stencils::Point3d n{
+            {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
+        const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (length > 0 && std::isfinite(length)) {
+            for (int d = 0; d < 3; ++d) {
+                n[d] /= length;
+            }
+        } else {
+            n = stencils::Point3d{};
+        }
+        normals[i] = n;
+    }
+    return normals;
+}
+
+} // namespace far
+} // namespace isubd
