@@ -3,7 +3,8 @@
 //   c++ -std=c++11 -I src/isubd/io examples/applyStencils.cpp -o applyStencils
 // Usage: applyStencils TABLE
 // It makes up control points (a renderer passes its own) and checks that the refined
-// points keep z = 1, as affine invariance requires.
+// points keep z = 1, as affine invariance requires; the same for the texture coordinates of
+// a "uv" channel, if the table has one (v = 1 kept).
 
 #include "stencilReader.h"
 
@@ -40,5 +41,26 @@ int main(int argc, char** argv) {
     std::printf("applyStencils: %u stencils, %llu weights, %zu faces; max |z - 1| = %.2g\n",
                 table.numStencils, static_cast<unsigned long long>(table.numWeights),
                 table.faceVertices.size() / 4, worst > 0 ? std::sqrt(worst) : 0.0);
+    // Texture coordinates: the channel's table over its own control values, (u, v) pairs;
+    // face corner k of face f takes value uv->faceValues[4 * f + k] of the last level.
+    const isubd_reader::FVarChannel* uv = table.FindChannel("uv");
+    if (uv) {
+        std::vector<float> values(2 * uv->numControlVertices);
+        for (std::uint32_t i = 0; i < uv->numControlVertices; ++i) {
+            values[2 * i + 0] = static_cast<float>(i % 5) / 4.0f;
+            values[2 * i + 1] = 1.0f;
+        }
+        std::vector<float> refinedUv(2 * static_cast<std::size_t>(uv->numStencils));
+        isubd_reader::ApplyStencils(*uv, values.data(), 2, refinedUv.data());
+        double worstUv = 0;
+        for (std::uint32_t s = 0; s < uv->numStencils; ++s) {
+            const double d = refinedUv[2 * s + 1] - 1.0;
+            worstUv = d * d > worstUv ? d * d : worstUv;
+        }
+        std::printf("applyStencils: uv channel, %u stencils over %u values; max |v - 1| = %.2g\n",
+                    uv->numStencils, uv->numControlVertices,
+                    worstUv > 0 ? std::sqrt(worstUv) : 0.0);
+        worst = worstUv > worst ? worstUv : worst;
+    }
     return worst < 1e-8 ? 0 : 1;
 }

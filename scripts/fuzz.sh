@@ -45,12 +45,18 @@ run_fuzzer() {
     echo "fuzz: $name: $(grep -E '^Done [0-9]+ runs' "$dir/$name.log" | tail -n 1), no failure"
 }
 
-# Seeds: small tables of each kind the writer produces.
+# Seeds: small tables of each kind the writer produces (and the version-1 files kept as tests).
+cp "$root"/tests/data/v1-*.isst "$dir/corpus/"
 "$isubd" stencils grid:2x2 --levels 1 -o "$dir/corpus/grid-float.isst" 2>/dev/null
 "$isubd" stencils grid:2x1 --levels 1 --precision double -o "$dir/corpus/grid-double.isst" 2>/dev/null
 "$isubd" stencils "$root/assets/cube.obj" --scheme kobbelt --levels 1 --per-level \
     -o "$dir/corpus/cube-cascading.isst" 2>/dev/null
 "$isubd" stencils torus:3x3 --arity 3 --levels 1 -o "$dir/corpus/torus-ternary.isst" 2>/dev/null
+# Version 2 with a face-varying channel (texture coordinates with a seam), both layouts.
+"$isubd" stencils "$root/assets/uv-seam.obj" --scheme kobbelt --levels 1 \
+    -o "$dir/corpus/uv-factorized.isst" 2>/dev/null
+"$isubd" stencils "$root/assets/uv-seam.obj" --scheme kobbelt --levels 1 --per-level \
+    --precision double -o "$dir/corpus/uv-cascading.isst" 2>/dev/null
 
 clang++ -std=c++11 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all \
     -I "$root/src/isubd/io" "$root/tests/fuzz/stencilReaderFuzzer.cpp" -o "$dir/stencilReaderFuzzer"

@@ -25,6 +25,7 @@ set_source_files_properties(meshReaderTest.cpp PROPERTIES
     COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 target_link_libraries(isubd_tests PRIVATE isubd OpenMeshCore GTest::gtest_main)
 target_compile_definitions(isubd_tests PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets"
+    ISUBD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     ISUBD_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/mesh")
 isubd_set_warnings(isubd_tests)
 gtest_discover_tests(isubd_tests DISCOVERY_TIMEOUT 60)

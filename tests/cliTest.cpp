@@ -7,6 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -97,6 +100,69 @@ std::vector<std::string> ReadPolyline(const std::string& path, int& numVertices,
     }
     closed = !lLines.empty() && lLines[0].substr(lLines[0].rfind(' ')) == " 1";
     return lLines;
+}
+
+// An OBJ file's numbers: positions, texture coordinates, and each face corner's position
+// and texture coordinate indices (0-based; -1 without).
+struct ObjNumbers {
+    std::vector<std::array<double, 3>> v;
+    std::vector<std::array<double, 2>> vt;
+    std::vector<std::vector<std::array<int, 2>>> faces;
+};
+
+ObjNumbers ReadObjNumbers(const std::string& path) {
+    ObjNumbers obj;
+    std::istringstream lines(Slurp(path));
+    for (std::string line; std::getline(lines, line);) {
+        std::istringstream words(line);
+        std::string key;
+        words >> key;
+        if (key == "v") {
+            std::array<double, 3> p{};
+            words >> p[0] >> p[1] >> p[2];
+            obj.v.push_back(p);
+        } else if (key == "vt") {
+            std::array<double, 2> t{};
+            words >> t[0] >> t[1];
+            obj.vt.push_back(t);
+        } else if (key == "f") {
+            obj.faces.emplace_back();
+            for (std::string corner; words >> corner;) {
+                const std::size_t slash = corner.find('/');
+                obj.faces.back().push_back(
+                    {std::stoi(corner) - 1,
+                     slash == std::string::npos ? -1 : std::stoi(corner.substr(slash + 1)) - 1});
+            }
+        }
+    }
+    return obj;
+}
+
+// The largest difference between two meshes' numbers, corner by corner (the vertices and
+// values may be numbered apart); infinity if their faces do not correspond.
+double CornerDifference(const ObjNumbers& a, const ObjNumbers& b) {
+    double worst = 0;
+    if (a.faces.size() != b.faces.size()) {
+        return HUGE_VAL;
+    }
+    for (std::size_t f = 0; f < a.faces.size(); ++f) {
+        if (a.faces[f].size() != b.faces[f].size()) {
+            return HUGE_VAL;
+        }
+        for (std::size_t k = 0; k < a.faces[f].size(); ++k) {
+            const auto &ca = a.faces[f][k], &cb = b.faces[f][k];
+            if ((ca[1] < 0) != (cb[1] < 0)) {
+                return HUGE_VAL;
+            }
+            for (int c = 0; c < 3; ++c) {
+                worst = std::max(worst, std::fabs(a.v[ca[0]][c] - b.v[cb[0]][c]));
+            }
+            for (int c = 0; c < 2 && ca[1] >= 0; ++c) {
+                worst = std::max(worst, std::fabs(a.vt[ca[1]][c] - b.vt[cb[1]][c]));
+            }
+        }
+    }
+    return worst;
 }
 
 } // namespace
@@ -469,6 +535,8 @@ TEST(Cli, StencilsExportAndApplyMatchRefine) {
     EXPECT_EQ(j["num_control_vertices"], 9);
     EXPECT_EQ(j["factorized"], false);
     EXPECT_EQ(j["metadata"]["scheme"], "lagrange-2ary-4pt");
+    EXPECT_EQ(j["version"], 2);
+    EXPECT_TRUE(j["channels"].empty()); // grid:2x2 has no texture coordinates
 }
 
 TEST(Cli, ApplyRefusesBadTablesAndControlPoints) {
@@ -487,4 +555,84 @@ TEST(Cli, ApplyRefusesBadTablesAndControlPoints) {
                                                 "as a header by a careless reader....\n");
     ExpectCleanFailure("apply " + text + " grid:2x2 -o " + out, "bad magic", out);
     ExpectCleanFailure("stencils grid:2x2 --precision half -o " + out, "--precision", out);
+}
+
+// A table exported from a mesh with texture coordinates carries a uv channel: applied, it
+// gives what `isubd refine` computes directly (in double, no table), positions and texture
+// coordinates, within float rounding; in both layouts and precisions, and with a linear mode.
+TEST(Cli, StencilsAndApplyCarryTextureCoordinatesAsRefineDoes) {
+    const std::string in = Asset("uv-seam.obj"), table = Temp("uv.isst"),
+                      applied = Temp("uv-applied.obj"), refined = Temp("uv-refined.obj");
+    for (const std::string mode : {"none", "boundaries"}) {
+        const std::string scheme = " --scheme kobbelt --levels 2 --fvar-linear " + mode;
+        Result r = RunIsubd("refine " + in + scheme + " -o " + refined);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const ObjNumbers expected = ReadObjNumbers(refined);
+        // Two islands of 1 x 2 faces, 5 x 9 values each at level 2, touching at one value.
+        ASSERT_EQ(expected.vt.size(), 2u * 45 - 1);
+        ASSERT_EQ(expected.faces.size(), 64u);
+        for (const std::string layout : {"", " --per-level"}) {
+            for (const std::string precision : {"float", "double"}) {
+                const std::string how = mode + layout + " " + precision;
+                r = RunIsubd("stencils " + in + scheme + layout + " --precision " + precision +
+                             " -o " + table);
+                ASSERT_EQ(r.exitCode, 0) << r.err;
+                EXPECT_NE(r.err.find("; uv channel: "), std::string::npos) << r.err;
+                r = RunIsubd("apply " + table + " " + in + " -o " + applied);
+                ASSERT_EQ(r.exitCode, 0) << r.err;
+                EXPECT_EQ(CountLines(r.err), 1) << r.err;
+                const ObjNumbers got = ReadObjNumbers(applied);
+                EXPECT_EQ(got.v.size(), expected.v.size()) << how;
+                EXPECT_LT(CornerDifference(got, expected), 1e-6) << how;
+            }
+        }
+    }
+    // Boundaries linear differs from the scheme along the seam: the comparison can tell.
+    Result r = RunIsubd("refine " + in + " --scheme kobbelt --levels 2 -o " + refined);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_GT(CornerDifference(ReadObjNumbers(applied), ReadObjNumbers(refined)), 1e-3);
+}
+
+TEST(Cli, ApplyRefusesTextureCoordinatesThatDoNotFitTheChannel) {
+    const std::string in = Asset("uv-seam.obj"), table = Temp("uv.isst"), out = Temp("never.obj");
+    ASSERT_EQ(RunIsubd("stencils " + in + " --scheme kobbelt -o " + table).exitCode, 0);
+    const std::string extra = Write("uv-extra.obj", Slurp(in) + "vt 0.25 0.25\n");
+    ExpectCleanFailure("apply " + table + " " + extra + " -o " + out,
+                       "uv-extra.obj has 12 texture coordinates, but the uv channel of " + table +
+                           " needs 11",
+                       out);
+    // Without texture coordinates in the control mesh: positions only, and a warning.
+    std::string plain;
+    std::istringstream lines(Slurp(in));
+    for (std::string line; std::getline(lines, line);) {
+        if (line.rfind("vt ", 0) == 0) {
+            continue;
+        }
+        for (std::size_t slash; line[0] == 'f' && (slash = line.find('/')) != std::string::npos;) {
+            const std::size_t end = line.find(' ', slash);
+            line.erase(slash, end == std::string::npos ? std::string::npos : end - slash);
+        }
+        plain += line + "\n";
+    }
+    const std::string noUvs = Write("uv-none.obj", plain);
+    Result r = RunIsubd("apply " + table + " " + noUvs + " -o " + Temp("plain.obj"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: no texture coordinates written: " + noUvs + " has none"),
+              std::string::npos)
+        << r.err;
+    EXPECT_TRUE(ReadObjNumbers(Temp("plain.obj")).vt.empty());
+    // JSON holds the channel: its name, control values, stencils and face values.
+    const std::string json = Temp("uv.json");
+    r = RunIsubd("stencils " + in + " --scheme kobbelt --format json -o " + json);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    nlohmann::json j = nlohmann::json::parse(Slurp(json));
+    EXPECT_EQ(j["version"], 2);
+    ASSERT_EQ(j["channels"].size(), 1u);
+    const nlohmann::json& uv = j["channels"][0];
+    EXPECT_EQ(uv["name"], "uv");
+    EXPECT_EQ(uv["num_control_values"], 11);
+    // One level on two islands of 1 x 2 faces: 3 x 5 values each, one shared.
+    EXPECT_EQ(uv["stencils"].size(), 2u * 15 - 1);
+    EXPECT_EQ(uv["face_values"].size(), j["faces"].size());
+    EXPECT_EQ(uv["face_values"].size(), 16u);
 }

@@ -19,25 +19,7 @@ namespace {
 struct RefineOptions {
     TableJobOptions job;
     std::string output, evaluator; // no evaluator: refined directly, without a table
-    std::string fvarLinear = "none";
 };
-
-topology::FVarLinear ParseFVarLinear(const std::string& name) {
-    if (name == "none") {
-        return topology::FVarLinear::None;
-    }
-    if (name == "corners-only") {
-        return topology::FVarLinear::CornersOnly;
-    }
-    if (name == "boundaries") {
-        return topology::FVarLinear::Boundaries;
-    }
-    if (name == "all") {
-        return topology::FVarLinear::All;
-    }
-    throw std::invalid_argument("--fvar-linear '" + name +
-                                "': expected none, corners-only, boundaries or all");
-}
 
 // Texture coordinates refined on their own topology by the same scheme, directly (in both
 // paths: they are not what a table is asked for): values and faces over them.
@@ -48,11 +30,10 @@ struct RefinedUvs {
 
 RefinedUvs RefineUvs(const RefineOptions& o, const TableJob& job) {
     RefinedUvs out;
-    if (job.mesh.uvs.empty()) {
+    const std::unique_ptr<far::Refiner> refiner = tools::CreateUvRefiner(job);
+    if (!refiner) {
         return out;
     }
-    auto refiner = far::Refiner::CreateFaceVarying(*job.scheme, job.mesh.topology, 0,
-                                                   ParseFVarLinear(o.fvarLinear));
     std::vector<stencils::Point3d> control;
     control.reserve(job.mesh.uvs.size());
     for (const auto& uv : job.mesh.uvs) {
@@ -143,7 +124,6 @@ int RunRefine(const RefineOptions& o) {
     if (!o.evaluator.empty()) {
         osd::ParseEvaluator(o.evaluator); // refuse a bad name before reading the mesh
     }
-    ParseFVarLinear(o.fvarLinear);
     TableJob job = tools::PrepareTableJob(o.job, "refine");
     return o.evaluator.empty() ? RefineDirectly(o, job) : RefineWithTable(o, job);
 }
@@ -159,11 +139,6 @@ Command AddRefineCommand(CLI::App& app) {
                     "build the last level's stencil table and apply it with isubd (isubd's "
                     "evaluator, all cores), osd-cpu, osd-omp or far; without it the rules "
                     "refine the positions directly, level by level, in double precision");
-    sub->add_option("--fvar-linear", options->fvarLinear,
-                    "texture coordinates (OBJ vt) where their topology has seams and boundaries, "
-                    "as OpenSubdiv's FVarLinearInterpolation: none (the scheme everywhere, seams "
-                    "are boundaries; default), corners-only (the same for isubd's schemes), "
-                    "boundaries (linear along seams and boundaries) or all (bilinear)");
     sub->add_option("-o,--output", options->output, "output mesh (.obj, .ply, .off)")->required();
     return {sub, [options]() { return RunRefine(*options); }};
 }

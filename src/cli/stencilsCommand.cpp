@@ -49,50 +49,131 @@ std::string Metadata(const StencilsOptions& o, const stencils::Scheme& scheme,
     return j.dump();
 }
 
+// A table as the file holds it with the faces over its last level: a factorized table
+// keeps the vertices (values) the mesh emits, each once; a per-level one every vertex of
+// every level (levels cascade), its faces over the last level's.
+struct ExportedTable {
+    far::StencilTableFactory::Result tables;
+    std::vector<int> faces;
+};
+
+ExportedTable Export(far::StencilTableFactory::Result tables, const far::Refiner& refiner,
+                     int levels, bool perLevel) {
+    ExportedTable out{std::move(tables), {}};
+    topology::QuadTopology::EmittedMesh emitted = refiner.GetLevel(levels).GetEmittedMesh();
+    if (!emitted.vertices.empty() && !perLevel) {
+        out.tables.table = std::make_unique<far::StencilTable>(
+            far::SelectStencils(*out.tables.table, emitted.vertices));
+        if (out.tables.tableDouble) {
+            out.tables.tableDouble = std::make_unique<far::StencilTableDouble>(
+                far::SelectStencils(*out.tables.tableDouble, emitted.vertices));
+        }
+    } else if (!emitted.vertices.empty()) {
+        emitted.faceVertices = refiner.GetLevel(levels).GetEmittedFaceVertices();
+    }
+    out.faces = std::move(emitted.faceVertices);
+    return out;
+}
+
+template <class REAL>
+void Write(const StencilsOptions& o, const far::StencilTableReal<REAL>& table,
+           const io::StencilFileContents& contents,
+           const std::vector<io::StencilFileChannel<REAL>>& channels) {
+    o.format == "json" ? io::WriteStencilJson(o.output, table, contents, channels)
+                       : io::WriteStencilFile(o.output, table, contents, channels);
+}
+
 int RunStencils(const StencilsOptions& o) {
     TableJob job = tools::PrepareTableJob(o.job, "stencils");
     far::StencilTableFactory::Options& options = job.options;
     options.generateIntermediateLevels = o.perLevel;
     options.factorizeIntermediateLevels = !o.perLevel;
     options.generateDoubleTable = o.precision == "double";
-    auto tables = tools::BuildTable(job);
+    // The texture coordinates first: a channel the scheme cannot refine is refused before
+    // the vertex table's work.
+    std::unique_ptr<far::Refiner> uvRefiner = tools::CreateUvRefiner(job);
+    std::unique_ptr<ExportedTable> uv;
+    if (uvRefiner) {
+        uv = std::make_unique<ExportedTable>(
+            Export(tools::BuildTable(*uvRefiner, options), *uvRefiner, o.job.levels, o.perLevel));
+        uvRefiner.reset();
+    }
+    const ExportedTable vertices =
+        Export(tools::BuildTable(job), *job.refiner, o.job.levels, o.perLevel);
     io::StencilFileContents contents;
     contents.metadataJson = Metadata(o, *job.scheme, job.mesh);
-    // A factorized table keeps the vertices the mesh emits, each once; a per-level one every
-    // vertex of every level (levels cascade), its faces over the last level's.
-    topology::QuadTopology::EmittedMesh emitted =
-        job.refiner->GetLevel(o.job.levels).GetEmittedMesh();
-    if (!emitted.vertices.empty() && !o.perLevel) {
-        tables.table = std::make_unique<far::StencilTable>(
-            far::SelectStencils(*tables.table, emitted.vertices));
-        if (tables.tableDouble) {
-            tables.tableDouble = std::make_unique<far::StencilTableDouble>(
-                far::SelectStencils(*tables.tableDouble, emitted.vertices));
-        }
-    } else if (!emitted.vertices.empty()) {
-        emitted.faceVertices = job.refiner->GetLevel(o.job.levels).GetEmittedFaceVertices();
-    }
-    const std::vector<int>& faces = emitted.faceVertices;
-    contents.lastLevelFaces = &faces;
-    const bool json = o.format == "json";
+    contents.lastLevelFaces = &vertices.faces;
     if (o.precision == "double") {
-        json ? io::WriteStencilJson(o.output, *tables.tableDouble, contents)
-             : io::WriteStencilFile(o.output, *tables.tableDouble, contents);
+        std::vector<io::StencilFileChannel<double>> channels;
+        if (uv) {
+            channels.push_back({"uv", uv->tables.tableDouble.get(), &uv->faces});
+        }
+        Write(o, *vertices.tables.tableDouble, contents, channels);
     } else {
-        json ? io::WriteStencilJson(o.output, *tables.table, contents)
-             : io::WriteStencilFile(o.output, *tables.table, contents);
+        std::vector<io::StencilFileChannel<float>> channels;
+        if (uv) {
+            channels.push_back({"uv", uv->tables.table.get(), &uv->faces});
+        }
+        Write(o, *vertices.tables.table, contents, channels);
     }
+    const far::StencilTable& table = *vertices.tables.table;
     std::cerr << "isubd stencils: " << job.scheme->GetName() << ", " << o.job.levels
               << " level(s), " << (o.perLevel ? "per level" : "factorized") << ", " << o.precision
-              << ": " << tables.table->GetNumStencils() << " stencils, "
-              << tables.table->GetNumWeights() << " weights, " << faces.size() / 4
-              << " faces; wrote " << o.output << "\n";
+              << ": " << table.GetNumStencils() << " stencils, " << table.GetNumWeights()
+              << " weights, " << vertices.faces.size() / 4 << " faces";
+    if (uv) {
+        std::cerr << "; uv channel: " << uv->tables.table->GetNumStencils() << " stencils, "
+                  << uv->tables.table->GetNumWeights() << " weights";
+    }
+    std::cerr << "; wrote " << o.output << "\n";
     return 0;
 }
 
 struct ApplyOptions {
     std::string table, control, output;
 };
+
+// A table applied to control points of `dim` floats each: the last level's values.
+std::vector<float> ApplyLastLevel(const isubd_reader::StencilTableData& data,
+                                  const std::vector<float>& control, int dim) {
+    io::LoadedTables tables = io::ToStencilTables(data);
+    const std::vector<float> all =
+        osd::EvaluateStencils(*tables.table, osd::EvaluatorKind::Isubd, control, dim);
+    return std::vector<float>(all.begin() + std::ptrdiff_t(dim) * data.GetLastLevelBegin(),
+                              all.end());
+}
+
+// The table's uv channel applied to the control mesh's texture coordinates, into `out`;
+// a warning where one of the two has them and the other not.
+void ApplyUvs(const ApplyOptions& o, const isubd_reader::StencilFile& file,
+              const io::PolygonMesh& control, io::PolygonMesh& out) {
+    const isubd_reader::FVarChannel* channel = file.FindChannel("uv");
+    if (!channel || control.uvs.empty()) {
+        if (channel || !control.uvs.empty()) {
+            std::cerr << "isubd apply: warning: no texture coordinates written: "
+                      << (channel ? o.control + " has none" : o.table + " has no uv channel")
+                      << "\n";
+        }
+        return;
+    }
+    if (control.uvs.size() != channel->numControlVertices) {
+        throw std::invalid_argument(o.control + " has " + std::to_string(control.uvs.size()) +
+                                    " texture coordinates, but the uv channel of " + o.table +
+                                    " needs " + std::to_string(channel->numControlVertices));
+    }
+    std::vector<float> values;
+    for (const std::array<double, 2>& uv : control.uvs) {
+        values.insert(values.end(), {float(uv[0]), float(uv[1])});
+    }
+    const std::vector<float> refined = ApplyLastLevel(*channel, values, 2);
+    for (std::size_t i = 0; i < refined.size(); i += 2) {
+        out.uvs.push_back({refined[i], refined[i + 1]});
+    }
+    topology::FVarChannel uv;
+    uv.numValues = static_cast<int>(out.uvs.size());
+    uv.valueIndices.assign(channel->faceValues.begin(), channel->faceValues.end());
+    out.topology.fvarChannels.push_back(std::move(uv));
+}
 
 int RunApply(const ApplyOptions& o) {
     isubd_reader::StencilFile file;
@@ -106,25 +187,23 @@ int RunApply(const ApplyOptions& o) {
                                     " vertices, but " + o.table + " needs " +
                                     std::to_string(file.numControlVertices));
     }
-    io::LoadedTables tables = io::ToStencilTables(file);
     std::vector<float> points;
     for (const stencils::Point3d& p : control.points) {
         points.insert(points.end(), {float(p[0]), float(p[1]), float(p[2])});
     }
-    const std::vector<float> all =
-        osd::EvaluateStencils(*tables.table, osd::EvaluatorKind::Isubd, points);
-    // The last level: what the faces index.
-    const std::uint32_t begin = file.GetLastLevelBegin();
+    const std::vector<float> refined = ApplyLastLevel(file, points, 3);
     io::PolygonMesh out;
-    for (std::size_t i = 3 * static_cast<std::size_t>(begin); i < all.size(); i += 3) {
-        out.points.push_back({{all[i], all[i + 1], all[i + 2]}});
+    for (std::size_t i = 0; i < refined.size(); i += 3) {
+        out.points.push_back({{refined[i], refined[i + 1], refined[i + 2]}});
     }
     out.topology.numVertices = static_cast<int>(out.points.size());
     out.topology.faceVertices.assign(file.faceVertices.begin(), file.faceVertices.end());
     out.topology.faceSizes.assign(file.faceVertices.size() / 4, 4);
+    ApplyUvs(o, file, control, out);
     io::WriteMesh(o.output, out, io::Precision::Float); // evaluated in float
     std::cerr << "isubd apply: " << file.numStencils << " stencils on " << control.points.size()
-              << " control points; wrote " << out.points.size() << " vertices and "
+              << " control points; wrote " << out.points.size() << " vertices"
+              << (out.uvs.empty() ? "" : ", " + std::to_string(out.uvs.size()) + " uvs") << " and "
               << out.GetNumFaces() << " faces to " << o.output << "\n";
     return 0;
 }

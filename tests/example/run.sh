@@ -10,5 +10,9 @@ mkdir -p "$work"
 "$ISUBD" stencils "$src/assets/grid-open.obj" --arity 3 --levels 2 -o "$work/grid.isst"
 "$ISUBD" stencils "$src/assets/prism-mixed.obj" --scheme kobbelt --levels 2 --precision double \
     -o "$work/prism.isst"
+"$ISUBD" stencils "$src/assets/uv-seam.obj" --scheme kobbelt --levels 2 --per-level \
+    -o "$work/uv.isst"
 "$work/applyStencils" "$work/grid.isst"
 "$work/applyStencils" "$work/prism.isst"
+"$work/applyStencils" "$work/uv.isst" >"$work/uv.txt"
+grep "uv channel" "$work/uv.txt"

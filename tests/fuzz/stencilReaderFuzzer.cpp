@@ -20,5 +20,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::vector<float> control(3 * static_cast<std::size_t>(table.numControlVertices), 1.0f);
     std::vector<float> out(3 * static_cast<std::size_t>(table.numStencils));
     isubd_reader::ApplyStencils(table, control.data(), 3, out.data());
+    for (const isubd_reader::FVarChannel& c : table.channels) {
+        if (c.numControlVertices > (1u << 20) || c.numStencils > (1u << 20)) {
+            continue;
+        }
+        std::vector<float> values(2 * static_cast<std::size_t>(c.numControlVertices), 0.5f);
+        std::vector<float> refined(2 * static_cast<std::size_t>(c.numStencils));
+        isubd_reader::ApplyStencils(c, values.data(), 2, refined.data());
+    }
     return 0;
 }

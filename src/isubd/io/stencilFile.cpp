@@ -101,45 +101,108 @@ void CheckFinite(const std::string& path, const far::StencilTableReal<REAL>& t) 
     }
 }
 
+// A channel's table must share the vertex table's layout (the file's flags describe both),
+// and carry values for the faces exactly when the file has faces.
+template <class REAL>
+void CheckChannels(const far::StencilTableReal<REAL>& t, const StencilFileContents& contents,
+                   const std::vector<StencilFileChannel<REAL>>& channels) {
+    for (const StencilFileChannel<REAL>& c : channels) {
+        const far::StencilLayout &a = t.GetLayout(), &b = c.table->GetLayout();
+        const bool plainName =
+            !c.name.empty() &&
+            c.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz"
+                                     "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") == std::string::npos;
+        if (!plainName || a.factorized != b.factorized ||
+            a.controlVertexStencils != b.controlVertexStencils) {
+            throw std::invalid_argument(
+                "channel '" + c.name +
+                "': not a name of letters, digits, '_' and '-', or not the vertex table's layout");
+        }
+        const bool faces = contents.lastLevelFaces != nullptr;
+        if (faces != (c.faceValues != nullptr) ||
+            (faces && c.faceValues->size() != contents.lastLevelFaces->size())) {
+            throw std::invalid_argument("channel '" + c.name +
+                                        "': its faces are not the vertex table's");
+        }
+    }
+}
+
+// Sections 2 to 6 of a table (docs/stencil-format.md): level ranges, sizes, offsets,
+// indices, weights.
+template <class REAL>
+void PutArrays(ByteWriter& out, const far::StencilTableReal<REAL>& t,
+               const std::vector<isubd_reader::LevelRange>& ranges) {
+    for (const auto& r : ranges) {
+        out.U32(r.level);
+        out.U32(r.begin);
+        out.U32(r.end);
+    }
+    for (int s = 0; s < t.GetNumStencils(); ++s) {
+        out.U32(static_cast<std::uint32_t>(t.GetSizes()[s]));
+    }
+    for (int s = 0; s < t.GetNumStencils(); ++s) {
+        out.U32(static_cast<std::uint32_t>(t.GetOffsets()[s]));
+    }
+    for (std::size_t i = 0; i < t.GetNumWeights(); ++i) {
+        out.U32(FileIndex(t, t.GetControlIndices()[i]));
+    }
+    for (std::size_t i = 0; i < t.GetNumWeights(); ++i) {
+        out.Weight(t.GetWeights()[i]);
+    }
+}
+
+void PutIndices(ByteWriter& out, const std::vector<int>& indices) {
+    for (int v : indices) {
+        out.U32(static_cast<std::uint32_t>(v));
+    }
+}
+
+// Section 8, the channels (version 2): a count, then each channel.
+template <class REAL>
+void PutChannels(ByteWriter& out, const std::vector<StencilFileChannel<REAL>>& channels) {
+    out.U32(Checked32(channels.size(), "the channel count"));
+    for (const StencilFileChannel<REAL>& c : channels) {
+        const far::StencilTableReal<REAL>& t = *c.table;
+        const auto ranges = Ranges(t.GetLayout(), t.GetNumStencils());
+        out.U32(Checked32(c.name.size(), "a channel name"));
+        out.bytes.insert(out.bytes.end(), c.name.begin(), c.name.end());
+        out.U32(static_cast<std::uint32_t>(t.GetNumControlVertices()));
+        out.U32(static_cast<std::uint32_t>(t.GetNumStencils()));
+        out.U64(t.GetNumWeights());
+        out.U32(static_cast<std::uint32_t>(ranges.size()));
+        PutArrays(out, t, ranges);
+        if (c.faceValues) {
+            PutIndices(out, *c.faceValues);
+        }
+    }
+}
+
 } // namespace
 
 template <class REAL>
 void WriteStencilFile(const std::string& path, const far::StencilTableReal<REAL>& t,
-                      const StencilFileContents& contents) {
+                      const StencilFileContents& contents,
+                      const std::vector<StencilFileChannel<REAL>>& channels) {
+    CheckChannels(t, contents, channels);
     CheckFinite(path, t);
+    for (const StencilFileChannel<REAL>& c : channels) {
+        CheckFinite(path, *c.table);
+    }
     const bool isDouble = sizeof(REAL) == 8;
     const far::StencilLayout& layout = t.GetLayout();
     const int numStencils = t.GetNumStencils();
-    const std::size_t numWeights = t.GetNumWeights();
     const std::vector<isubd_reader::LevelRange> ranges = Ranges(layout, numStencils);
 
     ByteWriter payload;
     payload.U32(Checked32(contents.metadataJson.size(), "the metadata"));
     payload.bytes.insert(payload.bytes.end(), contents.metadataJson.begin(),
                          contents.metadataJson.end());
-    for (const auto& r : ranges) {
-        payload.U32(r.level);
-        payload.U32(r.begin);
-        payload.U32(r.end);
-    }
-    for (int s = 0; s < numStencils; ++s) {
-        payload.U32(static_cast<std::uint32_t>(t.GetSizes()[s]));
-    }
-    for (int s = 0; s < numStencils; ++s) {
-        payload.U32(static_cast<std::uint32_t>(t.GetOffsets()[s]));
-    }
-    for (std::size_t i = 0; i < numWeights; ++i) {
-        payload.U32(FileIndex(t, t.GetControlIndices()[i]));
-    }
-    for (std::size_t i = 0; i < numWeights; ++i) {
-        payload.Weight(t.GetWeights()[i]);
-    }
+    PutArrays(payload, t, ranges);
     if (contents.lastLevelFaces) {
         payload.U32(Checked32(contents.lastLevelFaces->size() / 4, "the face count"));
-        for (int v : *contents.lastLevelFaces) {
-            payload.U32(static_cast<std::uint32_t>(v));
-        }
+        PutIndices(payload, *contents.lastLevelFaces);
     }
+    PutChannels(payload, channels);
 
     ByteWriter header;
     header.bytes.insert(header.bytes.end(), {'I', 'S', 'U', 'B', 'D', 'S', 'T', '\0'});
@@ -151,7 +214,7 @@ void WriteStencilFile(const std::string& path, const far::StencilTableReal<REAL>
     header.U64(isubd_reader::Fnv1a64(payload.bytes.data(), payload.bytes.size()));
     header.U32(static_cast<std::uint32_t>(t.GetNumControlVertices()));
     header.U32(static_cast<std::uint32_t>(numStencils));
-    header.U64(numWeights);
+    header.U64(t.GetNumWeights());
     header.U32(static_cast<std::uint32_t>(ranges.size()));
     header.U32(isubd_reader::Fnv1a32(header.bytes.data(), header.bytes.size()));
 
@@ -166,10 +229,56 @@ void WriteStencilFile(const std::string& path, const far::StencilTableReal<REAL>
         true);
 }
 
+namespace {
+
+// "levels" and "stencils" of a table, as JSON members; `indent` before each member.
+template <class REAL>
+void PutJsonTable(std::ostream& out, const far::StencilTableReal<REAL>& t,
+                  const std::string& indent) {
+    out << indent << "\"levels\": [";
+    const auto ranges = Ranges(t.GetLayout(), t.GetNumStencils());
+    for (std::size_t i = 0; i < ranges.size(); ++i) {
+        out << (i ? ", " : "") << "{\"level\": " << ranges[i].level
+            << ", \"begin\": " << ranges[i].begin << ", \"end\": " << ranges[i].end << "}";
+    }
+    out << "],\n" << indent << "\"stencils\": [";
+    for (int s = 0; s < t.GetNumStencils(); ++s) {
+        out << (s ? ",\n  " : "\n  ") << indent << "{\"sources\": [";
+        const int offset = t.GetOffsets()[s];
+        for (int k = 0; k < t.GetSizes()[s]; ++k) {
+            out << (k ? ", " : "") << FileIndex(t, t.GetControlIndices()[offset + k]);
+        }
+        out << "], \"weights\": [";
+        for (int k = 0; k < t.GetSizes()[s]; ++k) {
+            out << (k ? ", " : "") << t.GetWeights()[offset + k];
+        }
+        out << "]}";
+    }
+    out << "\n" << indent << "]";
+}
+
+// ",\n<indent>"<name>": [[a, b, c, d], ...]" of quads.
+void PutJsonFaces(std::ostream& out, const char* name, const std::vector<int>& f,
+                  const std::string& indent) {
+    out << ",\n" << indent << "\"" << name << "\": [";
+    for (std::size_t i = 0; i < f.size(); i += 4) {
+        out << (i ? ", " : "") << "[" << f[i] << ", " << f[i + 1] << ", " << f[i + 2] << ", "
+            << f[i + 3] << "]";
+    }
+    out << "]";
+}
+
+} // namespace
+
 template <class REAL>
 void WriteStencilJson(const std::string& path, const far::StencilTableReal<REAL>& t,
-                      const StencilFileContents& contents) {
+                      const StencilFileContents& contents,
+                      const std::vector<StencilFileChannel<REAL>>& channels) {
+    CheckChannels(t, contents, channels);
     CheckFinite(path, t);
+    for (const StencilFileChannel<REAL>& c : channels) {
+        CheckFinite(path, *c.table);
+    }
     const far::StencilLayout& layout = t.GetLayout();
     WriteFileAtomically(path, [&](std::ostream& out) {
         out << std::setprecision(std::numeric_limits<REAL>::max_digits10);
@@ -179,50 +288,41 @@ void WriteStencilJson(const std::string& path, const far::StencilTableReal<REAL>
             << "\",\n  \"factorized\": " << (layout.factorized ? "true" : "false")
             << ",\n  \"control_vertex_stencils\": "
             << (layout.controlVertexStencils ? "true" : "false")
-            << ",\n  \"num_control_vertices\": " << t.GetNumControlVertices()
-            << ",\n  \"levels\": [";
-        const auto ranges = Ranges(layout, t.GetNumStencils());
-        for (std::size_t i = 0; i < ranges.size(); ++i) {
-            out << (i ? ", " : "") << "{\"level\": " << ranges[i].level
-                << ", \"begin\": " << ranges[i].begin << ", \"end\": " << ranges[i].end << "}";
-        }
-        out << "],\n  \"stencils\": [";
-        for (int s = 0; s < t.GetNumStencils(); ++s) {
-            out << (s ? ",\n    " : "\n    ") << "{\"sources\": [";
-            const int offset = t.GetOffsets()[s];
-            for (int k = 0; k < t.GetSizes()[s]; ++k) {
-                out << (k ? ", " : "") << FileIndex(t, t.GetControlIndices()[offset + k]);
-            }
-            out << "], \"weights\": [";
-            for (int k = 0; k < t.GetSizes()[s]; ++k) {
-                out << (k ? ", " : "") << t.GetWeights()[offset + k];
-            }
-            out << "]}";
-        }
-        out << "\n  ]";
+            << ",\n  \"num_control_vertices\": " << t.GetNumControlVertices() << ",\n";
+        PutJsonTable(out, t, "  ");
         if (contents.lastLevelFaces) {
-            out << ",\n  \"faces\": [";
-            const std::vector<int>& f = *contents.lastLevelFaces;
-            for (std::size_t i = 0; i < f.size(); i += 4) {
-                out << (i ? ", " : "") << "[" << f[i] << ", " << f[i + 1] << ", " << f[i + 2]
-                    << ", " << f[i + 3] << "]";
-            }
-            out << "]";
+            PutJsonFaces(out, "faces", *contents.lastLevelFaces, "  ");
         }
-        out << "\n}\n";
+        out << ",\n  \"channels\": [";
+        for (std::size_t i = 0; i < channels.size(); ++i) {
+            const StencilFileChannel<REAL>& c = channels[i];
+            // CheckChannels: no character in the name that JSON would need escaped.
+            out << (i ? ", " : "") << "{\n    \"name\": \"" << c.name
+                << "\",\n    \"num_control_values\": " << c.table->GetNumControlVertices() << ",\n";
+            PutJsonTable(out, *c.table, "    ");
+            if (c.faceValues) {
+                PutJsonFaces(out, "face_values", *c.faceValues, "    ");
+            }
+            out << "\n  }";
+        }
+        out << "]\n}\n";
     });
 }
 
 template void WriteStencilFile<float>(const std::string&, const far::StencilTableReal<float>&,
-                                      const StencilFileContents&);
+                                      const StencilFileContents&,
+                                      const std::vector<StencilFileChannel<float>>&);
 template void WriteStencilFile<double>(const std::string&, const far::StencilTableReal<double>&,
-                                       const StencilFileContents&);
+                                       const StencilFileContents&,
+                                       const std::vector<StencilFileChannel<double>>&);
 template void WriteStencilJson<float>(const std::string&, const far::StencilTableReal<float>&,
-                                      const StencilFileContents&);
+                                      const StencilFileContents&,
+                                      const std::vector<StencilFileChannel<float>>&);
 template void WriteStencilJson<double>(const std::string&, const far::StencilTableReal<double>&,
-                                       const StencilFileContents&);
+                                       const StencilFileContents&,
+                                       const std::vector<StencilFileChannel<double>>&);
 
-LoadedTables ToStencilTables(const isubd_reader::StencilFile& f) {
+LoadedTables ToStencilTables(const isubd_reader::StencilTableData& f) {
     far::StencilLayout layout;
     layout.numControlVertices = static_cast<int>(f.numControlVertices);
     layout.factorized = (f.flags & isubd_reader::kFactorized) != 0;

@@ -23,8 +23,9 @@
 
 namespace isubd_reader {
 
-/// Format version this reader understands.
-const std::uint32_t kVersion = 1;
+/// The format version isubd writes; this reader reads versions kOldestVersion to kVersion.
+const std::uint32_t kVersion = 2;
+const std::uint32_t kOldestVersion = 1;
 const std::size_t kHeaderSize = 64;
 
 enum Flags : std::uint32_t {
@@ -39,28 +40,54 @@ struct LevelRange {
     std::uint32_t level, begin, end;
 };
 
-/// A stencil table as the file holds it.
-struct StencilFile {
-    std::uint32_t version = 0;
-    std::uint32_t flags = 0;
-    std::uint32_t numControlVertices = 0;
+/// One stencil table as the file holds it: the vertex table, or a face-varying channel's
+/// (same precision and layout, its own counts).
+struct StencilTableData {
+    std::uint32_t flags = 0;              ///< the file's flags: precision and layout
+    std::uint32_t numControlVertices = 0; ///< control points (a channel's control values)
     std::uint32_t numStencils = 0;
     std::uint64_t numWeights = 0;
-    std::string metadata;             ///< JSON: scheme, parameters, levels, topology hash
     std::vector<LevelRange> levels;   ///< in table order
     std::vector<std::uint32_t> sizes; ///< one per stencil
     std::vector<std::uint32_t> offsets;
     std::vector<std::uint32_t> indices;
-    std::vector<float> weightsFloat;         ///< filled when !(flags & kDoubleWeights)
-    std::vector<double> weightsDouble;       ///< filled when flags & kDoubleWeights
-    std::vector<std::uint32_t> faceVertices; ///< 4 per quad, over the last level's vertices
+    std::vector<float> weightsFloat;   ///< filled when !(flags & kDoubleWeights)
+    std::vector<double> weightsDouble; ///< filled when flags & kDoubleWeights
 
     bool IsDouble() const { return (flags & kDoubleWeights) != 0; }
     double GetWeight(std::uint64_t i) const {
         return IsDouble() ? weightsDouble[i] : static_cast<double>(weightsFloat[i]);
     }
-    /// First stencil of the last level (what faceVertices index from).
+    /// First stencil of the last level (what the faces index from).
     std::uint32_t GetLastLevelBegin() const { return levels.empty() ? 0 : levels.back().begin; }
+    /// Stencils of the last level (what the faces index).
+    std::uint32_t GetNumLastLevel() const { return numStencils - GetLastLevelBegin(); }
+};
+
+/// A face-varying channel (version 2), e.g. texture coordinates: its table over the
+/// channel's control values, and the values the refined faces' corners index.
+struct FVarChannel : StencilTableData {
+    std::string name;                      ///< "uv" for texture coordinates
+    std::vector<std::uint32_t> faceValues; ///< with kHasFaces: 4 per face of faceVertices,
+                                           ///< over the channel's last level
+};
+
+/// A stencil file: the vertex table, its faces and (version 2) face-varying channels.
+struct StencilFile : StencilTableData {
+    std::uint32_t version = 0;
+    std::string metadata;                    ///< JSON: scheme, parameters, levels, topology hash
+    std::vector<std::uint32_t> faceVertices; ///< 4 per quad, over the last level's vertices
+    std::vector<FVarChannel> channels;       ///< empty in version 1
+
+    /// The channel of that name, or null.
+    const FVarChannel* FindChannel(const std::string& name) const {
+        for (std::size_t i = 0; i < channels.size(); ++i) {
+            if (channels[i].name == name) {
+                return &channels[i];
+            }
+        }
+        return nullptr;
+    }
 };
 
 /// FNV-1a, 64 bits: the payload checksum.
@@ -151,6 +178,144 @@ inline bool Fail(std::string& error, const std::string& what) {
     return false;
 }
 
+// The arrays of one table whose counts `t` holds: level ranges, sizes, offsets, indices and
+// weights. Every count is checked against the bytes that remain before anything is sized by
+// it; `what` prefixes the messages ("" for the vertex table, "channel 0 ('uv'): ").
+inline bool ReadTable(Cursor& in, std::uint32_t numLevels, StencilTableData& t,
+                      const std::string& what, std::string& error) {
+    const std::uint64_t weightBytes = t.IsDouble() ? 8 : 4;
+    const std::uint64_t available = in.Remaining();
+    if (numLevels > available / 12 || t.numStencils > available / 8 ||
+        t.numWeights > available / (4 + weightBytes)) {
+        return Fail(error, what + "counts exceed the file's size (corrupted counts)");
+    }
+    const std::uint64_t fixed = static_cast<std::uint64_t>(numLevels) * 12 +
+                                static_cast<std::uint64_t>(t.numStencils) * 8 +
+                                t.numWeights * (4 + weightBytes);
+    if (!in.Has(fixed)) {
+        return Fail(error, what + "truncated: the arrays are shorter than their counts");
+    }
+    t.levels.resize(numLevels);
+    std::uint32_t previousEnd = 0;
+    for (std::uint32_t i = 0; i < numLevels; ++i) {
+        LevelRange& r = t.levels[i];
+        in.U32(r.level);
+        in.U32(r.begin);
+        in.U32(r.end);
+        if (r.begin != previousEnd || r.end < r.begin || r.end > t.numStencils) {
+            return Fail(error,
+                        what + "level range " + std::to_string(i) + " is out of order or range");
+        }
+        previousEnd = r.end;
+    }
+    if (numLevels > 0 && previousEnd != t.numStencils) {
+        return Fail(error, what + "the level ranges do not cover the table");
+    }
+    t.sizes.resize(t.numStencils);
+    t.offsets.resize(t.numStencils);
+    for (std::uint32_t& s : t.sizes) {
+        in.U32(s);
+    }
+    std::uint64_t total = 0;
+    for (std::uint32_t i = 0; i < t.numStencils; ++i) {
+        in.U32(t.offsets[i]);
+        if (t.offsets[i] != total) {
+            return Fail(error, what + "stencil " + std::to_string(i) + " has a bad offset");
+        }
+        total += t.sizes[i];
+        if (total > t.numWeights) {
+            return Fail(error, what + "stencil " + std::to_string(i) + " runs past the weights");
+        }
+    }
+    if (total != t.numWeights) {
+        return Fail(error, what + "the stencil sizes do not add up to the weight count");
+    }
+    const bool cascading = (t.flags & kFactorized) == 0;
+    t.indices.resize(static_cast<std::size_t>(t.numWeights));
+    for (std::uint32_t s = 0; s < t.numStencils; ++s) {
+        // A factorized stencil reads control points; a cascading one reads the buffer of
+        // control points and earlier stencils (never itself or later ones).
+        const std::uint64_t limit =
+            cascading ? std::uint64_t(t.numControlVertices) + s : t.numControlVertices;
+        for (std::uint32_t k = 0; k < t.sizes[s]; ++k) {
+            std::uint32_t& index = t.indices[t.offsets[s] + k];
+            in.U32(index);
+            if (index >= limit) {
+                return Fail(error, what + "stencil " + std::to_string(s) + ": source index " +
+                                       std::to_string(index) + " is out of range");
+            }
+        }
+    }
+    if (t.IsDouble()) {
+        t.weightsDouble.resize(static_cast<std::size_t>(t.numWeights));
+        for (double& w : t.weightsDouble) {
+            in.F64(w);
+        }
+    } else {
+        t.weightsFloat.resize(static_cast<std::size_t>(t.numWeights));
+        for (float& w : t.weightsFloat) {
+            in.F32(w);
+        }
+    }
+    return true;
+}
+
+// numFaces x 4 indices into the last level of `t`; the caller has checked that they fit.
+// `element` names what they index in the message ("vertex", "value").
+inline bool ReadFaces(Cursor& in, std::uint32_t numFaces, const StencilTableData& t,
+                      std::vector<std::uint32_t>& faces, const std::string& what,
+                      const char* element, std::string& error) {
+    const std::uint32_t limit = t.GetNumLastLevel();
+    faces.resize(static_cast<std::size_t>(numFaces) * 4);
+    for (std::uint32_t& v : faces) {
+        in.U32(v);
+        if (v >= limit) {
+            return Fail(error, what + "a face names " + element + " " + std::to_string(v) +
+                                   ", out of range");
+        }
+    }
+    return true;
+}
+
+// The smallest channel: a name length, numControlValues, numStencils, numWeights, numLevels.
+const std::uint64_t kMinChannelBytes = 4 + 4 + 4 + 8 + 4;
+
+// The channels section of version 2: u32 numChannels, then each channel.
+inline bool ReadChannels(Cursor& in, StencilFile& out, std::string& error) {
+    std::uint32_t numChannels = 0;
+    if (!in.U32(numChannels) || numChannels > in.Remaining() / kMinChannelBytes) {
+        return Fail(error, "truncated or corrupted channel count");
+    }
+    out.channels.resize(numChannels);
+    const std::uint32_t numFaces = static_cast<std::uint32_t>(out.faceVertices.size() / 4);
+    for (std::uint32_t i = 0; i < numChannels; ++i) {
+        FVarChannel& c = out.channels[i];
+        std::uint32_t nameSize = 0, numLevels = 0;
+        const std::string at = "channel " + std::to_string(i);
+        if (!in.U32(nameSize) || !in.Bytes(c.name, nameSize) || !in.U32(c.numControlVertices) ||
+            !in.U32(c.numStencils) || !in.U64(c.numWeights) || !in.U32(numLevels)) {
+            return Fail(error, at + ": truncated name or counts");
+        }
+        if (c.name.empty() || out.FindChannel(c.name) != &c) {
+            return Fail(error, at + ": no name, or the name of an earlier channel");
+        }
+        c.flags = out.flags;
+        const std::string what = at + " ('" + c.name + "'): ";
+        if (!ReadTable(in, numLevels, c, what, error)) {
+            return false;
+        }
+        if ((out.flags & kHasFaces) != 0) {
+            if (!in.Has(static_cast<std::uint64_t>(numFaces) * 16)) {
+                return Fail(error, what + "truncated face values");
+            }
+            if (!ReadFaces(in, numFaces, c, c.faceValues, what, "value", error)) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
 } // namespace detail
 
 /// Parses a whole file already in memory. Returns false with a one-line reason in `error`.
@@ -185,10 +350,11 @@ inline bool ReadStencilMemory(const unsigned char* data, std::size_t size, Stenc
     if (headerSum != Fnv1a32(data, kHeaderSize - 4)) {
         return Fail(error, "header checksum mismatch (corrupted header)");
     }
-    if (out.version != kVersion) {
+    if (out.version < kOldestVersion || out.version > kVersion) {
         return Fail(error, "format version " + std::to_string(out.version) +
-                               " is not supported (this reader reads version " +
-                               std::to_string(kVersion) + ")");
+                               " is not supported (this reader reads versions " +
+                               std::to_string(kOldestVersion) + " to " + std::to_string(kVersion) +
+                               ")");
     }
     if (headerSize != kHeaderSize || (out.flags & ~0xFu) != 0) {
         return Fail(error, "unknown header size or flags");
@@ -202,99 +368,25 @@ inline bool ReadStencilMemory(const unsigned char* data, std::size_t size, Stenc
     if (payloadSum != Fnv1a64(payload, static_cast<std::size_t>(payloadSize))) {
         return Fail(error, "payload checksum mismatch (corrupted data)");
     }
-    // Every count must fit in the bytes present before anything is allocated.
-    const std::uint64_t weightBytes = out.IsDouble() ? 8 : 4;
-    const std::uint64_t available = payloadSize;
-    if (numLevels > available / 12 || out.numStencils > available / 8 ||
-        out.numWeights > available / (4 + weightBytes)) {
-        return Fail(error, "counts exceed the file's size (corrupted counts)");
-    }
     detail::Cursor in(payload, static_cast<std::size_t>(payloadSize));
     std::uint32_t metadataSize = 0;
     if (!in.U32(metadataSize) || !in.Bytes(out.metadata, metadataSize)) {
         return Fail(error, "truncated metadata");
     }
-    const std::uint64_t fixed = static_cast<std::uint64_t>(numLevels) * 12 +
-                                static_cast<std::uint64_t>(out.numStencils) * 8 +
-                                out.numWeights * (4 + weightBytes);
-    if (!in.Has(fixed)) {
-        return Fail(error, "truncated: the arrays are shorter than their counts");
-    }
-    out.levels.resize(numLevels);
-    std::uint32_t previousEnd = 0;
-    for (std::uint32_t i = 0; i < numLevels; ++i) {
-        LevelRange& r = out.levels[i];
-        in.U32(r.level);
-        in.U32(r.begin);
-        in.U32(r.end);
-        if (r.begin != previousEnd || r.end < r.begin || r.end > out.numStencils) {
-            return Fail(error, "level range " + std::to_string(i) + " is out of order or range");
-        }
-        previousEnd = r.end;
-    }
-    if (numLevels > 0 && previousEnd != out.numStencils) {
-        return Fail(error, "the level ranges do not cover the table");
-    }
-    out.sizes.resize(out.numStencils);
-    out.offsets.resize(out.numStencils);
-    for (std::uint32_t& s : out.sizes) {
-        in.U32(s);
-    }
-    std::uint64_t total = 0;
-    for (std::uint32_t i = 0; i < out.numStencils; ++i) {
-        in.U32(out.offsets[i]);
-        if (out.offsets[i] != total) {
-            return Fail(error, "stencil " + std::to_string(i) + " has a bad offset");
-        }
-        total += out.sizes[i];
-        if (total > out.numWeights) {
-            return Fail(error, "stencil " + std::to_string(i) + " runs past the weights");
-        }
-    }
-    if (total != out.numWeights) {
-        return Fail(error, "the stencil sizes do not add up to the weight count");
-    }
-    const bool cascading = (out.flags & kFactorized) == 0;
-    out.indices.resize(static_cast<std::size_t>(out.numWeights));
-    for (std::uint32_t s = 0; s < out.numStencils; ++s) {
-        // A factorized stencil reads control vertices; a cascading one reads the buffer
-        // of control vertices and earlier stencils (never itself or later ones).
-        const std::uint64_t limit =
-            cascading ? std::uint64_t(out.numControlVertices) + s : out.numControlVertices;
-        for (std::uint32_t k = 0; k < out.sizes[s]; ++k) {
-            std::uint32_t& index = out.indices[out.offsets[s] + k];
-            in.U32(index);
-            if (index >= limit) {
-                return Fail(error, "stencil " + std::to_string(s) + ": source index " +
-                                       std::to_string(index) + " is out of range");
-            }
-        }
-    }
-    if (out.IsDouble()) {
-        out.weightsDouble.resize(static_cast<std::size_t>(out.numWeights));
-        for (double& w : out.weightsDouble) {
-            in.F64(w);
-        }
-    } else {
-        out.weightsFloat.resize(static_cast<std::size_t>(out.numWeights));
-        for (float& w : out.weightsFloat) {
-            in.F32(w);
-        }
+    if (!detail::ReadTable(in, numLevels, out, "", error)) {
+        return false;
     }
     if (out.flags & kHasFaces) {
         std::uint32_t numFaces = 0;
         if (!in.U32(numFaces) || numFaces > in.Remaining() / 16) {
             return Fail(error, "truncated or corrupted face list");
         }
-        const std::uint32_t numVertices =
-            numLevels > 0 ? out.levels.back().end - out.levels.back().begin : out.numStencils;
-        out.faceVertices.resize(static_cast<std::size_t>(numFaces) * 4);
-        for (std::uint32_t& v : out.faceVertices) {
-            in.U32(v);
-            if (v >= numVertices) {
-                return Fail(error, "a face names vertex " + std::to_string(v) + ", out of range");
-            }
+        if (!detail::ReadFaces(in, numFaces, out, out.faceVertices, "", "vertex", error)) {
+            return false;
         }
+    }
+    if (out.version >= 2 && !detail::ReadChannels(in, out, error)) {
+        return false;
     }
     if (in.Remaining() != 0) {
         return Fail(error, "unexpected bytes after the last section");
@@ -330,8 +422,9 @@ inline bool ReadStencilFile(const char* path, StencilFile& out, std::string& err
 
 /// The plain evaluation loop: out[s] = sum_k w_k * buffer[index_k], `dim` floats per vertex.
 /// `control` holds numControlVertices * dim floats; `out` numStencils * dim. A cascading
-/// table reads earlier stencils from `out` (its indices past the control vertices).
-inline void ApplyStencils(const StencilFile& t, const float* control, int dim, float* out) {
+/// table reads earlier stencils from `out` (its indices past the control vertices). For the
+/// vertex table (a StencilFile) or a channel's (its control values in `control`).
+inline void ApplyStencils(const StencilTableData& t, const float* control, int dim, float* out) {
     for (std::uint32_t s = 0; s < t.numStencils; ++s) {
         float* dst = out + static_cast<std::size_t>(s) * dim;
         for (int c = 0; c < dim; ++c) {

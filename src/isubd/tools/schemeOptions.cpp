@@ -95,6 +95,12 @@ void TableJobOptions::AddTo(CLI::App& app) {
                    "refuse requests estimated to need more (GiB; default: 3/4 of this machine's "
                    "memory)")
         ->capture_default_str();
+    app.add_option("--fvar-linear", fvarLinear,
+                   "texture coordinates (OBJ vt, PLY/OFF per vertex) where their topology has "
+                   "seams and boundaries, as OpenSubdiv's FVarLinearInterpolation: none (the "
+                   "scheme everywhere, seams are boundaries; default), corners-only (the same for "
+                   "isubd's schemes), boundaries (linear along seams and boundaries) or all "
+                   "(bilinear)");
 }
 
 std::uint64_t ParseMemoryLimit(double gib) {
@@ -109,10 +115,12 @@ std::uint64_t ParseMemoryLimit(double gib) {
 }
 
 TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
+    const topology::FVarLinear fvarLinear = ParseFVarLinear(o.fvarLinear);
     if (o.levels < 1) {
         throw std::invalid_argument("--levels " + std::to_string(o.levels) + " (need at least 1)");
     }
     TableJob job;
+    job.fvarLinear = fvarLinear;
     job.options.memoryLimit = ParseMemoryLimit(o.memoryLimitGiB);
     job.scheme = o.scheme.CreateScheme();
     const int maxLevels = far::GetMaxLevelLimit(job.scheme->GetArity(0), job.scheme->GetArity(1));
@@ -136,9 +144,21 @@ TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
 }
 
 far::StencilTableFactory::Result BuildTable(TableJob& job) {
-    far::StencilTableFactory::CheckMemory(*job.scheme, job.refiner->GetLevel(0), job.options);
-    job.refiner->RefineUniform(job.options.maxLevel);
-    return far::StencilTableFactory::Create(*job.refiner, job.options);
+    return BuildTable(*job.refiner, job.options);
+}
+
+far::StencilTableFactory::Result BuildTable(far::Refiner& refiner,
+                                            const far::StencilTableFactory::Options& options) {
+    far::StencilTableFactory::CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), options);
+    refiner.RefineUniform(options.maxLevel);
+    return far::StencilTableFactory::Create(refiner, options);
+}
+
+std::unique_ptr<far::Refiner> CreateUvRefiner(const TableJob& job) {
+    if (job.mesh.uvs.empty()) {
+        return nullptr;
+    }
+    return far::Refiner::CreateFaceVarying(*job.scheme, job.mesh.topology, 0, job.fvarLinear);
 }
 
 std::function<void(int, int)> ProgressReporter(const std::string& command) {
@@ -209,6 +229,23 @@ stencils::EndMode ParseEndMode(const std::string& name) {
         return stencils::EndMode::Polynomial;
     }
     throw std::invalid_argument("--ends '" + name + "': expected paper or polynomial");
+}
+
+topology::FVarLinear ParseFVarLinear(const std::string& name) {
+    if (name == "none") {
+        return topology::FVarLinear::None;
+    }
+    if (name == "corners-only") {
+        return topology::FVarLinear::CornersOnly;
+    }
+    if (name == "boundaries") {
+        return topology::FVarLinear::Boundaries;
+    }
+    if (name == "all") {
+        return topology::FVarLinear::All;
+    }
+    throw std::invalid_argument("--fvar-linear '" + name +
+                                "': expected none, corners-only, boundaries or all");
 }
 
 std::vector<mask::Rational> ParseTensions(const std::string& option, int arity,

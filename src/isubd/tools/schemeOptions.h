@@ -55,7 +55,8 @@ struct TableJobOptions {
     std::string input;
     SchemeCliOptions scheme;
     int levels = 1;
-    double memoryLimitGiB; ///< default: GetDefaultMemoryLimit()
+    double memoryLimitGiB;           ///< default: GetDefaultMemoryLimit()
+    std::string fvarLinear = "none"; ///< --fvar-linear, for the texture coordinates
 
     TableJobOptions();
 
@@ -79,11 +80,16 @@ std::vector<mask::Rational> ParseTensions(const std::string& option, int arity,
 /// "paper" or "polynomial"; throws std::invalid_argument otherwise.
 stencils::EndMode ParseEndMode(const std::string& name);
 
+/// --fvar-linear: "none", "corners-only", "boundaries" or "all" (OpenSubdiv's
+/// FVarLinearInterpolation); throws std::invalid_argument naming the option otherwise.
+topology::FVarLinear ParseFVarLinear(const std::string& name);
+
 struct TableJob {
     std::unique_ptr<stencils::Scheme> scheme;
     io::PolygonMesh mesh;
     std::unique_ptr<far::Refiner> refiner;
     far::StencilTableFactory::Options options;
+    topology::FVarLinear fvarLinear = topology::FVarLinear::None;
 };
 
 /// "3" -> {3, 3}, "2x3" -> {2, 3}: counts of up to 4 digits. Throws std::invalid_argument
@@ -102,6 +108,14 @@ TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command);
 /// Checks the memory estimate, refines the job's refiner to its levels and builds its
 /// table (the last level, factorized, unless the options say otherwise).
 far::StencilTableFactory::Result BuildTable(TableJob& job);
+/// The same for another refiner of the job's mesh (e.g. CreateUvRefiner's).
+far::StencilTableFactory::Result BuildTable(far::Refiner& refiner,
+                                            const far::StencilTableFactory::Options& options);
+
+/// The refiner of the mesh's texture coordinates (face-varying channel 0, with the job's
+/// --fvar-linear mode), unrefined; null when the mesh has none. Throws std::invalid_argument
+/// naming the element if the scheme cannot refine them.
+std::unique_ptr<far::Refiner> CreateUvRefiner(const TableJob& job);
 
 /// Progress lines on stderr for long work, only when stderr is a terminal (the CLI
 /// contract): "isubd <command>: composing level k of L".
