@@ -339,8 +339,8 @@ TEST(StencilFile, RoundTripsAUvChannelInBothPrecisionsAndLayouts) {
             }
             // The islands' corners are kept (interpolation): vt 5, (0.6, 0), among them.
             bool found = false;
-            for (std::size_t i = 0; i < expected.size(); ++i) {
-                found = found || (expected[i][0] == 0.6 && expected[i][1] == 0.0);
+            for (const Point3d& value : expected) {
+                found = found || (value[0] == 0.6 && value[1] == 0.0);
             }
             EXPECT_TRUE(found);
         }

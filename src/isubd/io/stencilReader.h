@@ -81,9 +81,9 @@ struct StencilFile : StencilTableData {
 
     /// The channel of that name, or null.
     const FVarChannel* FindChannel(const std::string& name) const {
-        for (std::size_t i = 0; i < channels.size(); ++i) {
-            if (channels[i].name == name) {
-                return &channels[i];
+        for (const FVarChannel& channel : channels) {
+            if (channel.name == name) {
+                return &channel;
             }
         }
         return nullptr;
