@@ -374,3 +374,111 @@ TEST(MeshReader, OpenMeshReadsTheRefusedFilesWrongAndTheAcceptedOnesRight) {
     EXPECT_EQ(doubles.n_faces(), 1u);
     EXPECT_EQ(doubles.point(OmMesh::VertexHandle(1))[0], 0.25f);
 }
+
+namespace {
+
+// A unit quad (0,0,0) (1,0,0) (1,1,0) (0,1,0) whose vertex i has texture coordinates
+// (0.125 + i / 4, 1 - i / 8) as its file writes them.
+const char* const kQuadUvs[4] = {"0.125 1", "0.375 0.875", "0.625 0.75", "0.875 0.625"};
+const char* const kQuadPoints[4] = {"0 0 0", "1 0 0", "1 1 0", "0 1 0"};
+
+std::string QuadPly(const std::string& u, const std::string& v) {
+    std::string ply = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n"
+                      "property float y\nproperty float z\nproperty float " +
+                      u + "\nproperty float " + v +
+                      "\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    for (int i = 0; i < 4; ++i) {
+        ply += std::string(kQuadPoints[i]) + " " + kQuadUvs[i] + "\n";
+    }
+    return ply + "4 0 1 2 3\n";
+}
+
+// `keyword` (STOFF, STCOFF, ...) with `between` after each vertex's coordinates.
+std::string QuadOff(const std::string& keyword, const std::string& between) {
+    std::string off = keyword + "\n4 1 0\n";
+    for (int i = 0; i < 4; ++i) {
+        off += std::string(kQuadPoints[i]) + between + " " + kQuadUvs[i] + "\n";
+    }
+    return off + "4 0 1 2 3\n";
+}
+
+void ExpectQuadUvs(const isubd::io::PolygonMesh& mesh, const std::string& what) {
+    ASSERT_EQ(mesh.uvs.size(), 4u) << what;
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_EQ(mesh.uvs[i][0], 0.125 + i / 4.0) << what << " " << i;
+        EXPECT_EQ(mesh.uvs[i][1], 1 - i / 8.0) << what << " " << i;
+    }
+    ASSERT_EQ(mesh.topology.fvarChannels.size(), 1u) << what;
+    EXPECT_EQ(mesh.topology.fvarChannels[0].numValues, 4);
+    EXPECT_EQ(mesh.topology.fvarChannels[0].valueIndices, mesh.topology.faceVertices);
+    EXPECT_EQ(mesh.points[2][1], 1.0) << what;
+}
+
+} // namespace
+
+// OpenMesh 9 delivers texture coordinates of PLY and OFF files per vertex only (PLY `u v`
+// or `s t`, OFF `ST`; it has no per-corner ones for these formats): they become a channel
+// with the vertices' topology. OFF's need isubd to hand the keyword to OpenMesh's reader.
+TEST(MeshReader, ReadsPerVertexTextureCoordinatesOfPlyAndOff) {
+    ExpectQuadUvs(Read(QuadPly("u", "v"), "ply"), "ply u v");
+    ExpectQuadUvs(Read(QuadPly("s", "t"), "ply"), "ply s t");
+    ExpectQuadUvs(Read(QuadOff("STOFF", ""), "off"), "STOFF");
+    ExpectQuadUvs(Read(QuadOff("STCOFF", " 255 0 7"), "off"), "STCOFF");
+    ExpectQuadUvs(Read(QuadOff("STCOFF", " 0.5 0.25 1"), "off"), "STCOFF float colour");
+    ExpectQuadUvs(Read(QuadOff("STNOFF", " 0 0 1"), "off"), "STNOFF");
+    // Names OpenMesh does not know are other properties: no texture coordinates.
+    const auto unknown = Read(QuadPly("texture_u", "texture_v"), "ply");
+    EXPECT_TRUE(unknown.uvs.empty());
+    EXPECT_TRUE(unknown.topology.fvarChannels.empty());
+    EXPECT_TRUE(Read(kTrianglePly, "ply").uvs.empty());
+    // A COFF file's face colours are its faces' (both triangles read).
+    const auto coloured = Read("COFF\n4 2 0\n0 0 0 255 0 0\n1 0 0 0 255 0\n1 1 0 0 0 255\n"
+                               "0 1 0 9 9 9\n3 0 1 2 255 0 0\n3 0 2 3 0 255 0\n",
+                               "off");
+    EXPECT_EQ(coloured.topology.faceVertices, (std::vector<int>{0, 1, 2, 0, 2, 3}));
+    EXPECT_TRUE(coloured.uvs.empty());
+    // What OpenMesh would misread is refused, naming the line.
+    EXPECT_EQ(ReadError("STOFF\n3 1 0\n0 0 0 0.5\n1 0 0 1 1\n0 1 0 0 1\n3 0 1 2\n", "off"),
+              "mem:3: vertex 0: expected its two texture coordinates last on its line (STOFF)");
+    EXPECT_EQ(
+        ReadError("STCOFF\n3 1 0\n0 0 0 1 0.5 0.5 0 0\n1 0 0 1 1\n0 1 0 0 1\n3 0 1 2\n", "off"),
+        "mem:3: vertex 0: a colour is 3 or 4 integers, or 3 or 4 decimals (COFF)");
+    EXPECT_EQ(ReadError("COFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 1 2 3 4 5\n", "off"),
+              "mem:6: face 0: a colour has at most 4 values");
+}
+
+// PLY and OFF hold texture coordinates per vertex: written so when the channel has no
+// seams (read back to the float), left out with a warning when it has.
+TEST(MeshReader, WritesTextureCoordinatesPerVertexWithoutSeams) {
+    isubd::io::PolygonMesh mesh = Read(QuadOff("STOFF", ""), "off");
+    for (const char* ext : {"ply", "off"}) {
+        const std::string path = ::testing::TempDir() + "isubd-uv." + ext;
+        std::vector<std::string> warnings;
+        isubd::io::WriteMesh(path, mesh, isubd::io::Precision::Double, &warnings);
+        EXPECT_TRUE(warnings.empty());
+        ExpectQuadUvs(isubd::io::ReadMesh(path), ext);
+        std::remove(path.c_str());
+    }
+    // A seam: vertex 1's corners in two faces with different values.
+    isubd::io::PolygonMesh seam;
+    seam.points = {{{0, 0, 0}}, {{1, 0, 0}}, {{1, 1, 0}}, {{0, 1, 0}}, {{2, 0, 0}}, {{2, 1, 0}}};
+    seam.topology.numVertices = 6;
+    seam.topology.faceSizes = {4, 4};
+    seam.topology.faceVertices = {0, 1, 2, 3, 1, 4, 5, 2};
+    seam.uvs = {{{0, 0}},   {{0.5, 0}}, {{0.5, 1}}, {{0, 1}},
+                {{0.6, 0}}, {{1, 0}},   {{1, 1}},   {{0.6, 1}}};
+    isubd::topology::FVarChannel uv;
+    uv.numValues = 8;
+    uv.valueIndices = {0, 1, 2, 3, 4, 5, 6, 7};
+    seam.topology.fvarChannels.push_back(uv);
+    const std::string path = ::testing::TempDir() + "isubd-seam.ply";
+    std::vector<std::string> warnings;
+    isubd::io::WriteMesh(path, seam, isubd::io::Precision::Double, &warnings);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_EQ(warnings[0], path + ": texture coordinates not written: they have seams, and .ply "
+                                  "holds one per vertex (write .obj to keep them)");
+    const auto back = isubd::io::ReadMesh(path);
+    EXPECT_TRUE(back.uvs.empty());
+    EXPECT_EQ(back.topology.faceVertices, seam.topology.faceVertices);
+    std::remove(path.c_str());
+}

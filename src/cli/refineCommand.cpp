@@ -92,7 +92,7 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
     }
     const io::PolygonMesh out = TakeOutput(job, std::move(points), std::move(uvs));
     tools::CheckRefinedPositions(out, o.job.scheme);
-    io::WriteMesh(o.output, out, io::Precision::Float);
+    tools::WriteOutputMesh("refine", o.output, out, io::Precision::Float);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
               << o.evaluator << ": " << tables.table->GetNumStencils() << " stencils, "
               << tables.table->GetNumWeights() << " weights ("
@@ -113,7 +113,7 @@ int RefineDirectly(const RefineOptions& o, TableJob& job) {
     job.mesh = io::PolygonMesh(); // the control mesh is not needed any more
     const io::PolygonMesh out = TakeOutput(job, std::move(points), std::move(uvs));
     tools::CheckRefinedPositions(out, o.job.scheme);
-    io::WriteMesh(o.output, out, io::Precision::Double);
+    tools::WriteOutputMesh("refine", o.output, out, io::Precision::Double);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels
               << " level(s), directly (no table); wrote " << out.points.size() << " vertices and "
               << out.GetNumFaces() << " faces to " << o.output << "\n";

@@ -200,7 +200,7 @@ int RunApply(const ApplyOptions& o) {
     out.topology.faceVertices.assign(file.faceVertices.begin(), file.faceVertices.end());
     out.topology.faceSizes.assign(file.faceVertices.size() / 4, 4);
     ApplyUvs(o, file, control, out);
-    io::WriteMesh(o.output, out, io::Precision::Float); // evaluated in float
+    tools::WriteOutputMesh("apply", o.output, out, io::Precision::Float); // evaluated in float
     std::cerr << "isubd apply: " << file.numStencils << " stencils on " << control.points.size()
               << " control points; wrote " << out.points.size() << " vertices"
               << (out.uvs.empty() ? "" : ", " + std::to_string(out.uvs.size()) + " uvs") << " and "

@@ -578,7 +578,7 @@ void CheckPly(Reader& r) {
 
 // What the keyword of an OFF file says of its rows.
 struct OffKeyword {
-    bool colors = false, normals = false;
+    bool texcoords = false, colors = false, normals = false;
 };
 
 // The first line: OpenMesh's grammar of the keyword, [ST][C][N][4][n]OFF, in this order.
@@ -592,7 +592,7 @@ OffKeyword ParseOffKeyword(Reader& r) {
         return has;
     };
     OffKeyword keyword;
-    prefix("ST");
+    keyword.texcoords = prefix("ST");
     keyword.colors = prefix("C");
     keyword.normals = prefix("N");
     if (prefix("4") || prefix("n")) {
@@ -640,10 +640,29 @@ OffCounts ParseOffCounts(Reader& r) {
     return counts;
 }
 
+// A vertex colour as OpenMesh's OFF reader takes it (getColorType): none, or 3 or 4 values,
+// all integers, or all decimals when the first has a '.'; anything else it misreads (and
+// prints to std::cerr) or reads as integers that stop inside a decimal, which shifts the
+// texture coordinates after it.
+bool IsOffColour(const std::vector<std::string>& tokens, std::size_t begin, std::size_t end) {
+    const std::size_t n = end - begin;
+    if (n == 0) {
+        return true;
+    }
+    if (n != 3 && n != 4) {
+        return false;
+    }
+    const bool decimals = tokens[begin].find('.') != std::string::npos;
+    return std::all_of(
+        tokens.begin() + std::ptrdiff_t(begin), tokens.begin() + std::ptrdiff_t(end),
+        [&](const std::string& t) { return decimals ? IsDecimal(t) : IsInteger(t, true); });
+}
+
 // The body, one element per line as every OFF writer puts it. OpenMesh reads a vertex's
-// coordinates (and normal) as tokens and drops the rest of its line.
-void CheckOffVertices(Reader& r, std::uint64_t vertices, bool normals) {
-    const std::size_t needed = normals ? 6 : 3;
+// coordinates (and normal) as tokens, then the rest of its line: a colour (COFF) and two
+// texture coordinates (STOFF), the last two values; without either it drops the rest.
+void CheckOffVertices(Reader& r, std::uint64_t vertices, const OffKeyword& keyword) {
+    const std::size_t needed = keyword.normals ? 6 : 3;
     const std::vector<std::string>& tokens = r.tokens;
     for (std::uint64_t v = 0; v < vertices; ++v) {
         if (!r.NextTokens()) {
@@ -653,13 +672,26 @@ void CheckOffVertices(Reader& r, std::uint64_t vertices, bool normals) {
             !std::all_of(tokens.begin(), tokens.begin() + needed,
                          [](const std::string& t) { return IsDecimal(t); })) {
             r.Fail("vertex " + std::to_string(v) + ": expected " + std::to_string(needed) +
-                   " numbers (coordinates" + (normals ? " and normal)" : ")"));
+                   " numbers (coordinates" + (keyword.normals ? " and normal)" : ")"));
+        }
+        const std::size_t uv = keyword.texcoords ? 2 : 0;
+        if (keyword.texcoords &&
+            (tokens.size() < needed + 2 || !IsDecimal(tokens[tokens.size() - 2]) ||
+             !IsDecimal(tokens.back()) || (!keyword.colors && tokens.size() != needed + 2))) {
+            r.Fail("vertex " + std::to_string(v) +
+                   ": expected its two texture coordinates last on its line (STOFF)");
+        }
+        if (keyword.colors && (tokens.size() - needed - uv > 4 ||
+                               (uv && !IsOffColour(tokens, needed, tokens.size() - uv)))) {
+            r.Fail("vertex " + std::to_string(v) +
+                   ": a colour is 3 or 4 integers, or 3 or 4 decimals (COFF)");
         }
     }
 }
 
-// OpenMesh reads a face's count and indices as tokens and drops nothing unless faces have
-// colours (COFF): there, one value more on a line is taken for the next face's count.
+// OpenMesh reads a face's count and indices as tokens, then, with colours (COFF), the rest
+// of the line as the colour (at most 4 values, or it complains on std::cerr); without them
+// it drops nothing, so a value more on a line would be taken for the next face's count.
 void CheckOffFaces(Reader& r, std::uint64_t vertices, std::uint64_t faces, bool colors) {
     const std::vector<std::string>& tokens = r.tokens;
     for (std::uint64_t f = 0; f < faces; ++f) {
@@ -678,13 +710,16 @@ void CheckOffFaces(Reader& r, std::uint64_t vertices, std::uint64_t faces, bool 
             r.Fail("face " + std::to_string(f) + ": " + std::to_string(tokens.size() - size - 1) +
                    " value(s) after its indices (only a COFF file has face colours)");
         }
+        if (colors && tokens.size() > size + 5) {
+            r.Fail("face " + std::to_string(f) + ": a colour has at most 4 values");
+        }
     }
 }
 
 void CheckOff(Reader& r) {
     const OffKeyword keyword = ParseOffKeyword(r);
     const OffCounts counts = ParseOffCounts(r);
-    CheckOffVertices(r, counts.vertices, keyword.normals);
+    CheckOffVertices(r, counts.vertices, keyword);
     CheckOffFaces(r, counts.vertices, counts.faces, keyword.colors);
 }
 

@@ -6,12 +6,14 @@
 #include "isubd/io/shapes.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/IO/reader/OFFReader.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -60,11 +62,62 @@ std::unique_lock<std::mutex> LockOpenMesh() {
     return lock;
 }
 
+// OpenMesh's OFF reader reads a stream as its keyword line says ([ST][C][N]OFF) only after
+// can_u_read() has parsed that line into the reader's state, which reading a stream never
+// does: it would read every OFF stream as the last file it checked (in isubd, plain OFF:
+// texture coordinates dropped and COFF face colours taken for the next face). The public
+// can_u_read() takes a file name only, so the keyword line goes into a temporary .off file.
+void PrepareOffReader(std::istream& in, const std::string& name) {
+    const std::streampos start = in.tellg();
+    std::string keyword;
+    std::getline(in, keyword);
+    in.clear();
+    in.seekg(start);
+    const char* dir = std::getenv("TMPDIR");
+    std::string path = std::string(dir && *dir ? dir : "/tmp") + "/isubd-off-XXXXXX.off";
+    const int fd = mkstemps(path.data(), 4);
+    keyword += "\n";
+    const bool written = fd >= 0 && write(fd, keyword.data(), keyword.size()) ==
+                                        static_cast<ssize_t>(keyword.size());
+    if (fd >= 0) {
+        close(fd);
+    }
+    const bool prepared = written && OpenMesh::IO::OFFReader().can_u_read(path);
+    if (fd >= 0) {
+        std::remove(path.c_str());
+    }
+    if (!prepared) {
+        throw std::runtime_error(name + ": cannot prepare OpenMesh's OFF reader (a temporary "
+                                        "file in $TMPDIR or /tmp is needed)");
+    }
+}
+
+// Per-vertex texture coordinates (PLY `u v` or `s t`, OFF `ST`), if the file has them: the
+// values of a face-varying channel with the vertices' own topology.
+void TakeVertexTexcoords(const OmMesh& om, const std::string& path, PolygonMesh& mesh) {
+    for (const auto& v : om.vertices()) {
+        const OmMesh::TexCoord2D& t = om.texcoord2D(v);
+        if (!std::isfinite(t[0]) || !std::isfinite(t[1])) {
+            throw std::runtime_error(path + ": vertex " + std::to_string(v.idx()) +
+                                     " has a texture coordinate that is not finite");
+        }
+        mesh.uvs.push_back({{t[0], t[1]}});
+    }
+    topology::FVarChannel uv;
+    uv.numValues = static_cast<int>(mesh.uvs.size());
+    uv.valueIndices = mesh.topology.faceVertices;
+    mesh.topology.fvarChannels.push_back(std::move(uv));
+}
+
 PolygonMesh ReadWithOpenMesh(std::istream& in, const std::string& format, const std::string& path) {
     internal::CheckMeshHeader(in, format, path);
     OmMesh om;
-    OpenMesh::IO::Options options;
+    om.request_vertex_texcoords2D();
+    OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexTexCoord;
     const std::unique_lock<std::mutex> lock = LockOpenMesh();
+    if (format == "off") {
+        PrepareOffReader(in, path);
+    }
     if (!OpenMesh::IO::read_mesh(om, in, format, options)) {
         throw std::runtime_error(path + ": OpenMesh could not read it as ." + format);
     }
@@ -89,7 +142,32 @@ PolygonMesh ReadWithOpenMesh(std::istream& in, const std::string& format, const 
         }
         t.faceSizes.push_back(size);
     }
+    if (options.vertex_has_texcoord()) {
+        TakeVertexTexcoords(om, path, mesh);
+    }
     return mesh;
+}
+
+// Channel 0's values per vertex, when every corner of a vertex has the same value (no
+// seams): what PLY and OFF can hold. Empty otherwise, or without texture coordinates.
+std::vector<std::array<double, 2>> GetVertexTexcoords(const PolygonMesh& mesh) {
+    const topology::MeshTopology& t = mesh.topology;
+    if (mesh.uvs.empty() || t.fvarChannels.empty()) {
+        return {};
+    }
+    const std::vector<int>& values = t.fvarChannels[0].valueIndices;
+    std::vector<std::array<double, 2>> perVertex(mesh.points.size(), {{0.0, 0.0}});
+    std::vector<char> seen(mesh.points.size(), 0);
+    for (std::size_t corner = 0; corner < t.faceVertices.size(); ++corner) {
+        const int v = t.faceVertices[corner];
+        const std::array<double, 2>& uv = mesh.uvs[static_cast<std::size_t>(values[corner])];
+        if (seen[v] && perVertex[v] != uv) {
+            return {};
+        }
+        perVertex[v] = uv;
+        seen[v] = 1;
+    }
+    return perVertex;
 }
 
 // Writes the shortest text that reads back as the same value: of a float when the data
@@ -354,7 +432,8 @@ PolygonMesh ReadMesh(std::istream& in, const std::string& format, const std::str
     return mesh;
 }
 
-void WriteMesh(const std::string& path, const PolygonMesh& mesh, Precision precision) {
+void WriteMesh(const std::string& path, const PolygonMesh& mesh, Precision precision,
+               std::vector<std::string>* warnings) {
     // Never a non-finite value in a file: refused before anything is written.
     try {
         CheckPositions(mesh, "the mesh");
@@ -367,9 +446,22 @@ void WriteMesh(const std::string& path, const PolygonMesh& mesh, Precision preci
         return;
     }
     OmMesh om;
+    OpenMesh::IO::Options options;
+    const std::vector<std::array<double, 2>> texcoords = GetVertexTexcoords(mesh);
+    if (!texcoords.empty()) {
+        om.request_vertex_texcoords2D();
+        options += OpenMesh::IO::Options::VertexTexCoord;
+    } else if (!mesh.uvs.empty() && warnings) {
+        warnings->push_back(path + ": texture coordinates not written: they have seams, and ." +
+                            ext + " holds one per vertex (write .obj to keep them)");
+    }
     std::vector<OmMesh::VertexHandle> handles;
     for (const stencils::Point3d& p : mesh.points) {
         handles.push_back(om.add_vertex(OmMesh::Point(float(p[0]), float(p[1]), float(p[2]))));
+        if (!texcoords.empty()) {
+            const std::array<double, 2>& uv = texcoords[handles.size() - 1];
+            om.set_texcoord2D(handles.back(), OmMesh::TexCoord2D(float(uv[0]), float(uv[1])));
+        }
     }
     std::size_t k = 0;
     for (int size : mesh.topology.faceSizes) {
@@ -392,7 +484,7 @@ void WriteMesh(const std::string& path, const PolygonMesh& mesh, Precision preci
     // OpenMesh 9 writes PLY and OFF coordinates as floats, by default with 6 digits: 9 keep
     // every bit of the float (OBJ output keeps the doubles).
     const std::streamsize floatDigits = std::numeric_limits<float>::max_digits10;
-    if (!OpenMesh::IO::write_mesh(om, temp, OpenMesh::IO::Options(), floatDigits)) {
+    if (!OpenMesh::IO::write_mesh(om, temp, options, floatDigits)) {
         std::remove(temp.c_str());
         throw std::runtime_error(path + ": OpenMesh cannot write ." + ext + " files here");
     }

@@ -13,7 +13,9 @@ namespace io {
 /// Reads a polygon mesh: OBJ with isubd's own reader (which names the line of any error,
 /// and reads OpenSubdiv's `t crease`, `t corner`, `t hole` and `t creasemethod` tags that
 /// OpenMesh ignores), PLY, OFF, STL and OM through OpenMesh, or a generator spec
-/// ("grid:8x8", "torus:16x8").
+/// ("grid:8x8", "torus:16x8"). Texture coordinates (OBJ `vt` with `f v/vt`; PLY vertex
+/// `u v` or `s t`, OFF `ST` per vertex, in float) become mesh.uvs and face-varying channel 0
+/// (per-vertex ones with the vertices' topology).
 /// Throws std::runtime_error naming the file and, where known, the line. Warnings (tags
 /// that are ignored, negative sharpness) are appended to `warnings` if given.
 PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>* warnings = nullptr);
@@ -39,12 +41,16 @@ void ParseTags(const std::vector<std::string>& tags, const std::vector<int>& lin
 /// reads back as the same value of that type.
 enum class Precision { Double, Float };
 
-/// Writes positions and faces; the format follows the extension (OBJ written by isubd, in
-/// `precision`; others through OpenMesh, in float). Written to a temporary file and renamed, so
-/// that a failure leaves no partial file. Throws std::runtime_error naming the path, and the first
-/// vertex if a coordinate is not finite (nothing is written then).
+/// Writes positions, faces and texture coordinates; the format follows the extension (OBJ
+/// written by isubd, in `precision`, texture coordinates as `vt` and `f v/vt`; others through
+/// OpenMesh, in float, texture coordinates per vertex, which they can be only without seams:
+/// with seams they are left out, with a warning appended to `warnings`). Written to a
+/// temporary file and renamed, so that a failure leaves no partial file. Throws
+/// std::runtime_error naming the path, and the first vertex if a coordinate is not finite
+/// (nothing is written then).
 void WriteMesh(const std::string& path, const PolygonMesh& mesh,
-               Precision precision = Precision::Double);
+               Precision precision = Precision::Double,
+               std::vector<std::string>* warnings = nullptr);
 
 } // namespace io
 } // namespace isubd

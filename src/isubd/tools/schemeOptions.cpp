@@ -161,6 +161,15 @@ std::unique_ptr<far::Refiner> CreateUvRefiner(const TableJob& job) {
     return far::Refiner::CreateFaceVarying(*job.scheme, job.mesh.topology, 0, job.fvarLinear);
 }
 
+void WriteOutputMesh(const std::string& command, const std::string& path,
+                     const io::PolygonMesh& mesh, io::Precision precision) {
+    std::vector<std::string> warnings;
+    io::WriteMesh(path, mesh, precision, &warnings);
+    for (const std::string& w : warnings) {
+        std::cerr << "isubd " << command << ": warning: " << w << "\n";
+    }
+}
+
 std::function<void(int, int)> ProgressReporter(const std::string& command) {
     if (!isatty(fileno(stderr))) {
         return {};

@@ -8,6 +8,7 @@
 
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
+#include "isubd/io/meshIO.h"
 #include "isubd/io/polygonMesh.h"
 #include "isubd/mask/rational.h"
 #include "isubd/stencils/endMode.h"
@@ -116,6 +117,11 @@ far::StencilTableFactory::Result BuildTable(far::Refiner& refiner,
 /// --fvar-linear mode), unrefined; null when the mesh has none. Throws std::invalid_argument
 /// naming the element if the scheme cannot refine them.
 std::unique_ptr<far::Refiner> CreateUvRefiner(const TableJob& job);
+
+/// io::WriteMesh, with its warnings (texture coordinates a format cannot hold) on stderr as
+/// "isubd <command>: warning: ...".
+void WriteOutputMesh(const std::string& command, const std::string& path,
+                     const io::PolygonMesh& mesh, io::Precision precision);
 
 /// Progress lines on stderr for long work, only when stderr is a terminal (the CLI
 /// contract): "isubd <command>: composing level k of L".
