@@ -20,26 +20,8 @@ namespace {
 struct RefineOptions {
     TableJobOptions job;
     std::string output, evaluator; // no evaluator: refined directly, without a table
-    std::string fvarLinear = "none";
     bool normals = false;
 };
-
-topology::FVarLinear ParseFVarLinear(const std::string& name) {
-    if (name == "none") {
-        return topology::FVarLinear::None;
-    }
-    if (name == "corners-only") {
-        return topology::FVarLinear::CornersOnly;
-    }
-    if (name == "boundaries") {
-        return topology::FVarLinear::Boundaries;
-    }
-    if (name == "all") {
-        return topology::FVarLinear::All;
-    }
-    throw std::invalid_argument("--fvar-linear '" + name +
-                                "': expected none, corners-only, boundaries or all");
-}
 
 // Texture coordinates refined on their own topology by the same scheme, directly (in both
 // paths: they are not what a table is asked for): values and faces over them.
@@ -50,11 +32,10 @@ struct RefinedUvs {
 
 RefinedUvs RefineUvs(const RefineOptions& o, const TableJob& job) {
     RefinedUvs out;
-    if (job.mesh.uvs.empty()) {
+    const std::unique_ptr<far::Refiner> refiner = tools::CreateUvRefiner(job);
+    if (!refiner) {
         return out;
     }
-    auto refiner = far::Refiner::CreateFaceVarying(*job.scheme, job.mesh.topology, 0,
-                                                   ParseFVarLinear(o.fvarLinear));
     std::vector<stencils::Point3d> control;
     control.reserve(job.mesh.uvs.size());
     for (const auto& uv : job.mesh.uvs) {
@@ -117,7 +98,7 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
     }
     const io::PolygonMesh out = TakeOutput(job, std::move(points), std::move(uvs));
     tools::CheckRefinedPositions(out, o.job.scheme);
-    io::WriteMesh(o.output, out, io::Precision::Float);
+    tools::WriteOutputMesh("refine", o.output, out, io::Precision::Float);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
               << o.evaluator << ": " << tables.table->GetNumStencils() << " stencils, "
               << tables.table->GetNumWeights() << " weights ("
@@ -162,7 +143,7 @@ int RefineWithLimitTable(const RefineOptions& o, TableJob& job) {
     }
     const io::PolygonMesh out = TakeOutput(job, std::move(all), std::move(uvs), std::move(normals));
     tools::CheckRefinedPositions(out, o.job.scheme);
-    io::WriteMesh(o.output, out, io::Precision::Float);
+    tools::WriteOutputMesh("refine", o.output, out, io::Precision::Float);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
               << o.evaluator << ": limit table of " << tables.table->GetNumStencils()
               << " stencils (" << tables.numExact << " with exact tangent masks); wrote "
@@ -191,7 +172,7 @@ int RefineDirectly(const RefineOptions& o, TableJob& job) {
     const io::PolygonMesh out =
         TakeOutput(job, std::move(points), std::move(uvs), std::move(normals));
     tools::CheckRefinedPositions(out, o.job.scheme);
-    io::WriteMesh(o.output, out, io::Precision::Double);
+    tools::WriteOutputMesh("refine", o.output, out, io::Precision::Double);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels
               << " level(s), directly (no table); wrote " << out.points.size() << " vertices"
               << (o.normals ? " with limit normals" : "") << " and " << out.GetNumFaces()
@@ -203,7 +184,6 @@ int RunRefine(const RefineOptions& o) {
     if (!o.evaluator.empty()) {
         osd::ParseEvaluator(o.evaluator); // refuse a bad name before reading the mesh
     }
-    ParseFVarLinear(o.fvarLinear);
     if (o.normals) {
         const std::size_t dot = o.output.rfind('.');
         const std::string ext = dot == std::string::npos ? "" : o.output.substr(dot + 1);
@@ -230,11 +210,6 @@ Command AddRefineCommand(CLI::App& app) {
                     "build the last level's stencil table and apply it with isubd (isubd's "
                     "evaluator, all cores), osd-cpu, osd-omp or far; without it the rules "
                     "refine the positions directly, level by level, in double precision");
-    sub->add_option("--fvar-linear", options->fvarLinear,
-                    "texture coordinates (OBJ vt) where their topology has seams and boundaries, "
-                    "as OpenSubdiv's FVarLinearInterpolation: none (the scheme everywhere, seams "
-                    "are boundaries; default), corners-only (the same for isubd's schemes), "
-                    "boundaries (linear along seams and boundaries) or all (bilinear)");
     sub->add_flag("--normals", options->normals,
                   "write the limit surface's normals (OBJ vn, one per vertex, from the "
                   "scheme's limit tangents: docs/limit.md); with --evaluator through a limit "
