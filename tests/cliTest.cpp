@@ -602,6 +602,8 @@ TEST(Cli, RefineNormalsWritesUnitOutwardLimitNormalsOnBothPaths) {
     ExpectCleanFailure("refine " + Asset("cube.obj") + " --scheme kobbelt --normals -o " +
                            Temp("normals.ply"),
                        "normals.ply: normals are written to .obj output only", Temp("normals.ply"));
+}
+
 // A table exported from a mesh with texture coordinates carries a uv channel: applied, it
 // gives what `isubd refine` computes directly (in double, no table), positions and texture
 // coordinates, within float rounding; in both layouts and precisions, and with a linear mode.
