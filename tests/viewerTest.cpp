@@ -304,7 +304,9 @@ TEST(ViewerModel, LevelZeroIsTheControlMesh) {
 
 TEST(ViewerModel, RefinedMeshInterpolatesTheMovingCage) {
     viewer::ViewerModel model;
-    model.Build(Settings(Asset("closed-valences.obj"), "kobbelt", 2));
+    viewer::ViewerSettings settings = Settings(Asset("closed-valences.obj"), "kobbelt", 2);
+    settings.normals = viewer::NormalSource::Faces; // the vertex table
+    model.Build(settings);
     ASSERT_NE(model.GetStencilTable(), nullptr);
     // Closed all-quad mesh: 66 faces, 16 per face after two binary levels; every edge is
     // shared by two quads, so edges = 2 x faces.
@@ -424,4 +426,42 @@ TEST(ViewerCli, BadInputGivesOneLineAndNoFile) {
     for (const auto& entry : fs::directory_iterator(dir.path)) {
         EXPECT_EQ(entry.path().filename(), "stderr.txt");
     }
+}
+
+TEST(ViewerModel, LimitNormalsByDefaultCloseToTheFacesButNotEqual) {
+    EXPECT_EQ(viewer::ParseNormalSource("limit"), viewer::NormalSource::Limit);
+    EXPECT_EQ(viewer::ParseNormalSource("faces"), viewer::NormalSource::Faces);
+    EXPECT_THROW(viewer::ParseNormalSource("vertex"), std::invalid_argument);
+    viewer::ViewerSettings s = Settings(Asset("closed-valences.obj"), "kobbelt", 3);
+    ASSERT_EQ(s.normals, viewer::NormalSource::Limit);
+    viewer::ViewerModel limit, faces;
+    limit.Build(s);
+    s.normals = viewer::NormalSource::Faces;
+    faces.Build(s);
+    limit.Evaluate(osd::EvaluatorKind::OsdCpu);
+    faces.Evaluate(osd::EvaluatorKind::OsdCpu);
+    EXPECT_EQ(limit.GetNormalSource(), viewer::NormalSource::Limit);
+    EXPECT_EQ(faces.GetNormalSource(), viewer::NormalSource::Faces);
+    ASSERT_NE(limit.GetLimitStencilTable(), nullptr);
+    // No twins or holes: the limit table's vertices are the level's, in order.
+    ASSERT_EQ(limit.GetPositions().size(), faces.GetPositions().size());
+    EXPECT_EQ(limit.GetTriangles(), faces.GetTriangles());
+    double largest = 0;
+    for (std::size_t i = 0; i < limit.GetPositions().size(); i += 3) {
+        Eigen::Vector3d a, b;
+        for (int c = 0; c < 3; ++c) {
+            EXPECT_NEAR(limit.GetPositions()[i + c], faces.GetPositions()[i + c], 1e-5);
+            a[c] = limit.GetNormals()[i + c];
+            b[c] = faces.GetNormals()[i + c];
+        }
+        EXPECT_NEAR(a.norm(), 1, 1e-5);
+        largest = std::max(largest, std::acos(std::min(1.0, a.dot(b) / b.norm())));
+    }
+    // The faces' normals of level 3 are within a few degrees of the limit's, not equal.
+    EXPECT_LT(largest * 180 / 3.14159265358979, 10.0);
+    EXPECT_GT(largest * 180 / 3.14159265358979, 0.01);
+    // The control mesh has no limit table: the faces' normals.
+    viewer::ViewerModel control;
+    control.Build(Settings(Asset("cube.obj"), "kobbelt", 0));
+    EXPECT_EQ(control.GetNormalSource(), viewer::NormalSource::Faces);
 }

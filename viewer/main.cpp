@@ -22,7 +22,7 @@ using namespace isubd;
 struct ViewerCliOptions {
     viewer::ViewerSettings settings;
     std::string evaluator = "isubd", offscreen, size = "800x600", camera, up = "y",
-                shading = "smooth", screenshot;
+                shading = "smooth", screenshot, normals = "limit";
     double tensionScale = 1;
     bool cage = false, wireframe = false, animate = false;
     int stripes = 16, frames = 0;
@@ -56,6 +56,7 @@ int Run(ViewerCliOptions& o) {
     }
     settings.tensionPercent = int(std::lround(o.tensionScale * 100));
     settings.evaluator = osd::ParseEvaluator(o.evaluator);
+    settings.normals = viewer::ParseNormalSource(o.normals);
     viewer::RenderSettings render;
     render.shading = viewer::ParseShading(o.shading);
     render.cage = o.cage;
@@ -100,7 +101,7 @@ int Run(ViewerCliOptions& o) {
               << model.GetLevel() << ", " << model.GetNumFaces() << " faces, evaluated in " << ms
               << " ms (" << osd::GetEvaluatorName(settings.evaluator) << "); wrote " << o.offscreen
               << " (" << width << "x" << height << ", " << viewer::GetShadingName(render.shading)
-              << ")\n";
+              << ", normals " << viewer::GetNormalSourceName(model.GetNormalSource()) << ")\n";
     return 0;
 }
 
@@ -128,6 +129,10 @@ int RunViewer(int argc, char** argv) {
     app.add_option("--up", o.up, "the mesh's up axis, y (most OBJ files) or z")
         ->capture_default_str();
     app.add_option("--shading", o.shading, "smooth, isophote or none")->capture_default_str();
+    app.add_option("--normals", o.normals,
+                   "limit (the limit surface's, from a limit stencil table) or faces (the "
+                   "refined mesh's); the control mesh always takes its faces'")
+        ->capture_default_str();
     app.add_option("--stripes", o.stripes, "isophote stripes over 180 degrees")
         ->capture_default_str();
     app.add_flag("--cage", o.cage, "draw the control cage");

@@ -1,5 +1,6 @@
 #include "viewerModel.h"
 
+#include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/mask/rational.h"
@@ -103,6 +104,19 @@ std::vector<unsigned> FanTriangulate(const std::vector<int>& faceSizes,
 
 } // namespace
 
+NormalSource ParseNormalSource(const std::string& name) {
+    for (NormalSource n : {NormalSource::Limit, NormalSource::Faces}) {
+        if (name == GetNormalSourceName(n)) {
+            return n;
+        }
+    }
+    throw std::invalid_argument("--normals '" + name + "': expected limit or faces");
+}
+
+const char* GetNormalSourceName(NormalSource source) {
+    return source == NormalSource::Limit ? "limit" : "faces";
+}
+
 tools::SchemeCliOptions GetScaledSchemeOptions(const ViewerSettings& settings) {
     if (settings.tensionPercent < 1 || settings.tensionPercent > 1000) {
         throw std::invalid_argument("tension scale " + std::to_string(settings.tensionPercent) +
@@ -148,6 +162,16 @@ void ViewerModel::Build(const ViewerSettings& settings) {
         control = io::ReadMesh(job.input, nullptr);
         next._faceSizes = control.topology.faceSizes;
         next._faceVertices = control.topology.faceVertices;
+    } else if (settings.normals == NormalSource::Limit) {
+        // Stencil i of the limit table is emitted vertex i: the faces are over those.
+        tools::TableJob prepared = tools::PrepareTableJob(job, "viewer");
+        far::LimitStencilTableFactory::Options options;
+        options.maxLevel = next._level;
+        options.memoryLimit = prepared.options.memoryLimit;
+        next._limitTable = far::LimitStencilTableFactory::Create(*prepared.refiner, options).table;
+        next._faceVertices = prepared.refiner->GetLevel(next._level).GetEmittedMesh().faceVertices;
+        next._faceSizes.assign(next._faceVertices.size() / 4, 4);
+        control = std::move(prepared.mesh);
     } else {
         tools::TableJob prepared = tools::PrepareTableJob(job, "viewer");
         far::StencilTableFactory::Result tables = tools::BuildTable(prepared);
@@ -173,7 +197,10 @@ void ViewerModel::Build(const ViewerSettings& settings) {
 
 double ViewerModel::Evaluate(osd::EvaluatorKind evaluator) {
     const auto start = std::chrono::steady_clock::now();
-    if (_evaluation) {
+    if (_limitTable) {
+        _limit = osd::EvaluateLimitStencils(*_limitTable, evaluator, _control);
+        _positions = _limit.positions;
+    } else if (_evaluation) {
         _evaluation->Evaluate(evaluator, _control, _positions);
     } else {
         _positions = _control;
@@ -184,7 +211,22 @@ double ViewerModel::Evaluate(osd::EvaluatorKind evaluator) {
 }
 
 void ViewerModel::ComputeNormals() {
-    AccumulateNormals(_positions, _faceSizes, _faceVertices, _normals);
+    if (!_limitTable) {
+        AccumulateNormals(_positions, _faceSizes, _faceVertices, _normals);
+        return;
+    }
+    // du x dv, unit (the renderer normalises too, but tests read these).
+    _normals.resize(_positions.size());
+    for (std::size_t i = 0; i + 2 < _normals.size(); i += 3) {
+        const float* u = &_limit.du[i];
+        const float* v = &_limit.dv[i];
+        float n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                      u[0] * v[1] - u[1] * v[0]};
+        const float length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (int c = 0; c < 3; ++c) {
+            _normals[i + c] = length > 0 ? n[c] / length : 0.0f;
+        }
+    }
 }
 
 void ViewerModel::Deform(double time) {

@@ -3,6 +3,7 @@
 
 #include "isubd/tools/schemeOptions.h"
 
+#include "isubd/far/limitStencilTable.h"
 #include "isubd/far/stencilTable.h"
 #include "isubd/osd/evaluator.h"
 
@@ -15,11 +16,22 @@
 namespace isubd {
 namespace viewer {
 
+/// Where the shading normals come from.
+enum class NormalSource {
+    Limit, ///< the limit surface's: a limit stencil table's tangents (docs/limit.md)
+    Faces, ///< area-weighted normals of the refined mesh's faces
+};
+/// "limit" or "faces"; throws std::invalid_argument otherwise.
+NormalSource ParseNormalSource(const std::string& name);
+const char* GetNormalSourceName(NormalSource source);
+
 /// What the viewer shows: a mesh file, a scheme with a tension scale, and a level.
 struct ViewerSettings {
     tools::TableJobOptions job; ///< job.levels is the level shown; 0 shows the control mesh
     int tensionPercent = 100;   ///< scales the scheme's tensions (lagrange A_s, kobbelt omega)
     osd::EvaluatorKind evaluator = osd::EvaluatorKind::Isubd;
+    /// Limit normals need a refined level; the control mesh (level 0) takes the faces'.
+    NormalSource normals = NormalSource::Limit;
 };
 
 /// The scheme options with the tension scale applied: lagrange tensions (default or given)
@@ -33,7 +45,9 @@ std::string DescribeScheme(const ViewerSettings& settings);
 /// \brief The refined mesh the viewer draws, and the stencil table behind it.
 ///
 /// Build() makes the table once per (mesh, scheme, level); Evaluate() applies it to the
-/// current control points, as a renderer would each frame, and recomputes the normals.
+/// current control points, as a renderer would each frame, and recomputes the normals:
+/// with limit normals the table is a limit stencil table (positions and tangents in one
+/// evaluation), else a vertex table and the faces' normals.
 class ViewerModel {
 public:
     /// Reads the mesh and builds the table. Throws std::exception with a one-line reason;
@@ -58,7 +72,13 @@ public:
     int GetLevel() const { return _level; }
     /// Bounds of the control points at rest.
     void GetBounds(Eigen::Vector3d& lo, Eigen::Vector3d& hi) const;
+    /// The vertex table (face normals) or the limit table (limit normals); null at level 0.
     const far::StencilTable* GetStencilTable() const { return _table.get(); }
+    const far::LimitStencilTable* GetLimitStencilTable() const { return _limitTable.get(); }
+    /// The normals shown (limit only at levels >= 1).
+    NormalSource GetNormalSource() const {
+        return _limitTable ? NormalSource::Limit : NormalSource::Faces;
+    }
 
 private:
     void ComputeNormals();
@@ -66,6 +86,8 @@ private:
     int _level = 0, _numFaces = 0;
     std::unique_ptr<far::StencilTable> _table;                // null at level 0
     std::unique_ptr<osd::StencilTableEvaluation> _evaluation; // of _table, kept across frames
+    std::unique_ptr<far::LimitStencilTable> _limitTable;      // with limit normals
+    osd::LimitEvaluation _limit;
     std::vector<float> _rest, _control, _restNormals;
     std::vector<float> _positions, _normals;
     std::vector<int> _faceSizes, _faceVertices; // of the shown mesh

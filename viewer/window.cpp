@@ -45,7 +45,8 @@ const osd::EvaluatorKind kEvaluators[] = {osd::EvaluatorKind::Isubd, osd::Evalua
 
 const char* const kHelp =
     "isubd-viewer keys: Up/Down level, S/shift-S scheme, T/shift-T tension +-10%, C cage, "
-    "W wireframe, H shading (smooth, isophote, none), E evaluator, A animate control points, "
+    "W wireframe, H shading (smooth, isophote, none), N normals (limit, faces), E evaluator, "
+    "A animate control points, "
     "R reset camera, P screenshot, Esc quit. Mouse: left orbit, right or middle pan, wheel "
     "zoom.\n";
 
@@ -143,6 +144,10 @@ void OnKey(GLFWwindow* window, int key, int, int action, int mods) {
     case GLFW_KEY_W:
         state.render.wireframe = !state.render.wireframe;
         return;
+    case GLFW_KEY_N:
+        next.normals =
+            next.normals == NormalSource::Limit ? NormalSource::Faces : NormalSource::Limit;
+        break;
     case GLFW_KEY_H:
         state.render.shading = state.render.shading == Shading::Smooth     ? Shading::Isophote
                                : state.render.shading == Shading::Isophote ? Shading::None
@@ -207,7 +212,8 @@ std::string GetTitle(const WindowState& state, double evalMs) {
     std::string title = "isubd-viewer | " + DescribeScheme(state.settings) + " | level " +
                         std::to_string(state.model.GetLevel()) + " | " +
                         std::to_string(state.model.GetNumFaces()) + " faces | " + eval + " | " +
-                        GetShadingName(state.render.shading);
+                        GetShadingName(state.render.shading) + " | " +
+                        GetNormalSourceName(state.model.GetNormalSource()) + " normals";
     if (state.render.cage) {
         title += " +cage";
     }

@@ -14,7 +14,7 @@ if ! command -v xvfb-run >/dev/null; then
     exit 1
 fi
 xvfb-run -a -s "-screen 0 640x480x24" "$viewer" assets/cube.obj --scheme kobbelt --levels 3 \
-    --size 320x240 --cage --up z --frames 3 --screenshot "$shot"
+    --size 320x240 --cage --up z --normals faces --frames 3 --screenshot "$shot"
 test -s "$shot"
 "$compare" "$shot" tests/golden/cube-kobbelt-l3.png "$out/window-cube-kobbelt-l3.diff.png" \
     --tolerance 2 --max-fraction 0.001
