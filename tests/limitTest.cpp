@@ -72,20 +72,18 @@ Point3d FaceNormal(const isubd::topology::QuadTopology& level, const std::vector
     return n;
 }
 
-std::vector<Point3d> DirectTangentsNormals(Refiner& refiner, const std::vector<Point3d>& control,
-                                           int levels, std::vector<Point3d>* du = nullptr,
-                                           std::vector<Point3d>* dv = nullptr) {
+// Refined points, their limit tangents and normals, directly (no table).
+struct Direct {
+    std::vector<Point3d> points, du, dv, normals;
+};
+
+Direct EvaluateDirect(Refiner& refiner, const std::vector<Point3d>& control, int levels) {
     refiner.RefineUniform(levels, true);
-    const std::vector<Point3d> points = RefineDirect(refiner, control, levels);
-    std::vector<Point3d> u, v;
-    isubd::far::EvaluateLimitTangents(refiner, points, {}, u, v);
-    if (du) {
-        *du = u;
-    }
-    if (dv) {
-        *dv = v;
-    }
-    return isubd::far::GetNormals(u, v);
+    Direct d;
+    d.points = RefineDirect(refiner, control, levels);
+    isubd::far::EvaluateLimitTangents(refiner, d.points, {}, d.du, d.dv);
+    d.normals = isubd::far::GetNormals(d.du, d.dv);
+    return d;
 }
 
 } // namespace
@@ -215,9 +213,10 @@ TEST(LimitTangents, AreTheDerivativesOfReproducedBicubics) {
     }
     for (int levels = 1; levels <= 2; ++levels) {
         auto refiner = Refiner::Create(Kobbelt(1.0), grid.topology);
-        std::vector<Point3d> du, dv;
-        DirectTangentsNormals(*refiner, grid.points, levels, &du, &dv);
-        const std::vector<Point3d> points = RefineDirect(*refiner, grid.points, levels);
+        const Direct direct = EvaluateDirect(*refiner, grid.points, levels);
+        const std::vector<Point3d>& points = direct.points;
+        const std::vector<Point3d>& du = direct.du;
+        const std::vector<Point3d>& dv = direct.dv;
         const auto& level = refiner->GetLevel(levels);
         int checked = 0;
         for (int v = 0; v < level.GetNumVertices(); ++v) {
@@ -255,9 +254,9 @@ TEST(LimitTangents, LagrangeGridMasksAreExactOnReproducedPolynomials) {
         p[2] = f(p[0], p[1]);
     }
     auto refiner = Refiner::Create(*isubd::test::CreateScheme("lagrange", 3), grid.topology);
-    std::vector<Point3d> du, dv;
-    DirectTangentsNormals(*refiner, grid.points, 1, &du, &dv);
-    const std::vector<Point3d> points = RefineDirect(*refiner, grid.points, 1);
+    const Direct direct = EvaluateDirect(*refiner, grid.points, 1);
+    const std::vector<Point3d>& points = direct.points;
+    const std::vector<Point3d>& du = direct.du;
     int checked = 0;
     for (std::size_t v = 0; v < points.size(); ++v) {
         const Point3d& p = points[v];
@@ -281,7 +280,7 @@ TEST(LimitTangents, NormalsOfPlanarDataAreThePlanesEverywhere) {
             p[2] = 0.25 * p[0] - 0.5 * p[1];
         }
         auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology);
-        const std::vector<Point3d> normals = DirectTangentsNormals(*refiner, mesh.points, 2);
+        const std::vector<Point3d> normals = EvaluateDirect(*refiner, mesh.points, 2).normals;
         const Point3d plane{
             {-0.25 / std::sqrt(1.3125), 0.5 / std::sqrt(1.3125), 1 / std::sqrt(1.3125)}};
         for (std::size_t v = 0; v < normals.size(); ++v) {
@@ -302,8 +301,9 @@ TEST(LimitTangents, NormalsOfAClosedConvexMeshPointOutward) {
         }
     }
     auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology);
-    const std::vector<Point3d> normals = DirectTangentsNormals(*refiner, mesh.points, 2);
-    const std::vector<Point3d> points = RefineDirect(*refiner, mesh.points, 2);
+    const Direct direct = EvaluateDirect(*refiner, mesh.points, 2);
+    const std::vector<Point3d>& normals = direct.normals;
+    const std::vector<Point3d>& points = direct.points;
     for (std::size_t v = 0; v < normals.size(); ++v) {
         Point3d out;
         for (int k = 0; k < 3; ++k) {
@@ -320,7 +320,7 @@ TEST(LimitTangents, ConvergeToFiniteDifferenceNormalsOfFinerLevels) {
     double previous = 1e9;
     for (int levels = 1; levels <= 3; ++levels) {
         auto coarse = Refiner::Create(Kobbelt(1.0), mesh.topology);
-        const std::vector<Point3d> normals = DirectTangentsNormals(*coarse, mesh.points, levels);
+        const std::vector<Point3d> normals = EvaluateDirect(*coarse, mesh.points, levels).normals;
         auto fine = Refiner::Create(Kobbelt(1.0), mesh.topology);
         fine->RefineUniform(levels + 4, true);
         const std::vector<Point3d> finePoints = RefineDirect(*fine, mesh.points, levels + 4);

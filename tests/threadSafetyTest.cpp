@@ -4,12 +4,14 @@
 // OMP_NUM_THREADS=1: libgomp is not instrumented, so the concurrency there comes from
 // these std::threads alone; docs/reliability.md says why and what that leaves out).
 
+#include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/polygonMesh.h"
 #include "isubd/io/shapes.h"
 #include "isubd/osd/stencilEvaluator.h"
+#include "isubd/stencils/kobbelt.h"
 #include "isubd/stencils/scheme.h"
 
 #include "testHelpers.h"
@@ -209,5 +211,32 @@ TEST_F(ThreadSafety, ConcurrentEvaluationsOfOneTableMatchSequential) {
     }
     for (int i = 0; i < 4; ++i) {
         EXPECT_NEAR(sequential[2][i], src[i], 1e-6) << i;
+    }
+}
+
+// Copies of one Kobbelt scheme share the fan masks they derive on first use (behind a
+// mutex): limit tables built at once from copies of a fresh scheme equal a sequential one.
+TEST_F(ThreadSafety, ConcurrentLimitTablesShareTheFanMasks) {
+    const isubd::io::PolygonMesh mesh = isubd::io::ReadMesh(Asset("closed-valences.obj"));
+    auto build = [&](const isubd::stencils::Scheme& scheme) {
+        auto refiner = isubd::far::Refiner::Create(scheme, mesh.topology);
+        isubd::far::LimitStencilTableFactory::Options options;
+        options.maxLevel = 2;
+        return isubd::far::LimitStencilTableFactory::Create(*refiner, options);
+    };
+    const auto sequential = build(isubd::stencils::Kobbelt(1.0));
+    const isubd::stencils::Kobbelt shared(1.0); // its fan masks not derived yet
+    std::vector<isubd::far::LimitStencilTableFactory::Result> results(4);
+    std::vector<std::function<void()>> tasks;
+    for (std::size_t i = 0; i < results.size(); ++i) {
+        tasks.emplace_back([&, i] { results[i] = build(shared); });
+    }
+    RunConcurrently(tasks);
+    for (const auto& r : results) {
+        ASSERT_NE(r.table, nullptr);
+        EXPECT_EQ(r.table->GetControlIndices(), sequential.table->GetControlIndices());
+        EXPECT_EQ(r.table->GetDuWeights(), sequential.table->GetDuWeights());
+        EXPECT_EQ(r.table->GetDvWeights(), sequential.table->GetDvWeights());
+        EXPECT_EQ(r.numExact, sequential.numExact);
     }
 }
