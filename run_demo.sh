@@ -37,7 +37,7 @@ echo "== Refining the bundled open grid assets/grid-open.obj (ternary 4-point, t
 
 echo
 echo "== Refining the bundled closed mesh assets/closed-valences.obj (valences 3, 5, 6, 8) with Kobbelt's scheme =="
-"$isubd" refine assets/closed-valences.obj --scheme kobbelt --omega 1 --levels 3 \
+"$isubd" refine assets/closed-valences.obj --scheme kobbelt --omega 1 --levels 3 --normals \
     -o out/closed-valences-kobbelt.obj
 "$isubd" stencils assets/closed-valences.obj --scheme kobbelt --omega 1 --levels 3 \
     -o out/closed-valences-kobbelt.isst
@@ -57,7 +57,7 @@ echo
 echo "run_demo: wrote, in out/:"
 echo "  wave-ternary-6pt.obj, wave-binary-4pt.obj   the bundled polygon, refined"
 echo "  grid-ternary-4pt.obj                        the bundled grid, ternary 4-point, 2 levels"
-echo "  closed-valences-kobbelt.obj                 the bundled closed mesh, Kobbelt, 3 levels"
+echo "  closed-valences-kobbelt.obj                 the bundled closed mesh, Kobbelt, 3 levels, limit normals"
 echo "  closed-valences-kobbelt.isst                its stencil table (docs/stencil-format.md),"
 echo "  closed-valences-applied.obj                 and that table applied again by isubd apply"
 echo "  closed-valences-kobbelt.png                 the refined mesh rendered, with its cage"
