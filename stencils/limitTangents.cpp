@@ -274,7 +274,11 @@ bool AddFanMasks(const QuadTopology& mesh, int v, int firstWedge, int wedges,
     for (const FanMasks::Weight& w : mask) {
         rings = std::max({rings, w.a, w.b});
     }
-    // grid[s][a * (rings + 1) + b]: the vertex at point (a, b) of wedge s.
+    // grid[s][Cell(a, b)]: the vertex at point (a, b) of wedge s.
+    const auto cellOf = [rings](int a, int b) {
+        return static_cast<std::size_t>(a) * static_cast<std::size_t>(rings + 1) +
+               static_cast<std::size_t>(b);
+    };
     std::vector<std::vector<int>> grid(
         std::size_t(wedges), std::vector<int>(std::size_t((rings + 1) * (rings + 1)), -1));
     for (int s = 0; s < wedges; ++s) {
@@ -296,8 +300,7 @@ bool AddFanMasks(const QuadTopology& mesh, int v, int firstWedge, int wedges,
                                            {a + 1, b + 1, fv[(k + 1) % 4]},
                                            {a, b + 1, fv[(k + 2) % 4]}};
                 for (const auto& corner : corners) {
-                    int& slot =
-                        grid[std::size_t(s)][std::size_t(corner[0] * (rings + 1) + corner[1])];
+                    int& slot = grid[std::size_t(s)][cellOf(corner[0], corner[1])];
                     if (slot < 0) {
                         slot = corner[2];
                     }
@@ -311,7 +314,7 @@ bool AddFanMasks(const QuadTopology& mesh, int v, int firstWedge, int wedges,
         if (w.a == 0 && w.b == 0) {
             vertex = v;
         } else if (w.s < wedges) {
-            vertex = grid[std::size_t(w.s)][std::size_t(w.a * (rings + 1) + w.b)];
+            vertex = grid[std::size_t(w.s)][cellOf(w.a, w.b)];
         } else if (w.b == 0 && w.s == wedges) {
             // The last spoke of an open fan: point (0, a) of the wedge before it.
             vertex = grid[std::size_t(w.s - 1)][std::size_t(w.a)];
@@ -359,10 +362,11 @@ bool AddLineMask(const std::vector<double>& mask, const std::vector<int>& backwa
     if (static_cast<int>(backward.size()) < h || static_cast<int>(forward.size()) < h) {
         return false;
     }
-    out.emplace_back(v, mask[std::size_t(h)] * scale);
-    for (int i = 1; i <= h; ++i) {
-        out.emplace_back(forward[std::size_t(i - 1)], mask[std::size_t(h + i)] * scale);
-        out.emplace_back(backward[std::size_t(i - 1)], mask[std::size_t(h - i)] * scale);
+    out.emplace_back(v, mask[static_cast<std::size_t>(h)] * scale);
+    const std::size_t centre = static_cast<std::size_t>(h);
+    for (std::size_t i = 1; i <= centre; ++i) {
+        out.emplace_back(forward[i - 1], mask[centre + i] * scale);
+        out.emplace_back(backward[i - 1], mask[centre - i] * scale);
     }
     return true;
 }
