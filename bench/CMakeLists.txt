@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 
-add_executable(isubd_bench stencilBench.cpp)
+add_executable(isubd_bench stencilBench.cpp fvarLimitBench.cpp)
 target_link_libraries(isubd_bench PRIVATE isubd benchmark::benchmark OpenMP::OpenMP_CXX)
 target_compile_definitions(isubd_bench PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 isubd_set_warnings(isubd_bench)
@@ -29,6 +29,9 @@ isubd_set_warnings(isubd_refine_bench)
 if(ISUBD_BUILD_TESTS)
     add_test(NAME Benchmarks.SmokeRun
              COMMAND isubd_bench --benchmark_filter=lagrange-3ary-4pt/2/
+                     --benchmark_min_time=0.01)
+    add_test(NAME Benchmarks.FVarLimitSmokeRun
+             COMMAND isubd_bench --benchmark_filter=valences1k/3$
                      --benchmark_min_time=0.01)
     add_test(NAME Benchmarks.RefineSmokeRun
              COMMAND isubd_refine_bench --benchmark_filter=valences1k/3)

@@ -8,7 +8,10 @@
 //   BM_Triad/<threads>t                   STREAM-like triad: the bandwidth to compare with
 //
 // kobbelt and catmark-irregular run on assets/closed-valences-1k.obj (1,056 quads with
-// vertices of valence 3, 5, 6 and 8), the others on the grid.
+// vertices of valence 3, 5, 6 and 8), the others on the grid. fvarLimitBench.cpp adds the
+// face-varying and limit tables.
+
+#include "fvarLimitBench.h"
 
 #include "isubd/far/farTopology.h"
 #include "isubd/far/refiner.h"
@@ -302,6 +305,7 @@ void RegisterAll() {
 
 int main(int argc, char** argv) {
     RegisterAll();
+    isubd_bench::RegisterFVarLimitBenchmarks();
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
