@@ -363,7 +363,7 @@ namespace isubd_bench {
 
 void RegisterFVarLimitBenchmarks() {
     const std::pair<const char*, std::vector<int>> meshes[] = {{"valences1k", {3, 4}},
-                                                               {"grid316", {1, 2}}};
+                                                               {"grid316", {1}}};
     // No MinTime(): the default (0.5 s), so that --benchmark_min_time shortens the smoke test.
     for (const auto& [mesh, levels] : meshes) {
         for (int level : levels) {
