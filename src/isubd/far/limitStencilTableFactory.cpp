@@ -4,7 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace isubd {
 namespace far {
@@ -43,18 +48,30 @@ Masks GatherMasks(const Refiner& refiner, const std::vector<int>& rows) {
     return masks;
 }
 
-template <class REAL>
+// The limit stencils of `rows`: the position row and the masks' rows of the vertex table
+// (over the control vertices), merged. Each thread composes one contiguous block of rows
+// into arrays of its own, appended in order at the end (no allocation per stencil).
+template <class REAL, class VERTEX_REAL>
 std::unique_ptr<LimitStencilTableReal<REAL>>
-Compose(const StencilTableDouble& vertexTable, const std::vector<int>& rows, const Masks& masks) {
+Compose(const StencilTableReal<VERTEX_REAL>& vertexTable, const std::vector<int>& rows,
+        const Masks& masks) {
     const int n = static_cast<int>(rows.size());
     const int numControl = vertexTable.GetNumControlVertices();
-    struct Row {
-        std::vector<int> sources;
+    struct Block {
+        std::vector<int> sizes, sources;
         std::vector<REAL> w, du, dv;
     };
-    std::vector<Row> out(static_cast<std::size_t>(n));
+    std::vector<Block> blocks;
 #pragma omp parallel
     {
+#ifdef _OPENMP
+        const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
+#else
+        const int thread = 0, threads = 1;
+#endif
+#pragma omp single
+        blocks.resize(std::size_t(threads));
+        Block& block = blocks[std::size_t(thread)];
         // Dense accumulators over the control vertices, cleared through `touched`.
         std::vector<double> acc(std::size_t(numControl) * 3, 0.0);
         std::vector<char> seen(std::size_t(numControl), 0);
@@ -62,19 +79,22 @@ Compose(const StencilTableDouble& vertexTable, const std::vector<int>& rows, con
         auto add = [&](int vertex, int which, double weight) {
             const int begin = vertexTable.GetOffsets()[vertex];
             const int size = vertexTable.GetSizes()[vertex];
+            const int* indices = &vertexTable.GetControlIndices()[begin];
+            const VERTEX_REAL* weights = &vertexTable.GetWeights()[begin];
             for (int k = 0; k < size; ++k) {
-                const int c = vertexTable.GetControlIndices()[begin + k];
+                const int c = indices[k];
                 if (!seen[std::size_t(c)]) {
                     seen[std::size_t(c)] = 1;
                     touched.push_back(c);
                 }
-                acc[std::size_t(c) * 3 + which] += weight * vertexTable.GetWeights()[begin + k];
+                acc[std::size_t(c) * 3 + which] += weight * double(weights[k]);
             }
         };
-#pragma omp for schedule(dynamic, 256)
-        for (int i = 0; i < n; ++i) {
+        const int first = static_cast<int>(std::int64_t(n) * thread / threads);
+        const int last = static_cast<int>(std::int64_t(n) * (thread + 1) / threads);
+        for (int i = first; i < last; ++i) {
             touched.clear();
-            add(rows[i], 0, 1.0);
+            add(rows[std::size_t(i)], 0, 1.0);
             for (const auto& term : masks.tangents[std::size_t(i)].du) {
                 add(term.first, 1, term.second);
             }
@@ -82,13 +102,13 @@ Compose(const StencilTableDouble& vertexTable, const std::vector<int>& rows, con
                 add(term.first, 2, term.second);
             }
             std::sort(touched.begin(), touched.end());
-            Row& row = out[std::size_t(i)];
+            block.sizes.push_back(static_cast<int>(touched.size()));
             for (int c : touched) {
                 double* a = &acc[std::size_t(c) * 3];
-                row.sources.push_back(c);
-                row.w.push_back(REAL(a[0]));
-                row.du.push_back(REAL(a[1]));
-                row.dv.push_back(REAL(a[2]));
+                block.sources.push_back(c);
+                block.w.push_back(REAL(a[0]));
+                block.du.push_back(REAL(a[1]));
+                block.dv.push_back(REAL(a[2]));
                 a[0] = a[1] = a[2] = 0;
                 seen[std::size_t(c)] = 0;
             }
@@ -96,16 +116,28 @@ Compose(const StencilTableDouble& vertexTable, const std::vector<int>& rows, con
     }
     std::vector<int> sizes, offsets, sources;
     std::vector<REAL> w, du, dv;
+    std::size_t total = 0;
+    for (const Block& b : blocks) {
+        total += b.sources.size();
+    }
     sizes.reserve(std::size_t(n));
     offsets.reserve(std::size_t(n));
-    for (Row& row : out) {
-        offsets.push_back(static_cast<int>(sources.size()));
-        sizes.push_back(static_cast<int>(row.sources.size()));
-        sources.insert(sources.end(), row.sources.begin(), row.sources.end());
-        w.insert(w.end(), row.w.begin(), row.w.end());
-        du.insert(du.end(), row.du.begin(), row.du.end());
-        dv.insert(dv.end(), row.dv.begin(), row.dv.end());
-        row = Row();
+    for (auto* v : {&w, &du, &dv}) {
+        v->reserve(total);
+    }
+    sources.reserve(total);
+    for (Block& b : blocks) {
+        sizes.insert(sizes.end(), b.sizes.begin(), b.sizes.end());
+        sources.insert(sources.end(), b.sources.begin(), b.sources.end());
+        w.insert(w.end(), b.w.begin(), b.w.end());
+        du.insert(du.end(), b.du.begin(), b.du.end());
+        dv.insert(dv.end(), b.dv.begin(), b.dv.end());
+        b = Block();
+    }
+    int running = 0;
+    for (int size : sizes) {
+        offsets.push_back(running);
+        running += size;
     }
     return std::make_unique<LimitStencilTableReal<REAL>>(numControl, sizes, offsets, sources, w, du,
                                                          dv);
@@ -121,7 +153,9 @@ LimitStencilTableFactory::Result LimitStencilTableFactory::Create(Refiner& refin
     StencilTableFactory::Options vertexOptions;
     vertexOptions.maxLevel = options.maxLevel;
     vertexOptions.generateIntermediateLevels = false;
-    vertexOptions.generateDoubleTable = true;
+    // Composed in double either way; the float vertex table (the factory's fast path) is
+    // enough for a float limit table.
+    vertexOptions.generateDoubleTable = options.generateDoubleTable;
     vertexOptions.memoryLimit = options.memoryLimit;
     StencilTableFactory::CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), vertexOptions);
     refiner.RefineUniform(options.maxLevel, true);
@@ -139,9 +173,11 @@ LimitStencilTableFactory::Result LimitStencilTableFactory::Create(Refiner& refin
     }
     const Masks masks = GatherMasks(refiner, result.vertices);
     result.numExact = masks.numExact;
-    result.table = Compose<float>(*vertexTables.tableDouble, result.vertices, masks);
     if (options.generateDoubleTable) {
         result.tableDouble = Compose<double>(*vertexTables.tableDouble, result.vertices, masks);
+        result.table = Compose<float>(*vertexTables.tableDouble, result.vertices, masks);
+    } else {
+        result.table = Compose<float>(*vertexTables.table, result.vertices, masks);
     }
     return result;
 }
