@@ -92,6 +92,17 @@ Compose(const StencilTableReal<VERTEX_REAL>& vertexTable, const std::vector<int>
         };
         const int first = static_cast<int>(std::int64_t(n) * thread / threads);
         const int last = static_cast<int>(std::int64_t(n) * (thread + 1) / threads);
+        // Reserved from the rows' own sizes (a limit stencil has about 1.3 times its vertex
+        // stencil's entries), so that the arrays are not regrown and copied.
+        std::size_t estimate = 0;
+        for (int i = first; i < last; ++i) {
+            estimate += std::size_t(vertexTable.GetSizes()[rows[std::size_t(i)]]) * 3 / 2 + 8;
+        }
+        block.sizes.reserve(std::size_t(last - first));
+        block.sources.reserve(estimate);
+        block.w.reserve(estimate);
+        block.du.reserve(estimate);
+        block.dv.reserve(estimate);
         for (int i = first; i < last; ++i) {
             touched.clear();
             add(rows[std::size_t(i)], 0, 1.0);
