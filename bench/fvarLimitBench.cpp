@@ -97,8 +97,9 @@ void AddCubeMapUVs(PolygonMesh& m) {
                 value = channel.numValues++;
                 const auto& p = m.points[std::size_t(fv[k])];
                 const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-                m.uvs.push_back({(chart % 3 + (p[a] - lo[a]) / (hi[a] - lo[a])) / 3.0,
-                                 (chart / 3 + (p[b] - lo[b]) / (hi[b] - lo[b])) / 2.0});
+                const int column = chart % 3, row = chart / 3; // the charts' 3 x 2 layout
+                m.uvs.push_back({(column + (p[a] - lo[a]) / (hi[a] - lo[a])) / 3.0,
+                                 (row + (p[b] - lo[b]) / (hi[b] - lo[b])) / 2.0});
             }
             channel.valueIndices.push_back(value);
         }
@@ -286,7 +287,10 @@ std::pair<std::string, std::string> SplitPair(const std::string& name) {
 
 void BM_FVarEval(benchmark::State& state, const std::string& pair, const std::string& mesh,
                  int level) {
-    const auto [side, evaluator] = SplitPair(pair);
+    // Named copies: lambdas cannot capture structured bindings in C++17.
+    const std::pair<std::string, std::string> sides = SplitPair(pair);
+    const std::string& side = sides.first;
+    const std::string& evaluator = sides.second;
     const BenchMesh& b = GetMesh(mesh);
     const TablePtr table = Cached<TablePtr>(side + "/" + mesh + "/" + std::to_string(level),
                                             [&] { return BuildFVar(side, b, level); });
@@ -321,7 +325,10 @@ void BM_FVarEval(benchmark::State& state, const std::string& pair, const std::st
 
 void BM_LimitEval(benchmark::State& state, const std::string& pair, const std::string& mesh,
                   int level) {
-    const auto [side, evaluator] = SplitPair(pair);
+    // Named copies: lambdas cannot capture structured bindings in C++17.
+    const std::pair<std::string, std::string> sides = SplitPair(pair);
+    const std::string& side = sides.first;
+    const std::string& evaluator = sides.second;
     const BenchMesh& b = GetMesh(mesh);
     const LimitTablePtr table =
         Cached<LimitTablePtr>(side + "/" + mesh + "/" + std::to_string(level),

@@ -228,8 +228,9 @@ TEST_F(ThreadSafety, ConcurrentLimitTablesShareTheFanMasks) {
     const isubd::stencils::Kobbelt shared(1.0); // its fan masks not derived yet
     std::vector<isubd::far::LimitStencilTableFactory::Result> results(4);
     std::vector<std::function<void()>> tasks;
-    for (std::size_t i = 0; i < results.size(); ++i) {
-        tasks.emplace_back([&, i] { results[i] = build(shared); });
+    tasks.reserve(results.size());
+    for (auto& result : results) {
+        tasks.emplace_back([&build, &shared, &result] { result = build(shared); });
     }
     RunConcurrently(tasks);
     for (const auto& r : results) {
