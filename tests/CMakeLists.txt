@@ -24,7 +24,7 @@ add_executable(isubd_tests
 # (The same GCC 12 warning about OpenMesh's PropertyT::push_back as for src/isubd/io/meshIO.cpp.)
 set_source_files_properties(meshReaderTest.cpp PROPERTIES
     COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
-target_link_libraries(isubd_tests PRIVATE isubd OpenMeshCore GTest::gtest_main)
+target_link_libraries(isubd_tests PRIVATE isubd OpenMeshCore GTest::gtest_main OpenMP::OpenMP_CXX)
 target_compile_definitions(isubd_tests PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets"
     ISUBD_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     ISUBD_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/mesh")

@@ -2,6 +2,7 @@
 // factorized stencil table of the same last level, on every scheme: the two paths run the
 // same rules, the table composes them first.
 
+#include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/far/oneShotRefinement.h"
 #include "isubd/far/refiner.h"
 #include "isubd/io/meshIO.h"
@@ -13,6 +14,8 @@
 #include "testHelpers.h"
 
 #include <gtest/gtest.h>
+
+#include <omp.h>
 
 #include <cmath>
 #include <memory>
@@ -122,5 +125,42 @@ TEST(OneShot, RefusesBeforeAnyWork) {
         EXPECT_LT(estimate, isubd::far::StencilTableFactory::EstimateMemory(
                                 kobbelt, refiner->GetLevel(0), LastLevel(level)));
         previous = estimate;
+    }
+}
+
+// OpenMP splits the rules, the topology and the stencil composition; the results must not
+// depend on how: one thread and two give the same bits (positions, tables, limit tangents).
+TEST(OneShot, ResultsDoNotDependOnTheThreadCount) {
+    std::vector<Case> cases = Cases();
+    cases.push_back({"kobbelt, 1k irregular quads", std::make_shared<isubd::stencils::Kobbelt>(1.0),
+                     isubd::io::ReadMesh(Asset("closed-valences-1k.obj")), 3});
+    const int defaultThreads = omp_get_max_threads();
+    for (const Case& c : cases) {
+        std::vector<Point3d> points[2];
+        std::vector<float> weights[2];
+        std::vector<Point3d> du[2];
+        for (int threads = 1; threads <= 2; ++threads) {
+            omp_set_num_threads(threads);
+            auto refiner = Refiner::Create(*c.scheme, c.mesh.topology);
+            OneShotOptions o;
+            o.maxLevel = c.levels;
+            o.fullTopologyInLastLevel = true;
+            points[threads - 1] = isubd::far::RefineOneShot(*refiner, c.mesh.points, o);
+            std::vector<Point3d> dv;
+            isubd::far::EvaluateLimitTangents(*refiner, points[threads - 1], {}, du[threads - 1],
+                                              dv);
+            auto tableRefiner = Refiner::Create(*c.scheme, c.mesh.topology);
+            weights[threads - 1] =
+                BuildTables(*tableRefiner, LastLevel(c.levels)).table->GetWeights();
+        }
+        omp_set_num_threads(defaultThreads);
+        ASSERT_EQ(points[0].size(), points[1].size()) << c.what;
+        for (std::size_t i = 0; i < points[0].size(); ++i) {
+            for (int k = 0; k < 3; ++k) {
+                ASSERT_EQ(points[0][i][k], points[1][i][k]) << c.what << " vertex " << i;
+                ASSERT_EQ(du[0][i][k], du[1][i][k]) << c.what << " vertex " << i;
+            }
+        }
+        EXPECT_EQ(weights[0], weights[1]) << c.what;
     }
 }
