@@ -42,3 +42,19 @@ add_executable(isubd_scale_check scaleCheck.cpp)
 target_link_libraries(isubd_scale_check PRIVATE isubd isubd_tools)
 target_compile_definitions(isubd_scale_check PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 isubd_set_warnings(isubd_scale_check)
+
+# Per-frame evaluation on the GL evaluators (EGL, llvmpipe here) against the CPU ones.
+if(ISUBD_BUILD_VIEWER)
+    add_executable(isubd_gl_eval_bench glEvalBench.cpp)
+    target_link_libraries(isubd_gl_eval_bench PRIVATE isubd_viewer_gl benchmark::benchmark)
+    target_compile_definitions(isubd_gl_eval_bench PRIVATE
+        ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
+    isubd_set_warnings(isubd_gl_eval_bench)
+    if(ISUBD_BUILD_TESTS)
+        add_test(NAME Benchmarks.GlEvalSmokeRun
+                 COMMAND isubd_gl_eval_bench --benchmark_filter=/level:2/
+                         --benchmark_min_time=0.01)
+        set_tests_properties(Benchmarks.GlEvalSmokeRun PROPERTIES LABELS egl
+                             ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+    endif()
+endif()

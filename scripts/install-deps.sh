@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
     build-essential cmake pkg-config clang-format
-    libosd-dev libopenmesh-dev libglfw3-dev libosmesa6-dev
+    libosd-dev libopenmesh-dev libglfw3-dev libosmesa6-dev libegl-dev libegl-mesa0
     libgtest-dev libbenchmark-dev libpng-dev libgmp-dev
     libcli11-dev nlohmann-json3-dev libeigen3-dev clang libclang-rt-14-dev
     python3-glad xvfb xauth

@@ -101,19 +101,20 @@ add_test(NAME Example.ReaderHeaderAlone
                  sh ${CMAKE_CURRENT_SOURCE_DIR}/example/run.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/example-work)
 
-# Image regression of isubd-viewer: headless renders (OSMesa) against tests/golden/*.png.
+# Image regression of isubd-viewer: headless renders (OSMesa and EGL) against tests/golden/*.png.
 if(ISUBD_BUILD_VIEWER)
     add_executable(isubd_image_compare imageCompare.cpp)
     target_link_libraries(isubd_image_compare PRIVATE isubd_viewer_core)
     isubd_set_warnings(isubd_image_compare)
 
     add_executable(isubd_viewer_tests viewerTest.cpp)
-    target_link_libraries(isubd_viewer_tests PRIVATE isubd_viewer_core GTest::gtest_main)
+    target_link_libraries(isubd_viewer_tests PRIVATE isubd_viewer_gl GTest::gtest_main)
     target_compile_definitions(isubd_viewer_tests PRIVATE
         ISUBD_VIEWER="$<TARGET_FILE:isubd_viewer>"
+        ISUBD_IMAGE_COMPARE="$<TARGET_FILE:isubd_image_compare>"
         ISUBD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
-    add_dependencies(isubd_viewer_tests isubd_viewer)
+    add_dependencies(isubd_viewer_tests isubd_viewer isubd_image_compare)
     isubd_set_warnings(isubd_viewer_tests)
     gtest_discover_tests(isubd_viewer_tests DISCOVERY_TIMEOUT 60
                          PROPERTIES LABELS viewer

@@ -2,7 +2,9 @@
 // its command line run as a user runs it (bad input, no display, no OSMesa context).
 
 #include "camera.h"
+#include "gpuEvaluation.h"
 #include "image.h"
+#include "offscreen.h"
 #include "viewerModel.h"
 
 #include "isubd/mask/lagrangeMask.h"
@@ -18,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <unistd.h>
 
@@ -408,6 +411,14 @@ TEST(ViewerCli, BadInputGivesOneLineAndNoFile) {
         {"", "assets/cube.obj --evaluator gpu --offscreen '" + out + "'", "gpu", 1},
         {"GALLIUM_DRIVER=bogus", "assets/cube.obj --offscreen '" + out + "'", "no OSMesa context",
          1},
+        // No EGL vendor library: glvnd finds no driver.
+        {"__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json",
+         "assets/cube.obj --gl egl --offscreen '" + out + "'", "no EGL context", 1},
+        {"", "assets/cube.obj --gl vulkan --offscreen '" + out + "'", "--gl 'vulkan'", 1},
+        // Osd's GL evaluators cannot see an OSMesa context: the line names the back end.
+        {"", "assets/cube.obj --evaluator osd-glcompute --offscreen '" + out + "'",
+         "needs --offscreen OUT.png --gl egl", 1},
+        {"", "assets/cube.obj --evaluator osd-glxfb", "needs --offscreen OUT.png --gl egl", 1},
         {"", "assets/cube.obj --offscreen '" + (dir / "missing-dir/out.png") + "'",
          "missing-dir/out.png", 1},
         // No display and no --offscreen: the window cannot open, and says what to do.
@@ -464,4 +475,129 @@ TEST(ViewerModel, LimitNormalsByDefaultCloseToTheFacesButNotEqual) {
     viewer::ViewerModel control;
     control.Build(Settings(Asset("cube.obj"), "kobbelt", 0));
     EXPECT_EQ(control.GetNormalSource(), viewer::NormalSource::Faces);
+}
+
+namespace {
+
+// |gpu - cpu| <= 2 n eps sum_i |w_i| |p_i| per component, n the stencil's size: the
+// classic bound of an n-term float sum (each evaluator's error is within n eps of the
+// exact sum; FMA contraction on the GPU stays within it), twice for the two sides.
+// Returns the largest ratio of the difference to that bound (<= 1 passes).
+double WorstRatio(const std::vector<int>& sizes, const std::vector<int>& offsets,
+                  const std::vector<int>& indices, const std::vector<float>& weights,
+                  const std::vector<float>& control, const std::vector<float>& gpu,
+                  const std::vector<float>& cpu) {
+    const double eps = std::numeric_limits<float>::epsilon();
+    double worst = 0;
+    for (std::size_t s = 0; s < sizes.size(); ++s) {
+        for (int c = 0; c < 3; ++c) {
+            double magnitude = 0;
+            for (int k = offsets[s]; k < offsets[s] + sizes[s]; ++k) {
+                magnitude += std::abs(weights[std::size_t(k)]) *
+                             std::abs(control[3 * std::size_t(indices[std::size_t(k)]) + c]);
+            }
+            const double bound = 2 * sizes[s] * eps * magnitude + 1e-30;
+            worst = std::max(worst, std::abs(gpu[3 * s + c] - cpu[3 * s + c]) / bound);
+        }
+    }
+    return worst;
+}
+
+} // namespace
+
+// Osd's GL evaluators under EGL against isubd's CPU evaluator, on every bundled asset that
+// Kobbelt refines, for the vertex table and the limit table (positions, du, dv), read back
+// once: within the float-rounding bound of WorstRatio.
+TEST(ViewerGpu, GLEvaluatorsEqualTheCpuEvaluatorOnEveryAsset) {
+    viewer::OffscreenContext context(64, 64, viewer::HeadlessBackend::Egl);
+    context.BindFramebuffer(); // Osd::GLXFBEvaluator draws: no default framebuffer here
+    int numAssets = 0;
+    double worst = 0;
+    for (const auto& entry : fs::directory_iterator(ISUBD_ASSETS)) {
+        if (entry.path().extension() != ".obj") {
+            continue;
+        }
+        for (viewer::NormalSource normals :
+             {viewer::NormalSource::Faces, viewer::NormalSource::Limit}) {
+            viewer::ViewerSettings s = Settings(entry.path().string(), "kobbelt", 2);
+            s.normals = normals;
+            viewer::ViewerModel model;
+            try {
+                model.Build(s);
+            } catch (const std::exception&) {
+                continue; // not a mesh Kobbelt takes (counted below)
+            }
+            model.Deform(0.3); // not the rest positions: a moved cage
+            model.Evaluate(osd::EvaluatorKind::Isubd);
+            numAssets += normals == viewer::NormalSource::Faces;
+            const std::vector<float>& control = model.GetCagePositions();
+            for (viewer::GpuEvaluatorKind kind :
+                 {viewer::GpuEvaluatorKind::GLCompute, viewer::GpuEvaluatorKind::GLXFB}) {
+                SCOPED_TRACE(entry.path().filename().string() + " " +
+                             viewer::GetGpuEvaluatorName(kind) + " " +
+                             viewer::GetNormalSourceName(normals));
+                viewer::GpuEvaluation gpu(kind, model.GetStencilTable(),
+                                          model.GetLimitStencilTable(), int(control.size() / 3));
+                gpu.Evaluate(control);
+                ASSERT_EQ(gpu.ReadPositions().size(), model.GetPositions().size());
+                if (const far::LimitStencilTable* t = model.GetLimitStencilTable()) {
+                    const osd::LimitEvaluation cpu =
+                        osd::EvaluateLimitStencils(*t, osd::EvaluatorKind::Isubd, control);
+                    const std::vector<float>* w[3] = {&t->GetWeights(), &t->GetDuWeights(),
+                                                      &t->GetDvWeights()};
+                    const std::vector<float> g[3] = {gpu.ReadPositions(), gpu.ReadDu(),
+                                                     gpu.ReadDv()};
+                    const std::vector<float>* c[3] = {&cpu.positions, &cpu.du, &cpu.dv};
+                    for (int i = 0; i < 3; ++i) {
+                        const double r =
+                            WorstRatio(t->GetSizes(), t->GetOffsets(), t->GetControlIndices(),
+                                       *w[i], control, g[i], *c[i]);
+                        EXPECT_LE(r, 1.0) << "output " << i;
+                        worst = std::max(worst, r);
+                    }
+                } else {
+                    const far::StencilTable& v = *model.GetStencilTable();
+                    const double r = WorstRatio(v.GetSizes(), v.GetOffsets(), v.GetControlIndices(),
+                                                v.GetWeights(), control, gpu.ReadPositions(),
+                                                model.GetPositions());
+                    EXPECT_LE(r, 1.0);
+                    worst = std::max(worst, r);
+                }
+            }
+        }
+    }
+    EXPECT_GE(numAssets, 15);
+    std::printf("GL evaluators on %d assets: worst difference %.3g of the bound\n", numAssets,
+                worst);
+}
+
+// The image metric itself: a real golden with a small block changed just past the channel
+// tolerance fails isubd_image_compare once the block exceeds 0.1 % of the pixels, and
+// passes below it; a change within the tolerance passes everywhere.
+TEST(ViewerImage, GoldenWithAChangedBlockFailsTheComparison) {
+    ScratchDir dir;
+    const std::string golden = std::string(ISUBD_SOURCE_DIR) + "/tests/golden/cube-kobbelt-l3.png";
+    const viewer::Image image = viewer::ReadPng(golden);
+    auto compare = [&](int block, int delta) {
+        viewer::Image changed = image;
+        const int x0 = (image.width - block) / 2, y0 = (image.height - block) / 2;
+        for (int y = y0; y < y0 + block; ++y) {
+            for (int x = x0; x < x0 + block; ++x) {
+                for (int c = 0; c < 3; ++c) {
+                    std::uint8_t& v = changed.GetRow(y)[4 * x + c];
+                    v = std::uint8_t(v >= 128 ? v - delta : v + delta);
+                }
+            }
+        }
+        viewer::WritePng(dir / "changed.png", changed);
+        const std::string command = "'" + std::string(ISUBD_IMAGE_COMPARE) + "' '" +
+                                    (dir / "changed.png") + "' '" + golden + "' '" +
+                                    (dir / "diff.png") + "' >/dev/null";
+        return test::ExitCode(std::system(command.c_str()));
+    };
+    ASSERT_EQ(image.width * image.height, 76800); // 0.1 % is 76.8 pixels
+    EXPECT_EQ(compare(9, 3), 1);                  // 81 pixels off by 3: must fail
+    EXPECT_EQ(compare(8, 3), 0);                  // 64 pixels: within the bounded count
+    EXPECT_EQ(compare(240, 2), 0);                // every pixel of the block within the tolerance
+    EXPECT_EQ(compare(30, 40), 1);                // a visible 30x30 blot
 }

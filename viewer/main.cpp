@@ -1,7 +1,9 @@
 // isubd-viewer: shows a mesh refined by an isubd scheme, in a GLFW window or headless
-// through OSMesa (--offscreen). Every failure is one line on stderr and a non-zero exit.
+// through OSMesa or EGL (--offscreen, --gl). Every failure is one line on stderr and a non-zero
+// exit.
 
 #include "camera.h"
+#include "gpuEvaluation.h"
 #include "isubd/tools/schemeOptions.h"
 #include "offscreen.h"
 #include "renderer.h"
@@ -10,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <stdexcept>
@@ -22,7 +25,7 @@ using namespace isubd;
 struct ViewerCliOptions {
     viewer::ViewerSettings settings;
     std::string evaluator = "isubd", offscreen, size = "800x600", camera, up = "y",
-                shading = "smooth", screenshot, normals = "limit";
+                shading = "smooth", screenshot, normals = "limit", gl = "osmesa";
     double tensionScale = 1;
     bool cage = false, wireframe = false, animate = false;
     int stripes = 16, frames = 0;
@@ -55,7 +58,12 @@ int Run(ViewerCliOptions& o) {
                                     " out of range (1..256)");
     }
     settings.tensionPercent = int(std::lround(o.tensionScale * 100));
-    settings.evaluator = osd::ParseEvaluator(o.evaluator);
+    viewer::GpuEvaluatorKind gpu = viewer::GpuEvaluatorKind::GLCompute;
+    const bool onGpu = viewer::ParseGpuEvaluator(o.evaluator, gpu);
+    if (!onGpu) {
+        settings.evaluator = osd::ParseEvaluator(o.evaluator);
+    }
+    const viewer::HeadlessBackend backend = viewer::ParseHeadlessBackend(o.gl);
     settings.normals = viewer::ParseNormalSource(o.normals);
     viewer::RenderSettings render;
     render.shading = viewer::ParseShading(o.shading);
@@ -70,6 +78,15 @@ int Run(ViewerCliOptions& o) {
         viewer::ParseCamera(o.camera, camera);
     }
 
+    if (onGpu && (o.offscreen.empty() || backend != viewer::HeadlessBackend::Egl)) {
+        // Osd's GL evaluators load OpenGL through dlopen("libGL.so.1") (glvnd), which
+        // dispatches to EGL contexts, never to OSMesa's.
+        throw std::invalid_argument(
+            std::string("--evaluator ") + o.evaluator +
+            " needs --offscreen OUT.png --gl egl (libosdGPU cannot "
+            "see an OSMesa context" +
+            (o.offscreen.empty() ? "; the window evaluates on the CPU)" : ")"));
+    }
     if (o.offscreen.empty()) {
         viewer::WindowOptions window;
         window.width = width;
@@ -85,23 +102,43 @@ int Run(ViewerCliOptions& o) {
     if (o.animate) {
         model.Deform(0.25);
     }
-    const double ms = model.Evaluate(settings.evaluator);
+    const bool gpuTable = onGpu && (model.GetStencilTable() || model.GetLimitStencilTable());
+    double ms = gpuTable ? 0 : model.Evaluate(settings.evaluator);
     Eigen::Vector3d lo, hi;
     model.GetBounds(lo, hi);
     camera.Frame(lo, hi);
 
-    viewer::OffscreenContext context(width, height);
+    viewer::OffscreenContext context(width, height, backend);
     viewer::Renderer renderer;
     renderer.UploadTopology(model);
-    renderer.UploadPositions(model);
+    std::unique_ptr<viewer::GpuEvaluation> evaluation;
+    if (gpuTable) {
+        evaluation = std::make_unique<viewer::GpuEvaluation>(
+            gpu, model.GetStencilTable(), model.GetLimitStencilTable(),
+            int(model.GetCagePositions().size() / 3));
+        context.BindFramebuffer(); // Osd::GLXFBEvaluator draws
+        const auto start = std::chrono::steady_clock::now();
+        evaluation->Evaluate(model.GetCagePositions());
+        viewer::GpuEvaluation::Finish();
+        ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                 .count();
+        renderer.UseGpuBuffers(model, evaluation->GetPositionBuffer(), evaluation->GetDuBuffer(),
+                               evaluation->GetDvBuffer());
+    } else {
+        renderer.UploadPositions(model);
+    }
     context.BindFramebuffer();
     renderer.Draw(camera, width, height, render);
     viewer::WritePng(o.offscreen, context.ReadImage());
     std::cerr << "isubd-viewer: " << viewer::DescribeScheme(settings) << ", level "
               << model.GetLevel() << ", " << model.GetNumFaces() << " faces, evaluated in " << ms
-              << " ms (" << osd::GetEvaluatorName(settings.evaluator) << "); wrote " << o.offscreen
-              << " (" << width << "x" << height << ", " << viewer::GetShadingName(render.shading)
-              << ", normals " << viewer::GetNormalSourceName(model.GetNormalSource()) << ")\n";
+              << " ms ("
+              << (onGpu ? viewer::GetGpuEvaluatorName(gpu)
+                        : osd::GetEvaluatorName(settings.evaluator))
+              << "); wrote " << o.offscreen << " (" << width << "x" << height << ", "
+              << viewer::GetHeadlessBackendName(backend) << ", "
+              << viewer::GetShadingName(render.shading) << ", normals "
+              << viewer::GetNormalSourceName(model.GetNormalSource()) << ")\n";
     return 0;
 }
 
@@ -111,17 +148,22 @@ int RunViewer(int argc, char** argv) {
         names += (names.empty() ? "" : ", ") + name;
     }
     CLI::App app{"isubd-viewer: a mesh refined by an isubd scheme (" + names +
-                 "), in a window or headless (--offscreen, OSMesa, no display needed)"};
+                 "), in a window or headless (--offscreen, OSMesa or EGL, no display needed)"};
     ViewerCliOptions o;
     o.settings.job.levels = 3;
     o.settings.job.scheme.scheme = "kobbelt"; // the viewer shows any mesh by default
     o.settings.job.AddTo(app);
-    app.add_option("--evaluator", o.evaluator, "isubd, osd-cpu, osd-omp or far")
+    app.add_option("--evaluator", o.evaluator,
+                   "isubd, osd-cpu, osd-omp or far; headless with --gl egl also osd-glcompute "
+                   "or osd-glxfb (Osd's GL evaluators, drawn from without read-back)")
         ->capture_default_str();
     app.add_option("--tension-scale", o.tensionScale,
                    "multiply the scheme's tensions (lagrange A_s, kobbelt omega); keys T/shift-T")
         ->capture_default_str();
-    app.add_option("--offscreen", o.offscreen, "render one image to this PNG and exit (OSMesa)");
+    app.add_option("--offscreen", o.offscreen, "render one image to this PNG and exit (headless)");
+    app.add_option("--gl", o.gl,
+                   "headless back end: osmesa or egl (Mesa's surfaceless platform, no display)")
+        ->capture_default_str();
     app.add_option("--size", o.size, "image or window size WxH")->capture_default_str();
     app.add_option("--camera", o.camera,
                    "azimuth,elevation,distance (degrees about the --up axis, bounding-box "

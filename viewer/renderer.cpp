@@ -16,16 +16,51 @@ namespace {
 const char* const kSurfaceVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
+layout(location = 2) in vec3 du;
+layout(location = 3) in vec3 dv;
 uniform mat4 view;
 uniform mat4 projection;
+// Where the normal comes from: 0 the normal attribute (computed on the CPU); on the GPU
+// path, with nothing read back, 1 du x dv of a limit table, 2 the area-weighted normals of
+// the quads around the vertex, as the CPU computes them (Newell's normal per face).
+uniform int normalSource;
+uniform samplerBuffer positionTexels; // the positions, one float per texel
+uniform isamplerBuffer firstFaces;    // per vertex: where its faces start in incidentFaces
+uniform isamplerBuffer incidentFaces; // the quads around each vertex, in face order
+uniform isamplerBuffer quadVertices;  // 4 vertices per quad
 out vec3 viewPosition;
 out vec3 viewNormal;
 out vec3 worldNormal;
+vec3 Position(int v) {
+    return vec3(texelFetch(positionTexels, 3 * v).r, texelFetch(positionTexels, 3 * v + 1).r,
+                texelFetch(positionTexels, 3 * v + 2).r);
+}
+vec3 FaceNormals(int vertex) {
+    vec3 n = vec3(0.0);
+    int end = texelFetch(firstFaces, vertex + 1).r;
+    for (int k = texelFetch(firstFaces, vertex).r; k < end; ++k) {
+        int f = texelFetch(incidentFaces, k).r;
+        for (int j = 0; j < 4; ++j) {
+            vec3 a = Position(texelFetch(quadVertices, 4 * f + j).r);
+            vec3 b = Position(texelFetch(quadVertices, 4 * f + (j + 1) % 4).r);
+            n += vec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x),
+                      (a.x - b.x) * (a.y + b.y));
+        }
+    }
+    return n;
+}
 void main() {
+    vec3 nrm = normal;
+    if (normalSource != 0) {
+        // Unit, as the CPU's: the rasteriser interpolates what it is given.
+        nrm = normalSource == 1 ? cross(du, dv) : FaceNormals(gl_VertexID);
+        float len = length(nrm);
+        nrm = len > 0.0 ? nrm / len : vec3(0.0);
+    }
     vec4 p = view * vec4(position, 1.0);
     viewPosition = p.xyz;
-    viewNormal = mat3(view) * normal;
-    worldNormal = normal;
+    viewNormal = mat3(view) * nrm;
+    worldNormal = nrm;
     gl_Position = projection * p;
 }
 )";
@@ -280,10 +315,56 @@ const char* GetShadingName(Shading shading) {
     return "?";
 }
 
+// The GPU path's face normals: the incidence of the refined quads, as texel buffers.
+struct FaceIncidence {
+    GLuint buffers[4] = {}, textures[4] = {}; // positions, firstFaces, incidentFaces, quads
+
+    void Create() {
+        glGenBuffers(4, buffers);
+        glGenTextures(4, textures);
+    }
+    void Destroy() {
+        glDeleteTextures(4, textures);
+        glDeleteBuffers(4, buffers);
+    }
+    void SetTexels(int i, GLenum format, GLuint buffer) {
+        glBindTexture(GL_TEXTURE_BUFFER, textures[i]);
+        glTexBuffer(GL_TEXTURE_BUFFER, format, buffer);
+        glBindTexture(GL_TEXTURE_BUFFER, 0);
+    }
+    void SetIndices(int i, const std::vector<int>& values) {
+        glBindBuffer(GL_TEXTURE_BUFFER, buffers[i]);
+        glBufferData(GL_TEXTURE_BUFFER, GLsizeiptr(values.size() * sizeof(int)), values.data(),
+                     GL_STATIC_DRAW);
+        glBindBuffer(GL_TEXTURE_BUFFER, 0);
+        SetTexels(i, GL_R32I, buffers[i]);
+    }
+    // Quads only (every refined level); faces in increasing order around each vertex, the
+    // order in which the CPU accumulates them.
+    void Set(const std::vector<int>& quadVertices, int numVertices) {
+        std::vector<int> first(std::size_t(numVertices) + 1, 0), faces(quadVertices.size());
+        for (int v : quadVertices) {
+            ++first[std::size_t(v) + 1];
+        }
+        for (std::size_t v = 0; v < std::size_t(numVertices); ++v) {
+            first[v + 1] += first[v];
+        }
+        std::vector<int> next(first.begin(), first.end() - 1);
+        for (std::size_t k = 0; k < quadVertices.size(); ++k) {
+            faces[std::size_t(next[std::size_t(quadVertices[k])]++)] = int(k / 4);
+        }
+        SetIndices(1, first);
+        SetIndices(2, faces);
+        SetIndices(3, quadVertices);
+    }
+};
+
 struct Renderer::Impl {
     GLuint surfaceProgram = 0, lineProgram = 0;
     Geometry surface, wire, cage;
     GLsizei numCagePoints = 0;
+    int normalSource = 0;
+    FaceIncidence incidence;
 };
 
 Renderer::Renderer()
@@ -301,6 +382,7 @@ Renderer::Renderer()
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, _impl->wire.indices);
     glBindVertexArray(0);
     _impl->cage.Create(false);
+    _impl->incidence.Create();
 }
 
 Renderer::~Renderer() {
@@ -308,6 +390,7 @@ Renderer::~Renderer() {
     glDeleteBuffers(1, &_impl->wire.indices);
     glDeleteVertexArrays(1, &_impl->wire.vao);
     _impl->cage.Destroy();
+    _impl->incidence.Destroy();
     glDeleteProgram(_impl->surfaceProgram);
     glDeleteProgram(_impl->lineProgram);
 }
@@ -319,10 +402,53 @@ void Renderer::UploadTopology(const ViewerModel& model) {
 }
 
 void Renderer::UploadPositions(const ViewerModel& model) {
+    BindPositions(_impl->surface.positions, 0, 0);
     Geometry::SetData(_impl->surface.positions, model.GetPositions());
     Geometry::SetData(_impl->surface.normals, model.GetNormals());
+    UploadCage(model);
+}
+
+void Renderer::UploadCage(const ViewerModel& model) {
     Geometry::SetData(_impl->cage.positions, model.GetCagePositions());
     _impl->numCagePoints = GLsizei(model.GetCagePositions().size() / 3);
+}
+
+void Renderer::BindPositions(unsigned positions, unsigned du, unsigned dv) {
+    for (GLuint vao : {_impl->surface.vao, _impl->wire.vao}) {
+        glBindVertexArray(vao);
+        glBindBuffer(GL_ARRAY_BUFFER, positions);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    }
+    glBindVertexArray(_impl->surface.vao);
+    for (GLuint i : {2u, 3u}) {
+        const GLuint buffer = i == 2 ? du : dv;
+        if (buffer) {
+            glBindBuffer(GL_ARRAY_BUFFER, buffer);
+            glVertexAttribPointer(i, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+            glEnableVertexAttribArray(i);
+        } else {
+            glDisableVertexAttribArray(i);
+        }
+    }
+    glBindBuffer(GL_ARRAY_BUFFER, 0);
+    glBindVertexArray(0);
+    _impl->normalSource = du && dv ? 1 : 0;
+}
+
+void Renderer::UseGpuBuffers(const ViewerModel& model, unsigned positions, unsigned du,
+                             unsigned dv) {
+    BindPositions(positions, du, dv);
+    if (!du || !dv) {
+        const int numVertices =
+            int(model.GetFaceVertices().empty() ? 0
+                                                : *std::max_element(model.GetFaceVertices().begin(),
+                                                                    model.GetFaceVertices().end()) +
+                                                      1);
+        _impl->incidence.Set(model.GetFaceVertices(), numVertices);
+        _impl->incidence.SetTexels(0, GL_R32F, positions);
+        _impl->normalSource = 2;
+    }
+    UploadCage(model);
 }
 
 void Renderer::Draw(const Camera& camera, int width, int height, const RenderSettings& settings) {
@@ -355,6 +481,16 @@ void Renderer::Draw(const Camera& camera, int width, int height, const RenderSet
         }
         glUniformMatrix3fv(glGetUniformLocation(_impl->surfaceProgram, "toZUp"), 1, GL_FALSE,
                            toZUp.data());
+        const GLuint program = _impl->surfaceProgram;
+        glUniform1i(glGetUniformLocation(program, "normalSource"), _impl->normalSource);
+        const char* const samplers[] = {"positionTexels", "firstFaces", "incidentFaces",
+                                        "quadVertices"};
+        for (int i = 0; i < 4; ++i) {
+            glActiveTexture(GLenum(GL_TEXTURE0 + i));
+            glBindTexture(GL_TEXTURE_BUFFER, _impl->incidence.textures[i]);
+            glUniform1i(glGetUniformLocation(program, samplers[i]), i);
+        }
+        glActiveTexture(GL_TEXTURE0);
         // Push the surface back so that lines on it win the depth test.
         glEnable(GL_POLYGON_OFFSET_FILL);
         glPolygonOffset(1.0f, 1.0f);

@@ -67,6 +67,11 @@ public:
     /// (after every Evaluate) to the GPU.
     void UploadTopology(const ViewerModel& model);
     void UploadPositions(const ViewerModel& model);
+    /// The GPU path: draws the refined mesh from buffers an Osd GL evaluator writes
+    /// (GpuEvaluation), with nothing read back: positions, and du and dv of a limit table
+    /// (normal du x dv in the shader), or with du = dv = 0 the faces' normals computed in
+    /// the shader from the positions and the model's quads. Also uploads the cage.
+    void UseGpuBuffers(const ViewerModel& model, unsigned positions, unsigned du, unsigned dv);
 
     /// Draws into the bound framebuffer.
     void Draw(const Camera& camera, int width, int height, const RenderSettings& settings);
@@ -75,6 +80,8 @@ public:
     static Image ReadPixels(int width, int height);
 
 private:
+    void UploadCage(const ViewerModel& model);
+    void BindPositions(unsigned positions, unsigned du, unsigned dv);
     struct Impl;
     std::unique_ptr<Impl> _impl;
 };

@@ -66,6 +66,8 @@ public:
     const std::vector<float>& GetNormals() const { return _normals; }
     const std::vector<unsigned>& GetTriangles() const { return _triangles; }
     const std::vector<unsigned>& GetEdges() const { return _edges; }
+    /// The shown mesh's faces (quads at levels >= 1), by vertex.
+    const std::vector<int>& GetFaceVertices() const { return _faceVertices; }
     const std::vector<float>& GetCagePositions() const { return _control; }
     const std::vector<unsigned>& GetCageEdges() const { return _cageEdges; }
     int GetNumFaces() const { return _numFaces; }
