@@ -98,7 +98,8 @@ void Args(benchmark::internal::Benchmark* b) {
             b->Args({level, limit});
         }
     }
-    b->ArgNames({"level", "limit"})->Unit(benchmark::kMillisecond);
+    // Wall time: llvmpipe works in threads of its own, which CPU time would not count.
+    b->ArgNames({"level", "limit"})->Unit(benchmark::kMillisecond)->UseRealTime();
 }
 
 BENCHMARK_CAPTURE(BM_Cpu, isubd, osd::EvaluatorKind::Isubd)->Apply(Args);
