@@ -44,8 +44,9 @@ viewer::OffscreenContext& GetContext() {
 }
 
 void SetCounters(benchmark::State& state, const viewer::ViewerModel& m) {
-    state.counters["vertices"] = double(m.GetPositions().size() / 3);
-    state.SetItemsProcessed(state.iterations() * std::int64_t(m.GetPositions().size() / 3));
+    const std::size_t vertices = m.GetPositions().size() / 3;
+    state.counters["vertices"] = double(vertices);
+    state.SetItemsProcessed(state.iterations() * std::int64_t(vertices));
 }
 
 void BM_Cpu(benchmark::State& state, osd::EvaluatorKind kind) {
