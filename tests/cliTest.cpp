@@ -574,7 +574,7 @@ static std::vector<std::array<double, 3>> ReadTriples(const std::string& path,
     return out;
 }
 
-TEST(Cli, RefineNormalsWritesUnitOutwardLimitNormalsOnBothPaths) {
+TEST(Cli, RefineNormalsWritesUnitOutwardLimitNormalsOnBothPathsAndInEveryFormat) {
     const std::string direct = Temp("normals-direct.obj"), table = Temp("normals-table.obj");
     Result r = RunIsubd("refine " + Asset("cube.obj") +
                         " --scheme kobbelt --levels 2 --normals -o " + direct);
@@ -599,9 +599,31 @@ TEST(Cli, RefineNormalsWritesUnitOutwardLimitNormalsOnBothPaths) {
     }
     // Faces name each vertex's normal.
     EXPECT_NE(Slurp(direct).find("\nf 1//1 "), std::string::npos);
-    ExpectCleanFailure("refine " + Asset("cube.obj") + " --scheme kobbelt --normals -o " +
-                           Temp("normals.ply"),
-                       "normals.ply: normals are written to .obj output only", Temp("normals.ply"));
+    // PLY (nx ny nz) and OFF (NOFF) carry them too, per vertex after x y z, in float.
+    for (const std::string ext : {"ply", "off"}) {
+        const std::string path = Temp("normals." + ext);
+        r = RunIsubd("refine " + Asset("cube.obj") + " --scheme kobbelt --levels 2 --normals -o " +
+                     path);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        std::istringstream in(Slurp(path));
+        std::string line;
+        std::getline(in, line);
+        if (ext == "ply") {
+            while (std::getline(in, line) && line != "end_header") {
+            }
+        } else {
+            EXPECT_EQ(line, "NOFF");
+            std::getline(in, line); // the counts
+        }
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            std::array<double, 6> x{};
+            ASSERT_TRUE(in >> x[0] >> x[1] >> x[2] >> x[3] >> x[4] >> x[5]) << ext << " " << i;
+            for (int k = 0; k < 3; ++k) {
+                EXPECT_NEAR(x[k], v[i][k], 1e-6) << ext << " " << i;
+                EXPECT_NEAR(x[3 + k], n[i][k], 1e-6) << ext << " " << i;
+            }
+        }
+    }
 }
 
 // A table exported from a mesh with texture coordinates carries a uv channel: applied, it

@@ -184,14 +184,6 @@ int RunRefine(const RefineOptions& o) {
     if (!o.evaluator.empty()) {
         osd::ParseEvaluator(o.evaluator); // refuse a bad name before reading the mesh
     }
-    if (o.normals) {
-        const std::size_t dot = o.output.rfind('.');
-        const std::string ext = dot == std::string::npos ? "" : o.output.substr(dot + 1);
-        if (ext != "obj" && ext != "OBJ") {
-            throw std::invalid_argument("--normals: " + o.output +
-                                        ": normals are written to .obj output only");
-        }
-    }
     TableJob job = tools::PrepareTableJob(o.job, "refine");
     if (o.evaluator.empty()) {
         return RefineDirectly(o, job);
@@ -211,7 +203,8 @@ Command AddRefineCommand(CLI::App& app) {
                     "evaluator, all cores), osd-cpu, osd-omp or far; without it the rules "
                     "refine the positions directly, level by level, in double precision");
     sub->add_flag("--normals", options->normals,
-                  "write the limit surface's normals (OBJ vn, one per vertex, from the "
+                  "write the limit surface's normals (OBJ vn, PLY nx ny nz, OFF NOFF; one per "
+                  "vertex, from the "
                   "scheme's limit tangents: docs/limit.md); with --evaluator through a limit "
                   "stencil table");
     sub->add_option("-o,--output", options->output, "output mesh (.obj, .ply, .off)")->required();

@@ -213,53 +213,42 @@ void WriteBlocks(std::ostream& out, long long numLines, std::size_t maxLineBytes
     }
 }
 
-void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
-    const topology::MeshTopology& t = mesh.topology;
-    out << "# written by isubd: " << mesh.points.size() << " vertices, " << mesh.GetNumFaces()
-        << " faces\n";
-    WriteBlocks(out, static_cast<long long>(mesh.points.size()), 2 + 3 * 33,
-                [&](char* at, long long v) {
-                    const stencils::Point3d& p = mesh.points[static_cast<std::size_t>(v)];
-                    *at++ = 'v';
-                    for (int i = 0; i < 3; ++i) {
+// Lines "<tag> x y [z]", `dims` numbers each from get(i): positions, texture coordinates,
+// normals.
+template <class GET>
+void WriteTagged(std::ostream& out, const std::string& tag, std::size_t count, int dims,
+                 Precision precision, GET get) {
+    WriteBlocks(out, static_cast<long long>(count), tag.size() + 1 + 33 * std::size_t(dims),
+                [&](char* at, long long i) {
+                    at = std::copy(tag.begin(), tag.end(), at);
+                    const double* x = get(static_cast<std::size_t>(i));
+                    for (int k = 0; k < dims; ++k) {
                         *at++ = ' ';
-                        at = PutNumber(at, p[i], precision);
+                        at = PutNumber(at, x[k], precision);
                     }
                     *at++ = '\n';
                     return at;
                 });
+}
+
+void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
+    const topology::MeshTopology& t = mesh.topology;
+    out << "# written by isubd: " << mesh.points.size() << " vertices, " << mesh.GetNumFaces()
+        << " faces\n";
+    WriteTagged(out, "v", mesh.points.size(), 3, precision,
+                [&](std::size_t v) { return mesh.points[v].coords.data(); });
     // Texture coordinates: channel 0's values, indexed beside the vertices ("f v/vt").
     const std::vector<int>* uvIndices =
         !mesh.uvs.empty() && !t.fvarChannels.empty() ? &t.fvarChannels[0].valueIndices : nullptr;
     if (uvIndices) {
-        WriteBlocks(out, static_cast<long long>(mesh.uvs.size()), 3 + 2 * 33,
-                    [&](char* at, long long v) {
-                        const std::array<double, 2>& uv = mesh.uvs[static_cast<std::size_t>(v)];
-                        *at++ = 'v';
-                        *at++ = 't';
-                        for (int i = 0; i < 2; ++i) {
-                            *at++ = ' ';
-                            at = PutNumber(at, uv[i], precision);
-                        }
-                        *at++ = '\n';
-                        return at;
-                    });
+        WriteTagged(out, "vt", mesh.uvs.size(), 2, precision,
+                    [&](std::size_t v) { return mesh.uvs[v].data(); });
     }
     // Normals: one per vertex, so "vn" shares the vertex index ("f v//v" or "f v/vt/v").
     const bool normals = !mesh.normals.empty();
     if (normals) {
-        WriteBlocks(out, static_cast<long long>(mesh.normals.size()), 3 + 3 * 33,
-                    [&](char* at, long long v) {
-                        const stencils::Point3d& n = mesh.normals[static_cast<std::size_t>(v)];
-                        *at++ = 'v';
-                        *at++ = 'n';
-                        for (int i = 0; i < 3; ++i) {
-                            *at++ = ' ';
-                            at = PutNumber(at, n[i], precision);
-                        }
-                        *at++ = '\n';
-                        return at;
-                    });
+        WriteTagged(out, "vn", mesh.normals.size(), 3, precision,
+                    [&](std::size_t v) { return mesh.normals[v].coords.data(); });
     }
     // Face f's first index, for blocks that start anywhere.
     std::vector<long long> offsets;
@@ -480,12 +469,21 @@ void WriteMesh(const std::string& path, const PolygonMesh& mesh, Precision preci
         warnings->push_back(path + ": texture coordinates not written: they have seams, and ." +
                             ext + " holds one per vertex (write .obj to keep them)");
     }
+    const bool normals = !mesh.normals.empty();
+    if (normals) {
+        om.request_vertex_normals();
+        options += OpenMesh::IO::Options::VertexNormal; // PLY nx ny nz, OFF "NOFF"
+    }
     std::vector<OmMesh::VertexHandle> handles;
     for (const stencils::Point3d& p : mesh.points) {
         handles.push_back(om.add_vertex(OmMesh::Point(float(p[0]), float(p[1]), float(p[2]))));
         if (!texcoords.empty()) {
             const std::array<double, 2>& uv = texcoords[handles.size() - 1];
             om.set_texcoord2D(handles.back(), OmMesh::TexCoord2D(float(uv[0]), float(uv[1])));
+        }
+        if (normals) {
+            const stencils::Point3d& n = mesh.normals[handles.size() - 1];
+            om.set_normal(handles.back(), OmMesh::Normal(float(n[0]), float(n[1]), float(n[2])));
         }
     }
     std::size_t k = 0;

@@ -19,7 +19,8 @@ struct PolygonMesh {
     /// Texture coordinates (OBJ `vt`), the values of face-varying channel 0 when there is one
     /// (topology.fvarChannels[0]).
     std::vector<std::array<double, 2>> uvs;
-    /// Vertex normals (OBJ `vn`), one per point when present; written, not read.
+    /// Vertex normals (OBJ `vn`, PLY `nx ny nz`, OFF `NOFF`), one per point when present;
+    /// written, not read.
     std::vector<stencils::Point3d> normals;
 
     int GetNumFaces() const { return topology.GetNumFaces(); }
