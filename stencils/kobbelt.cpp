@@ -9,6 +9,7 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <shared_mutex>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -205,22 +206,26 @@ struct Kobbelt::Regular {
                          .ToDouble()) {}
 
     // The fan masks of one fan size, derived on first use (shared by the scheme's copies).
+    // Asked once per vertex from parallel loops: lookups share the lock.
     const FanMasks& GetFan(const Kobbelt& scheme, int wedges, bool closed) {
-        std::lock_guard<std::mutex> lock(fansMutex);
-        auto it = fans.find({wedges, closed});
-        if (it == fans.end()) {
-            it = fans.emplace(std::make_pair(wedges, closed),
-                              ComputeFanMasks(scheme, wedges, closed))
-                     .first;
+        const std::pair<int, bool> key(wedges, closed);
+        {
+            const std::shared_lock<std::shared_mutex> read(fansMutex);
+            const auto it = fans.find(key);
+            if (it != fans.end()) {
+                return it->second;
+            }
         }
-        return it->second;
+        FanMasks derived = ComputeFanMasks(scheme, wedges, closed);
+        const std::unique_lock<std::shared_mutex> write(fansMutex);
+        return fans.emplace(key, std::move(derived)).first->second; // first one kept
     }
 
     LagrangeCurve<double> curve;
     StencilSizeSeries sizes;
     // The limit curve's derivative at a vertex, along curves and regular grid lines.
     std::vector<double> derivative;
-    std::mutex fansMutex;
+    std::shared_mutex fansMutex;
     std::map<std::pair<int, bool>, FanMasks> fans;
 };
 
