@@ -1,9 +1,10 @@
 #ifndef ISUBD_FAR_LIMIT_STENCIL_TABLE_H
 #define ISUBD_FAR_LIMIT_STENCIL_TABLE_H
 
+#include "isubd/far/stencilTable.h"
+
 #include <opensubdiv/far/stencilTable.h>
 
-#include <type_traits>
 #include <vector>
 
 namespace isubd {
@@ -12,8 +13,7 @@ namespace far {
 namespace internal {
 template <class REAL>
 using LimitStencilTableBase =
-    typename std::conditional<std::is_same<REAL, float>::value, OpenSubdiv::Far::LimitStencilTable,
-                              OpenSubdiv::Far::LimitStencilTableReal<REAL>>::type;
+    FarClass<REAL, OpenSubdiv::Far::LimitStencilTable, OpenSubdiv::Far::LimitStencilTableReal>;
 } // namespace internal
 
 /// \brief Limit stencils built by isubd (LimitStencilTableFactory): a real OpenSubdiv

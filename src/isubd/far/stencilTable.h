@@ -24,10 +24,14 @@ struct StencilLayout {
 };
 
 namespace internal {
+/// Far's class for weights of type REAL: in float its own class (the one Osd's evaluators
+/// take), else the template.
+template <class REAL, class FLOAT_CLASS, template <class> class REAL_CLASS>
+using FarClass = typename std::conditional<std::is_same<REAL, float>::value, FLOAT_CLASS,
+                                           REAL_CLASS<REAL>>::type;
 template <class REAL>
 using StencilTableBase =
-    typename std::conditional<std::is_same<REAL, float>::value, OpenSubdiv::Far::StencilTable,
-                              OpenSubdiv::Far::StencilTableReal<REAL>>::type;
+    FarClass<REAL, OpenSubdiv::Far::StencilTable, OpenSubdiv::Far::StencilTableReal>;
 } // namespace internal
 
 /// \brief A stencil table built by isubd: a real OpenSubdiv Far::StencilTable (for float;
