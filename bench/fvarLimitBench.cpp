@@ -279,21 +279,21 @@ void BM_LimitBuild(benchmark::State& state, const std::string& side, const std::
     SetCounters(state, *table, 3);
 }
 
-// "isubd-osdcpu" -> {"isubd", "osdcpu"}.
-std::pair<std::string, std::string> SplitPair(const std::string& name) {
+// "isubd-osdcpu": the table's side and the evaluator.
+struct EvalPair {
+    std::string side, evaluator;
+};
+EvalPair SplitPair(const std::string& name) {
     const std::size_t dash = name.find('-');
     return {name.substr(0, dash), name.substr(dash + 1)};
 }
 
 void BM_FVarEval(benchmark::State& state, const std::string& pair, const std::string& mesh,
                  int level) {
-    // Named copies: lambdas cannot capture structured bindings in C++17.
-    const std::pair<std::string, std::string> sides = SplitPair(pair);
-    const std::string& side = sides.first;
-    const std::string& evaluator = sides.second;
+    const EvalPair run = SplitPair(pair);
     const BenchMesh& b = GetMesh(mesh);
-    const TablePtr table = Cached<TablePtr>(side + "/" + mesh + "/" + std::to_string(level),
-                                            [&] { return BuildFVar(side, b, level); });
+    const TablePtr table = Cached<TablePtr>(run.side + "/" + mesh + "/" + std::to_string(level),
+                                            [&] { return BuildFVar(run.side, b, level); });
     if (table->GetNumControlVertices() != static_cast<int>(b.mesh.uvs.size())) {
         state.SkipWithError("the UV table is not over the mesh's UVs");
         return;
@@ -306,7 +306,7 @@ void BM_FVarEval(benchmark::State& state, const std::string& pair, const std::st
     const int n = table->GetNumStencils();
     const Far::StencilTable& t = *table;
     for (auto _ : state) {
-        if (evaluator == "osdcpu") {
+        if (run.evaluator == "osdcpu") {
             Osd::CpuEvaluator::EvalStencils(src.data(), desc, dst.data(), desc, &t.GetSizes()[0],
                                             &t.GetOffsets()[0], &t.GetControlIndices()[0],
                                             &t.GetWeights()[0], 0, n);
@@ -325,14 +325,11 @@ void BM_FVarEval(benchmark::State& state, const std::string& pair, const std::st
 
 void BM_LimitEval(benchmark::State& state, const std::string& pair, const std::string& mesh,
                   int level) {
-    // Named copies: lambdas cannot capture structured bindings in C++17.
-    const std::pair<std::string, std::string> sides = SplitPair(pair);
-    const std::string& side = sides.first;
-    const std::string& evaluator = sides.second;
+    const EvalPair run = SplitPair(pair);
     const BenchMesh& b = GetMesh(mesh);
     const LimitTablePtr table =
-        Cached<LimitTablePtr>(side + "/" + mesh + "/" + std::to_string(level),
-                              [&] { return BuildLimit(side, b, level); });
+        Cached<LimitTablePtr>(run.side + "/" + mesh + "/" + std::to_string(level),
+                              [&] { return BuildLimit(run.side, b, level); });
     const int n = table->GetNumStencils();
     const std::size_t size = 3 * std::size_t(n);
     std::vector<float> src, p(size), du(size), dv(size);
@@ -347,7 +344,7 @@ void BM_LimitEval(benchmark::State& state, const std::string& pair, const std::s
     const float* weights[3] = {&t.GetWeights()[0], &t.GetDuWeights()[0], &t.GetDvWeights()[0]};
     float* out[3] = {p.data(), du.data(), dv.data()};
     for (auto _ : state) {
-        if (evaluator == "osdcpu") {
+        if (run.evaluator == "osdcpu") {
             Osd::CpuEvaluator::EvalStencils(src.data(), desc, out[0], desc, out[1], desc, out[2],
                                             desc, sizes, offsets, indices, weights[0], weights[1],
                                             weights[2], 0, n);
