@@ -5,6 +5,7 @@
 #include "gpuEvaluation.h"
 #include "image.h"
 #include "offscreen.h"
+#include "renderer.h"
 #include "viewerModel.h"
 
 #include "isubd/mask/lagrangeMask.h"
@@ -600,4 +601,24 @@ TEST(ViewerImage, GoldenWithAChangedBlockFailsTheComparison) {
     EXPECT_EQ(compare(8, 3), 0);                  // 64 pixels: within the bounded count
     EXPECT_EQ(compare(240, 2), 0);                // every pixel of the block within the tolerance
     EXPECT_EQ(compare(30, 40), 1);                // a visible 30x30 blot
+}
+
+// Every named option of the viewer refuses other names in one line that lists the choices.
+TEST(ViewerOptions, NamesParseAndOtherNamesAreRefusedWithTheChoices) {
+    auto message = [](auto parse, const std::string& name) {
+        try {
+            parse(name);
+        } catch (const std::invalid_argument& e) {
+            return std::string(e.what());
+        }
+        return std::string("accepted");
+    };
+    EXPECT_EQ(viewer::ParseShading("isophote"), viewer::Shading::Isophote);
+    EXPECT_EQ(viewer::ParseHeadlessBackend("egl"), viewer::HeadlessBackend::Egl);
+    EXPECT_EQ(message(viewer::ParseShading, "flat"),
+              "--shading 'flat': expected smooth, isophote or none");
+    EXPECT_EQ(message(viewer::ParseNormalSource, "vertex"),
+              "--normals 'vertex': expected limit or faces");
+    EXPECT_EQ(message(viewer::ParseHeadlessBackend, "vulkan"),
+              "--gl 'vulkan': expected osmesa or egl");
 }

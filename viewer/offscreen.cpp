@@ -2,6 +2,8 @@
 
 #include "offscreen.h"
 
+#include "enumNames.h"
+
 #include "renderer.h"
 
 #include <EGL/egl.h>
@@ -19,12 +21,8 @@ namespace isubd {
 namespace viewer {
 
 HeadlessBackend ParseHeadlessBackend(const std::string& name) {
-    for (HeadlessBackend b : {HeadlessBackend::OSMesa, HeadlessBackend::Egl}) {
-        if (name == GetHeadlessBackendName(b)) {
-            return b;
-        }
-    }
-    throw std::invalid_argument("--gl '" + name + "': expected osmesa or egl");
+    const HeadlessBackend all[] = {HeadlessBackend::OSMesa, HeadlessBackend::Egl};
+    return ParseEnumName("--gl", name, all, GetHeadlessBackendName);
 }
 
 const char* GetHeadlessBackendName(HeadlessBackend backend) {

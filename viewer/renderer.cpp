@@ -2,6 +2,8 @@
 
 #include "renderer.h"
 
+#include "enumNames.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -291,16 +293,8 @@ void RenderTarget::BlitToScreen() {
 }
 
 Shading ParseShading(const std::string& name) {
-    if (name == "smooth") {
-        return Shading::Smooth;
-    }
-    if (name == "isophote") {
-        return Shading::Isophote;
-    }
-    if (name == "none") {
-        return Shading::None;
-    }
-    throw std::invalid_argument("--shading '" + name + "': expected smooth, isophote or none");
+    const Shading all[] = {Shading::Smooth, Shading::Isophote, Shading::None};
+    return ParseEnumName("--shading", name, all, GetShadingName);
 }
 
 const char* GetShadingName(Shading shading) {

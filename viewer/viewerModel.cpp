@@ -1,5 +1,7 @@
 #include "viewerModel.h"
 
+#include "enumNames.h"
+
 #include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/mask/lagrangeMask.h"
@@ -105,12 +107,8 @@ std::vector<unsigned> FanTriangulate(const std::vector<int>& faceSizes,
 } // namespace
 
 NormalSource ParseNormalSource(const std::string& name) {
-    for (NormalSource n : {NormalSource::Limit, NormalSource::Faces}) {
-        if (name == GetNormalSourceName(n)) {
-            return n;
-        }
-    }
-    throw std::invalid_argument("--normals '" + name + "': expected limit or faces");
+    const NormalSource all[] = {NormalSource::Limit, NormalSource::Faces};
+    return ParseEnumName("--normals", name, all, GetNormalSourceName);
 }
 
 const char* GetNormalSourceName(NormalSource source) {
