@@ -126,6 +126,15 @@ TEST(DerivativeMask, DifferentiatesEveryReproducedPolynomialExactly) {
     }
 }
 
+// w = 0 is linear interpolation: no derivative at the vertices, so the central difference.
+TEST(DerivativeMask, LinearInterpolationFallsBackToTheCentralDifference) {
+    const auto symbol = LagrangeMask(2, 4, {Q(0)}).GetSymbol();
+    EXPECT_THROW(GetDerivativeMask(symbol, 2), std::invalid_argument);
+    const auto d = isubd::mask::GetDerivativeMaskOrDifference(symbol, 2);
+    EXPECT_EQ(d.halfWidth, 1);
+    EXPECT_EQ(d.weights, (std::vector<Rational>{Q(-1, 2), Q(0), Q(1, 2)}));
+}
+
 TEST(FanMasks, ValenceFourIsTheFourPointDerivativeAlongBothLines) {
     const auto fan = isubd::stencils::ComputeFanMasks(Kobbelt(1.0), 4, true);
     EXPECT_TRUE(fan.converged);
@@ -145,6 +154,30 @@ TEST(FanMasks, ValenceFourIsTheFourPointDerivativeAlongBothLines) {
     ASSERT_EQ(dv.size(), 4u);
     EXPECT_NEAR(dv[std::make_tuple(1, 1, 0)], 2.0 / 3, 1e-12);
     EXPECT_NEAR(dv[std::make_tuple(3, 2, 0)], 1.0 / 12, 1e-12);
+}
+
+// Across a regular boundary the grid line through the vertex is the 1-D 4-point scheme
+// with the end point f_-1 = 2 f_0 - f_1 (kobbelt.md section 3): new f_1 = 7/16 f_0 +
+// 10/16 f_1 - 1/16 f_2, new f_2 = f_1, and l = (-7/6, 4/3, -1/6) gives l S = l / 2 with
+// l . (0, 1, 2) = 1 (worked by hand). Every open fan has the eigenvalue 1/2 across.
+TEST(FanMasks, AcrossARegularBoundaryIsTheEndDerivativeOfTheCurveScheme) {
+    for (int wedges = 2; wedges <= 6; ++wedges) {
+        const auto fan = isubd::stencils::ComputeFanMasks(Kobbelt(1.0), wedges, false);
+        EXPECT_TRUE(fan.converged) << wedges;
+        EXPECT_NEAR(fan.lambda, 0.5, 1e-12) << wedges;
+        EXPECT_TRUE(fan.du.empty()) << wedges;
+        if (wedges != 2) {
+            continue;
+        }
+        std::map<std::tuple<int, int, int>, double> dv;
+        for (const auto& w : fan.dv) {
+            dv[std::make_tuple(w.s, w.a, w.b)] = w.weight;
+        }
+        ASSERT_EQ(dv.size(), 3u);
+        EXPECT_NEAR(dv[std::make_tuple(0, 0, 0)], -7.0 / 6, 1e-12);
+        EXPECT_NEAR(dv[std::make_tuple(1, 1, 0)], 4.0 / 3, 1e-12);
+        EXPECT_NEAR(dv[std::make_tuple(1, 2, 0)], -1.0 / 6, 1e-12);
+    }
 }
 
 TEST(FanMasks, EigenvaluesAreTheSubdominantOnesEigenFinds) {
