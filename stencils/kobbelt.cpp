@@ -239,7 +239,7 @@ void AddAcross(const Kobbelt& scheme, Kobbelt::Regular& regular, const QuadTopol
                int first, int wedges, double scale, LimitTangents& t) {
     if (wedges >= 2) {
         const FanMasks& fan = regular.GetFan(scheme, wedges, false);
-        if (AddFanMasks(mesh, v, first, wedges, fan.dv, scale, t.dv)) {
+        if (AddFanMasks(mesh, v, first, fan, scale, t)) {
             return;
         }
     }
@@ -295,8 +295,7 @@ LimitTangents Kobbelt::GetLimitTangents(const QuadTopology& mesh, int v) const {
     if (!boundary && curves <= 1 && faces >= 3) {
         const FanMasks& fan = _regular->GetFan(*this, faces, true);
         LimitTangents t;
-        if (AddFanMasks(mesh, v, 0, faces, fan.du, 1.0, t.du) &&
-            AddFanMasks(mesh, v, 0, faces, fan.dv, 1.0, t.dv)) {
+        if (AddFanMasks(mesh, v, 0, fan, 1.0, t)) {
             Compact(t.du);
             Compact(t.dv);
             t.exact = curves == 0 && fan.converged && ReadsModelNeighbourhood(rules, v, t);

@@ -264,23 +264,20 @@ bool Step(const QuadTopology& mesh, Cell& cell, bool alongA) {
 
 } // namespace
 
-bool AddFanMasks(const QuadTopology& mesh, int v, int firstWedge, int wedges,
-                 const std::vector<FanMasks::Weight>& mask, double scale, TangentTerms& out) {
+bool AddFanMasks(const QuadTopology& mesh, int v, int firstWedge, const FanMasks& fan, double scale,
+                 LimitTangents& out) {
     const int faces = mesh.GetNumVertexFaces(v);
+    const int wedges = fan.wedges, rings = fan.rings;
     if (wedges > faces) {
         return false;
     }
-    int rings = 0;
-    for (const FanMasks::Weight& w : mask) {
-        rings = std::max({rings, w.a, w.b});
-    }
-    // grid[s][Cell(a, b)]: the vertex at point (a, b) of wedge s.
-    const auto cellOf = [rings](int a, int b) {
-        return static_cast<std::size_t>(a) * static_cast<std::size_t>(rings + 1) +
+    // The vertex at point (a, b) of wedge s, walked once for both masks.
+    const std::size_t side = static_cast<std::size_t>(rings + 1);
+    const auto cellOf = [side](int s, int a, int b) {
+        return (static_cast<std::size_t>(s) * side + static_cast<std::size_t>(a)) * side +
                static_cast<std::size_t>(b);
     };
-    std::vector<std::vector<int>> grid(
-        std::size_t(wedges), std::vector<int>(std::size_t((rings + 1) * (rings + 1)), -1));
+    std::vector<int> grid(static_cast<std::size_t>(wedges) * side * side, -1);
     for (int s = 0; s < wedges; ++s) {
         const int i = (firstWedge + s) % faces;
         Cell row{mesh.GetVertexFace(v, i), (mesh.GetVertexFaceCorner(v, i) + 1) % 4};
@@ -300,7 +297,7 @@ bool AddFanMasks(const QuadTopology& mesh, int v, int firstWedge, int wedges,
                                            {a + 1, b + 1, fv[(k + 1) % 4]},
                                            {a, b + 1, fv[(k + 2) % 4]}};
                 for (const auto& corner : corners) {
-                    int& slot = grid[std::size_t(s)][cellOf(corner[0], corner[1])];
+                    int& slot = grid[cellOf(s, corner[0], corner[1])];
                     if (slot < 0) {
                         slot = corner[2];
                     }
@@ -308,23 +305,28 @@ bool AddFanMasks(const QuadTopology& mesh, int v, int firstWedge, int wedges,
             }
         }
     }
-    TangentTerms added;
-    for (const FanMasks::Weight& w : mask) {
-        int vertex = -1;
+    auto vertexOf = [&](const FanMasks::Weight& w) {
         if (w.a == 0 && w.b == 0) {
-            vertex = v;
-        } else if (w.s < wedges) {
-            vertex = grid[std::size_t(w.s)][cellOf(w.a, w.b)];
-        } else if (w.b == 0 && w.s == wedges) {
-            // The last spoke of an open fan: point (0, a) of the wedge before it.
-            vertex = grid[std::size_t(w.s - 1)][std::size_t(w.a)];
+            return v;
         }
-        if (vertex < 0) {
-            return false;
+        if (w.s < wedges) {
+            return grid[cellOf(w.s, w.a, w.b)];
         }
-        added.emplace_back(vertex, w.weight * scale);
+        // The last spoke of an open fan: point (0, a) of the wedge before it.
+        return w.b == 0 && w.s == wedges ? grid[cellOf(w.s - 1, 0, w.a)] : -1;
+    };
+    LimitTangents added;
+    for (int d = 0; d < 2; ++d) {
+        for (const FanMasks::Weight& w : d == 0 ? fan.du : fan.dv) {
+            const int vertex = vertexOf(w);
+            if (vertex < 0) {
+                return false;
+            }
+            (d == 0 ? added.du : added.dv).emplace_back(vertex, w.weight * scale);
+        }
     }
-    out.insert(out.end(), added.begin(), added.end());
+    out.du.insert(out.du.end(), added.du.begin(), added.du.end());
+    out.dv.insert(out.dv.end(), added.dv.begin(), added.dv.end());
     return true;
 }
 

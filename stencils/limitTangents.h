@@ -64,11 +64,11 @@ struct FanMasks {
 /// \throw std::invalid_argument if the scheme's stencils reach beyond it.
 FanMasks ComputeFanMasks(const Scheme& scheme, int wedges, bool closed, int rings = 3);
 
-/// Adds a fan mask of `wedges` wedges at vertex v: wedge s is the face
-/// GetVertexFace(v, firstWedge + s) (cyclically), its grid walked across faces. Returns
-/// false, adding nothing, if the walk leaves the mesh.
-bool AddFanMasks(const topology::QuadTopology& mesh, int v, int firstWedge, int wedges,
-                 const std::vector<FanMasks::Weight>& mask, double scale, TangentTerms& out);
+/// Adds a fan's masks at vertex v (du to out.du, dv to out.dv, times scale): wedge s is
+/// the face GetVertexFace(v, firstWedge + s) (cyclically), its grid walked across faces once.
+/// Returns false, adding nothing, if the walk leaves the mesh.
+bool AddFanMasks(const topology::QuadTopology& mesh, int v, int firstWedge, const FanMasks& fan,
+                 double scale, LimitTangents& out);
 
 /// The vertices after v along a line that leaves v by ring edge `ringEdge`: next(w,
 /// arrivalEdge) gives the edge to continue by at w (or -1 to stop there, w included).

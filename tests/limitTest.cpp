@@ -208,13 +208,12 @@ TEST(FanMasks, SatisfyTheEigenEquationOnRefinedStars) {
         refiner->RefineUniform(1, true);
         const std::vector<Point3d> level1 = RefineDirect(*refiner, control, 1);
         const auto fan = isubd::stencils::ComputeFanMasks(scheme, valence, true);
+        isubd::stencils::LimitTangents at0, at1;
+        ASSERT_TRUE(isubd::stencils::AddFanMasks(refiner->GetLevel(0), 0, 0, fan, 1.0, at0));
+        ASSERT_TRUE(isubd::stencils::AddFanMasks(refiner->GetLevel(1), 0, 0, fan, 1.0, at1));
         for (int d = 0; d < 2; ++d) {
-            const auto& weights = d == 0 ? fan.du : fan.dv;
-            isubd::stencils::TangentTerms t0, t1;
-            ASSERT_TRUE(isubd::stencils::AddFanMasks(refiner->GetLevel(0), 0, 0, valence, weights,
-                                                     1.0, t0));
-            ASSERT_TRUE(isubd::stencils::AddFanMasks(refiner->GetLevel(1), 0, 0, valence, weights,
-                                                     1.0, t1));
+            const isubd::stencils::TangentTerms& t0 = d == 0 ? at0.du : at0.dv;
+            const isubd::stencils::TangentTerms& t1 = d == 0 ? at1.du : at1.dv;
             Point3d a{}, b{};
             for (const auto& term : t0) {
                 for (int k = 0; k < 3; ++k) {
