@@ -199,11 +199,11 @@ double CheckOmega(double omega) {
 
 struct Kobbelt::Regular {
     explicit Regular(double omega)
-        : curve(mask::LagrangeMask(2, 4, {mask::Rational(-omega / 16)}))
+        : Regular(mask::LagrangeMask(2, 4, {mask::Rational(-omega / 16)})) {}
+    explicit Regular(const mask::LagrangeMask& fourPoint)
+        : curve(fourPoint)
         , sizes(curve)
-        , derivative(mask::GetDerivativeMaskOrDifference(
-                         mask::LagrangeMask(2, 4, {mask::Rational(-omega / 16)}).GetSymbol(), 2)
-                         .ToDouble()) {}
+        , derivative(mask::GetDerivativeMaskOrDifference(fourPoint.GetSymbol(), 2).ToDouble()) {}
 
     // The fan masks of one fan size, derived on first use (shared by the scheme's copies).
     // Asked once per vertex from parallel loops: lookups share the lock.

@@ -23,6 +23,16 @@ struct RefineOptions {
     bool normals = false;
 };
 
+// xyz xyz ..., the layout the evaluators take.
+std::vector<float> ToFloats(const std::vector<stencils::Point3d>& points) {
+    std::vector<float> out;
+    out.reserve(3 * points.size());
+    for (const stencils::Point3d& p : points) {
+        out.insert(out.end(), {float(p[0]), float(p[1]), float(p[2])});
+    }
+    return out;
+}
+
 // Texture coordinates refined on their own topology by the same scheme, directly (in both
 // paths: they are not what a table is asked for): values and faces over them.
 struct RefinedUvs {
@@ -56,12 +66,16 @@ RefinedUvs RefineUvs(const RefineOptions& o, const TableJob& job) {
 
 // The last level's faces (holes left out) beside its positions (copies that non-manifold
 // input needed written once); the refiner is released first, so that its topology and the
-// output are not held at once for long.
+// output are not held at once for long. Points and normals are of every vertex of the
+// level, or with `emittedOnly` already of the emitted ones (a limit table's stencils).
 io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points, RefinedUvs uvs,
-                           std::vector<stencils::Point3d> normals = {}) {
+                           std::vector<stencils::Point3d> normals = {}, bool emittedOnly = false) {
     io::PolygonMesh out;
     topology::QuadTopology::EmittedMesh emitted = job.refiner->TakeLastLevelMesh();
     job.refiner.reset();
+    if (emittedOnly) {
+        emitted.vertices.clear(); // Select() then moves the data through
+    }
     out.topology.faceVertices = std::move(emitted.faceVertices);
     out.points = emitted.Select(std::move(points));
     if (!normals.empty()) {
@@ -87,10 +101,7 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
     const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
     RefinedUvs uvs = RefineUvs(o, job);
     const far::StencilTableFactory::Result tables = tools::BuildTable(job);
-    std::vector<float> control;
-    for (const stencils::Point3d& p : job.mesh.points) {
-        control.insert(control.end(), {float(p[0]), float(p[1]), float(p[2])});
-    }
+    const std::vector<float> control = ToFloats(job.mesh.points);
     const std::vector<float> refined = osd::EvaluateStencils(*tables.table, evaluator, control);
     std::vector<stencils::Point3d> points(refined.size() / 3);
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -117,10 +128,7 @@ int RefineWithLimitTable(const RefineOptions& o, TableJob& job) {
     options.memoryLimit = job.options.memoryLimit;
     const far::LimitStencilTableFactory::Result tables =
         far::LimitStencilTableFactory::Create(*job.refiner, options);
-    std::vector<float> control;
-    for (const stencils::Point3d& p : job.mesh.points) {
-        control.insert(control.end(), {float(p[0]), float(p[1]), float(p[2])});
-    }
+    const std::vector<float> control = ToFloats(job.mesh.points);
     const osd::LimitEvaluation limit =
         osd::EvaluateLimitStencils(*tables.table, evaluator, control);
     const std::size_t n = limit.positions.size() / 3;
@@ -132,16 +140,8 @@ int RefineWithLimitTable(const RefineOptions& o, TableJob& job) {
             dv[i][k] = limit.dv[3 * i + k];
         }
     }
-    // Scatter to every vertex of the level, as TakeOutput expects.
-    const int numVertices = job.refiner->GetLevel(o.job.levels).GetNumVertices();
-    std::vector<stencils::Point3d> all(static_cast<std::size_t>(numVertices));
-    std::vector<stencils::Point3d> normals(all.size());
-    const std::vector<stencils::Point3d> unit = far::GetNormals(du, dv);
-    for (std::size_t i = 0; i < n; ++i) {
-        all[std::size_t(tables.vertices[i])] = points[i];
-        normals[std::size_t(tables.vertices[i])] = unit[i];
-    }
-    const io::PolygonMesh out = TakeOutput(job, std::move(all), std::move(uvs), std::move(normals));
+    const io::PolygonMesh out =
+        TakeOutput(job, std::move(points), std::move(uvs), far::GetNormals(du, dv), true);
     tools::CheckRefinedPositions(out, o.job.scheme);
     tools::WriteOutputMesh("refine", o.output, out, io::Precision::Float);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
