@@ -272,7 +272,7 @@ bool AddFanMasks(const QuadTopology& mesh, int v, int firstWedge, const FanMasks
         return false;
     }
     // The vertex at point (a, b) of wedge s, walked once for both masks.
-    const std::size_t side = static_cast<std::size_t>(rings + 1);
+    const std::size_t side = static_cast<std::size_t>(rings) + 1;
     const auto cellOf = [side](int s, int a, int b) {
         return (static_cast<std::size_t>(s) * side + static_cast<std::size_t>(a)) * side +
                static_cast<std::size_t>(b);
