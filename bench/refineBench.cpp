@@ -26,8 +26,10 @@ struct ChildResult {
     double peakBytes;
 };
 
-// Runs argv in a child with OMP_NUM_THREADS = threads, output to /dev/null.
-ChildResult RunChild(const std::vector<std::string>& argv, int threads) {
+// Runs argv in a child with OMP_NUM_THREADS = threads and GLIBC_TUNABLES = tunables (if
+// given), output to /dev/null.
+ChildResult RunChild(const std::vector<std::string>& argv, int threads,
+                     const std::string& tunables) {
     const auto start = std::chrono::steady_clock::now();
     const pid_t pid = fork();
     if (pid < 0) {
@@ -36,6 +38,9 @@ ChildResult RunChild(const std::vector<std::string>& argv, int threads) {
     if (pid == 0) {
         const std::string omp = std::to_string(threads);
         setenv("OMP_NUM_THREADS", omp.c_str(), 1);
+        if (!tunables.empty()) {
+            setenv("GLIBC_TUNABLES", tunables.c_str(), 1);
+        }
         const int null = open("/dev/null", O_WRONLY);
         dup2(null, 1);
         dup2(null, 2);
@@ -60,11 +65,11 @@ ChildResult RunChild(const std::vector<std::string>& argv, int threads) {
 }
 
 void Measure(benchmark::State& state, const std::vector<std::string>& argv, int threads,
-             const std::string& output) {
+             const std::string& output, const std::string& tunables = "") {
     double peak = 0;
     for (auto _ : state) {
         try {
-            const ChildResult r = RunChild(argv, threads);
+            const ChildResult r = RunChild(argv, threads, tunables);
             state.SetIterationTime(r.seconds);
             peak = std::max(peak, r.peakBytes);
         } catch (const std::exception& e) {
@@ -119,6 +124,15 @@ void Register() {
         const std::vector<std::string> osd = {ISUBD_OSD_REFINE, spec, level, out};
         benchmark::RegisterBenchmark(("BM_Refine/catmark-far/" + suffix + "/threads:1").c_str(),
                                      [osd, out](benchmark::State& s) { Measure(s, osd, 1, out); })
+            ->UseManualTime()
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(3);
+        // The same program with glibc's malloc advising huge pages, as isubd's executable
+        // does for its large blocks (src/cli/hugePages.cpp): the comparison without the
+        // difference in page faults.
+        benchmark::RegisterBenchmark(
+            ("BM_Refine/catmark-far-hugepages/" + suffix + "/threads:1").c_str(),
+            [osd, out](benchmark::State& s) { Measure(s, osd, 1, out, "glibc.malloc.hugetlb=1"); })
             ->UseManualTime()
             ->Unit(benchmark::kMillisecond)
             ->Iterations(3);

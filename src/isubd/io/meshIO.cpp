@@ -22,6 +22,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <omp.h>
 #include <unistd.h>
 
 namespace isubd {
@@ -183,9 +184,11 @@ char* PutNumber(char* at, double x, Precision precision) {
 // of a one-shot refinement's writing time otherwise.
 template <class FORMAT>
 void WriteBlocks(std::ostream& out, long long numLines, std::size_t maxLineBytes, FORMAT format) {
-    const long long block = 1 << 14;
+    // Small blocks, a few per thread: the buffers are fresh memory, whose first touch costs
+    // more than formatting into it (page faults; docs/performance.md).
+    const long long block = 1 << 12;
     const long long numBlocks = (numLines + block - 1) / block;
-    const long long perBatch = 64; // blocks formatted at once, then written
+    const long long perBatch = 4 * static_cast<long long>(omp_get_max_threads());
     const std::size_t blockBytes = static_cast<std::size_t>(block) * maxLineBytes;
     std::vector<std::unique_ptr<char[]>> buffers(
         static_cast<std::size_t>(std::min(numBlocks, perBatch)));
