@@ -7,6 +7,7 @@ set(ISUBD_RENDERER_HEADERS
     stencils/point.h
     stencils/limitTangents.h
     stencils/scheme.h
+    stencils/lagrangeQuad.h
     stencils/kobbelt.h
     stencils/lagrangeSurface.h
     far/refiner.h
@@ -34,6 +35,7 @@ set(ISUBD_PUBLIC_HEADERS
     stencils/scheme.h
     stencils/lagrangeCurve.h
     stencils/lagrangeSurface.h
+    stencils/lagrangeQuad.h
     stencils/kobbelt.h
     stencils/schemeRegistry.h
     far/refiner.h

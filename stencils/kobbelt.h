@@ -1,7 +1,7 @@
 #ifndef ISUBD_STENCILS_KOBBELT_H
 #define ISUBD_STENCILS_KOBBELT_H
 
-#include "isubd/stencils/scheme.h"
+#include "isubd/stencils/lagrangeQuad.h"
 
 #include <memory>
 
@@ -13,7 +13,8 @@ namespace stencils {
 /// L. Kobbelt, "Interpolatory Subdivision on Open Quadrilateral Nets with Arbitrary
 /// Topology", Computer Graphics Forum 15(3), 1996, as docs/kobbelt.md specifies it (the
 /// project's specification; details the sources leave open are fixed there by derivation).
-/// One step splits every quad into four:
+/// It is LagrangeQuad with n = 2 and the binary 4-point rule of tension -omega/16 (the
+/// rules are written once, there). One step splits every quad into four:
 ///  - vertex points are the old vertices;
 ///  - edge points are the 4-point rule a0 (p + q) + a1 (P + Q), a0 = (8 + omega)/16,
 ///    a1 = -omega/16, where P is the point behind p: the opposite neighbour at a regular
@@ -32,7 +33,7 @@ namespace stencils {
 /// scheme with tension omega/16. Smoothness (C^1) is proven for 0 < omega < 2(sqrt5 - 1)
 /// on regular meshes; GetWarnings() reports parameters outside that range, and omega >
 /// 1.66 on meshes with an interior vertex of valence 3 (docs/kobbelt.md).
-class Kobbelt : public Scheme {
+class Kobbelt : public LagrangeQuad {
 public:
     /// \pre omega is finite and omega > -8 (else the edge rule's weights change sign).
     /// \throw std::invalid_argument naming omega and its value otherwise.
@@ -40,39 +41,12 @@ public:
 
     std::unique_ptr<Scheme> Clone() const override { return std::make_unique<Kobbelt>(*this); }
     std::string GetName() const override { return "kobbelt"; }
-    void Prepare(topology::QuadTopology& level0) const override;
-    bool AcceptsAnyPolygons() const override { return true; }
-    bool ModelsTags() const override { return true; }
     std::vector<std::string> GetWarnings(const topology::QuadTopology& mesh) const override;
-    int GetArity(int) const override { return 2; }
-    int GetMaxLevelStencilSize() const override { return 64; }
-    double GetFactorizedStencilSize(int level) const override;
-
-    void Refine(const topology::QuadRefinement& refinement, const Point3d* src,
-                Point3d* dst) const override;
-    void Refine(const topology::QuadRefinement& refinement, const SparseStencil<double>* src,
-                SparseStencil<double>* dst) const override;
-    /// Inside: the left eigenvectors of the subdominant pair of the local subdivision
-    /// matrix of the vertex's fan; on boundary and crease curves: the curve's exact
-    /// derivative along, each side's eigenvector across; one-ring differences at curve ends
-    /// and where the neighbourhood is not a fan's (docs/limit.md).
-    LimitTangents GetLimitTangents(const topology::QuadTopology& level, int vertex) const override;
 
     double GetOmega() const { return _omega; }
 
-    /// The curve rule's data and the derived tangent masks (kobbelt.cpp).
-    struct Regular;
-
 private:
-    // The rules, for any point type T (the one implementation; kobbelt.cpp).
-    template <class T>
-    void RefineLevel(const topology::QuadRefinement& refinement, const T* src, T* dst) const;
-
-    double _omega, _a0, _a1, _c;
-    // The binary 4-point curve rule with this tension and its stencil sizes (for memory
-    // estimates, computed on first use); shared by copies, and held by pointer so that this
-    // header needs no exact arithmetic (GMP).
-    std::shared_ptr<Regular> _regular;
+    double _omega;
 };
 
 } // namespace stencils

@@ -2,6 +2,7 @@
 
 #include "isubd/mask/derivativeMask.h"
 #include "isubd/stencils/lagrangeCurve.h"
+#include "isubd/stencils/lagrangeQuad.h"
 
 #include <array>
 
@@ -280,11 +281,17 @@ struct LagrangeSurface::Rules {
         , sizesV(curveV)
         , derivatives{
               mask::GetDerivativeMaskOrDifference(maskU.GetSymbol(), maskU.GetArity()).ToDouble(),
-              mask::GetDerivativeMaskOrDifference(maskV.GetSymbol(), maskV.GetArity())
-                  .ToDouble()} {}
+              mask::GetDerivativeMaskOrDifference(maskV.GetSymbol(), maskV.GetArity()).ToDouble()} {
+        if (maskU.GetNumPoints() == 4 && maskV.GetNumPoints() == 4 &&
+            maskU.GetVertexParameter() == 0 && maskV.GetVertexParameter() == 0) {
+            general = std::make_shared<LagrangeQuad>(maskU, maskV, ends);
+        }
+    }
 
     mask::LagrangeMask masks[2];
     bool sameRules; // both directions use the same curve scheme
+    // The same curve schemes on meshes other than plain grids (4 points only), or null.
+    std::shared_ptr<const LagrangeQuad> general;
     LagrangeCurve<double> curveU, curveV;
     // The curves' average factorized stencil sizes per level (memory estimates).
     StencilSizeSeries sizesU, sizesV;
@@ -294,7 +301,18 @@ struct LagrangeSurface::Rules {
 
 LimitTangents LagrangeSurface::GetLimitTangents(const topology::QuadTopology& level,
                                                 int vertex) const {
+    if (_rules->general && !IsPlainGrid(level)) {
+        return _rules->general->GetLimitTangents(level, vertex);
+    }
     return GetGridTangents(level, vertex, _rules->derivatives);
+}
+
+bool LagrangeSurface::AcceptsAnyPolygons() const {
+    return _rules->general != nullptr;
+}
+
+bool LagrangeSurface::ModelsTags() const {
+    return _rules->general != nullptr;
 }
 
 LagrangeSurface::LagrangeSurface(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
@@ -307,36 +325,62 @@ LagrangeSurface::LagrangeSurface(int arityU, int arityV, int pointsU, int points
                       ends) {}
 
 std::string LagrangeSurface::GetName() const {
-    const mask::LagrangeMask* m = _rules->masks;
-    if (_rules->sameRules) {
-        return m[0].GetName();
-    }
-    return "lagrange-" + std::to_string(_arity[0]) + "x" + std::to_string(_arity[1]) + "ary-" +
-           std::to_string(m[0].GetNumPoints()) + "x" + std::to_string(m[1].GetNumPoints()) + "pt";
+    return GetSurfaceSchemeName(_rules->masks[0], _rules->masks[1]);
 }
 
-void CheckRegularGrid(const topology::QuadTopology& mesh, const std::string& why) {
+namespace {
+
+// The first vertex that is not regular in a grid (valence 4 inside, 3 on a boundary, 2 at
+// a corner), or -1.
+int FindIrregularVertex(const topology::QuadTopology& mesh) {
     for (int v = 0; v < mesh.GetNumVertices(); ++v) {
         const int faces = mesh.GetNumVertexFaces(v);
         if (faces == 0) {
             continue; // isolated: copied
         }
         const int valence = mesh.GetNumVertexEdges(v);
-        const bool boundary = mesh.IsVertexBoundary(v);
-        const bool regular = boundary ? (valence == 3 || valence == 2) : valence == 4;
+        const bool regular =
+            mesh.IsVertexBoundary(v) ? (valence == 3 || valence == 2) : valence == 4;
         if (!regular) {
-            throw std::invalid_argument(
-                "vertex " + std::to_string(v) + " is irregular (" +
-                (boundary ? "boundary" : "interior") + ", valence " + std::to_string(valence) +
-                "): " + why +
-                " needs a regular grid (valence 4 inside, 3 on a boundary, 2 at a corner); "
-                "the kobbelt scheme takes meshes of any topology");
+            return v;
         }
+    }
+    return -1;
+}
+
+} // namespace
+
+bool IsPlainGrid(const topology::QuadTopology& mesh) {
+    return !mesh.HasSharpEdges() && !mesh.HasCornerVertices() && !mesh.HasHoles() &&
+           !mesh.HasTwins() && FindIrregularVertex(mesh) < 0;
+}
+
+void CheckRegularGrid(const topology::QuadTopology& mesh, const std::string& why) {
+    const int v = FindIrregularVertex(mesh);
+    if (v >= 0) {
+        const bool boundary = mesh.IsVertexBoundary(v);
+        throw std::invalid_argument(
+            "vertex " + std::to_string(v) + " is irregular (" +
+            (boundary ? "boundary" : "interior") + ", valence " +
+            std::to_string(mesh.GetNumVertexEdges(v)) + "): " + why +
+            " needs a regular grid (valence 4 inside, 3 on a boundary, 2 at a corner); "
+            "elsewhere the lagrange schemes run with 4 points (--points 4), and the kobbelt "
+            "scheme takes meshes of any topology");
     }
 }
 
 void LagrangeSurface::Prepare(topology::QuadTopology& level0) const {
-    CheckRegularGrid(level0, GetName());
+    if (!IsPlainGrid(level0)) {
+        if (!_rules->general) {
+            CheckRegularGrid(level0, GetName());
+            throw std::invalid_argument(
+                GetName() + " runs on untagged regular grids only (the mesh has creases, "
+                            "corners, holes or non-manifold parts); elsewhere the lagrange "
+                            "schemes run with 4 points (--points 4)");
+        }
+        _rules->general->Prepare(level0);
+        return;
+    }
     int clash = -1;
     if (!level0.AssignDirections(&clash) && !_rules->sameRules) {
         throw std::invalid_argument(
@@ -366,11 +410,17 @@ double LagrangeSurface::GetFactorizedStencilSize(int level) const {
 
 void LagrangeSurface::Refine(const topology::QuadRefinement& refinement, const Point3d* src,
                              Point3d* dst) const {
+    if (_rules->general && !IsPlainGrid(refinement.GetParent())) {
+        return _rules->general->Refine(refinement, src, dst);
+    }
     RefineLevel<double>({&_rules->curveU, &_rules->curveV}, refinement, src, dst);
 }
 
 void LagrangeSurface::Refine(const topology::QuadRefinement& refinement,
                              const SparseStencil<double>* src, SparseStencil<double>* dst) const {
+    if (_rules->general && !IsPlainGrid(refinement.GetParent())) {
+        return _rules->general->Refine(refinement, src, dst);
+    }
     RefineLevel<double>({&_rules->curveU, &_rules->curveV}, refinement, src, dst);
 }
 

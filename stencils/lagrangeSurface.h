@@ -19,8 +19,11 @@ namespace stencils {
 ///
 /// The new point at parameter (i + s1/n, j + s2/m) is
 ///   sum_mu sum_nu w_mu(s1) w'_nu(s2) f_{i+mu, j+nu}.
-/// Preconditions, checked by Prepare(): a regular grid, closed or open in each direction
-/// (interior vertices of valence 4, boundary vertices of valence 3, corners of valence 2);
+/// That is the rule on plain grids, closed or open in each direction (interior vertices
+/// of valence 4, boundary vertices of valence 3, corners of valence 2, no tags). With 4
+/// points (N = 0) every other mesh, of any topology and with tags, is refined by
+/// LagrangeQuad with the same curve schemes, which equals the tensor product on plain
+/// grids; with more points other meshes are refused. Preconditions, checked by Prepare():
 /// for two different curve schemes, a consistent labelling of the two directions, the first
 /// along edge 0 of face 0. On an open side, the points beyond the boundary are the
 /// auxiliary points of the curve scheme's end mode, taken along each axis, and at a corner
@@ -40,7 +43,13 @@ public:
         return std::make_unique<LagrangeSurface>(*this);
     }
     std::string GetName() const override;
+    /// Plain grids (regular, without tags): the tensor product. Any other mesh takes
+    /// LagrangeQuad's rules with the same curve schemes (4 points only; refused otherwise,
+    /// naming the first irregular vertex).
     void Prepare(topology::QuadTopology& level0) const override;
+    /// With 4 points: any polygons, split first, and tags, as LagrangeQuad.
+    bool AcceptsAnyPolygons() const override;
+    bool ModelsTags() const override;
     int GetArity(int directionClass) const override { return _arity[directionClass]; }
     int GetMaxLevelStencilSize() const override;
     /// Twice the support radius (n(N+2) - 1)/(n - 1) of the basis functions along a
@@ -64,6 +73,11 @@ private:
     std::shared_ptr<Rules> _rules;
     int _arity[2];
 };
+
+/// Whether a level is a regular grid (valence 4 inside, 3 on a boundary, 2 at a corner)
+/// without sharp edges, corners, holes or non-manifold twins: where the tensor product
+/// applies.
+bool IsPlainGrid(const topology::QuadTopology& mesh);
 
 /// Refuses a mesh that is not a regular grid: names the first vertex whose valence is
 /// not 4 (interior), 3 (boundary) or 2 (corner), and says that `why` (a scheme's name)

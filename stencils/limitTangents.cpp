@@ -34,14 +34,15 @@ struct LocalMatrix {
 };
 
 LocalMatrix BuildLocalMatrix(const Scheme& scheme, int wedges, bool closed, int rings) {
-    if (scheme.GetArity(0) != 2 || scheme.GetArity(1) != 2) {
-        throw std::invalid_argument("fan masks are derived for binary schemes");
+    const int n = scheme.GetArity(0);
+    if (scheme.GetArity(1) != n) {
+        throw std::invalid_argument("fan masks are derived for schemes of one arity");
     }
     StarPatch coarse(wedges, rings + 4, closed);
     const topology::MeshTopology patch = coarse.Build();
     QuadTopology level0 = QuadTopology::Create(patch.numVertices, patch.faceVertices);
     scheme.Prepare(level0);
-    const topology::QuadRefinement refinement(level0, 2, 2);
+    const topology::QuadRefinement refinement(level0, n, n);
     std::vector<SparseStencil<double>> src(std::size_t(level0.GetNumVertices()));
     for (int i = 0; i < level0.GetNumVertices(); ++i) {
         src[std::size_t(i)] = SparseStencil<double>::Control(i);
@@ -76,7 +77,7 @@ LocalMatrix BuildLocalMatrix(const Scheme& scheme, int wedges, bool closed, int 
         }
         const int s = home.face / (R * R);
         const int a0 = (home.face / R) % R, b0 = home.face % R;
-        const auto it = m.index.find(labels.Label(s, 2 * a0 + home.a, 2 * b0 + home.b));
+        const auto it = m.index.find(labels.Label(s, n * a0 + home.a, n * b0 + home.b));
         if (it == m.index.end()) {
             continue;
         }

@@ -36,9 +36,10 @@ struct Entry {
 
 const std::vector<Entry>& GetEntries() {
     static const std::vector<Entry> entries = {
-        {{"lagrange", "the n x m tensor product of the (2N+4)-point n-ary Lagrange schemes "
-                      "(regular quad grids, open or closed)"},
-         false,
+        {{"lagrange", "the (2N+4)-point n-ary Lagrange schemes: their n x m tensor product on "
+                      "regular quad grids, open or closed; with 4 points on quad meshes of any "
+                      "topology too (other polygons are split first)"},
+         true,
          CreateLagrange},
         {{"kobbelt", "Kobbelt's interpolatory 4-point rules on quad meshes of any topology "
                      "(other polygons are split first)"},

@@ -37,8 +37,8 @@ struct SchemeInfo {
 const std::vector<SchemeInfo>& GetSchemes();
 /// Their names.
 std::vector<std::string> GetSchemeNames();
-/// Whether a registered scheme of this name takes meshes of any topology (else regular
-/// grids only).
+/// Whether a registered scheme of this name takes meshes of any topology with some of its
+/// parameters (lagrange: with 4 points), else regular grids only.
 bool TakesAnyTopology(const std::string& name);
 
 /// Creates a registered scheme.

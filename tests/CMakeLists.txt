@@ -19,7 +19,8 @@ add_executable(isubd_tests
     nonManifoldTest.cpp
     semiSharpTest.cpp
     faceVaryingTest.cpp
-    limitTest.cpp)
+    limitTest.cpp
+    lagrangeQuadTest.cpp)
 # OpenMesh directly too: meshReaderTest checks the OpenMesh behaviour the reader guards against.
 # (The same GCC 12 warning about OpenMesh's PropertyT::push_back as for src/isubd/io/meshIO.cpp.)
 set_source_files_properties(meshReaderTest.cpp PROPERTIES

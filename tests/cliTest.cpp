@@ -338,9 +338,10 @@ TEST(Cli, RefineRefusesBadInput) {
                                                "v 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
                                                "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\n"
                                                "f 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
-    ExpectCleanFailure("refine " + cube + " -o " + out, "vertex 0 is irregular", out);
+    // The 6-point lagrange schemes run on regular quad grids only (4 points on any mesh).
+    ExpectCleanFailure("refine " + cube + " --points 6 -o " + out, "vertex 0 is irregular", out);
     const std::string tri = Write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-    ExpectCleanFailure("refine " + tri + " -o " + out, "face 0 has 3 vertices", out);
+    ExpectCleanFailure("refine " + tri + " --points 6 -o " + out, "face 0 has 3 vertices", out);
     const std::string badFace = Write("badface.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 9\n");
     ExpectCleanFailure("refine " + badFace + " -o " + out, "badface.obj:4: vertex index 9", out);
     ExpectCleanFailure("refine " + grid + " --arity 2y3 -o " + out, "--arity '2y3'", out);
@@ -450,8 +451,8 @@ TEST(Cli, RefineKobbeltRefinesNonManifoldMeshesWithAWarning) {
     r = RunIsubd("apply " + table + " " + fin + " -o " + applied);
     ASSERT_EQ(r.exitCode, 0) << r.err;
     EXPECT_NE(r.err.find("wrote 21 vertices and 12 faces"), std::string::npos) << r.err;
-    // Grid schemes need a manifold mesh.
-    ExpectCleanFailure("refine " + bowtie + " --scheme lagrange -o " + Temp("never.obj"),
+    // Grid-only schemes (6 points and more) need a manifold mesh.
+    ExpectCleanFailure("refine " + bowtie + " --scheme lagrange --points 6 -o " + Temp("never.obj"),
                        "non-manifold vertex 0", Temp("never.obj"));
     // A collapsed edge is taken away.
     const std::string collapsed = Write("collapsed.obj", quad + "f 1 2 2 3 4\n");

@@ -13,7 +13,7 @@
 #include "isubd/osd/evaluator.h"
 #include "isubd/stencils/lagrangeSurface.h"
 
-#include "testHelpers.h"
+#include "schemeChecks.h"
 
 #include <gtest/gtest.h>
 
@@ -31,6 +31,7 @@ using isubd::stencils::Point3d;
 using isubd::test::Apply;
 using isubd::test::Asset;
 using isubd::test::BuildTables;
+using isubd::test::ExpectSameRows;
 using isubd::test::Flatten;
 using isubd::test::LastLevel;
 using isubd::test::RefineDirect;
@@ -40,22 +41,6 @@ namespace {
 
 StencilTableFactory::Result Tables(Refiner& refiner, int levels) {
     return BuildTables(refiner, LastLevel(levels));
-}
-
-void ExpectSameRows(const isubd::far::StencilTableDouble& a,
-                    const isubd::far::StencilTableDouble& b, double tolerance) {
-    ASSERT_EQ(a.GetNumStencils(), b.GetNumStencils());
-    for (int s = 0; s < a.GetNumStencils(); ++s) {
-        std::map<int, double> ra = Row(a, s), rb = Row(b, s);
-        for (const auto& e : ra) {
-            ASSERT_NEAR(e.second, rb.count(e.first) ? rb[e.first] : 0.0, tolerance)
-                << "stencil " << s << " control " << e.first;
-        }
-        for (const auto& e : rb) {
-            ASSERT_NEAR(e.second, ra.count(e.first) ? ra[e.first] : 0.0, tolerance)
-                << "stencil " << s << " control " << e.first;
-        }
-    }
 }
 
 const char* kMeshes[] = {"cube.obj",        "torus.obj",     "closed-valences.obj",
@@ -239,50 +224,8 @@ TEST(Kobbelt, PointsOnACreaseDependOnlyOnTheCrease) {
 
 TEST(Kobbelt, IndependentOfFaceVertexOrderAndMirror) {
     for (const char* name : {"closed-valences.obj", "open-star5.obj", "open-fan3.obj"}) {
-        PolygonMesh mesh = isubd::io::ReadMesh(Asset(name));
-        auto sorted = [](std::vector<Point3d> p) {
-            std::sort(p.begin(), p.end(), [](const Point3d& a, const Point3d& b) {
-                return std::make_tuple(std::round(a[0] * 1e8), std::round(a[1] * 1e8),
-                                       std::round(a[2] * 1e8)) <
-                       std::make_tuple(std::round(b[0] * 1e8), std::round(b[1] * 1e8),
-                                       std::round(b[2] * 1e8));
-            });
-            return p;
-        };
-        const Kobbelt scheme(1.0);
-        auto reference = sorted(
-            Apply(*Tables(*Refiner::Create(scheme, mesh.topology), 2).tableDouble, mesh.points));
-        // Rotate every face's vertex list by its index.
-        PolygonMesh rotated = mesh;
-        for (int f = 0; f < mesh.GetNumFaces(); ++f) {
-            std::rotate(rotated.topology.faceVertices.begin() + 4 * f,
-                        rotated.topology.faceVertices.begin() + 4 * f + f % 4,
-                        rotated.topology.faceVertices.begin() + 4 * f + 4);
-        }
-        auto r = sorted(Apply(*Tables(*Refiner::Create(scheme, rotated.topology), 2).tableDouble,
-                              rotated.points));
-        // Mirror x and reverse the faces.
-        PolygonMesh mirrored = mesh;
-        for (Point3d& p : mirrored.points) {
-            p[0] = -p[0];
-        }
-        for (int f = 0; f < mesh.GetNumFaces(); ++f) {
-            std::reverse(mirrored.topology.faceVertices.begin() + 4 * f,
-                         mirrored.topology.faceVertices.begin() + 4 * f + 4);
-        }
-        auto m = Apply(*Tables(*Refiner::Create(scheme, mirrored.topology), 2).tableDouble,
-                       mirrored.points);
-        for (Point3d& p : m) {
-            p[0] = -p[0];
-        }
-        m = sorted(m);
-        ASSERT_EQ(r.size(), reference.size());
-        for (std::size_t i = 0; i < reference.size(); ++i) {
-            for (int c = 0; c < 3; ++c) {
-                ASSERT_NEAR(r[i][c], reference[i][c], 1e-9) << name << " rotated";
-                ASSERT_NEAR(m[i][c], reference[i][c], 1e-9) << name << " mirrored";
-            }
-        }
+        isubd::test::ExpectIndependentOfFaceOrderAndMirror(
+            Kobbelt(1.0), isubd::io::ReadMesh(Asset(name)), 2, name);
     }
 }
 

@@ -316,7 +316,8 @@ TEST(LagrangeSurface, DroppedWeightsKeepRowsSummingToOne) {
 }
 
 TEST(LagrangeSurface, RefusesIrregularMeshesAndTooShortAxes) {
-    LagrangeSurface scheme(LagrangeMask(2, 4), LagrangeMask(2, 4), EndMode::Paper);
+    // 6 points run on regular grids only (4 points on any mesh: LagrangeQuad).
+    LagrangeSurface scheme(LagrangeMask(2, 6), LagrangeMask(2, 6), EndMode::Paper);
     // A cube: vertex 0 has valence 3 inside.
     try {
         Refiner refiner(scheme, isubd::topology::ToQuadTopology(isubd::test::Cube().topology, "t"));
@@ -327,7 +328,8 @@ TEST(LagrangeSurface, RefusesIrregularMeshesAndTooShortAxes) {
                             " needs a regular grid"),
                   std::string::npos)
             << what;
-        EXPECT_NE(what.find("the kobbelt scheme takes meshes of any topology"), std::string::npos)
+        EXPECT_NE(what.find("elsewhere the lagrange schemes run with 4 points (--points 4)"),
+                  std::string::npos)
             << what;
     }
     // The 8-point scheme's polynomial ends need 6 points along an open axis; 4 are given.

@@ -343,8 +343,10 @@ TEST(ViewerModel, FailedBuildKeepsTheShownModel) {
     viewer::ViewerModel model;
     model.Build(Settings(Asset("cube.obj"), "kobbelt", 1));
     const int faces = model.GetNumFaces();
-    // The cube has valence-3 vertices: the tensor-product scheme refuses it.
-    EXPECT_THROW(model.Build(Settings(Asset("cube.obj"), "lagrange", 1)), std::exception);
+    // The cube has valence-3 vertices: the 6-point tensor-product scheme refuses it.
+    viewer::ViewerSettings sixPoint = Settings(Asset("cube.obj"), "lagrange", 1);
+    sixPoint.job.scheme.points = "6";
+    EXPECT_THROW(model.Build(sixPoint), std::exception);
     EXPECT_EQ(model.GetNumFaces(), faces);
     EXPECT_THROW(model.Build(Settings(Asset("no-such-mesh.obj"), "kobbelt", 1)), std::exception);
     EXPECT_EQ(model.GetNumFaces(), faces);
@@ -408,7 +410,8 @@ TEST(ViewerCli, BadInputGivesOneLineAndNoFile) {
         {"", "assets/cube.obj --up x", "--up 'x': expected y or z", 1}, // before any window
         {"", "assets/cube.obj --shading flat --offscreen '" + out + "'", "--shading 'flat'", 1},
         {"", "assets/cube.obj --levels -1 --offscreen '" + out + "'", "--levels -1", 1},
-        {"", "assets/cube.obj --scheme lagrange --offscreen '" + out + "'", "vertex 0", 1},
+        {"", "assets/cube.obj --scheme lagrange --points 6 --offscreen '" + out + "'", "vertex 0",
+         1},
         {"", "assets/cube.obj --evaluator gpu --offscreen '" + out + "'", "gpu", 1},
         {"GALLIUM_DRIVER=bogus", "assets/cube.obj --offscreen '" + out + "'", "no OSMesa context",
          1},

@@ -70,8 +70,10 @@ bool LocalSpectrum::SatisfiesC1Condition(std::string* why, double tolerance) con
 }
 
 LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, int rings) {
-    if (scheme.GetArity(0) != 2 || scheme.GetArity(1) != 2) {
-        throw std::invalid_argument("the local subdivision matrix is built for binary schemes");
+    const int n = scheme.GetArity(0);
+    if (scheme.GetArity(1) != n) {
+        throw std::invalid_argument("the local subdivision matrix is built for schemes of one "
+                                    "arity");
     }
     if (valence < 3 || rings < 1) {
         throw std::invalid_argument("valence must be at least 3 and rings at least 1");
@@ -113,7 +115,7 @@ LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, 
         const topology::QuadRefinement::Home& home = refinement.GetChildVertexHome(v);
         const int s = home.face / (coarseRings * coarseRings);
         const int a0 = (home.face / coarseRings) % coarseRings, b0 = home.face % coarseRings;
-        const auto it = row.find(labels.Label(s, 2 * a0 + home.a, 2 * b0 + home.b));
+        const auto it = row.find(labels.Label(s, n * a0 + home.a, n * b0 + home.b));
         if (it == row.end()) {
             continue; // outside the neighbourhood
         }

@@ -27,12 +27,12 @@ struct LocalSpectrum {
 std::vector<std::complex<double>> GetEigenvaluesByModulus(const std::vector<double>& rowMajor,
                                                           int size);
 
-/// \brief Builds the local subdivision matrix of a binary scheme around an interior vertex
+/// \brief Builds the local subdivision matrix of an n x n-ary scheme around an interior vertex
 /// of the given valence: the map from the vertices within `rings` quad rings of it to the
 /// vertices at the same places one level finer, taken from the scheme's own stencils on a
 /// larger patch (so boundary effects cannot reach it), and returns its eigenvalues
 /// (Eigen's EigenSolver, double precision).
-/// Throws std::invalid_argument if the scheme is not binary or the stencils of the
+/// Throws std::invalid_argument if the two arities differ or the stencils of the
 /// neighbourhood reach outside it (then `rings` is too small for the scheme).
 LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, int rings = 4);
 

@@ -69,6 +69,9 @@ public:
 
     /// The child vertex at local grid point (a, b) of a parent face.
     int GetGridVertex(int face, int a, int b) const;
+    /// The child vertex at parameter s (1 .. arity-1) of a parent edge, counted from its
+    /// first vertex.
+    int GetEdgeChildVertex(int edge, int s) const { return _edgeChildVertexOffsets[edge] + s - 1; }
 
 private:
     // The phases of the constructor, in order; each names what it produces.

@@ -1,0 +1,695 @@
+#include "isubd/stencils/lagrangeQuad.h"
+
+#include "isubd/mask/derivativeMask.h"
+#include "isubd/mask/lagrangeMask.h"
+#include "isubd/stencils/lagrangeCurve.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <shared_mutex>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace isubd {
+namespace stencils {
+
+namespace {
+
+using topology::QuadRefinement;
+using topology::QuadTopology;
+
+// Weighted parent vertices: one new point's rule.
+using Terms = std::vector<std::pair<int, double>>;
+
+int Other(const QuadTopology& mesh, int edge, int vertex) {
+    const auto ev = mesh.GetEdgeVertices(edge);
+    return ev[0] == vertex ? ev[1] : ev[0];
+}
+
+// How one evaluation of a level's rules sees the tags: an element is sharp at s >= 1, and
+// in the sharp evaluation of a level with fractional elements (0 < s < 1) at any s > 0
+// (docs/kobbelt.md section 8).
+struct TagView {
+    const QuadTopology& mesh;
+    bool fractionalSharp;
+
+    bool IsSharp(int edge) const {
+        const float s = mesh.GetEdgeSharpness(edge);
+        return s >= 1.0f || (fractionalSharp && s > 0.0f);
+    }
+    bool IsCorner(int vertex) const {
+        const float s = mesh.GetVertexSharpness(vertex);
+        return s >= 1.0f || (fractionalSharp && s > 0.0f);
+    }
+};
+
+// Boundary and sharp edges carry the curve rule; everything else is interior.
+bool IsCurveEdge(const TagView& tags, int edge) {
+    return tags.mesh.IsEdgeBoundary(edge) || tags.IsSharp(edge);
+}
+
+int CountCurveEdges(const TagView& tags, int v) {
+    int count = 0;
+    for (int i = 0; i < tags.mesh.GetNumVertexEdges(v); ++i) {
+        count += IsCurveEdge(tags, tags.mesh.GetVertexEdge(v, i));
+    }
+    return count;
+}
+
+// A curve ends at a vertex with other than two curve edges, a tagged corner, and a
+// boundary vertex with a single face (docs/kobbelt.md section 3).
+bool EndsCurve(const TagView& tags, int v) {
+    const QuadTopology& mesh = tags.mesh;
+    return CountCurveEdges(tags, v) != 2 || tags.IsCorner(v) ||
+           (mesh.IsVertexBoundary(v) && mesh.GetNumVertexFaces(v) == 1);
+}
+
+int IndexInRing(const QuadTopology& mesh, int v, int edge) {
+    for (int i = 0; i < mesh.GetNumVertexEdges(v); ++i) {
+        if (mesh.GetVertexEdge(v, i) == edge) {
+            return i;
+        }
+    }
+    throw std::logic_error("edge not at vertex");
+}
+
+// The virtual point behind interior vertex p of valence n != 4, opposite q_k:
+//   v_k = (4/n) sum q_i - (q_{k-1} + q_k + q_{k+1})
+//         + c [(r_{k-2} + r_{k-1} + r_k + r_{k+1}) - (4/n) sum r_i].
+void AddVirtualPoint(const QuadTopology& mesh, int p, int k, double c, double scale, Terms& out) {
+    const int n = mesh.GetNumVertexFaces(p);
+    auto q = [&](int i) { return Other(mesh, mesh.GetVertexEdge(p, ((i % n) + n) % n), p); };
+    auto r = [&](int i) {
+        const int j = ((i % n) + n) % n;
+        return mesh.GetFaceVertices(
+            mesh.GetVertexFace(p, j))[(mesh.GetVertexFaceCorner(p, j) + 2) & 3];
+    };
+    const double mean = 4.0 / n;
+    for (int i = 0; i < n; ++i) {
+        out.emplace_back(q(i), scale * mean);
+        out.emplace_back(r(i), -scale * c * mean);
+    }
+    for (int d = -1; d <= 1; ++d) {
+        out.emplace_back(q(k + d), -scale);
+    }
+    for (int d = -2; d <= 1; ++d) {
+        out.emplace_back(r(k + d), scale * c);
+    }
+}
+
+// P = 2p - m, m the mean of p's neighbours across the interior edges of the sector (the
+// fan between two curve edges) that holds interior edge `k` of p's ring.
+void AddSectorReflection(const TagView& tags, int p, int k, double scale, Terms& out) {
+    const QuadTopology& mesh = tags.mesh;
+    const int m = mesh.GetNumVertexEdges(p);
+    const bool cyclic = !mesh.IsVertexBoundary(p);
+    std::vector<int> sector = {mesh.GetVertexEdge(p, k)};
+    for (int step : {1, -1}) {
+        for (int i = k + step, count = 1; count < m; i += step, ++count) {
+            if (!cyclic && (i < 0 || i >= m)) {
+                break;
+            }
+            const int e = mesh.GetVertexEdge(p, ((i % m) + m) % m);
+            if (IsCurveEdge(tags, e)) {
+                break;
+            }
+            sector.push_back(e);
+        }
+    }
+    // On a cyclic ring without curve edges on one side both walks meet: keep each once.
+    std::sort(sector.begin(), sector.end());
+    sector.erase(std::unique(sector.begin(), sector.end()), sector.end());
+    out.emplace_back(p, 2 * scale);
+    for (int e : sector) {
+        out.emplace_back(Other(mesh, e, p), -scale / static_cast<double>(sector.size()));
+    }
+}
+
+// The point behind p on the line through q and p (q the other end of `edge`); c is the
+// virtual point's weight for the rule that reads it.
+void AddBehind(const TagView& tags, int p, int edge, double c, double scale, Terms& out) {
+    const QuadTopology& mesh = tags.mesh;
+    const int q = Other(mesh, edge, p);
+    if (IsCurveEdge(tags, edge)) {
+        if (EndsCurve(tags, p)) {
+            out.emplace_back(p, 2 * scale); // f_-1 = 2 f_0 - f_1
+            out.emplace_back(q, -scale);
+            return;
+        }
+        for (int i = 0; i < mesh.GetNumVertexEdges(p); ++i) {
+            const int e = mesh.GetVertexEdge(p, i);
+            if (e != edge && IsCurveEdge(tags, e)) {
+                out.emplace_back(Other(mesh, e, p), scale); // the curve goes on
+                return;
+            }
+        }
+    }
+    const int k = IndexInRing(mesh, p, edge);
+    if (CountCurveEdges(tags, p) > 0) {
+        AddSectorReflection(tags, p, k, scale, out);
+    } else if (mesh.GetNumVertexEdges(p) == 4) {
+        out.emplace_back(Other(mesh, mesh.GetVertexEdge(p, (k + 2) % 4), p), scale);
+    } else {
+        AddVirtualPoint(mesh, p, k, c, scale, out);
+    }
+}
+
+// Sums repeated vertices, drops zeros.
+void Merge(Terms& terms) {
+    std::sort(terms.begin(), terms.end(),
+              [](const std::pair<int, double>& a, const std::pair<int, double>& b) {
+                  return a.first < b.first;
+              });
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < terms.size();) {
+        std::pair<int, double> t = terms[i];
+        for (++i; i < terms.size() && terms[i].first == t.first; ++i) {
+            t.second += terms[i].second;
+        }
+        if (t.second != 0.0) {
+            terms[out++] = t;
+        }
+    }
+    terms.resize(out);
+}
+
+} // namespace
+
+struct LagrangeQuad::Rules {
+    Rules(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV, EndMode ends)
+        : masks{maskU, maskV}
+        , sameRules(maskU.GetArity() == maskV.GetArity() &&
+                    maskU.GetTensions() == maskV.GetTensions())
+        , curves{LagrangeCurve<double>(maskU, ends), LagrangeCurve<double>(maskV, ends)}
+        , sizes{std::make_unique<StencilSizeSeries>(curves[0]),
+                std::make_unique<StencilSizeSeries>(curves[1])}
+        , derivatives{
+              mask::GetDerivativeMaskOrDifference(maskU.GetSymbol(), maskU.GetArity()).ToDouble(),
+              mask::GetDerivativeMaskOrDifference(maskV.GetSymbol(), maskV.GetArity()).ToDouble()} {
+        for (int d = 0; d < 2; ++d) {
+            const mask::LagrangeMask& m = masks[d];
+            virtualWeights[d].assign(std::size_t(m.GetArity()), 0.0);
+            for (int s = 1; s < m.GetArity(); ++s) {
+                // c_s = -w_{-1}(s) / w_0(s): the choice that makes both directions' face
+                // points agree around the vertex (docs/schemes.md); omega/(8 + omega) for
+                // the binary 4-point rule.
+                const std::vector<mask::Rational>& w = m.GetRule(s);
+                virtualWeights[d][std::size_t(s)] = mask::RoundTo<double>(-w[0] / w[1]);
+            }
+        }
+    }
+
+    // The fan masks of one fan size, derived on first use (shared by the scheme's copies).
+    // Asked once per vertex from parallel loops: lookups share the lock.
+    const FanMasks& GetFan(const LagrangeQuad& scheme, int wedges, bool closed) {
+        const std::pair<int, bool> key(wedges, closed);
+        {
+            const std::shared_lock<std::shared_mutex> read(fansMutex);
+            const auto it = fans.find(key);
+            if (it != fans.end()) {
+                return it->second;
+            }
+        }
+        FanMasks derived = ComputeFanMasks(scheme, wedges, closed);
+        const std::unique_lock<std::shared_mutex> write(fansMutex);
+        return fans.emplace(key, std::move(derived)).first->second; // first one kept
+    }
+
+    mask::LagrangeMask masks[2];
+    bool sameRules;
+    LagrangeCurve<double> curves[2];
+    // The curves' average factorized stencil sizes per level (memory estimates).
+    std::unique_ptr<StencilSizeSeries> sizes[2];
+    // The limit curves' derivative at a vertex, per direction class.
+    std::vector<double> derivatives[2];
+    // c_s per direction class, indexed by shift (entry 0 unused).
+    std::vector<double> virtualWeights[2];
+    std::shared_mutex fansMutex;
+    std::map<std::pair<int, bool>, FanMasks> fans;
+};
+
+LagrangeQuad::LagrangeQuad(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
+                           EndMode ends)
+    : _arity{maskU.GetArity(), maskV.GetArity()} {
+    for (const mask::LagrangeMask* m : {&maskU, &maskV}) {
+        if (m->GetNumPoints() != 4) {
+            throw std::invalid_argument(
+                m->GetName() + " has " + std::to_string(m->GetNumPoints()) +
+                " points: on meshes other than regular grids the lagrange schemes run with 4 "
+                "points (--points 4)");
+        }
+        if (m->GetVertexParameter() != 0) {
+            throw std::invalid_argument(m->GetName() +
+                                        " moves the old vertices (vertex parameter not 0): on "
+                                        "meshes other than regular grids it must interpolate");
+        }
+    }
+    _rules = std::make_shared<Rules>(maskU, maskV, ends);
+}
+
+std::string GetSurfaceSchemeName(const mask::LagrangeMask& u, const mask::LagrangeMask& v) {
+    if (u.GetArity() == v.GetArity() && u.GetNumPoints() == v.GetNumPoints() &&
+        u.GetTensions() == v.GetTensions() && u.GetVertexParameter() == v.GetVertexParameter()) {
+        return u.GetName();
+    }
+    return "lagrange-" + std::to_string(u.GetArity()) + "x" + std::to_string(v.GetArity()) +
+           "ary-" + std::to_string(u.GetNumPoints()) + "x" + std::to_string(v.GetNumPoints()) +
+           "pt";
+}
+
+std::string LagrangeQuad::GetName() const {
+    return GetSurfaceSchemeName(_rules->masks[0], _rules->masks[1]);
+}
+
+bool LagrangeQuad::HasSameRules() const {
+    return _rules->sameRules;
+}
+
+double LagrangeQuad::GetVirtualWeight(int directionClass, int shift) const {
+    return _rules->virtualWeights[directionClass].at(std::size_t(shift));
+}
+
+void LagrangeQuad::Prepare(topology::QuadTopology& level0) const {
+    if (_rules->sameRules) {
+        return; // the direction classes do not matter
+    }
+    int clash = -1;
+    if (!level0.AssignDirections(&clash)) {
+        const int* fv = level0.GetFaceVertices(clash);
+        throw std::invalid_argument(
+            "edge (" + std::to_string(fv[0]) + ", " + std::to_string(fv[1]) + ") of face " +
+            std::to_string(clash) +
+            ": its quad strip meets itself crosswise, so the strips cannot be 2-coloured, which "
+            "an n x m scheme with different rules per direction needs");
+    }
+}
+
+double LagrangeQuad::GetFactorizedStencilSize(int level) const {
+    return _rules->sizes[0]->Get(level) * _rules->sizes[1]->Get(level);
+}
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The across tangent of one side of a curve at v: the sector of `wedges` faces from ring
+// edge `first` on, pointing into it.
+void AddAcross(const LagrangeQuad& scheme, LagrangeQuad::Rules& rules, const QuadTopology& mesh,
+               int v, int first, int wedges, double scale, LimitTangents& t) {
+    if (wedges >= 2 && scheme.GetArity(0) == scheme.GetArity(1)) {
+        const FanMasks& fan = rules.GetFan(scheme, wedges, false);
+        if (AddFanMasks(mesh, v, first, fan, scale, t)) {
+            return;
+        }
+    }
+    t.exact = false;
+    // One-ring differences over the sector's spokes (or its one face's far corner).
+    const int spokes = mesh.GetNumVertexEdges(v);
+    if (wedges == 1) {
+        const int i = first % mesh.GetNumVertexFaces(v);
+        const int corner = mesh.GetVertexFaceCorner(v, i);
+        t.dv.emplace_back(mesh.GetFaceVertices(mesh.GetVertexFace(v, i))[(corner + 2) % 4], scale);
+        t.dv.emplace_back(v, -scale);
+        return;
+    }
+    for (int j = 1; j < wedges; ++j) {
+        const double w = scale * std::sin(kPi * j / wedges);
+        t.dv.emplace_back(Other(mesh, mesh.GetVertexEdge(v, (first + j) % spokes), v), w);
+        t.dv.emplace_back(v, -w);
+    }
+}
+
+// Whether every vertex a mask reads but v is an interior valence-4 vertex off every curve
+// (or on the curve through v), as in the model neighbourhood the mask was derived on.
+bool ReadsModelNeighbourhood(const TagView& tags, int v, const LimitTangents& t) {
+    const QuadTopology& mesh = tags.mesh;
+    for (const TangentTerms* terms : {&t.du, &t.dv}) {
+        for (const auto& term : *terms) {
+            const int w = term.first;
+            if (w == v) {
+                continue;
+            }
+            const int curves = CountCurveEdges(tags, w);
+            const bool onCurve = curves == 2 && !EndsCurve(tags, w);
+            const bool regularInside =
+                !mesh.IsVertexBoundary(w) && mesh.GetNumVertexFaces(w) == 4 && curves == 0;
+            const bool regularOnCurve =
+                onCurve && mesh.GetNumVertexEdges(w) == (mesh.IsVertexBoundary(w) ? 3 : 4);
+            if (!regularInside && !regularOnCurve) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+} // namespace
+
+LimitTangents LagrangeQuad::GetLimitTangents(const QuadTopology& mesh, int v) const {
+    const TagView tags{mesh, false};
+    const int faces = mesh.GetNumVertexFaces(v);
+    const bool boundary = mesh.IsVertexBoundary(v);
+    const int curves = faces == 0 ? 0 : CountCurveEdges(tags, v);
+    const bool fans = _arity[0] == _arity[1];
+    // Interior vertices off every curve (and dart ends): the fan's eigenvectors.
+    if (!boundary && curves <= 1 && faces >= 3) {
+        if (!fans) {
+            // Direction classes alternate around the vertex: no single fan model.
+            return GetGridTangents(mesh, v, _rules->derivatives);
+        }
+        const FanMasks& fan = _rules->GetFan(*this, faces, true);
+        LimitTangents t;
+        if (AddFanMasks(mesh, v, 0, fan, 1.0, t)) {
+            Compact(t.du);
+            Compact(t.dv);
+            t.exact = curves == 0 && fan.converged && ReadsModelNeighbourhood(tags, v, t);
+            return t;
+        }
+        return GetRingTangents(mesh, v, kPi);
+    }
+    if (faces == 0 || curves != 2 || EndsCurve(tags, v)) {
+        // Curve ends, corners, junctions: one-ring differences.
+        return GetRingTangents(mesh, v, boundary && EndsCurve(tags, v) ? kPi / 2 : kPi);
+    }
+    // On a boundary or crease curve: along it the curve's derivative, across it each
+    // side's fan eigenvector (the mean of the two sides on a crease).
+    const int spokes = mesh.GetNumVertexEdges(v);
+    int first = -1, second = -1;
+    for (int i = 0; i < spokes; ++i) {
+        if (IsCurveEdge(tags, mesh.GetVertexEdge(v, i))) {
+            (first < 0 ? first : second) = i;
+        }
+    }
+    LimitTangents t;
+    t.exact = true;
+    auto along = [&](int w, int edge) {
+        if (EndsCurve(tags, w)) {
+            return -1;
+        }
+        for (int i = 0; i < mesh.GetNumVertexEdges(w); ++i) {
+            const int e = mesh.GetVertexEdge(w, i);
+            if (e != edge && IsCurveEdge(tags, e)) {
+                return e;
+            }
+        }
+        return -1;
+    };
+    const int curveClass = mesh.GetEdgeDirection(mesh.GetVertexEdge(v, first));
+    t.duClass = curveClass;
+    t.dvClass = 1 - curveClass;
+    const std::vector<double>& derivative = _rules->derivatives[curveClass];
+    const int h = static_cast<int>(derivative.size() - 1) / 2;
+    if (!AddLineMask(derivative, WalkLine(mesh, v, second, h, along), v,
+                     WalkLine(mesh, v, first, h, along), 1.0, t.du)) {
+        t.exact = false;
+        t.du.clear();
+        t.du.emplace_back(Other(mesh, mesh.GetVertexEdge(v, first), v), 0.5);
+        t.du.emplace_back(Other(mesh, mesh.GetVertexEdge(v, second), v), -0.5);
+    }
+    if (boundary) {
+        AddAcross(*this, *_rules, mesh, v, 0, faces, 1.0, t);
+    } else {
+        AddAcross(*this, *_rules, mesh, v, first, second - first, 0.5, t);
+        AddAcross(*this, *_rules, mesh, v, second, faces - (second - first), -0.5, t);
+    }
+    Compact(t.du);
+    Compact(t.dv);
+    t.exact = t.exact && ReadsModelNeighbourhood(tags, v, t);
+    return t;
+}
+
+namespace {
+
+// The part of a sharpness that blends a level: s if 0 < s < 1, else 0.
+float Fractional(float s) {
+    return s > 0.0f && s < 1.0f ? s : 0.0f;
+}
+
+// What a level with fractional elements blends (docs/kobbelt.md section 8): per edge
+// and face the largest fractional s among the elements its points' rules read (0 where
+// they read none, so that their two evaluations agree), and per edge the first slot of
+// its points in the two evaluations of the edge points that are blended (-1 for others).
+struct Blend {
+    std::vector<float> edge, face;
+    std::vector<int> slot;
+    int numSlots = 0;
+};
+
+// An edge point (p, q) reads the edges at p and q and the corners p and q; a face point's
+// own rule reads its four edges. A face point with a fractional edge blends its two
+// evaluations, each from the edge points of the same evaluation; one without combines the
+// blended edge points (its rule is the same in both). Either way a level whose fractional
+// elements all have one s is (1 - s) smooth + s sharp at every point.
+Blend MakeBlend(const QuadRefinement& refinement) {
+    const QuadTopology& mesh = refinement.GetParent();
+    Blend blend;
+    std::vector<float> vertex(mesh.GetNumVertices());
+    for (int v = 0; v < mesh.GetNumVertices(); ++v) {
+        vertex[v] = Fractional(mesh.GetVertexSharpness(v));
+    }
+    for (int e = 0; e < mesh.GetNumEdges(); ++e) {
+        const float s = Fractional(mesh.GetEdgeSharpness(e));
+        for (int v : mesh.GetEdgeVertices(e)) {
+            vertex[v] = std::max(vertex[v], s);
+        }
+    }
+    blend.edge.resize(mesh.GetNumEdges());
+    blend.slot.assign(mesh.GetNumEdges(), -1);
+    for (int e = 0; e < mesh.GetNumEdges(); ++e) {
+        const auto ev = mesh.GetEdgeVertices(e);
+        blend.edge[e] = std::max(vertex[ev[0]], vertex[ev[1]]);
+        if (blend.edge[e] > 0.0f) {
+            blend.slot[e] = blend.numSlots;
+            blend.numSlots += refinement.GetArity(mesh.GetEdgeDirection(e)) - 1;
+        }
+    }
+    blend.face.resize(mesh.GetNumFaces());
+    for (int f = 0; f < mesh.GetNumFaces(); ++f) {
+        float s = 0.0f;
+        for (int k = 0; k < 4; ++k) {
+            s = std::max(s, Fractional(mesh.GetEdgeSharpness(mesh.GetFaceEdges(f)[k])));
+        }
+        blend.face[f] = s;
+    }
+    return blend;
+}
+
+// out = sum of weight * point(index) over merged terms.
+template <class T, class Lookup>
+void Accumulate(const Terms& terms, const Lookup& point, T& out) {
+    for (const auto& t : terms) {
+        out.AddWithWeight(point(t.first), t.second);
+    }
+}
+
+// The child vertex at parameter t of face g's local edge `edge`, t counted from the
+// edge's first corner in the face's own order.
+int GetEdgePoint(const QuadRefinement& refinement, int g, int edge, int t) {
+    const int na = refinement.GetFaceArityA(g), nb = refinement.GetFaceArityB(g);
+    switch (edge & 3) {
+    case 0:
+        return refinement.GetGridVertex(g, t, 0);
+    case 1:
+        return refinement.GetGridVertex(g, na, t);
+    case 2:
+        return refinement.GetGridVertex(g, na - t, nb);
+    default:
+        return refinement.GetGridVertex(g, 0, nb - t);
+    }
+}
+
+} // namespace
+
+template <class T>
+void LagrangeQuad::RefineLevel(const QuadRefinement& refinement, const T* src, T* dst) const {
+    const QuadTopology& mesh = refinement.GetParent();
+    const int numVertices = mesh.GetNumVertices();
+    const int numEdges = mesh.GetNumEdges();
+    const int numFaces = mesh.GetNumFaces();
+    const int firstEdgeChild = refinement.GetFirstChildVertexFromEdges();
+    const TagView smooth{mesh, false}, sharp{mesh, true};
+    const Rules& rules = *_rules;
+    // Only levels with fractional elements evaluate twice (the others: smooth == sharp).
+    const Blend blend = mesh.HasFractionalSharpness() ? MakeBlend(refinement) : Blend();
+    std::vector<T> smoothEdges(blend.numSlots), sharpEdges(blend.numSlots);
+    auto fromSrc = [&](int i) -> const T& { return src[i]; };
+    // The edge point of shift s (from the edge's first vertex) of edge e, times weight, as
+    // weighted parent vertices.
+    auto edgeTerms = [&](const TagView& tags, int e, int s, double weight, Terms& terms) {
+        const auto ev = mesh.GetEdgeVertices(e);
+        const int d = mesh.GetEdgeDirection(e);
+        const std::vector<double>& w = rules.curves[d].GetRule(s);
+        const std::vector<double>& c = rules.virtualWeights[d];
+        const int k = _arity[d];
+        terms.emplace_back(ev[0], weight * w[1]);
+        terms.emplace_back(ev[1], weight * w[2]);
+        AddBehind(tags, ev[0], e, c[std::size_t(s)], weight * w[0], terms);
+        AddBehind(tags, ev[1], e, c[std::size_t(k - s)], weight * w[3], terms);
+    };
+    // The face point at grid point (a, b) of face f, times weight, as weighted child edge
+    // points: the mean of the curve rule on the new edge points across the face in its two
+    // directions, along the lines of the refined net.
+    auto faceTerms = [&](const TagView& tags, int f, int a, int b, double weight, Terms& terms) {
+        const int* fe = mesh.GetFaceEdges(f);
+        const int na = refinement.GetFaceArityA(f), nb = refinement.GetFaceArityB(f);
+        // The edge point on the line beyond local edge k, where f's edge k is crossed at
+        // parameter t from its first corner; -1 where the line ends.
+        auto across = [&](int k, int t) {
+            if (!mesh.HasFaceNeighbor(f, k) || tags.IsSharp(fe[k])) {
+                return -1;
+            }
+            // The neighbour's opposite edge, crossed at the same parameter from its first
+            // corner (the strip's two sides run oppositely in the neighbour's order).
+            return GetEdgePoint(refinement, mesh.GetFaceNeighbor(f, k),
+                                mesh.GetFaceNeighborEdge(f, k) + 2, t);
+        };
+        // Direction 0: the line at a from local edge 0 to edge 2 (the class of edge 1,
+        // shift b); direction 1: the line at b from local edge 1 to edge 3 (the class of
+        // edge 0, shift na - a).
+        for (int direction = 0; direction < 2; ++direction) {
+            const int kBefore = direction, kAfter = direction + 2;
+            const int tBefore = direction == 0 ? a : b;
+            const int tAfter = direction == 0 ? na - a : nb - b;
+            const int e0 = GetEdgePoint(refinement, f, kBefore, tBefore);
+            const int e1 = GetEdgePoint(refinement, f, kAfter, tAfter);
+            const int d = mesh.GetEdgeDirection(fe[1 - direction]);
+            const std::vector<double>& w = rules.curves[d].GetRule(direction == 0 ? b : na - a);
+            const int before = across(kBefore, tBefore), after = across(kAfter, tAfter);
+            // E_-1 = 2 E_0 - E_1 and E_2 = 2 E_1 - E_0 where the line ends.
+            double w0 = w[1], w1 = w[2];
+            if (before >= 0) {
+                terms.emplace_back(before, 0.5 * weight * w[0]);
+            } else {
+                w0 += 2 * w[0];
+                w1 -= w[0];
+            }
+            if (after >= 0) {
+                terms.emplace_back(after, 0.5 * weight * w[3]);
+            } else {
+                w1 += 2 * w[3];
+                w0 -= w[3];
+            }
+            terms.emplace_back(e0, 0.5 * weight * w0);
+            terms.emplace_back(e1, 0.5 * weight * w1);
+        }
+    };
+    std::vector<int> childSlot; // per child edge point: its blended slot, or -1
+    if (blend.numSlots > 0) {
+        childSlot.assign(std::size_t(refinement.GetNumChildVertices() - firstEdgeChild), -1);
+        for (int e = 0; e < numEdges; ++e) {
+            if (blend.slot[e] >= 0) {
+                const int k = _arity[mesh.GetEdgeDirection(e)];
+                for (int s = 1; s < k; ++s) {
+                    childSlot[std::size_t(refinement.GetEdgeChildVertex(e, s) - firstEdgeChild)] =
+                        blend.slot[e] + s - 1;
+                }
+            }
+        }
+    }
+    std::exception_ptr error;
+#pragma omp parallel
+    {
+        Terms terms, other;
+#pragma omp for schedule(static)
+        for (int v = 0; v < numVertices; ++v) {
+            dst[v].Clear();
+            dst[v].AddWithWeight(src[v], 1.0); // interpolatory
+        }
+        // Edge points from the parent's vertices.
+#pragma omp for schedule(dynamic, 1024)
+        for (int e = 0; e < numEdges; ++e) {
+            try {
+                const int k = _arity[mesh.GetEdgeDirection(e)];
+                const int slot = blend.slot.empty() ? -1 : blend.slot[e];
+                for (int s = 1; s < k; ++s) {
+                    T& out = dst[refinement.GetEdgeChildVertex(e, s)];
+                    out.Clear();
+                    terms.clear();
+                    if (slot < 0) {
+                        edgeTerms(smooth, e, s, 1.0, terms);
+                        Merge(terms);
+                        Accumulate(terms, fromSrc, out);
+                        continue;
+                    }
+                    // Both evaluations (the face points read them), then the blend.
+                    const double sharpness = blend.edge[e];
+                    for (const TagView* tags : {&smooth, &sharp}) {
+                        other.clear();
+                        edgeTerms(*tags, e, s, 1.0, other);
+                        Merge(other);
+                        T& evaluation =
+                            tags == &smooth ? smoothEdges[slot + s - 1] : sharpEdges[slot + s - 1];
+                        evaluation.Clear();
+                        Accumulate(other, fromSrc, evaluation);
+                        const double part = tags == &smooth ? 1 - sharpness : sharpness;
+                        for (const auto& t : other) {
+                            terms.emplace_back(t.first, t.second * part);
+                        }
+                    }
+                    Merge(terms);
+                    Accumulate(terms, fromSrc, out);
+                }
+            } catch (...) {
+#pragma omp critical
+                if (!error) {
+                    error = std::current_exception();
+                }
+            }
+        }
+        // Face points from the new edge points.
+#pragma omp for schedule(static)
+        for (int f = 0; f < numFaces; ++f) {
+            const int na = refinement.GetFaceArityA(f), nb = refinement.GetFaceArityB(f);
+            const double sharpness = blend.face.empty() ? 0.0 : blend.face[f];
+            for (int b = 1; b < nb; ++b) {
+                for (int a = 1; a < na; ++a) {
+                    T& out = dst[refinement.GetGridVertex(f, a, b)];
+                    out.Clear();
+                    if (sharpness == 0.0) {
+                        terms.clear();
+                        faceTerms(smooth, f, a, b, 1.0, terms);
+                        Merge(terms);
+                        Accumulate(
+                            terms, [&](int i) -> const T& { return dst[i]; }, out);
+                        continue;
+                    }
+                    for (const TagView* tags : {&smooth, &sharp}) {
+                        const std::vector<T>& evaluation =
+                            tags == &smooth ? smoothEdges : sharpEdges;
+                        terms.clear();
+                        faceTerms(*tags, f, a, b, tags == &smooth ? 1 - sharpness : sharpness,
+                                  terms);
+                        Merge(terms);
+                        Accumulate(
+                            terms,
+                            [&](int i) -> const T& {
+                                const int slot = childSlot[std::size_t(i - firstEdgeChild)];
+                                return slot < 0 ? dst[i] : evaluation[std::size_t(slot)];
+                            },
+                            out);
+                    }
+                }
+            }
+        }
+    }
+    if (error) {
+        std::rethrow_exception(error);
+    }
+}
+
+void LagrangeQuad::Refine(const topology::QuadRefinement& refinement, const Point3d* src,
+                          Point3d* dst) const {
+    RefineLevel(refinement, src, dst);
+}
+
+void LagrangeQuad::Refine(const topology::QuadRefinement& refinement,
+                          const SparseStencil<double>* src, SparseStencil<double>* dst) const {
+    RefineLevel(refinement, src, dst);
+}
+
+} // namespace stencils
+} // namespace isubd
