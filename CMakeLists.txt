@@ -82,7 +82,7 @@ isubd_add_layer(io PUBLIC isubd_far PRIVATE OpenMeshCore)
 isubd_add_layer(analysis PUBLIC isubd_far PRIVATE Eigen3::Eigen)
 # The tools layer (option parsing and scheme names shared by the two front ends) is built
 # for them and not installed: its interface is CLI11's.
-isubd_add_layer(tools PUBLIC isubd_far isubd_io CLI11::CLI11)
+isubd_add_layer(tools PUBLIC isubd_far isubd_io isubd_analysis CLI11::CLI11)
 
 # isubd::isubd: every installed layer.
 set(ISUBD_LAYERS isubd_mask isubd_topology isubd_stencils isubd_far isubd_osd isubd_io

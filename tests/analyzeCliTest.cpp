@@ -90,6 +90,31 @@ TEST(AnalyzeCli, KobbeltSpectrumAtValences3To12) {
     EXPECT_NEAR(j["valences"][1]["eigenvalues"][1][0].get<double>(), 0.5, 1e-9);
 }
 
+TEST(AnalyzeCli, LagrangeValencesGiveTheDerivedSpectra) {
+    // The ternary 4-point scheme at valences 3 and 5: lambda and |lambda_3| of the exact
+    // Fourier-block model (docs/schemes.md); valence 4 is the tensor product's 1/3, 11/81.
+    const Output r = Analyze("--arity 3 --points 4 --valence 3,4,5 --format json");
+    ASSERT_EQ(r.exitCode, 0) << r.text;
+    const nlohmann::json j = nlohmann::json::parse(r.text);
+    EXPECT_EQ(j["name"], "lagrange-3ary-4pt");
+    EXPECT_EQ(j["tensions"], nlohmann::json({"-5/81", "-4/81"}));
+    ASSERT_EQ(j["valences"].size(), 3u);
+    EXPECT_TRUE(j["c1_condition_all"].get<bool>());
+    EXPECT_NEAR(j["valences"][0]["lambda"].get<double>(), 0.264419, 5e-7);
+    EXPECT_NEAR(j["valences"][0]["abs_lambda3"].get<double>(), 0.135802, 5e-7);
+    EXPECT_NEAR(j["valences"][1]["lambda"].get<double>(), 1.0 / 3, 1e-12);
+    EXPECT_NEAR(j["valences"][1]["abs_lambda3"].get<double>(), 11.0 / 81, 1e-12);
+    EXPECT_NEAR(j["valences"][2]["lambda"].get<double>(), 0.370484, 5e-7);
+    // Text: 1.8 times the default tensions fail at valence 3 (-1/9 = 1.8 (-5/81), -4/45).
+    const Output t = Analyze("--arity 3 --points 4 --tension -1/9 --tension -4/45 --valence 3");
+    ASSERT_EQ(t.exitCode, 0) << t.text;
+    EXPECT_NE(t.text.find("  3      "), std::string::npos) << t.text;
+    EXPECT_NE(t.text.find("fails: the subdominant eigenvalue is not a real double one"),
+              std::string::npos)
+        << t.text;
+    EXPECT_NE(t.text.find("does NOT hold"), std::string::npos) << t.text;
+}
+
 TEST(AnalyzeCli, ScanTensionOfTheBinaryFamily) {
     const Output r = Analyze("--arity 2 --points 4 --scan-tension --max-steps 4 --format json");
     ASSERT_EQ(r.exitCode, 0) << r.text;
@@ -101,7 +126,8 @@ TEST(AnalyzeCli, ScanTensionOfTheBinaryFamily) {
 
 TEST(AnalyzeCli, BadInputGivesOneLine) {
     for (const char* args : {"--arity 2 --points 6 --scan-tension", "--arity 1", "--points 5",
-                             "--max-steps 0", "--format xml"}) {
+                             "--max-steps 0", "--format xml", "--arity 3 --points 6 --valence 5",
+                             "--arity 2x3 --valence 5", "--arity 3 --valence 2"}) {
         const Output r = Analyze(args, true);
         EXPECT_NE(r.exitCode, 0) << args;
         EXPECT_EQ(CountLines(r.text), 1) << args << "\n" << r.text;

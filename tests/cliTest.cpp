@@ -422,6 +422,33 @@ TEST(Cli, RefineKobbeltOnAnyMesh) {
     EXPECT_NE(r.err.find("valence 3"), std::string::npos) << r.err;
 }
 
+TEST(Cli, RefineLagrangeTakesAnyQuadMeshWithFourPoints) {
+    // The ternary scheme on the cube (valence 3 everywhere): 8 + 12 * 2 + 6 * 4 vertices,
+    // 6 * 9 faces; the quaternary one on non-quad, creased and non-manifold input.
+    const std::string out = Temp("nary.obj");
+    Result r = RunIsubd("refine " + Asset("cube.obj") + " --arity 3 -o " + out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("lagrange-3ary-4pt, 1 level(s), directly (no table); wrote 56 vertices "
+                         "and 54 faces"),
+              std::string::npos)
+        << r.err;
+    for (const char* name : {"prism-mixed.obj", "semisharp-cubes.obj", "fin.obj"}) {
+        r = RunIsubd("refine " + Asset(name) + " --arity 4 --levels 1 -o " + out);
+        EXPECT_EQ(r.exitCode, 0) << name << ": " << r.err;
+    }
+    // Tensions whose valence-3 spectrum fails: a warning naming the vertex, and the result.
+    r = RunIsubd("refine " + Asset("cube.obj") + " --arity 3 --tension -1/9 --tension -4/45 -o " +
+                 out);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("warning: vertex 0 of valence 3: lagrange-3ary-4pt fails the necessary "
+                         "C^1 condition there"),
+              std::string::npos)
+        << r.err;
+    // Different arities need 2-coloured quad strips, which the cube's three strips are not.
+    ExpectCleanFailure("refine " + Asset("cube.obj") + " --arity 2x3 -o " + Temp("never.obj"),
+                       "cannot be 2-coloured", Temp("never.obj"));
+}
+
 TEST(Cli, RefineKobbeltRefinesNonManifoldMeshesWithAWarning) {
     const std::string out = Temp("nonmanifold.obj");
     const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";

@@ -29,6 +29,7 @@ struct AnalyzeCommandOptions {
     int order = 1;
     int maxSteps = 24;
     std::string format = "text";
+    std::vector<int> valences; // local subdivision matrices at these interior valences
 };
 
 std::string Fixed(double x, int digits = 6) {
@@ -222,17 +223,41 @@ int RunTensorProduct(const AnalyzeCommandOptions& o, const stencils::SchemeOptio
     return 0;
 }
 
-int RunKobbelt(const AnalyzeCommandOptions& o) {
+// The local subdivision matrix at interior vertices of the given valences (3..12 unless
+// --valence says): Kobbelt's scheme, or the lagrange schemes with 4 points, whose rules
+// reach irregular vertices (docs/schemes.md).
+int RunVertexSpectra(const AnalyzeCommandOptions& o, const stencils::SchemeOptions& s) {
+    const bool kobbelt = s.name == "kobbelt";
+    if (!kobbelt && (s.arity[0] != s.arity[1] || s.points[0] != 4 || s.points[1] != 4)) {
+        throw std::invalid_argument(
+            "--valence: the lagrange schemes reach irregular vertices with one arity and 4 "
+            "points (--arity n --points 4); with more points they run on regular grids only");
+    }
+    std::vector<int> valences = o.valences;
+    if (valences.empty()) {
+        for (int k = 3; k <= 12; ++k) {
+            valences.push_back(k);
+        }
+    }
+    for (int k : valences) {
+        if (k < 3 || k > 64) {
+            throw std::invalid_argument("--valence " + std::to_string(k) + " (need 3..64)");
+        }
+    }
     const std::unique_ptr<stencils::Scheme> scheme = o.scheme.CreateScheme();
-    Json valences = Json::array();
+    const std::vector<mask::Rational> tensions =
+        kobbelt ? std::vector<mask::Rational>() : CurveMask(s, 0, "0").GetTensions();
+    Json rows = Json::array();
     if (o.format == "text") {
-        std::cout << "kobbelt, omega = " << o.scheme.omega
+        std::cout << scheme->GetName()
+                  << (kobbelt ? ", omega = " + o.scheme.omega
+                              : ", tensions A_s = " + Join(tensions))
                   << ": local subdivision matrix around an interior vertex (4 rings), "
                      "eigenvalues in floating point\n";
         std::cout << "valence  lambda_1=lambda_2  |lambda_3|  C^1 condition (Reif, necessary)\n";
     }
     bool all = true;
-    for (int valence = 3; valence <= 12; ++valence) {
+    for (int valence : valences) {
         const analysis::LocalSpectrum spectrum = analysis::ComputeLocalSpectrum(*scheme, valence);
         std::string why;
         const bool ok = spectrum.SatisfiesC1Condition(&why);
@@ -250,23 +275,39 @@ int RunKobbelt(const AnalyzeCommandOptions& o) {
             leading.push_back({e[i].real(), e[i].imag()});
         }
         v["eigenvalues"] = leading;
+        v["lambda"] = e[1].real();
+        v["abs_lambda3"] = std::abs(e[3]);
         v["c1_condition"] = ok;
         if (!ok) {
             v["why"] = why;
         }
-        valences.push_back(v);
+        rows.push_back(v);
     }
+    const char* const notTested = "the characteristic map's regularity is not tested";
     if (o.format == "json") {
         Json j;
-        j["scheme"] = "kobbelt";
-        j["omega"] = o.scheme.omega;
+        j["scheme"] = s.name;
+        j["name"] = scheme->GetName();
+        if (kobbelt) {
+            j["omega"] = o.scheme.omega;
+        } else {
+            j["arity"] = s.arity[0];
+            j["points"] = 4;
+            Json given = Json::array();
+            for (const mask::Rational& t : tensions) {
+                given.push_back(mask::ToString(t));
+            }
+            j["tensions"] = given;
+        }
         j["c1_condition_all"] = all;
-        j["valences"] = valences;
+        j["valences"] = rows;
+        j["characteristic_map"] = notTested;
         j["floating_point"] = {"eigenvalues"};
         std::cout << j.dump(2) << "\n";
     } else {
         std::cout << "the necessary C^1 condition " << (all ? "holds" : "does NOT hold")
-                  << " at every valence 3..12 (a necessary condition, not a proof of C^1)\n";
+                  << " at every valence given (a necessary condition, not a proof of C^1; "
+                  << notTested << ")\n";
     }
     return 0;
 }
@@ -353,6 +394,10 @@ Command AddAnalyzeCommand(CLI::App& app) {
     sub->add_option("--max-steps", options->maxSteps,
                     "the largest L for ||S_b^L|| (also bounded by the size of b_L)")
         ->capture_default_str();
+    sub->add_option("--valence", options->valences,
+                    "interior valences (3..64, comma-separated) for the local subdivision "
+                    "matrix: kobbelt (default 3..12), or lagrange with --points 4")
+        ->delimiter(',');
     sub->add_option("--format", options->format, "text or json")
         ->check(CLI::IsMember({"text", "json"}))
         ->capture_default_str();
@@ -362,8 +407,8 @@ Command AddAnalyzeCommand(CLI::App& app) {
     return {sub, [options, sub]() {
                 const stencils::SchemeOptions s = options->scheme.Get();
                 const AnalyzeCommandOptions& o = *options;
-                if (s.name == "kobbelt") {
-                    return RunKobbelt(o);
+                if (s.name == "kobbelt" || !o.valences.empty()) {
+                    return RunVertexSpectra(o, s);
                 }
                 if (o.scanTension) {
                     return RunScan(o, s);

@@ -3,6 +3,7 @@
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/stencils/starPatch.h"
+#include "isubd/topology/quadTopology.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -136,6 +137,39 @@ LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, 
     spectrum.rings = rings;
     spectrum.eigenvalues = GetEigenvaluesByModulus(matrix, size);
     return spectrum;
+}
+
+std::vector<std::string> GetValenceWarnings(const stencils::Scheme& scheme,
+                                            const topology::QuadTopology& mesh) {
+    std::vector<std::string> warnings;
+    if (scheme.GetArity(0) != scheme.GetArity(1)) {
+        return warnings;
+    }
+    std::map<int, int> firstVertex; // valence -> its first smooth interior vertex
+    for (int v = 0; v < mesh.GetNumVertices(); ++v) {
+        const int valence = mesh.GetNumVertexFaces(v);
+        if (valence < 3 || valence == 4 || mesh.IsVertexBoundary(v)) {
+            continue;
+        }
+        bool smooth = true;
+        for (int i = 0; i < mesh.GetNumVertexEdges(v); ++i) {
+            smooth = smooth && !(mesh.GetEdgeSharpness(mesh.GetVertexEdge(v, i)) > 0.0f);
+        }
+        if (smooth) {
+            firstVertex.emplace(valence, v);
+        }
+    }
+    for (const auto& [valence, v] : firstVertex) {
+        std::string why;
+        if (!ComputeLocalSpectrum(scheme, valence).SatisfiesC1Condition(&why)) {
+            warnings.push_back("vertex " + std::to_string(v) + " of valence " +
+                               std::to_string(valence) + ": " + scheme.GetName() +
+                               " fails the necessary C^1 condition there (" + why +
+                               "; isubd analyze --valence " + std::to_string(valence) +
+                               " with the same scheme options)");
+        }
+    }
+    return warnings;
 }
 
 } // namespace analysis

@@ -36,6 +36,13 @@ std::vector<std::complex<double>> GetEigenvaluesByModulus(const std::vector<doub
 /// neighbourhood reach outside it (then `rings` is too small for the scheme).
 LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, int rings = 4);
 
+/// One warning per interior valence of the mesh (off boundaries and sharp edges, other
+/// than 4) at which the scheme's local subdivision matrix fails Reif's necessary C^1
+/// condition, naming the first such vertex and why; empty where every valence passes.
+/// For schemes of one arity (else empty). Each distinct valence costs one local matrix.
+std::vector<std::string> GetValenceWarnings(const stencils::Scheme& scheme,
+                                            const topology::QuadTopology& mesh);
+
 } // namespace analysis
 } // namespace isubd
 

@@ -1,5 +1,8 @@
 #include "isubd/tools/schemeOptions.h"
 
+#include "isubd/analysis/subdivisionMatrix.h"
+#include "isubd/stencils/lagrangeSurface.h"
+
 #include "isubd/io/meshIO.h"
 #include "isubd/mask/lagrangeMask.h"
 
@@ -134,6 +137,13 @@ TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
     job.mesh = io::ReadMesh(o.input, &warnings);
     io::CheckPositions(job.mesh, o.input);
     job.refiner = far::Refiner::Create(*job.scheme, job.mesh.topology, &warnings);
+    if (o.scheme.scheme == "lagrange" && !stencils::IsPlainGrid(job.refiner->GetLevel(0))) {
+        // Off plain grids the virtual points' spectra depend on the tensions (Kobbelt's
+        // scheme warns for its omega itself).
+        for (std::string& w : analysis::GetValenceWarnings(*job.scheme, job.refiner->GetLevel(0))) {
+            warnings.push_back(std::move(w));
+        }
+    }
     for (const std::string& w : warnings) {
         std::cerr << "isubd " << command << ": warning: " << w << "\n";
     }
