@@ -13,6 +13,7 @@
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/osd/evaluator.h"
 #include "isubd/stencils/kobbelt.h"
+#include "isubd/stencils/lagrangeQuad.h"
 #include "isubd/stencils/limitTangents.h"
 #include "isubd/stencils/starPatch.h"
 
@@ -35,6 +36,15 @@ using isubd::test::Q;
 using isubd::test::RefineDirect;
 
 namespace {
+
+// The schemes whose rules reach irregular vertices: Kobbelt's, and the ternary and
+// quaternary 4-point rules (LagrangeQuad).
+std::vector<std::shared_ptr<const isubd::stencils::Scheme>> AnyTopologySchemes() {
+    using isubd::stencils::LagrangeQuad;
+    return {std::make_shared<Kobbelt>(1.0),
+            std::make_shared<LagrangeQuad>(LagrangeMask(3, 4), LagrangeMask(3, 4)),
+            std::make_shared<LagrangeQuad>(LagrangeMask(4, 4), LagrangeMask(4, 4))};
+}
 
 double Dot(const Point3d& a, const Point3d& b) {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -181,12 +191,39 @@ TEST(FanMasks, AcrossARegularBoundaryIsTheEndDerivativeOfTheCurveScheme) {
 }
 
 TEST(FanMasks, EigenvaluesAreTheSubdominantOnesEigenFinds) {
-    for (int valence = 3; valence <= 12; ++valence) {
-        const auto fan = isubd::stencils::ComputeFanMasks(Kobbelt(1.0), valence, true);
-        const auto spectrum = isubd::analysis::ComputeLocalSpectrum(Kobbelt(1.0), valence);
-        EXPECT_TRUE(fan.converged) << valence;
-        EXPECT_NEAR(fan.lambda, spectrum.eigenvalues[1].real(), 1e-9) << valence;
-        EXPECT_LE(fan.rings, 2) << valence;
+    for (const auto& scheme : AnyTopologySchemes()) {
+        for (int valence = 3; valence <= 12; ++valence) {
+            const auto fan = isubd::stencils::ComputeFanMasks(*scheme, valence, true);
+            const auto spectrum = isubd::analysis::ComputeLocalSpectrum(*scheme, valence);
+            EXPECT_TRUE(fan.converged) << scheme->GetName() << " " << valence;
+            EXPECT_NEAR(fan.lambda, spectrum.eigenvalues[1].real(), 1e-9)
+                << scheme->GetName() << " " << valence;
+            EXPECT_LE(fan.rings, 2) << scheme->GetName() << " " << valence;
+        }
+    }
+}
+
+TEST(FanMasks, ValenceFourOfTheNaryRulesIsTheCurveDerivativeAlongBothLines) {
+    // At a regular vertex the fan's eigenvector is the curve scheme's exact derivative
+    // (mask/derivativeMask, derived independently from the curve's own subdivision matrix).
+    for (int n : {3, 4}) {
+        const LagrangeMask mask(n, 4);
+        const isubd::stencils::LagrangeQuad scheme(mask, mask);
+        const auto fan = isubd::stencils::ComputeFanMasks(scheme, 4, true);
+        EXPECT_TRUE(fan.converged);
+        EXPECT_NEAR(fan.lambda, 1.0 / n, 1e-12);
+        const std::vector<double> d = GetDerivativeMask(mask.GetSymbol(), n).ToDouble();
+        const int h = static_cast<int>(d.size() - 1) / 2;
+        std::map<std::tuple<int, int, int>, double> du;
+        for (const auto& w : fan.du) {
+            du[{w.s, w.a, w.b}] = w.weight;
+        }
+        for (int j = 1; j <= h; ++j) {
+            EXPECT_NEAR(du[std::make_tuple(0, j, 0)], d[std::size_t(h + j)], 1e-12)
+                << n << " " << j;
+            EXPECT_NEAR(du[std::make_tuple(2, j, 0)], d[std::size_t(h - j)], 1e-12)
+                << n << " " << j;
+        }
     }
 }
 
@@ -195,41 +232,42 @@ TEST(FanMasks, EigenvaluesAreTheSubdominantOnesEigenFinds) {
 TEST(FanMasks, SatisfyTheEigenEquationOnRefinedStars) {
     std::mt19937 random(7);
     std::uniform_real_distribution<double> jitter(-0.3, 0.3);
-    for (int valence : {3, 5, 6, 8}) {
-        const Kobbelt scheme(1.0);
-        // A star of `valence` wedges, 6 x 6 faces each: the centre is vertex 0.
-        isubd::stencils::StarPatch star(valence, 6);
-        const isubd::topology::MeshTopology mesh = star.Build();
-        std::vector<Point3d> control(std::size_t(mesh.numVertices));
-        for (auto& p : control) {
-            p = {{jitter(random), jitter(random), jitter(random)}};
-        }
-        auto refiner = Refiner::Create(scheme, mesh);
-        refiner->RefineUniform(1, true);
-        const std::vector<Point3d> level1 = RefineDirect(*refiner, control, 1);
-        const auto fan = isubd::stencils::ComputeFanMasks(scheme, valence, true);
-        isubd::stencils::LimitTangents at0, at1;
-        ASSERT_TRUE(isubd::stencils::AddFanMasks(refiner->GetLevel(0), 0, 0, fan, 1.0, at0));
-        ASSERT_TRUE(isubd::stencils::AddFanMasks(refiner->GetLevel(1), 0, 0, fan, 1.0, at1));
-        for (int d = 0; d < 2; ++d) {
-            const isubd::stencils::TangentTerms& t0 = d == 0 ? at0.du : at0.dv;
-            const isubd::stencils::TangentTerms& t1 = d == 0 ? at1.du : at1.dv;
-            Point3d a{}, b{};
-            for (const auto& term : t0) {
+    for (const auto& any : AnyTopologySchemes())
+        for (int valence : {3, 5, 6, 8}) {
+            const isubd::stencils::Scheme& scheme = *any;
+            // A star of `valence` wedges, 6 x 6 faces each: the centre is vertex 0.
+            isubd::stencils::StarPatch star(valence, 6);
+            const isubd::topology::MeshTopology mesh = star.Build();
+            std::vector<Point3d> control(std::size_t(mesh.numVertices));
+            for (auto& p : control) {
+                p = {{jitter(random), jitter(random), jitter(random)}};
+            }
+            auto refiner = Refiner::Create(scheme, mesh);
+            refiner->RefineUniform(1, true);
+            const std::vector<Point3d> level1 = RefineDirect(*refiner, control, 1);
+            const auto fan = isubd::stencils::ComputeFanMasks(scheme, valence, true);
+            isubd::stencils::LimitTangents at0, at1;
+            ASSERT_TRUE(isubd::stencils::AddFanMasks(refiner->GetLevel(0), 0, 0, fan, 1.0, at0));
+            ASSERT_TRUE(isubd::stencils::AddFanMasks(refiner->GetLevel(1), 0, 0, fan, 1.0, at1));
+            for (int d = 0; d < 2; ++d) {
+                const isubd::stencils::TangentTerms& t0 = d == 0 ? at0.du : at0.dv;
+                const isubd::stencils::TangentTerms& t1 = d == 0 ? at1.du : at1.dv;
+                Point3d a{}, b{};
+                for (const auto& term : t0) {
+                    for (int k = 0; k < 3; ++k) {
+                        a[k] += term.second * control[term.first][k];
+                    }
+                }
+                for (const auto& term : t1) {
+                    for (int k = 0; k < 3; ++k) {
+                        b[k] += term.second * level1[term.first][k];
+                    }
+                }
                 for (int k = 0; k < 3; ++k) {
-                    a[k] += term.second * control[term.first][k];
+                    EXPECT_NEAR(b[k], fan.lambda * a[k], 1e-12) << valence << " " << d;
                 }
             }
-            for (const auto& term : t1) {
-                for (int k = 0; k < 3; ++k) {
-                    b[k] += term.second * level1[term.first][k];
-                }
-            }
-            for (int k = 0; k < 3; ++k) {
-                EXPECT_NEAR(b[k], fan.lambda * a[k], 1e-12) << valence << " " << d;
-            }
         }
-    }
 }
 
 // On a regular region the limit surface of bicubic data is that bicubic (the 4-point scheme
@@ -306,22 +344,23 @@ TEST(LimitTangents, LagrangeGridMasksAreExactOnReproducedPolynomials) {
 TEST(LimitTangents, NormalsOfPlanarDataAreThePlanesEverywhere) {
     // Open grid, boundary, corners and a crease: any consistent tangent pair of planar data
     // lies in the plane, and du x dv must face +z.
-    for (const char* asset : {"grid-open.obj", "creased-grid.obj", "open-star5.obj"}) {
-        isubd::io::PolygonMesh mesh = isubd::io::ReadMesh(Asset(asset));
-        for (auto& p : mesh.points) {
-            p[2] = 0.25 * p[0] - 0.5 * p[1];
-        }
-        auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology);
-        const std::vector<Point3d> normals = EvaluateDirect(*refiner, mesh.points, 2).normals;
-        const Point3d plane{
-            {-0.25 / std::sqrt(1.3125), 0.5 / std::sqrt(1.3125), 1 / std::sqrt(1.3125)}};
-        for (std::size_t v = 0; v < normals.size(); ++v) {
-            if (refiner->GetLevel(2).GetNumVertexFaces(int(v)) == 0) {
-                continue;
+    for (const auto& scheme : AnyTopologySchemes())
+        for (const char* asset : {"grid-open.obj", "creased-grid.obj", "open-star5.obj"}) {
+            isubd::io::PolygonMesh mesh = isubd::io::ReadMesh(Asset(asset));
+            for (auto& p : mesh.points) {
+                p[2] = 0.25 * p[0] - 0.5 * p[1];
             }
-            EXPECT_NEAR(Dot(normals[v], plane), 1.0, 1e-9) << asset << " vertex " << v;
+            auto refiner = Refiner::Create(*scheme, mesh.topology);
+            const std::vector<Point3d> normals = EvaluateDirect(*refiner, mesh.points, 2).normals;
+            const Point3d plane{
+                {-0.25 / std::sqrt(1.3125), 0.5 / std::sqrt(1.3125), 1 / std::sqrt(1.3125)}};
+            for (std::size_t v = 0; v < normals.size(); ++v) {
+                if (refiner->GetLevel(2).GetNumVertexFaces(int(v)) == 0) {
+                    continue;
+                }
+                EXPECT_NEAR(Dot(normals[v], plane), 1.0, 1e-9) << asset << " vertex " << v;
+            }
         }
-    }
 }
 
 TEST(LimitTangents, NormalsOfAClosedConvexMeshPointOutward) {
