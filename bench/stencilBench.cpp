@@ -7,8 +7,9 @@
 //                                         isubd on 1 thread, isubd-2t on 2)
 //   BM_Triad/<threads>t                   STREAM-like triad: the bandwidth to compare with
 //
-// kobbelt and catmark-irregular run on assets/closed-valences-1k.obj (1,056 quads with
-// vertices of valence 3, 5, 6 and 8), the others on the grid. fvarLimitBench.cpp adds the
+// kobbelt, catmark-irregular and lagrange-<n>ary-4pt-irregular (the n-ary rules on
+// arbitrary topology) run on assets/closed-valences-1k.obj (1,056 quads with vertices of
+// valence 3, 5, 6 and 8), the others on the grid. fvarLimitBench.cpp adds the
 // face-varying and limit tables.
 
 #include "fvarLimitBench.h"
@@ -53,9 +54,17 @@ const isubd::io::PolygonMesh& Irregular() {
     return mesh;
 }
 
-// Kobbelt and its Catmull-Clark comparison run on the irregular mesh, the others on the grid.
+// Kobbelt, the n-ary schemes on arbitrary topology (names ending in -irregular) and their
+// Catmull-Clark comparison run on the irregular mesh, the others on the grid.
+bool OnIrregular(const std::string& scheme) {
+    const std::string suffix = "-irregular";
+    return scheme == "kobbelt" ||
+           (scheme.size() > suffix.size() &&
+            scheme.compare(scheme.size() - suffix.size(), suffix.size(), suffix) == 0);
+}
+
 const isubd::io::PolygonMesh& MeshFor(const std::string& scheme) {
-    return scheme == "kobbelt" || scheme == "catmark-irregular" ? Irregular() : Grid();
+    return OnIrregular(scheme) ? Irregular() : Grid();
 }
 
 // Any table Osd evaluates: isubd's subclass or OpenSubdiv's own.
@@ -96,7 +105,8 @@ std::shared_ptr<const Far::StencilTable> Build(const std::string& scheme, int le
     if (scheme == "kobbelt") {
         o.name = "kobbelt";
     } else {
-        o.arity[0] = o.arity[1] = scheme == "lagrange-3ary-4pt" ? 3 : 2;
+        // lagrange-<n>ary-4pt[-irregular]
+        o.arity[0] = o.arity[1] = std::stoi(scheme.substr(std::string("lagrange-").size()));
     }
     return BuildIsubd(o, MeshFor(scheme), level);
 }
@@ -279,11 +289,14 @@ void RegisterAll() {
             ->Unit(benchmark::kMillisecond)
             ->MinTime(0.5);
     }
-    const std::pair<const char*, std::vector<int>> schemes[] = {{"lagrange-2ary-4pt", {1, 2, 3, 4}},
-                                                                {"lagrange-3ary-4pt", {2, 3}},
-                                                                {"catmark", {3, 4}},
-                                                                {"kobbelt", {3, 4}},
-                                                                {"catmark-irregular", {3, 4}}};
+    const std::pair<const char*, std::vector<int>> schemes[] = {
+        {"lagrange-2ary-4pt", {1, 2, 3, 4}},
+        {"lagrange-3ary-4pt", {2, 3}},
+        {"catmark", {3, 4}},
+        {"kobbelt", {3, 4}},
+        {"catmark-irregular", {3, 4}},
+        {"lagrange-3ary-4pt-irregular", {2}},
+        {"lagrange-4ary-4pt-irregular", {2}}};
     for (const auto& [scheme, levels] : schemes) {
         for (int level : levels) {
             const std::string s = scheme, l = std::to_string(level);
