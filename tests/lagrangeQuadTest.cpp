@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <stdexcept>
 #include <tuple>
@@ -101,15 +102,30 @@ TEST(LagrangeQuad, EqualsTheTensorProductOnPlainGrids) {
 TEST(LagrangeQuad, BinaryEqualsKobbeltOnEveryAsset) {
     // lagrange with n = 2 and tension w is Kobbelt's scheme with omega = -16 w, tags and
     // non-manifold parts included; on meshes that are not plain grids through the same
-    // rules, so bit for bit.
+    // rules, so bit for bit; every bundled surface.
     for (double w : {-1.0 / 16, -1.0 / 32}) {
         const LagrangeMask mask(2, 4, {Rational(w)});
         const LagrangeSurface lagrange(mask, mask, EndMode::Paper);
         const Kobbelt kobbelt(-16 * w);
-        for (const char* name : kAssets) {
-            const PolygonMesh mesh = Perturbed(isubd::io::ReadMesh(Asset(name)));
+        int compared = 0;
+        for (const auto& entry : std::filesystem::directory_iterator(ISUBD_ASSETS)) {
+            const std::string name = entry.path().filename().string();
+            if (entry.path().extension() != ".obj" || name == "star-closed.obj" ||
+                name == "wave-open.obj") {
+                continue; // not surfaces (polylines for the curve schemes)
+            }
+            const PolygonMesh mesh = Perturbed(isubd::io::ReadMesh(entry.path().string()));
+            std::unique_ptr<Refiner> k;
+            try {
+                k = Refiner::Create(kobbelt, mesh.topology);
+            } catch (const std::invalid_argument& e) {
+                // What Kobbelt refuses, lagrange refuses alike.
+                EXPECT_THROW(Refiner::Create(lagrange, mesh.topology), std::invalid_argument)
+                    << name;
+                continue;
+            }
             auto l = Refiner::Create(lagrange, mesh.topology);
-            auto k = Refiner::Create(kobbelt, mesh.topology);
+            ++compared;
             l->RefineUniform(2);
             k->RefineUniform(2);
             const auto pl = RefineDirect(*l, mesh.points, 2);
@@ -117,10 +133,16 @@ TEST(LagrangeQuad, BinaryEqualsKobbeltOnEveryAsset) {
             ASSERT_EQ(pl.size(), pk.size()) << name;
             for (std::size_t i = 0; i < pl.size(); ++i) {
                 for (int c = 0; c < 3; ++c) {
-                    ASSERT_EQ(pl[i][c], pk[i][c]) << name << " vertex " << i;
+                    if (isubd::stencils::IsPlainGrid(l->GetLevel(0))) {
+                        // The tensor product there: the same surface, other rounding.
+                        ASSERT_NEAR(pl[i][c], pk[i][c], 1e-12) << name << " vertex " << i;
+                    } else {
+                        ASSERT_EQ(pl[i][c], pk[i][c]) << name << " vertex " << i;
+                    }
                 }
             }
         }
+        EXPECT_GE(compared, 16);
     }
 }
 
