@@ -331,7 +331,7 @@ TEST(LagrangeQuadSpectrum, ReifsConditionAtValences3To12AndTheDerivedEigenvalues
         }
     }
     // Scaled tensions fail at valence 3 beyond about 1.78 times the default (n = 3).
-    auto scaled = [](int n, Rational factor) {
+    auto scaled = [](int n, const Rational& factor) {
         std::vector<Rational> a = LagrangeMask::GetDefaultTensions(n, 0);
         for (Rational& x : a) {
             x *= factor;

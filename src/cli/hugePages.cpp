@@ -26,15 +26,19 @@
 
 namespace {
 
-constexpr std::uintptr_t kHugePage = std::uintptr_t(1) << 21;
+constexpr std::size_t kHugePage = std::size_t(1) << 21;
 constexpr std::size_t kAdviseFrom = std::size_t(8) << 20; // a few huge pages at least
 
+// The whole huge pages inside the block, found by pointer arithmetic on the block.
 void AdviseHugePages(void* block, std::size_t size) {
     const std::uintptr_t start = reinterpret_cast<std::uintptr_t>(block);
-    const std::uintptr_t begin = (start + kHugePage - 1) & ~(kHugePage - 1);
-    const std::uintptr_t end = (start + size) & ~(kHugePage - 1);
-    if (end > begin) {
-        madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+    const std::size_t lead = (kHugePage - start % kHugePage) % kHugePage;
+    if (size <= lead) {
+        return;
+    }
+    const std::size_t length = (size - lead) / kHugePage * kHugePage;
+    if (length > 0) {
+        madvise(static_cast<char*>(block) + lead, length, MADV_HUGEPAGE);
     }
 }
 
