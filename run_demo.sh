@@ -2,8 +2,9 @@
 # isubd's main job on a Debian 12 machine, as root: installs the dependencies, builds the
 # isubd tool, prints the masks of the seed paper's examples, refines a bundled polygon and
 # refines a bundled open quad grid with the ternary 4-point tensor-product scheme, and a
-# bundled closed mesh with irregular vertices with Kobbelt's scheme to level 3, and renders
-# that mesh headless with isubd-viewer (OSMesa: no display needed).
+# bundled closed mesh with irregular vertices with Kobbelt's scheme to level 3 (and with the
+# ternary 4-point rules on arbitrary topology to level 2), and renders that mesh headless
+# with isubd-viewer (OSMesa: no display needed).
 # Everything it writes goes to out/.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -44,6 +45,10 @@ echo "== Refining the bundled closed mesh assets/closed-valences.obj (valences 3
 "$isubd" apply out/closed-valences-kobbelt.isst assets/closed-valences.obj \
     -o out/closed-valences-applied.obj
 
+echo
+echo "== The same mesh with the ternary 4-point rules on arbitrary topology (docs/schemes.md) =="
+"$isubd" refine assets/closed-valences.obj --scheme lagrange --arity 3 --points 4 --levels 2 \
+    --normals -o out/closed-valences-ternary.obj
 
 echo
 echo "== Rendering it headless with isubd-viewer (OSMesa, isophotes) =="
@@ -60,5 +65,6 @@ echo "  grid-ternary-4pt.obj                        the bundled grid, ternary 4-
 echo "  closed-valences-kobbelt.obj                 the bundled closed mesh, Kobbelt, 3 levels, limit normals"
 echo "  closed-valences-kobbelt.isst                its stencil table (docs/stencil-format.md),"
 echo "  closed-valences-applied.obj                 and that table applied again by isubd apply"
+echo "  closed-valences-ternary.obj                 the same mesh, ternary 4-point rules, 2 levels"
 echo "  closed-valences-kobbelt.png                 the refined mesh rendered, with its cage"
 echo "  closed-valences-isophotes.png               the same in isophotes (smoothness at a glance)"

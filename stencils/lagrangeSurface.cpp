@@ -351,8 +351,9 @@ int FindIrregularVertex(const topology::QuadTopology& mesh) {
 } // namespace
 
 bool IsPlainGrid(const topology::QuadTopology& mesh) {
+    // O(1): asked per level by the rules and per vertex by the limit tangents.
     return !mesh.HasSharpEdges() && !mesh.HasCornerVertices() && !mesh.HasHoles() &&
-           !mesh.HasTwins() && FindIrregularVertex(mesh) < 0;
+           !mesh.HasTwins() && mesh.GetNumIrregularVertices() == 0;
 }
 
 void CheckRegularGrid(const topology::QuadTopology& mesh, const std::string& why) {

@@ -91,6 +91,9 @@ public:
     }
     int GetVertexEdge(int vertex, int i) const { return _vertEdges[_vertEdgeOffsets[vertex] + i]; }
     bool IsVertexBoundary(int vertex) const { return _vertBoundary[vertex] != 0; }
+    /// Vertices that are not regular in a grid (valence 4 inside, 3 on a boundary, 2 at a
+    /// corner; isolated vertices count as regular), counted when the topology is completed.
+    int GetNumIrregularVertices() const { return _numIrregular; }
     /// The edge joining two vertices, or -1.
     int FindEdge(int a, int b) const;
 
@@ -196,6 +199,7 @@ private:
     std::vector<unsigned char> _edgeDirections;
     std::vector<float> _edgeSharpness, _vertexSharpness; // empty: none
     int _numFractional = 0;                              // elements with 0 < s < 1
+    int _numIrregular = 0;                               // see GetNumIrregularVertices()
     bool _chaikin = false;
     std::vector<unsigned char> _faceHole; // empty: none
     std::vector<std::array<int, 2>> _vertexTwins, _edgeTwins;
