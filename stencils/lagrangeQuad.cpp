@@ -240,7 +240,7 @@ LagrangeQuad::LagrangeQuad(const mask::LagrangeMask& maskU, const mask::Lagrange
             throw std::invalid_argument(
                 m->GetName() + " has " + std::to_string(m->GetNumPoints()) +
                 " points: on meshes other than regular grids the lagrange schemes run with 4 "
-                "points (--points 4)");
+                "points");
         }
         if (m->GetVertexParameter() != 0) {
             throw std::invalid_argument(m->GetName() +

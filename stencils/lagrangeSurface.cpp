@@ -330,18 +330,10 @@ std::string LagrangeSurface::GetName() const {
 
 namespace {
 
-// The first vertex that is not regular in a grid (valence 4 inside, 3 on a boundary, 2 at
-// a corner), or -1.
+// The first vertex that is not regular in a grid (QuadTopology::IsVertexRegular), or -1.
 int FindIrregularVertex(const topology::QuadTopology& mesh) {
     for (int v = 0; v < mesh.GetNumVertices(); ++v) {
-        const int faces = mesh.GetNumVertexFaces(v);
-        if (faces == 0) {
-            continue; // isolated: copied
-        }
-        const int valence = mesh.GetNumVertexEdges(v);
-        const bool regular =
-            mesh.IsVertexBoundary(v) ? (valence == 3 || valence == 2) : valence == 4;
-        if (!regular) {
+        if (!mesh.IsVertexRegular(v)) {
             return v;
         }
     }
@@ -365,7 +357,7 @@ void CheckRegularGrid(const topology::QuadTopology& mesh, const std::string& why
             (boundary ? "boundary" : "interior") + ", valence " +
             std::to_string(mesh.GetNumVertexEdges(v)) + "): " + why +
             " needs a regular grid (valence 4 inside, 3 on a boundary, 2 at a corner); "
-            "elsewhere the lagrange schemes run with 4 points (--points 4), and the kobbelt "
+            "elsewhere the lagrange schemes run with 4 points, and the kobbelt "
             "scheme takes meshes of any topology");
     }
 }
@@ -377,7 +369,7 @@ void LagrangeSurface::Prepare(topology::QuadTopology& level0) const {
             throw std::invalid_argument(
                 GetName() + " runs on untagged regular grids only (the mesh has creases, "
                             "corners, holes or non-manifold parts); elsewhere the lagrange "
-                            "schemes run with 4 points (--points 4)");
+                            "schemes run with 4 points");
         }
         _rules->general->Prepare(level0);
         return;

@@ -5,7 +5,6 @@
 // face directions where the virtual point's weight was derived from it, and the spectra
 // derived independently (the Fourier blocks of docs/schemes.md, in exact arithmetic).
 
-#include "isubd/stencils/lagrangeQuad.h"
 #include "isubd/analysis/subdivisionMatrix.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
@@ -14,6 +13,7 @@
 #include "isubd/io/shapes.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/kobbelt.h"
+#include "isubd/stencils/lagrangeQuad.h"
 #include "isubd/stencils/lagrangeSurface.h"
 
 #include "schemeChecks.h"
@@ -373,7 +373,8 @@ TEST(LagrangeQuad, SixPointsOffPlainGridsAreRefusedNamingTheVertex) {
         const std::string what = e.what();
         EXPECT_NE(what.find("vertex 0 is irregular (interior, valence 3)"), std::string::npos)
             << what;
-        EXPECT_NE(what.find("4 points (--points 4)"), std::string::npos) << what;
+        EXPECT_NE(what.find("elsewhere the lagrange schemes run with 4 points"), std::string::npos)
+            << what;
     }
     EXPECT_THROW(LagrangeQuad(LagrangeMask(3, 6), LagrangeMask(3, 6)), std::invalid_argument);
 }

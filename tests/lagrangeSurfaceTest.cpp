@@ -328,7 +328,7 @@ TEST(LagrangeSurface, RefusesIrregularMeshesAndTooShortAxes) {
                             " needs a regular grid"),
                   std::string::npos)
             << what;
-        EXPECT_NE(what.find("elsewhere the lagrange schemes run with 4 points (--points 4)"),
+        EXPECT_NE(what.find("elsewhere the lagrange schemes run with 4 points, and the kobbelt scheme"),
                   std::string::npos)
             << what;
     }

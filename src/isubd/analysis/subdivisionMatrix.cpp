@@ -164,9 +164,7 @@ std::vector<std::string> GetValenceWarnings(const stencils::Scheme& scheme,
         if (!ComputeLocalSpectrum(scheme, valence).SatisfiesC1Condition(&why)) {
             warnings.push_back("vertex " + std::to_string(v) + " of valence " +
                                std::to_string(valence) + ": " + scheme.GetName() +
-                               " fails the necessary C^1 condition there (" + why +
-                               "; isubd analyze --valence " + std::to_string(valence) +
-                               " with the same scheme options)");
+                               " fails the necessary C^1 condition there (" + why + ")");
         }
     }
     return warnings;

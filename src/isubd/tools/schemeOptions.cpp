@@ -140,8 +140,9 @@ TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
     if (o.scheme.scheme == "lagrange" && !stencils::IsPlainGrid(job.refiner->GetLevel(0))) {
         // Off plain grids the virtual points' spectra depend on the tensions (Kobbelt's
         // scheme warns for its omega itself).
-        for (std::string& w : analysis::GetValenceWarnings(*job.scheme, job.refiner->GetLevel(0))) {
-            warnings.push_back(std::move(w));
+        for (const std::string& w :
+             analysis::GetValenceWarnings(*job.scheme, job.refiner->GetLevel(0))) {
+            warnings.push_back(w + "; isubd analyze --valence shows the spectra");
         }
     }
     for (const std::string& w : warnings) {

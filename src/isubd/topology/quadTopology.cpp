@@ -220,9 +220,7 @@ void QuadTopology::BuildDerived() {
     _vertEdgeOffsets[_numVertices] = static_cast<int>(_vertEdges.size());
     _numIrregular = 0;
     for (int v = 0; v < _numVertices; ++v) {
-        const int valence = _vertEdgeOffsets[v + 1] - _vertEdgeOffsets[v];
-        _numIrregular += valence != 0 && valence != (_vertBoundary[v] ? 3 : 4) &&
-                         !(_vertBoundary[v] && valence == 2);
+        _numIrregular += !IsVertexRegular(v);
     }
 }
 

@@ -91,8 +91,14 @@ public:
     }
     int GetVertexEdge(int vertex, int i) const { return _vertEdges[_vertEdgeOffsets[vertex] + i]; }
     bool IsVertexBoundary(int vertex) const { return _vertBoundary[vertex] != 0; }
-    /// Vertices that are not regular in a grid (valence 4 inside, 3 on a boundary, 2 at a
-    /// corner; isolated vertices count as regular), counted when the topology is completed.
+    /// Whether a vertex is regular in a grid: valence 4 inside, 3 on a boundary, 2 at a
+    /// corner; isolated vertices count as regular.
+    bool IsVertexRegular(int vertex) const {
+        const int valence = GetNumVertexEdges(vertex);
+        return valence == 0 ||
+               (IsVertexBoundary(vertex) ? valence == 3 || valence == 2 : valence == 4);
+    }
+    /// The vertices that are not (IsVertexRegular), counted when the topology is completed.
     int GetNumIrregularVertices() const { return _numIrregular; }
     /// The edge joining two vertices, or -1.
     int FindEdge(int a, int b) const;
