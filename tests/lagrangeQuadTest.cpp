@@ -5,6 +5,7 @@
 // face directions where the virtual point's weight was derived from it, and the spectra
 // derived independently (the Fourier blocks of docs/schemes.md, in exact arithmetic).
 
+#include "isubd/stencils/lagrangeQuad.h"
 #include "isubd/analysis/subdivisionMatrix.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
@@ -13,7 +14,6 @@
 #include "isubd/io/shapes.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/kobbelt.h"
-#include "isubd/stencils/lagrangeQuad.h"
 #include "isubd/stencils/lagrangeSurface.h"
 
 #include "schemeChecks.h"
@@ -219,10 +219,18 @@ TEST(LagrangeQuad, DiagonalFacePointsAgreeInBothDirectionsAroundIrregularVertice
     // The criterion that fixes c_s: recompute the two directions of the face points on the
     // diagonal from an irregular vertex (equal distances s = t along both edges of the
     // face) from the new edge points; with c_s they agree (and the scheme takes their mean).
-    // Off the diagonal no virtual point makes them agree for n >= 3 (docs/schemes.md).
+    // Off the diagonal no virtual point makes them agree for n >= 3 with the default
+    // tensions (they differ by A_s A_t (rho_t - rho_s) [...], docs/schemes.md), but they do
+    // where rho_s = w_0(s)/A_s is the same for every s: n = 3, A = (-7/120, -1/40), rho = -13.
     PolygonMesh mesh = Perturbed(isubd::io::ReadMesh(Asset("closed-valences-1k.obj")));
-    for (int n : {3, 4}) {
-        const LagrangeMask mask(n, 4);
+    struct Case {
+        LagrangeMask mask;
+        bool offDiagonalAgree;
+    };
+    for (const Case& test : {Case{LagrangeMask(3, 4), false}, Case{LagrangeMask(4, 4), false},
+                             Case{LagrangeMask(3, 4, {Q(-7, 120), Q(-1, 40)}), true}}) {
+        const LagrangeMask& mask = test.mask;
+        const int n = mask.GetArity();
         const LagrangeQuad scheme(mask, mask);
         auto refiner = Refiner::Create(scheme, mesh.topology);
         refiner->RefineUniform(1);
@@ -260,6 +268,7 @@ TEST(LagrangeQuad, DiagonalFacePointsAgreeInBothDirectionsAroundIrregularVertice
             return p;
         };
         std::map<int, int> checkedByValence;
+        double largestOffDiagonalGap = 0;
         for (int v = 0; v < t.GetNumVertices(); ++v) {
             const int valence = t.GetNumVertexFaces(v);
             if (valence == 4 || t.IsVertexBoundary(v)) {
@@ -269,18 +278,26 @@ TEST(LagrangeQuad, DiagonalFacePointsAgreeInBothDirectionsAroundIrregularVertice
                 const int f = t.GetVertexFace(v, i);
                 const int corner = t.GetVertexFaceCorner(v, i);
                 for (int s = 1; s < n; ++s) {
-                    // The grid point at distance s from v along both of v's edges.
-                    const int a = (corner == 0 || corner == 3) ? s : n - s;
-                    const int b = (corner == 0 || corner == 1) ? s : n - s;
-                    // Direction 0: from edge 0 (b = 0) at a, shift b; direction 1: from edge
-                    // 3 (a = 0) at n - b, shift a.
-                    const Point3d d0 = direction(f, 0, a, b);
-                    const Point3d d1 = direction(f, 3, n - b, a);
-                    const Point3d& point = level1[r.GetGridVertex(f, a, b)];
-                    for (int c = 0; c < 3; ++c) {
-                        ASSERT_NEAR(d0[c], d1[c], 1e-12)
-                            << "n " << n << " valence " << valence << " face " << f << " s " << s;
-                        ASSERT_NEAR(point[c], 0.5 * (d0[c] + d1[c]), 1e-12);
+                    for (int u = 1; u < n; ++u) {
+                        // The grid point at distances s and u from v along v's two edges.
+                        const int a = (corner == 0 || corner == 3) ? s : n - s;
+                        const int b = (corner == 0 || corner == 1) ? u : n - u;
+                        // Direction 0: from edge 0 (b = 0) at a, shift b; direction 1: from
+                        // edge 3 (a = 0) at n - b, shift a.
+                        const Point3d d0 = direction(f, 0, a, b);
+                        const Point3d d1 = direction(f, 3, n - b, a);
+                        const Point3d& point = level1[r.GetGridVertex(f, a, b)];
+                        for (int c = 0; c < 3; ++c) {
+                            if (s == u || test.offDiagonalAgree) {
+                                ASSERT_NEAR(d0[c], d1[c], 1e-12)
+                                    << mask.GetName() << " valence " << valence << " face " << f
+                                    << " at " << s << ", " << u;
+                            } else {
+                                largestOffDiagonalGap =
+                                    std::max(largestOffDiagonalGap, std::abs(d0[c] - d1[c]));
+                            }
+                            ASSERT_NEAR(point[c], 0.5 * (d0[c] + d1[c]), 1e-12);
+                        }
                     }
                 }
             }
@@ -288,6 +305,9 @@ TEST(LagrangeQuad, DiagonalFacePointsAgreeInBothDirectionsAroundIrregularVertice
         }
         for (int valence : {3, 5, 6, 8}) {
             EXPECT_GT(checkedByValence[valence], 0) << "no vertex of valence " << valence;
+        }
+        if (!test.offDiagonalAgree) {
+            EXPECT_GT(largestOffDiagonalGap, 1e-6) << mask.GetName(); // the mean is a choice
         }
     }
 }
@@ -299,12 +319,19 @@ TEST(LagrangeQuadSpectrum, ReifsConditionAtValences3To12AndTheDerivedEigenvalues
         int n, valence;
         double lambda, next;
     };
+    // Every cell of docs/schemes.md's table, and Kobbelt's valence 3 (n = 2).
     const Row rows[] = {
-        {2, 3, 0.426331, 0.25},      {3, 3, 0.264419, 0.135802},  {4, 3, 0.190402, 0.09375},
-        {5, 3, 0.148434, 0.072},     {3, 5, 0.370484, 0.208243},  {4, 5, 0.282989, 0.143983},
+        {2, 3, 0.426331, 0.25},      {3, 3, 0.264419, 0.135802},  {4, 3, 0.190402, 0.093750},
+        {5, 3, 0.148434, 0.072000},  {3, 4, 0.333333, 0.135802},  {4, 4, 0.250000, 0.093750},
+        {5, 4, 0.200000, 0.072000},  {3, 5, 0.370484, 0.208243},  {4, 5, 0.282989, 0.143983},
         {5, 5, 0.229047, 0.109564},  {3, 6, 0.392231, 0.264419},  {4, 6, 0.302528, 0.190402},
-        {3, 8, 0.415020, 0.333333},  {4, 8, 0.323167, 0.25},      {5, 8, 0.264782, 0.2},
-        {3, 12, 0.432044, 0.392231}, {5, 12, 0.278673, 0.246381},
+        {5, 6, 0.246381, 0.148434},  {3, 7, 0.405908, 0.304467},  {4, 7, 0.314895, 0.224755},
+        {5, 7, 0.257397, 0.177992},  {3, 8, 0.415020, 0.333333},  {4, 8, 0.323167, 0.250000},
+        {5, 8, 0.264782, 0.200000},  {3, 9, 0.421377, 0.354551},  {4, 9, 0.328951, 0.268777},
+        {5, 9, 0.269955, 0.216498},  {3, 10, 0.425979, 0.370484}, {4, 10, 0.333147, 0.282989},
+        {5, 10, 0.273710, 0.229047}, {3, 11, 0.429414, 0.382695}, {4, 11, 0.336282, 0.293941},
+        {5, 11, 0.276519, 0.238753}, {3, 12, 0.432044, 0.392231}, {4, 12, 0.338685, 0.302528},
+        {5, 12, 0.278673, 0.246381},
     };
     for (const Row& row : rows) {
         const LagrangeSurface scheme(row.n, row.n, 4, 4);
@@ -330,7 +357,8 @@ TEST(LagrangeQuadSpectrum, ReifsConditionAtValences3To12AndTheDerivedEigenvalues
             }
         }
     }
-    // Scaled tensions fail at valence 3 beyond about 1.78 times the default (n = 3).
+    // Scaled tensions fail at valence 3 beyond 1.7806 (n = 3), 1.79205 (n = 4) and 1.79325
+    // (n = 5) times the default: bracketed.
     auto scaled = [](int n, const Rational& factor) {
         std::vector<Rational> a = LagrangeMask::GetDefaultTensions(n, 0);
         for (Rational& x : a) {
@@ -339,10 +367,14 @@ TEST(LagrangeQuadSpectrum, ReifsConditionAtValences3To12AndTheDerivedEigenvalues
         const LagrangeMask mask(n, 4, a);
         return LagrangeSurface(mask, mask, EndMode::Paper);
     };
-    EXPECT_FALSE(
-        isubd::analysis::ComputeLocalSpectrum(scaled(3, Q(9, 5)), 3).SatisfiesC1Condition());
-    EXPECT_TRUE(
-        isubd::analysis::ComputeLocalSpectrum(scaled(3, Q(7, 4)), 3).SatisfiesC1Condition());
+    for (int n = 3; n <= 5; ++n) {
+        EXPECT_FALSE(
+            isubd::analysis::ComputeLocalSpectrum(scaled(n, Q(9, 5)), 3).SatisfiesC1Condition())
+            << n;
+        EXPECT_TRUE(
+            isubd::analysis::ComputeLocalSpectrum(scaled(n, Q(7, 4)), 3).SatisfiesC1Condition())
+            << n;
+    }
 }
 
 TEST(LagrangeQuad, MixedAritiesNeedQuadStripsThatCanBeTwoColoured) {
