@@ -328,8 +328,9 @@ TEST(LagrangeSurface, RefusesIrregularMeshesAndTooShortAxes) {
                             " needs a regular grid"),
                   std::string::npos)
             << what;
-        EXPECT_NE(what.find("elsewhere the lagrange schemes run with 4 points, and the kobbelt scheme"),
-                  std::string::npos)
+        EXPECT_NE(
+            what.find("elsewhere the lagrange schemes run with 4 points, and the kobbelt scheme"),
+            std::string::npos)
             << what;
     }
     // The 8-point scheme's polynomial ends need 6 points along an open axis; 4 are given.
