@@ -18,11 +18,17 @@ set_source_files_properties(meshReadBench.cpp PROPERTIES
 add_executable(isubd_osd_refine osdRefine.cpp)
 target_link_libraries(isubd_osd_refine PRIVATE isubd)
 isubd_set_warnings(isubd_osd_refine)
+# The same program with the isubd executable's heap policy (src/cli/heap.cpp): the
+# comparison on equal terms.
+add_executable(isubd_osd_refine_heap osdRefine.cpp ${PROJECT_SOURCE_DIR}/src/cli/heap.cpp)
+target_link_libraries(isubd_osd_refine_heap PRIVATE isubd)
+isubd_set_warnings(isubd_osd_refine_heap)
 add_executable(isubd_refine_bench refineBench.cpp)
 target_link_libraries(isubd_refine_bench PRIVATE benchmark::benchmark)
 target_compile_definitions(isubd_refine_bench PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets"
-    ISUBD_CLI="$<TARGET_FILE:isubd_cli>" ISUBD_OSD_REFINE="$<TARGET_FILE:isubd_osd_refine>")
-add_dependencies(isubd_refine_bench isubd_cli isubd_osd_refine)
+    ISUBD_CLI="$<TARGET_FILE:isubd_cli>" ISUBD_OSD_REFINE="$<TARGET_FILE:isubd_osd_refine>"
+    ISUBD_OSD_REFINE_HEAP="$<TARGET_FILE:isubd_osd_refine_heap>")
+add_dependencies(isubd_refine_bench isubd_cli isubd_osd_refine isubd_osd_refine_heap)
 isubd_set_warnings(isubd_refine_bench)
 
 # Keeps the benchmark program working; it asserts nothing about time.

@@ -121,21 +121,36 @@ void Register() {
                 ->Unit(benchmark::kMillisecond)
                 ->Iterations(3);
         }
-        const std::vector<std::string> osd = {ISUBD_OSD_REFINE, spec, level, out};
-        benchmark::RegisterBenchmark(("BM_Refine/catmark-far/" + suffix + "/threads:1").c_str(),
-                                     [osd, out](benchmark::State& s) { Measure(s, osd, 1, out); })
-            ->UseManualTime()
-            ->Unit(benchmark::kMillisecond)
-            ->Iterations(3);
-        // The same program with glibc's malloc advising huge pages, as isubd's executable
-        // does for its large blocks (src/cli/hugePages.cpp): the comparison without the
-        // difference in page faults.
-        benchmark::RegisterBenchmark(
-            ("BM_Refine/catmark-far-hugepages/" + suffix + "/threads:1").c_str(),
-            [osd, out](benchmark::State& s) { Measure(s, osd, 1, out, "glibc.malloc.hugetlb=1"); })
-            ->UseManualTime()
-            ->Unit(benchmark::kMillisecond)
-            ->Iterations(3);
+        // OpenSubdiv's program: its refinement is serial, its writing (isubd's io) runs on
+        // the threads given, as isubd's does.
+        struct Variant {
+            const char* name;
+            const char* program;
+            const char* tunables;
+        };
+        const Variant variants[] = {
+            {"catmark-far", ISUBD_OSD_REFINE, ""},
+            // glibc's malloc advising huge pages for its large blocks: what a user gets
+            // from the environment alone.
+            {"catmark-far-hugepages", ISUBD_OSD_REFINE, "glibc.malloc.hugetlb=1"},
+            // The isubd executable's heap policy linked in (src/cli/heap.cpp): equal terms.
+            {"catmark-far-isubd-heap", ISUBD_OSD_REFINE_HEAP, ""},
+        };
+        for (const Variant& variant : variants) {
+            const std::vector<std::string> osd = {variant.program, spec, level, out};
+            const std::string tunables = variant.tunables;
+            for (int threads : {1, 2}) {
+                benchmark::RegisterBenchmark(("BM_Refine/" + std::string(variant.name) + "/" +
+                                              suffix + "/threads:" + std::to_string(threads))
+                                                 .c_str(),
+                                             [osd, threads, out, tunables](benchmark::State& s) {
+                                                 Measure(s, osd, threads, out, tunables);
+                                             })
+                    ->UseManualTime()
+                    ->Unit(benchmark::kMillisecond)
+                    ->Iterations(3);
+            }
+        }
     }
 }
 

@@ -187,7 +187,7 @@ void RefineFace(const LagrangeCurve<REAL>& curveU, const LagrangeCurve<REAL>& cu
     const int na = refinement.GetFaceArityA(f);
     for (int k = 0; k < numChildren; ++k) {
         const int c = children[k];
-        const QuadRefinement::Home& home = refinement.GetChildVertexHome(c);
+        const QuadRefinement::Home home = refinement.GetChildVertexHome(c);
         // Local grid point (a, b) in the face's frame (x along class 0, y along class 1).
         const int x = rotated ? home.b : home.a;
         const int y = rotated ? na - home.a : home.b;

@@ -71,7 +71,7 @@ LocalMatrix BuildLocalMatrix(const Scheme& scheme, int wedges, bool closed, int 
     m.entries.assign(std::size_t(m.size) * m.size, 0.0);
     const int R = coarse.GetRings();
     for (int v = 0; v < refinement.GetNumChildVertices(); ++v) {
-        const topology::QuadRefinement::Home& home = refinement.GetChildVertexHome(v);
+        const topology::QuadRefinement::Home home = refinement.GetChildVertexHome(v);
         if (home.face < 0) {
             continue;
         }

@@ -169,7 +169,7 @@ TEST(QuadRefinement, ChildCountsAndGeometryForEveryArity) {
             std::vector<std::array<double, 2>> pos(c.GetNumVertices());
             std::set<std::pair<long, long>> seen;
             for (int v = 0; v < c.GetNumVertices(); ++v) {
-                const QuadRefinement::Home& h = r.GetChildVertexHome(v);
+                const QuadRefinement::Home h = r.GetChildVertexHome(v);
                 const int* fv = t.GetFaceVertices(h.face);
                 const double a = double(h.a) / r.GetFaceArityA(h.face);
                 const double b = double(h.b) / r.GetFaceArityB(h.face);

@@ -113,7 +113,7 @@ LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, 
     const topology::QuadRefinement& refinement = refiner->GetRefinement(1);
     const int coarseRings = coarse.GetRings();
     for (int v = 0; v < table.GetNumStencils(); ++v) {
-        const topology::QuadRefinement::Home& home = refinement.GetChildVertexHome(v);
+        const topology::QuadRefinement::Home home = refinement.GetChildVertexHome(v);
         const int s = home.face / (coarseRings * coarseRings);
         const int a0 = (home.face / coarseRings) % coarseRings, b0 = home.face % coarseRings;
         const auto it = row.find(labels.Label(s, n * a0 + home.a, n * b0 + home.b));

@@ -1,5 +1,6 @@
 #include "isubd/topology/quadRefinement.h"
 
+#include <algorithm>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -45,27 +46,10 @@ RefinedCounts CountRefined(const QuadTopology& parent, int arity0, int arity1) {
 }
 
 void QuadRefinement::ReleaseRules() {
-    std::vector<Home>().swap(_homes);
     std::vector<int>().swap(_faceChildVertexOffsets);
     std::vector<int>().swap(_faceChildEdgeOffsets);
     std::vector<int>().swap(_edgeChildVertexOffsets);
     std::vector<int>().swap(_edgeChildEdgeOffsets);
-}
-
-int QuadRefinement::GetFaceArityA(int face) const {
-    return _arity[_parent->GetEdgeDirection(_parent->GetFaceEdges(face)[0])];
-}
-
-int QuadRefinement::GetFaceArityB(int face) const {
-    return _arity[_parent->GetEdgeDirection(_parent->GetFaceEdges(face)[1])];
-}
-
-int QuadRefinement::EdgeChildVertex(int face, int localEdge, int param) const {
-    const int e = _parent->GetFaceEdges(face)[localEdge];
-    const int k = _arity[_parent->GetEdgeDirection(e)];
-    const bool forward =
-        _parent->GetEdgeVertices(e)[0] == _parent->GetFaceVertices(face)[localEdge];
-    return _edgeChildVertexOffsets[e] + (forward ? param : k - param) - 1;
 }
 
 int QuadRefinement::EdgeChildSegment(int face, int localEdge, int segmentFromCorner) const {
@@ -74,24 +58,6 @@ int QuadRefinement::EdgeChildSegment(int face, int localEdge, int segmentFromCor
     const bool forward =
         _parent->GetEdgeVertices(e)[0] == _parent->GetFaceVertices(face)[localEdge];
     return _edgeChildEdgeOffsets[e] + (forward ? segmentFromCorner : k - 1 - segmentFromCorner);
-}
-
-int QuadRefinement::GetGridVertex(int face, int a, int b) const {
-    const int na = GetFaceArityA(face), nb = GetFaceArityB(face);
-    const int* fv = _parent->GetFaceVertices(face);
-    if (b == 0) {
-        return a == 0 ? fv[0] : a == na ? fv[1] : EdgeChildVertex(face, 0, a);
-    }
-    if (b == nb) {
-        return a == 0 ? fv[3] : a == na ? fv[2] : EdgeChildVertex(face, 2, na - a);
-    }
-    if (a == na) {
-        return EdgeChildVertex(face, 1, b);
-    }
-    if (a == 0) {
-        return EdgeChildVertex(face, 3, nb - b);
-    }
-    return _faceChildVertexOffsets[face] + (b - 1) * (na - 1) + (a - 1);
 }
 
 QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity1,
@@ -105,7 +71,6 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
         throw std::logic_error("QuadRefinement needs a complete parent topology");
     }
     const std::vector<int> childFaceOffsets = PopulateChildOffsets();
-    PopulateVertexHomes();
     if (fullChildTopology) {
         BuildChild(childFaceOffsets);
         return;
@@ -177,42 +142,54 @@ std::vector<int> QuadRefinement::PopulateChildOffsets() {
     return childFaceOffsets;
 }
 
-// Homes of the child vertices: where the rules evaluate them.
-void QuadRefinement::PopulateVertexHomes() {
+namespace {
+
+// The element whose children hold child vertex v: offsets rise strictly (every face and
+// edge has at least one interior child).
+int FindOwner(const std::vector<int>& offsets, int v) {
+    return static_cast<int>(std::upper_bound(offsets.begin(), offsets.end(), v) - offsets.begin()) -
+           1;
+}
+
+} // namespace
+
+// Where a child vertex lies: a parent vertex at its first face's corner, a face's interior
+// point, an edge's point seen from its first face.
+QuadRefinement::Home QuadRefinement::GetChildVertexHome(int v) const {
     const QuadTopology& parent = *_parent;
-    const int numFaces = parent.GetNumFaces(), numEdges = parent.GetNumEdges();
-    const int numVertices = parent.GetNumVertices();
-    _homes.assign(_numChildVertices, Home{-1, 0, 0});
-    for (int v = 0; v < numVertices; ++v) {
-        if (parent.GetNumVertexFaces(v) > 0) {
-            const int f = parent.GetVertexFace(v, 0), c = parent.GetVertexFaceCorner(v, 0);
-            const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
-            const int a[4] = {0, na, na, 0}, b[4] = {0, 0, nb, nb};
-            _homes[v] = Home{f, a[c], b[c]};
+    const bool uniform = _arity[0] == _arity[1];
+    if (v < parent.GetNumVertices()) {
+        if (parent.GetNumVertexFaces(v) == 0) {
+            return Home{-1, 0, 0};
         }
-    }
-#pragma omp parallel for schedule(static)
-    for (int f = 0; f < numFaces; ++f) {
+        const int f = parent.GetVertexFace(v, 0), c = parent.GetVertexFaceCorner(v, 0);
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
-        for (int b = 1; b < nb; ++b) {
-            for (int a = 1; a < na; ++a) {
-                _homes[GetGridVertex(f, a, b)] = Home{f, a, b};
-            }
-        }
+        const int a[4] = {0, na, na, 0}, b[4] = {0, 0, nb, nb};
+        return Home{f, a[c], b[c]};
     }
-    for (int e = 0; e < numEdges; ++e) {
-        const int f = parent.GetEdgeFaces(e)[0];
-        int le = 0;
-        while (parent.GetFaceEdges(f)[le] != e) {
-            ++le;
-        }
-        const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
-        const int k = _arity[parent.GetEdgeDirection(e)];
-        for (int p = 1; p < k; ++p) {
-            const int a[4] = {p, na, na - p, 0}, b[4] = {0, p, nb, nb - p};
-            _homes[EdgeChildVertex(f, le, p)] = Home{f, a[le], b[le]};
-        }
+    if (v < _firstFromEdges) {
+        const int first = parent.GetNumVertices();
+        const int f = uniform ? (v - first) / ((_arity[0] - 1) * (_arity[0] - 1))
+                              : FindOwner(_faceChildVertexOffsets, v);
+        const int na = GetFaceArityA(f);
+        const int local = v - _faceChildVertexOffsets[f];
+        return Home{f, local % (na - 1) + 1, local / (na - 1) + 1};
     }
+    const int e =
+        uniform ? (v - _firstFromEdges) / (_arity[0] - 1) : FindOwner(_edgeChildVertexOffsets, v);
+    const int p = v - _edgeChildVertexOffsets[e] + 1; // from the edge's first vertex
+    const int f = parent.GetEdgeFaces(e)[0];
+    int le = 0;
+    while (parent.GetFaceEdges(f)[le] != e) {
+        ++le;
+    }
+    const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
+    const int k = _arity[parent.GetEdgeDirection(e)];
+    // The parameter from the corner the face's local edge starts at.
+    const bool forward = parent.GetEdgeVertices(e)[0] == parent.GetFaceVertices(f)[le];
+    const int t = forward ? p : k - p;
+    const int a[4] = {t, na, na - t, 0}, b[4] = {0, t, nb, nb - t};
+    return Home{f, a[le], b[le]};
 }
 
 // Child edges: interior segments of faces, then segments of edges.

@@ -45,9 +45,9 @@ public:
     const QuadTopology& GetChild() const { return _child; }
     /// Derives the rest of the child's topology, to refine it further.
     void CompleteChild();
-    /// Frees what only the rules of this refinement use (the vertex homes and child
-    /// offsets), keeping the child: once the child's vertex data exists, only a further
-    /// refinement of the child needs anything of it.
+    /// Frees what only the rules of this refinement use (the child offsets), keeping the
+    /// child: once the child's vertex data exists, only a further refinement of the child
+    /// needs anything of it.
     void ReleaseRules();
     /// The child's emitted mesh, moved out (QuadTopology::TakeEmittedMesh).
     QuadTopology::EmittedMesh TakeChildMesh() { return _child.TakeEmittedMesh(); }
@@ -59,16 +59,34 @@ public:
 
     int GetArity(int directionClass) const { return _arity[directionClass]; }
     /// na, nb of a parent face.
-    int GetFaceArityA(int face) const;
-    int GetFaceArityB(int face) const;
+    int GetFaceArityA(int face) const { return GetFaceArity(face, 0); }
+    int GetFaceArityB(int face) const { return GetFaceArity(face, 1); }
 
     int GetNumChildVertices() const { return _child.GetNumVertices(); }
     int GetFirstChildVertexFromFaces() const { return _parent->GetNumVertices(); }
     int GetFirstChildVertexFromEdges() const { return _firstFromEdges; }
-    const Home& GetChildVertexHome(int childVertex) const { return _homes[childVertex]; }
+    /// Derived from the offsets when asked (not stored: one-shot refinement does not need
+    /// them); O(1) when both arities are equal, else a binary search.
+    Home GetChildVertexHome(int childVertex) const;
 
     /// The child vertex at local grid point (a, b) of a parent face.
-    int GetGridVertex(int face, int a, int b) const;
+    int GetGridVertex(int face, int a, int b) const {
+        const int na = GetFaceArityA(face), nb = GetFaceArityB(face);
+        const int* fv = _parent->GetFaceVertices(face);
+        if (b == 0) {
+            return a == 0 ? fv[0] : a == na ? fv[1] : EdgeChildVertex(face, 0, a);
+        }
+        if (b == nb) {
+            return a == 0 ? fv[3] : a == na ? fv[2] : EdgeChildVertex(face, 2, na - a);
+        }
+        if (a == na) {
+            return EdgeChildVertex(face, 1, b);
+        }
+        if (a == 0) {
+            return EdgeChildVertex(face, 3, nb - b);
+        }
+        return _faceChildVertexOffsets[face] + (b - 1) * (na - 1) + (a - 1);
+    }
     /// The child vertex at parameter s (1 .. arity-1) of a parent edge, counted from its
     /// first vertex.
     int GetEdgeChildVertex(int edge, int s) const { return _edgeChildVertexOffsets[edge] + s - 1; }
@@ -78,8 +96,6 @@ private:
     // The first child vertex and edge of every parent face and edge, and the child counts;
     // returns the first child face of every parent face (numFaces + 1 entries).
     std::vector<int> PopulateChildOffsets();
-    // _homes: the home of every child vertex.
-    void PopulateVertexHomes();
     // The child's edge vertices and direction classes, sized here.
     void PopulateChildEdges(std::vector<int>& edgeVerts,
                             std::vector<unsigned char>& edgeDirs) const;
@@ -99,7 +115,20 @@ private:
     // The child's twins, from the parent's: they and their originals are corners.
     void PropagateTwins();
 
-    int EdgeChildVertex(int face, int localEdge, int param) const;
+    // Inline: every child face and rule asks for them. With equal arities (the usual case)
+    // no direction class is read.
+    int GetFaceArity(int face, int local) const {
+        return _arity[0] == _arity[1]
+                   ? _arity[0]
+                   : _arity[_parent->GetEdgeDirection(_parent->GetFaceEdges(face)[local])];
+    }
+    int EdgeChildVertex(int face, int localEdge, int param) const {
+        const int e = _parent->GetFaceEdges(face)[localEdge];
+        const int k = _arity[0] == _arity[1] ? _arity[0] : _arity[_parent->GetEdgeDirection(e)];
+        const bool forward =
+            _parent->GetEdgeVertices(e)[0] == _parent->GetFaceVertices(face)[localEdge];
+        return _edgeChildVertexOffsets[e] + (forward ? param : k - param) - 1;
+    }
     int EdgeChildSegment(int face, int localEdge, int segmentFromCorner) const;
 
     const QuadTopology* _parent;
@@ -110,7 +139,6 @@ private:
     std::vector<int> _edgeChildEdgeOffsets;   // first child edge of each edge
     int _firstFromEdges = 0;
     int _numChildVertices = 0, _numChildEdges = 0;
-    std::vector<Home> _homes;
     QuadTopology _child;
     bool _childFacesOnly = false;
 };
