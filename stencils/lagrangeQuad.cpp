@@ -12,6 +12,7 @@
 #include <shared_mutex>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 namespace isubd {
@@ -175,6 +176,15 @@ void Merge(Terms& terms) {
         }
     }
     terms.resize(out);
+}
+
+// Merges for stencils (the tables keep one entry per vertex, no zeros); points take
+// repeated vertices as they come, a few more additions being cheaper than the sort.
+template <class T>
+void MergeFor(Terms& terms) {
+    if constexpr (!std::is_same<T, Point3d>::value) {
+        Merge(terms);
+    }
 }
 
 } // namespace
@@ -611,7 +621,7 @@ void LagrangeQuad::RefineLevel(const QuadRefinement& refinement, const T* src, T
                     terms.clear();
                     if (slot < 0) {
                         edgeTerms(smooth, e, s, 1.0, terms);
-                        Merge(terms);
+                        MergeFor<T>(terms);
                         Accumulate(terms, fromSrc, out);
                         continue;
                     }
@@ -620,7 +630,7 @@ void LagrangeQuad::RefineLevel(const QuadRefinement& refinement, const T* src, T
                     for (const TagView* tags : {&smooth, &sharp}) {
                         other.clear();
                         edgeTerms(*tags, e, s, 1.0, other);
-                        Merge(other);
+                        MergeFor<T>(other);
                         T& evaluation =
                             tags == &smooth ? smoothEdges[slot + s - 1] : sharpEdges[slot + s - 1];
                         evaluation.Clear();
@@ -630,7 +640,7 @@ void LagrangeQuad::RefineLevel(const QuadRefinement& refinement, const T* src, T
                             terms.emplace_back(t.first, t.second * part);
                         }
                     }
-                    Merge(terms);
+                    MergeFor<T>(terms);
                     Accumulate(terms, fromSrc, out);
                 }
             } catch (...) {
@@ -652,7 +662,7 @@ void LagrangeQuad::RefineLevel(const QuadRefinement& refinement, const T* src, T
                     if (sharpness == 0.0) {
                         terms.clear();
                         faceTerms(smooth, f, a, b, 1.0, terms);
-                        Merge(terms);
+                        MergeFor<T>(terms);
                         Accumulate(
                             terms, [&](int i) -> const T& { return dst[i]; }, out);
                         continue;
@@ -663,7 +673,7 @@ void LagrangeQuad::RefineLevel(const QuadRefinement& refinement, const T* src, T
                         terms.clear();
                         faceTerms(*tags, f, a, b, tags == &smooth ? 1 - sharpness : sharpness,
                                   terms);
-                        Merge(terms);
+                        MergeFor<T>(terms);
                         Accumulate(
                             terms,
                             [&](int i) -> const T& {

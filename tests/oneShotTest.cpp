@@ -9,6 +9,7 @@
 #include "isubd/io/shapes.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/kobbelt.h"
+#include "isubd/stencils/lagrangeQuad.h"
 #include "isubd/stencils/lagrangeSurface.h"
 
 #include "testHelpers.h"
@@ -59,6 +60,21 @@ std::vector<Case> Cases() {
          isubd::io::ReadMesh(Asset("prism-mixed.obj")), 2},
         {"kobbelt, creases and boundaries", std::make_shared<isubd::stencils::Kobbelt>(1.0),
          isubd::io::ReadMesh(Asset("creased-grid.obj")), 3},
+        // The last level's faces come after its positions (deferred): holes, twins and
+        // semi-sharp tags pass to them as to a table's level.
+        {"kobbelt, a hole", std::make_shared<isubd::stencils::Kobbelt>(1.0),
+         isubd::io::ReadMesh(Asset("hole.obj")), 2},
+        {"kobbelt, non-manifold fin (twins)", std::make_shared<isubd::stencils::Kobbelt>(1.0),
+         isubd::io::ReadMesh(Asset("fin.obj")), 2},
+        {"kobbelt, semi-sharp creases", std::make_shared<isubd::stencils::Kobbelt>(1.0),
+         isubd::io::ReadMesh(Asset("semisharp-cubes.obj")), 2},
+        {"ternary 4-point, irregular closed mesh",
+         std::make_shared<isubd::stencils::LagrangeQuad>(ternary, ternary),
+         isubd::io::ReadMesh(Asset("closed-valences.obj")), 2},
+        // Unequal arities keep the refinement's offsets in arrays (equal ones compute them).
+        {"2 x 3 4-point, torus off the tensor path",
+         std::make_shared<isubd::stencils::LagrangeQuad>(isubd::mask::LagrangeMask(2, 4), ternary),
+         isubd::io::CreateTorus(6, 4), 2},
     };
 }
 
@@ -98,6 +114,11 @@ TEST(OneShot, EqualsTheFactorizedTableOnEveryScheme) {
         for (int level = 0; level < c.levels; ++level) {
             EXPECT_EQ(direct->GetLevel(level).GetNumFaces(), 0) << c.what << " level " << level;
         }
+        // The emitted meshes (holes left out, twins once) are the same.
+        const auto directMesh = direct->TakeLastLevelMesh();
+        const auto tabledMesh = tabled->TakeLastLevelMesh();
+        EXPECT_EQ(directMesh.vertices, tabledMesh.vertices) << c.what;
+        EXPECT_EQ(directMesh.faceVertices, tabledMesh.faceVertices) << c.what;
     }
 }
 

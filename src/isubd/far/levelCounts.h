@@ -44,8 +44,8 @@ inline Counts CountChild(const Counts& c, double n, double m) {
     return next;
 }
 
-// The bytes of a level's topology (faces, edges, adjacency, one-rings) and of the
-// refinement's vertex homes and offsets.
+// The bytes of a level's topology (faces, edges, adjacency, one-rings), the refinement's
+// offsets and the temporaries of deriving the rings.
 inline double TopologyBytes(const Counts& k) {
     return k.faces * 4 * sizeof(int) * 5 + (k.edges[0] + k.edges[1]) * 16 +
            k.vertices * sizeof(int) * 8;

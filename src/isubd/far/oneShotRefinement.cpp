@@ -20,10 +20,10 @@ std::uint64_t EstimateOneShotMemory(const stencils::Scheme& scheme,
     double peak = 0;
     for (int level = 1; level <= maxLevel; ++level) {
         const Counts next = internal::CountChild(c, n, m);
-        // The last level gets its faces only, and the rules' homes of its vertices.
-        const double child = level == maxLevel
-                                 ? next.faces * 4 * sizeof(int) + next.vertices * 3 * sizeof(int)
-                                 : internal::TopologyBytes(next);
+        // The last level gets its faces only (after its positions, in what the level
+        // before it frees; counted on top, to be safe).
+        const double child =
+            level == maxLevel ? next.faces * 4 * sizeof(int) : internal::TopologyBytes(next);
         peak = std::max(peak, internal::TopologyBytes(c) + child +
                                   (c.vertices + next.vertices) * pointBytes);
         c = next;
@@ -60,13 +60,23 @@ std::vector<stencils::Point3d> RefineOneShot(Refiner& refiner,
         if (o.progress) {
             o.progress(level, o.maxLevel);
         }
-        // In full but for the last level (faces only): completing a level later would need
-        // the level before it, which is released below.
-        refiner.RefineUniform(level, level < o.maxLevel || o.fullTopologyInLastLevel);
+        // In full but for the last level, whose faces come after its positions, once the
+        // level before it needs no more than its faces: completing a level later would
+        // need the level before it, which is released.
+        const bool deferFaces = level == o.maxLevel && !o.fullTopologyInLastLevel;
+        if (deferFaces) {
+            refiner.RefineUniformDeferringLastFaces(level);
+        } else {
+            refiner.RefineUniform(level, true);
+        }
         std::vector<stencils::Point3d> next(refiner.GetLevel(level).GetNumVertices());
         primvar.Interpolate(level, points.data(), next.data());
         points = std::move(next);
-        refiner.ReleaseLevel(level - 1);
+        if (deferFaces) {
+            refiner.FinishLastLevel();
+        } else {
+            refiner.ReleaseLevel(level - 1);
+        }
     }
     return points;
 }

@@ -282,19 +282,46 @@ const topology::QuadTopology& Refiner::GetLevel(int level) const {
 }
 
 void Refiner::RefineUniform(int maxLevel, bool fullTopologyInLastLevel) {
+    using Child = topology::QuadRefinement::ChildTopology;
+    Refine(maxLevel, fullTopologyInLastLevel ? Child::Full : Child::FacesOnly);
+    if (fullTopologyInLastLevel && !_refinements.empty()) {
+        _refinements.back()->CompleteChild();
+    }
+}
+
+void Refiner::RefineUniformDeferringLastFaces(int maxLevel) {
+    if (GetMaxLevel() >= maxLevel) {
+        throw std::logic_error("the refiner already has level " + std::to_string(maxLevel));
+    }
+    Refine(maxLevel, topology::QuadRefinement::ChildTopology::Deferred);
+}
+
+void Refiner::Refine(int maxLevel, topology::QuadRefinement::ChildTopology last) {
     internal::CheckLevelLimit(*_scheme, maxLevel);
     while (GetMaxLevel() < maxLevel) {
         if (!_refinements.empty()) {
             _refinements.back()->CompleteChild();
         }
-        const bool last = GetMaxLevel() + 1 == maxLevel;
+        const bool isLast = GetMaxLevel() + 1 == maxLevel;
         _refinements.push_back(std::make_unique<topology::QuadRefinement>(
             GetLevel(GetMaxLevel()), _scheme->GetArity(0), _scheme->GetArity(1),
-            !last || fullTopologyInLastLevel));
+            isLast ? last : topology::QuadRefinement::ChildTopology::Full));
     }
-    if (fullTopologyInLastLevel && !_refinements.empty()) {
-        _refinements.back()->CompleteChild();
+}
+
+void Refiner::FinishLastLevel() {
+    const int parent = GetMaxLevel() - 1;
+    if (parent < 0) {
+        throw std::out_of_range("the refiner holds no refined level");
     }
+    if (parent == 0) {
+        _level0->ReleaseDerived();
+    } else {
+        _refinements[parent - 1]->ReleaseRules();
+        _refinements[parent - 1]->ReleaseChildDerived();
+    }
+    _refinements.back()->BuildDeferredFaces();
+    ReleaseLevel(parent);
 }
 
 } // namespace far

@@ -90,6 +90,16 @@ public:
     /// \throw std::length_error, before any work, if maxLevel > GetMaxLevelLimit().
     void RefineUniform(int maxLevel, bool fullTopologyInLastLevel = false);
 
+    /// For one-shot refinement: refines to maxLevel with the last level's faces deferred
+    /// (it has its vertex count, for PrimvarRefiner, and nothing else until
+    /// FinishLastLevel()). \pre GetMaxLevel() < maxLevel.
+    void RefineUniformDeferringLastFaces(int maxLevel);
+    /// Builds the deferred faces of the last level and frees the level before it: its
+    /// rings first, so that the faces reuse their memory. Call it once the last level's
+    /// vertex data exists; GetLevel(GetMaxLevel() - 1) is then empty, as after
+    /// ReleaseLevel().
+    void FinishLastLevel();
+
     /// Frees the topology of `level` and the rules' data of the refinement that made it, for
     /// one-shot refinement that keeps two levels at a time: call it once the vertex data
     /// of level + 1 exists. GetLevel(level) is empty afterwards, and neither tables nor
@@ -120,6 +130,9 @@ public:
     const ControlMap& GetControlMap() const { return _map; }
 
 private:
+    // Adds the missing levels, the last one built as `last` says.
+    void Refine(int maxLevel, topology::QuadRefinement::ChildTopology last);
+
     std::unique_ptr<stencils::Scheme> _scheme;
     std::unique_ptr<topology::QuadTopology> _level0;
     ControlMap _map;

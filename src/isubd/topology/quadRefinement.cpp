@@ -57,11 +57,11 @@ int QuadRefinement::EdgeChildSegment(int face, int localEdge, int segmentFromCor
     const int k = _arity[_parent->GetEdgeDirection(e)];
     const bool forward =
         _parent->GetEdgeVertices(e)[0] == _parent->GetFaceVertices(face)[localEdge];
-    return _edgeChildEdgeOffsets[e] + (forward ? segmentFromCorner : k - 1 - segmentFromCorner);
+    return EdgeChildEdgeOffset(e) + (forward ? segmentFromCorner : k - 1 - segmentFromCorner);
 }
 
 QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity1,
-                               bool fullChildTopology)
+                               ChildTopology child)
     : _parent(&parent)
     , _arity{arity0, arity1} {
     if (arity0 < 2 || arity1 < 2) {
@@ -71,12 +71,21 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
         throw std::logic_error("QuadRefinement needs a complete parent topology");
     }
     const std::vector<int> childFaceOffsets = PopulateChildOffsets();
-    if (fullChildTopology) {
+    if (child == ChildTopology::Full) {
         BuildChild(childFaceOffsets);
         return;
     }
-    // Faces only (the last level of a refinement: what its output needs), as Far's minimal
-    // last level; CompleteChild() adds the rest.
+    if (child == ChildTopology::Deferred) {
+        _child = QuadTopology::CreateWithEdges(_numChildVertices, {}, {}, {}, {}, false);
+        _childFacesOnly = _childFacesDeferred = true;
+        return;
+    }
+    BuildFacesOnly(childFaceOffsets);
+}
+
+// Faces only (the last level of a refinement: what its output needs), as Far's minimal
+// last level; CompleteChild() adds the rest.
+void QuadRefinement::BuildFacesOnly(const std::vector<int>& childFaceOffsets) {
     std::vector<int> faceVerts;
     PopulateChildFaces(childFaceOffsets, faceVerts, nullptr);
     _child =
@@ -99,13 +108,28 @@ void QuadRefinement::BuildChild(const std::vector<int>& childFaceOffsets) {
     PropagateTags(childFaceOffsets);
 }
 
+std::vector<int> QuadRefinement::GetChildFaceOffsets() const {
+    std::vector<int> childFaceOffsets(_parent->GetNumFaces() + 1, 0);
+    for (int f = 0; f < _parent->GetNumFaces(); ++f) {
+        childFaceOffsets[f + 1] = childFaceOffsets[f] + GetFaceArityA(f) * GetFaceArityB(f);
+    }
+    return childFaceOffsets;
+}
+
+void QuadRefinement::BuildDeferredFaces() {
+    if (_childFacesDeferred) {
+        BuildFacesOnly(GetChildFaceOffsets());
+        _childFacesDeferred = false;
+    }
+}
+
 void QuadRefinement::CompleteChild() {
     if (_childFacesOnly) {
-        std::vector<int> childFaceOffsets(_parent->GetNumFaces() + 1, 0);
-        for (int f = 0; f < _parent->GetNumFaces(); ++f) {
-            childFaceOffsets[f + 1] = childFaceOffsets[f] + GetFaceArityA(f) * GetFaceArityB(f);
+        if (!_parent->IsComplete()) {
+            throw std::logic_error("QuadRefinement::CompleteChild needs the parent's rings");
         }
-        BuildChild(childFaceOffsets);
+        BuildChild(GetChildFaceOffsets());
+        _childFacesDeferred = false;
     } else {
         _child.Complete();
     }
@@ -115,30 +139,38 @@ void QuadRefinement::CompleteChild() {
 std::vector<int> QuadRefinement::PopulateChildOffsets() {
     const QuadTopology& parent = *_parent;
     const int numFaces = parent.GetNumFaces(), numEdges = parent.GetNumEdges();
-    _faceChildVertexOffsets.resize(numFaces);
-    _faceChildEdgeOffsets.resize(numFaces);
+    const bool stored = !IsUniform();
+    if (stored) {
+        _faceChildVertexOffsets.resize(numFaces);
+        _faceChildEdgeOffsets.resize(numFaces);
+        _edgeChildVertexOffsets.resize(numEdges);
+        _edgeChildEdgeOffsets.resize(numEdges);
+    }
     std::vector<int> childFaceOffsets(numFaces + 1, 0);
-    int nextVertex = parent.GetNumVertices(), nextEdge = 0;
+    long long nextVertex = parent.GetNumVertices(), nextEdge = 0;
     for (int f = 0; f < numFaces; ++f) {
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
-        _faceChildVertexOffsets[f] = nextVertex;
-        _faceChildEdgeOffsets[f] = nextEdge;
+        if (stored) {
+            _faceChildVertexOffsets[f] = static_cast<int>(nextVertex);
+            _faceChildEdgeOffsets[f] = static_cast<int>(nextEdge);
+        }
         nextVertex += (na - 1) * (nb - 1);
         nextEdge += (na - 1) * nb + (nb - 1) * na;
         childFaceOffsets[f + 1] = childFaceOffsets[f] + na * nb;
     }
-    _firstFromEdges = nextVertex;
-    _edgeChildVertexOffsets.resize(numEdges);
-    _edgeChildEdgeOffsets.resize(numEdges);
+    _firstFromEdges = static_cast<int>(nextVertex);
+    _firstChildEdgeFromEdges = static_cast<int>(nextEdge);
     for (int e = 0; e < numEdges; ++e) {
         const int k = _arity[parent.GetEdgeDirection(e)];
-        _edgeChildVertexOffsets[e] = nextVertex;
-        _edgeChildEdgeOffsets[e] = nextEdge;
+        if (stored) {
+            _edgeChildVertexOffsets[e] = static_cast<int>(nextVertex);
+            _edgeChildEdgeOffsets[e] = static_cast<int>(nextEdge);
+        }
         nextVertex += k - 1;
         nextEdge += k;
     }
-    _numChildVertices = nextVertex;
-    _numChildEdges = nextEdge;
+    _numChildVertices = static_cast<int>(nextVertex);
+    _numChildEdges = static_cast<int>(nextEdge);
     return childFaceOffsets;
 }
 
@@ -172,12 +204,12 @@ QuadRefinement::Home QuadRefinement::GetChildVertexHome(int v) const {
         const int f = uniform ? (v - first) / ((_arity[0] - 1) * (_arity[0] - 1))
                               : FindOwner(_faceChildVertexOffsets, v);
         const int na = GetFaceArityA(f);
-        const int local = v - _faceChildVertexOffsets[f];
+        const int local = v - FaceChildVertexOffset(f);
         return Home{f, local % (na - 1) + 1, local / (na - 1) + 1};
     }
     const int e =
         uniform ? (v - _firstFromEdges) / (_arity[0] - 1) : FindOwner(_edgeChildVertexOffsets, v);
-    const int p = v - _edgeChildVertexOffsets[e] + 1; // from the edge's first vertex
+    const int p = v - EdgeChildVertexOffset(e) + 1; // from the edge's first vertex
     const int f = parent.GetEdgeFaces(e)[0];
     int le = 0;
     while (parent.GetFaceEdges(f)[le] != e) {
@@ -212,7 +244,7 @@ void QuadRefinement::PopulateChildEdgesFromFaces(std::vector<int>& edgeVerts,
         const int* fe = parent.GetFaceEdges(f);
         const bool farOrder = na == 2 && nb == 2;
         auto set = [&](int index, int v0, int v1, int dir) {
-            const int e = _faceChildEdgeOffsets[f] + index;
+            const int e = FaceChildEdgeOffset(f) + index;
             edgeVerts[2 * e] = v0;
             edgeVerts[2 * e + 1] = v1;
             edgeDirs[e] = static_cast<unsigned char>(dir);
@@ -246,9 +278,9 @@ void QuadRefinement::PopulateChildEdgesFromEdges(std::vector<int>& edgeVerts,
         const int k = _arity[parent.GetEdgeDirection(e)];
         const auto ev = parent.GetEdgeVertices(e);
         for (int t = 0; t < k; ++t) {
-            const int c = _edgeChildEdgeOffsets[e] + t;
-            const int p = t == 0 ? ev[0] : _edgeChildVertexOffsets[e] + t - 1;
-            const int q = t == k - 1 ? ev[1] : _edgeChildVertexOffsets[e] + t;
+            const int c = EdgeChildEdgeOffset(e) + t;
+            const int p = t == 0 ? ev[0] : EdgeChildVertexOffset(e) + t - 1;
+            const int q = t == k - 1 ? ev[1] : EdgeChildVertexOffset(e) + t;
             // Far orients both halves of a split edge from the edge point outwards.
             const bool farOrder = k == 2;
             edgeVerts[2 * c] = farOrder && t == 0 ? q : p;
@@ -279,7 +311,7 @@ void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets
             if (b == nb) {
                 return EdgeChildSegment(f, 2, na - a - 1);
             }
-            return _faceChildEdgeOffsets[f] + HorizontalInterior(na, nb, a, b);
+            return FaceChildEdgeOffset(f) + HorizontalInterior(na, nb, a, b);
         };
         auto vertical = [&](int a, int b) { // segment (a, b) - (a, b + 1)
             if (a == 0) {
@@ -288,7 +320,7 @@ void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets
             if (a == na) {
                 return EdgeChildSegment(f, 1, b);
             }
-            return _faceChildEdgeOffsets[f] + VerticalInterior(na, nb, a, b);
+            return FaceChildEdgeOffset(f) + VerticalInterior(na, nb, a, b);
         };
         std::size_t out = 4 * static_cast<std::size_t>(childFaceOffsets[f]);
         for (int b = 0; b < nb; ++b) {
@@ -369,7 +401,7 @@ void QuadRefinement::PropagateTags(const std::vector<int>& childFaceOffsets) {
                 if (parent.IsChaikin() && (t == 0 || t == k - 1)) {
                     child = ChaikinAtVertex(parent, e, ev[t == 0 ? 0 : 1]);
                 }
-                _child.SetEdgeSharpness(_edgeChildEdgeOffsets[e] + t, child);
+                _child.SetEdgeSharpness(EdgeChildEdgeOffset(e) + t, child);
             }
         }
     }
@@ -415,15 +447,15 @@ void QuadRefinement::PropagateTwins() {
         const bool same =
             originalOf(parent.GetEdgeVertices(e)[0]) == originalOf(parent.GetEdgeVertices(o)[0]);
         for (int p = 1; p < k; ++p) {
-            const int twin = _edgeChildVertexOffsets[e] + p - 1;
-            const int of = _edgeChildVertexOffsets[o] + (same ? p : k - p) - 1;
+            const int twin = EdgeChildVertexOffset(e) + p - 1;
+            const int of = EdgeChildVertexOffset(o) + (same ? p : k - p) - 1;
             vertexTwins.push_back({twin, of});
             _child.SetVertexCorner(twin, true);
             _child.SetVertexCorner(of, true);
         }
         for (int s = 0; s < k; ++s) {
             edgeTwins.push_back(
-                {_edgeChildEdgeOffsets[e] + s, _edgeChildEdgeOffsets[o] + (same ? s : k - 1 - s)});
+                {EdgeChildEdgeOffset(e) + s, EdgeChildEdgeOffset(o) + (same ? s : k - 1 - s)});
         }
     }
     _child.SetTwins(std::move(vertexTwins), std::move(edgeTwins));

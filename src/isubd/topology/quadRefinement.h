@@ -36,21 +36,35 @@ public:
         int a, b;
     };
 
-    /// The parent must be complete (QuadTopology::IsComplete). With fullChildTopology =
-    /// false the child has only its faces (no edges) until CompleteChild().
+    /// What the constructor builds of the child.
+    enum class ChildTopology {
+        Full,      ///< faces, edges and the derived relations: to refine it further
+        FacesOnly, ///< its faces (Far's minimal last level); CompleteChild() adds the rest
+        /// its vertex count only: the rules can run, and BuildDeferredFaces() adds the faces
+        /// afterwards, once the parent needs no more than its faces and edges (one-shot
+        /// refinement: the faces then reuse the memory of the parent's rings)
+        Deferred,
+    };
+
+    /// The parent must be complete (QuadTopology::IsComplete).
     QuadRefinement(const QuadTopology& parent, int arity0, int arity1,
-                   bool fullChildTopology = true);
+                   ChildTopology child = ChildTopology::Full);
 
     const QuadTopology& GetParent() const { return *_parent; }
     const QuadTopology& GetChild() const { return _child; }
     /// Derives the rest of the child's topology, to refine it further.
     void CompleteChild();
+    /// The faces of a ChildTopology::Deferred child (then as FacesOnly). Reads only the
+    /// parent's faces, edges and tags (QuadTopology::ReleaseDerived may have run).
+    void BuildDeferredFaces();
     /// Frees what only the rules of this refinement use (the child offsets), keeping the
     /// child: once the child's vertex data exists, only a further refinement of the child
     /// needs anything of it.
     void ReleaseRules();
     /// The child's emitted mesh, moved out (QuadTopology::TakeEmittedMesh).
     QuadTopology::EmittedMesh TakeChildMesh() { return _child.TakeEmittedMesh(); }
+    /// Frees the child's derived relations (QuadTopology::ReleaseDerived).
+    void ReleaseChildDerived() { _child.ReleaseDerived(); }
     /// Frees the child topology too (QuadTopology::Release), once it has been refined.
     void ReleaseChild() {
         ReleaseRules();
@@ -85,11 +99,11 @@ public:
         if (a == 0) {
             return EdgeChildVertex(face, 3, nb - b);
         }
-        return _faceChildVertexOffsets[face] + (b - 1) * (na - 1) + (a - 1);
+        return FaceChildVertexOffset(face) + (b - 1) * (na - 1) + (a - 1);
     }
     /// The child vertex at parameter s (1 .. arity-1) of a parent edge, counted from its
     /// first vertex.
-    int GetEdgeChildVertex(int edge, int s) const { return _edgeChildVertexOffsets[edge] + s - 1; }
+    int GetEdgeChildVertex(int edge, int s) const { return EdgeChildVertexOffset(edge) + s - 1; }
 
 private:
     // The phases of the constructor, in order; each names what it produces.
@@ -108,8 +122,12 @@ private:
     // The child's face vertices and face edges, sized here.
     void PopulateChildFaces(const std::vector<int>& childFaceOffsets, std::vector<int>& faceVerts,
                             std::vector<int>* faceEdgesOrNull) const;
-    // _child in full from the offsets and homes.
+    // _child in full from the offsets.
     void BuildChild(const std::vector<int>& childFaceOffsets);
+    // _child with its faces and tags only.
+    void BuildFacesOnly(const std::vector<int>& childFaceOffsets);
+    // The first child face of every parent face (numFaces + 1 entries).
+    std::vector<int> GetChildFaceOffsets() const;
     // The child's sharp edges, corners and holes, from the parent's.
     void PropagateTags(const std::vector<int>& childFaceOffsets);
     // The child's twins, from the parent's: they and their originals are corners.
@@ -127,20 +145,39 @@ private:
         const int k = _arity[0] == _arity[1] ? _arity[0] : _arity[_parent->GetEdgeDirection(e)];
         const bool forward =
             _parent->GetEdgeVertices(e)[0] == _parent->GetFaceVertices(face)[localEdge];
-        return _edgeChildVertexOffsets[e] + (forward ? param : k - param) - 1;
+        return EdgeChildVertexOffset(e) + (forward ? param : k - param) - 1;
     }
     int EdgeChildSegment(int face, int localEdge, int segmentFromCorner) const;
+    // The first child vertex (edge) of each parent face and edge: arithmetic with equal
+    // arities (no arrays: they were a tenth of a one-shot level's memory), else stored.
+    bool IsUniform() const { return _arity[0] == _arity[1]; }
+    int FaceChildVertexOffset(int face) const {
+        return IsUniform() ? _parent->GetNumVertices() + face * (_arity[0] - 1) * (_arity[0] - 1)
+                           : _faceChildVertexOffsets[face];
+    }
+    int FaceChildEdgeOffset(int face) const {
+        return IsUniform() ? face * 2 * _arity[0] * (_arity[0] - 1) : _faceChildEdgeOffsets[face];
+    }
+    int EdgeChildVertexOffset(int edge) const {
+        return IsUniform() ? _firstFromEdges + edge * (_arity[0] - 1)
+                           : _edgeChildVertexOffsets[edge];
+    }
+    int EdgeChildEdgeOffset(int edge) const {
+        return IsUniform() ? _firstChildEdgeFromEdges + edge * _arity[0]
+                           : _edgeChildEdgeOffsets[edge];
+    }
 
     const QuadTopology* _parent;
     int _arity[2];
+    // Empty with equal arities (see FaceChildVertexOffset).
     std::vector<int> _faceChildVertexOffsets; // first interior child vertex of each face
     std::vector<int> _faceChildEdgeOffsets;   // first interior child edge of each face
     std::vector<int> _edgeChildVertexOffsets; // first child vertex of each edge
     std::vector<int> _edgeChildEdgeOffsets;   // first child edge of each edge
-    int _firstFromEdges = 0;
+    int _firstFromEdges = 0, _firstChildEdgeFromEdges = 0;
     int _numChildVertices = 0, _numChildEdges = 0;
     QuadTopology _child;
-    bool _childFacesOnly = false;
+    bool _childFacesOnly = false, _childFacesDeferred = false;
 };
 
 /// Number of child vertices, faces and edges of an n x m refinement, without building it.

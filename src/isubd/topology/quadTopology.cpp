@@ -195,7 +195,7 @@ void QuadTopology::BuildDerived() {
         while (true) {
             const int f = current >> 2, c = current & 3;
             _vertFaces[begin + walked] = f;
-            _vertFaceCorners[begin + walked] = c;
+            _vertFaceCorners[begin + walked] = static_cast<unsigned char>(c);
             _vertEdges.push_back(_faceEdges[4 * f + c]);
             ++walked;
             const int incoming = (c + 3) % 4;
@@ -222,6 +222,16 @@ void QuadTopology::BuildDerived() {
     for (int v = 0; v < _numVertices; ++v) {
         _numIrregular += !IsVertexRegular(v);
     }
+}
+
+void QuadTopology::ReleaseDerived() {
+    for (std::vector<int>* v : {&_edgeFaces, &_faceAdjacency, &_vertFaceOffsets, &_vertFaces,
+                                &_vertEdgeOffsets, &_vertEdges}) {
+        std::vector<int>().swap(*v);
+    }
+    std::vector<unsigned char>().swap(_vertFaceCorners);
+    std::vector<unsigned char>().swap(_vertBoundary);
+    _complete = false;
 }
 
 int QuadTopology::FindEdge(int a, int b) const {

@@ -47,6 +47,10 @@ public:
     bool IsComplete() const { return _complete; }
     /// Derives edge-faces, adjacency and one-rings if they are missing.
     void Complete();
+    /// Frees the derived relations (edge-faces, adjacency, one-rings), keeping faces,
+    /// edges, directions and tags: what a refinement's child faces read, once its rules
+    /// have run. IsComplete() is then false.
+    void ReleaseDerived();
     /// Frees everything but the vertex count (e.g. a level whose children exist and whose
     /// vertex data has been refined); the topology is then empty.
     void Release() {
@@ -199,7 +203,8 @@ private:
     std::vector<int> _edgeVerts;
     std::vector<int> _edgeFaces;
     std::vector<int> _faceAdjacency; // 4 * neighbour + local edge, or -1
-    std::vector<int> _vertFaceOffsets, _vertFaces, _vertFaceCorners;
+    std::vector<int> _vertFaceOffsets, _vertFaces;
+    std::vector<unsigned char> _vertFaceCorners; // 0..3
     std::vector<int> _vertEdgeOffsets, _vertEdges;
     std::vector<unsigned char> _vertBoundary;
     std::vector<unsigned char> _edgeDirections;
