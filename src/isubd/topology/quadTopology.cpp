@@ -167,15 +167,22 @@ void QuadTopology::BuildDerived() {
             incident[fill[_faceVerts[i]]++] = i; // 4 * face + corner
         }
     }
-    _vertFaceOffsets = count;
+    _vertFaceOffsets = std::move(count);
+    const std::vector<int>& offsets = _vertFaceOffsets;
     _vertFaces.resize(_faceVerts.size());
     _vertFaceCorners.resize(_faceVerts.size());
     _vertEdgeOffsets.assign(_numVertices + 1, 0);
+    // A ring has an edge per face, and one more at each boundary vertex: as many as there
+    // are boundary edges (a 512 x 512 grid's 2048 made the vector grow, a copy of 16 MB).
+    std::size_t boundaryEdges = 0;
+    for (int e = 0; e < numEdges; ++e) {
+        boundaryEdges += _edgeFaces[2 * e + 1] < 0;
+    }
     _vertEdges.clear();
-    _vertEdges.reserve(_faceVerts.size() + 64);
+    _vertEdges.reserve(_faceVerts.size() + boundaryEdges);
     _vertBoundary.assign(_numVertices, 0);
     for (int v = 0; v < _numVertices; ++v) {
-        const int begin = count[v], end = count[v + 1];
+        const int begin = offsets[v], end = offsets[v + 1];
         _vertEdgeOffsets[v] = static_cast<int>(_vertEdges.size());
         if (begin == end) {
             continue; // isolated vertex
