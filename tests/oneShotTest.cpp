@@ -122,6 +122,29 @@ TEST(OneShot, EqualsTheFactorizedTableOnEveryScheme) {
     }
 }
 
+// The refiner's steps under RefineOneShot, for a loop of one's own: a deferred last level
+// has its vertex count only, until FinishLastLevel builds the faces Far's minimal last
+// level would have and frees the level before it.
+TEST(OneShot, DeferredLastLevelGetsItsFacesWhenFinished) {
+    const isubd::stencils::Kobbelt kobbelt(1.0);
+    const PolygonMesh mesh = isubd::io::ReadMesh(Asset("closed-valences.obj"));
+    auto expected = Refiner::Create(kobbelt, mesh.topology);
+    expected->RefineUniform(2);
+    auto refiner = Refiner::Create(kobbelt, mesh.topology);
+    EXPECT_THROW(refiner->FinishLastLevel(), std::out_of_range);
+    refiner->RefineUniformDeferringLastFaces(2);
+    EXPECT_THROW(refiner->RefineUniformDeferringLastFaces(2), std::logic_error);
+    EXPECT_EQ(refiner->GetLevel(2).GetNumVertices(), expected->GetLevel(2).GetNumVertices());
+    EXPECT_EQ(refiner->GetLevel(2).GetNumFaces(), 0);
+    EXPECT_GT(refiner->GetLevel(1).GetNumFaces(), 0);
+    refiner->FinishLastLevel();
+    EXPECT_EQ(refiner->GetLevel(1).GetNumFaces(), 0);
+    EXPECT_EQ(refiner->GetLevel(2).GetFaceVertexIndices(),
+              expected->GetLevel(2).GetFaceVertexIndices());
+    // 66 quads, four times per level.
+    EXPECT_EQ(refiner->GetLevel(2).GetNumFaces(), 66 * 16);
+}
+
 TEST(OneShot, RefusesBeforeAnyWork) {
     const isubd::stencils::Kobbelt kobbelt(1.0);
     const PolygonMesh grid = isubd::io::CreateGrid(64, 64);

@@ -36,8 +36,16 @@ namespace {
 
 constexpr std::uintptr_t kHugePage = std::uintptr_t(1) << 21;
 
-// The end of the part of the heap already advised (0 until configured).
-std::atomic<std::uintptr_t> gAdvisedEnd{0};
+// The huge-page boundary at or below (above) p, by pointer arithmetic on p.
+char* AlignDown(char* p) {
+    return p - reinterpret_cast<std::uintptr_t>(p) % kHugePage;
+}
+char* AlignUp(char* p) {
+    return p + (kHugePage - reinterpret_cast<std::uintptr_t>(p) % kHugePage) % kHugePage;
+}
+
+// The end of the part of the heap already advised (null until configured).
+std::atomic<char*> gAdvisedEnd{nullptr};
 
 bool ConfigureHeap() {
     // No mmap'd blocks (each would be fresh memory), no trimming, growth in large steps.
@@ -45,8 +53,7 @@ bool ConfigureHeap() {
         mallopt(M_TOP_PAD, 16 << 20) != 1) {
         return false;
     }
-    const std::uintptr_t start = reinterpret_cast<std::uintptr_t>(sbrk(0));
-    gAdvisedEnd.store((start + kHugePage - 1) / kHugePage * kHugePage);
+    gAdvisedEnd.store(AlignUp(static_cast<char*>(sbrk(0))));
     return true;
 }
 
@@ -56,13 +63,13 @@ const bool gConfigured = ConfigureHeap();
 // glibc's cached break (no system call); two threads may advise the same range, which is
 // harmless.
 void AdviseHeapGrowth() {
-    std::uintptr_t from = gAdvisedEnd.load(std::memory_order_relaxed);
-    if (from == 0) {
+    char* from = gAdvisedEnd.load(std::memory_order_relaxed);
+    if (from == nullptr) {
         return;
     }
-    const std::uintptr_t end = reinterpret_cast<std::uintptr_t>(sbrk(0)) / kHugePage * kHugePage;
+    char* const end = AlignDown(static_cast<char*>(sbrk(0)));
     if (end > from && gAdvisedEnd.compare_exchange_strong(from, end)) {
-        madvise(reinterpret_cast<void*>(from), end - from, MADV_HUGEPAGE);
+        madvise(from, static_cast<std::size_t>(end - from), MADV_HUGEPAGE);
     }
 }
 
