@@ -185,8 +185,9 @@ char* PutNumber(char* at, double x, Precision precision) {
 template <class FORMAT>
 void WriteBlocks(std::ostream& out, long long numLines, std::size_t maxLineBytes, FORMAT format) {
     // Small blocks, a few per thread: the buffers are fresh memory, whose first touch costs
-    // more than formatting into it (page faults; docs/performance.md).
-    const long long block = 1 << 12;
+    // more than formatting into it (page faults; docs/performance.md), and at 2048 lines
+    // (200 KB) they are a tenth of a small job's peak, not a fifth.
+    const long long block = 1 << 11;
     const long long numBlocks = (numLines + block - 1) / block;
     const long long perBatch = 4 * static_cast<long long>(omp_get_max_threads());
     const std::size_t blockBytes = static_cast<std::size_t>(block) * maxLineBytes;
