@@ -4,7 +4,7 @@
 #   2. builds and runs every test (ctest) in a Release build,
 #   3. fuzzes the stencil-file reader and the mesh reading path (libFuzzer, ASan, UBSan) on
 #      a fixed number of inputs from a fixed seed, the same work on every machine (here
-#      25-50 s and 40-65 s),
+#      30-45 s and about 240 s),
 #   4. builds and runs every test again under AddressSanitizer + UndefinedBehaviorSanitizer,
 #   5. builds and runs the thread-safety test under ThreadSanitizer.
 # Between 2 and 3 it runs the scale check (bench/scaleCheck.cpp) on the Release build.
