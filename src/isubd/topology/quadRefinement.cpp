@@ -54,7 +54,7 @@ void QuadRefinement::ReleaseRules() {
 
 int QuadRefinement::EdgeChildSegment(int face, int localEdge, int segmentFromCorner) const {
     const int e = _parent->GetFaceEdges(face)[localEdge];
-    const int k = _arity[_parent->GetEdgeDirection(e)];
+    const int k = EdgeArity(e);
     const bool forward =
         _parent->GetEdgeVertices(e)[0] == _parent->GetFaceVertices(face)[localEdge];
     return EdgeChildEdgeOffset(e) + (forward ? segmentFromCorner : k - 1 - segmentFromCorner);
@@ -77,7 +77,7 @@ QuadRefinement::QuadRefinement(const QuadTopology& parent, int arity0, int arity
     }
     if (child == ChildTopology::Deferred) {
         _child = QuadTopology::CreateWithEdges(_numChildVertices, {}, {}, {}, {}, false);
-        _childFacesOnly = _childFacesDeferred = true;
+        _childTopology = ChildTopology::Deferred;
         return;
     }
     BuildFacesOnly(childFaceOffsets);
@@ -90,7 +90,7 @@ void QuadRefinement::BuildFacesOnly(const std::vector<int>& childFaceOffsets) {
     PopulateChildFaces(childFaceOffsets, faceVerts, nullptr);
     _child =
         QuadTopology::CreateWithEdges(_numChildVertices, std::move(faceVerts), {}, {}, {}, false);
-    _childFacesOnly = true;
+    _childTopology = ChildTopology::FacesOnly;
     PropagateTags(childFaceOffsets);
 }
 
@@ -104,7 +104,7 @@ void QuadRefinement::BuildChild(const std::vector<int>& childFaceOffsets) {
     _child =
         QuadTopology::CreateWithEdges(_numChildVertices, std::move(faceVerts), std::move(faceEdges),
                                       std::move(edgeVerts), std::move(edgeDirs), true);
-    _childFacesOnly = false;
+    _childTopology = ChildTopology::Full;
     PropagateTags(childFaceOffsets);
 }
 
@@ -117,19 +117,17 @@ std::vector<int> QuadRefinement::GetChildFaceOffsets() const {
 }
 
 void QuadRefinement::BuildDeferredFaces() {
-    if (_childFacesDeferred) {
+    if (_childTopology == ChildTopology::Deferred) {
         BuildFacesOnly(GetChildFaceOffsets());
-        _childFacesDeferred = false;
     }
 }
 
 void QuadRefinement::CompleteChild() {
-    if (_childFacesOnly) {
+    if (_childTopology != ChildTopology::Full) {
         if (!_parent->IsComplete()) {
             throw std::logic_error("QuadRefinement::CompleteChild needs the parent's rings");
         }
         BuildChild(GetChildFaceOffsets());
-        _childFacesDeferred = false;
     } else {
         _child.Complete();
     }
@@ -161,7 +159,7 @@ std::vector<int> QuadRefinement::PopulateChildOffsets() {
     _firstFromEdges = static_cast<int>(nextVertex);
     _firstChildEdgeFromEdges = static_cast<int>(nextEdge);
     for (int e = 0; e < numEdges; ++e) {
-        const int k = _arity[parent.GetEdgeDirection(e)];
+        const int k = EdgeArity(e);
         if (stored) {
             _edgeChildVertexOffsets[e] = static_cast<int>(nextVertex);
             _edgeChildEdgeOffsets[e] = static_cast<int>(nextEdge);
@@ -189,7 +187,7 @@ int FindOwner(const std::vector<int>& offsets, int v) {
 // point, an edge's point seen from its first face.
 QuadRefinement::Home QuadRefinement::GetChildVertexHome(int v) const {
     const QuadTopology& parent = *_parent;
-    const bool uniform = _arity[0] == _arity[1];
+    const bool uniform = IsUniform();
     if (v < parent.GetNumVertices()) {
         if (parent.GetNumVertexFaces(v) == 0) {
             return Home{-1, 0, 0};
@@ -216,7 +214,7 @@ QuadRefinement::Home QuadRefinement::GetChildVertexHome(int v) const {
         ++le;
     }
     const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
-    const int k = _arity[parent.GetEdgeDirection(e)];
+    const int k = EdgeArity(e);
     // The parameter from the corner the face's local edge starts at.
     const bool forward = parent.GetEdgeVertices(e)[0] == parent.GetFaceVertices(f)[le];
     const int t = forward ? p : k - p;
@@ -275,7 +273,7 @@ void QuadRefinement::PopulateChildEdgesFromEdges(std::vector<int>& edgeVerts,
     const QuadTopology& parent = *_parent;
     const int numEdges = parent.GetNumEdges();
     for (int e = 0; e < numEdges; ++e) {
-        const int k = _arity[parent.GetEdgeDirection(e)];
+        const int k = EdgeArity(e);
         const auto ev = parent.GetEdgeVertices(e);
         for (int t = 0; t < k; ++t) {
             const int c = EdgeChildEdgeOffset(e) + t;
@@ -388,13 +386,13 @@ float ChaikinAtVertex(const QuadTopology& parent, int edge, int vertex) {
 void QuadRefinement::PropagateTags(const std::vector<int>& childFaceOffsets) {
     const QuadTopology& parent = *_parent;
     _child.SetChaikin(parent.IsChaikin());
-    if (parent.HasSharpEdges() && !_childFacesOnly) {
+    if (parent.HasSharpEdges() && _childTopology == ChildTopology::Full) {
         for (int e = 0; e < parent.GetNumEdges(); ++e) {
             const float s = parent.GetEdgeSharpness(e);
             if (!(s > 0.0f)) {
                 continue;
             }
-            const int k = _arity[parent.GetEdgeDirection(e)];
+            const int k = EdgeArity(e);
             const auto ev = parent.GetEdgeVertices(e);
             for (int t = 0; t < k; ++t) {
                 float child = Decrement(s);
@@ -440,8 +438,8 @@ void QuadRefinement::PropagateTwins() {
     std::vector<std::array<int, 2>> vertexTwins = parent.GetVertexTwins(), edgeTwins;
     for (const auto& t : parent.GetEdgeTwins()) {
         const int e = t[0], o = t[1];
-        const int k = _arity[parent.GetEdgeDirection(e)];
-        if (k != _arity[parent.GetEdgeDirection(o)]) {
+        const int k = EdgeArity(e);
+        if (k != EdgeArity(o)) {
             throw std::invalid_argument("the copies of a cut edge have different arities");
         }
         const bool same =

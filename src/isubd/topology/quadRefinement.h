@@ -135,22 +135,22 @@ private:
 
     // Inline: every child face and rule asks for them. With equal arities (the usual case)
     // no direction class is read.
+    bool IsUniform() const { return _arity[0] == _arity[1]; }
+    int EdgeArity(int edge) const {
+        return IsUniform() ? _arity[0] : _arity[_parent->GetEdgeDirection(edge)];
+    }
     int GetFaceArity(int face, int local) const {
-        return _arity[0] == _arity[1]
-                   ? _arity[0]
-                   : _arity[_parent->GetEdgeDirection(_parent->GetFaceEdges(face)[local])];
+        return EdgeArity(_parent->GetFaceEdges(face)[local]);
     }
     int EdgeChildVertex(int face, int localEdge, int param) const {
         const int e = _parent->GetFaceEdges(face)[localEdge];
-        const int k = _arity[0] == _arity[1] ? _arity[0] : _arity[_parent->GetEdgeDirection(e)];
         const bool forward =
             _parent->GetEdgeVertices(e)[0] == _parent->GetFaceVertices(face)[localEdge];
-        return EdgeChildVertexOffset(e) + (forward ? param : k - param) - 1;
+        return EdgeChildVertexOffset(e) + (forward ? param : EdgeArity(e) - param) - 1;
     }
     int EdgeChildSegment(int face, int localEdge, int segmentFromCorner) const;
     // The first child vertex (edge) of each parent face and edge: arithmetic with equal
     // arities (no arrays: they were a tenth of a one-shot level's memory), else stored.
-    bool IsUniform() const { return _arity[0] == _arity[1]; }
     int FaceChildVertexOffset(int face) const {
         return IsUniform() ? _parent->GetNumVertices() + face * (_arity[0] - 1) * (_arity[0] - 1)
                            : _faceChildVertexOffsets[face];
@@ -177,7 +177,7 @@ private:
     int _firstFromEdges = 0, _firstChildEdgeFromEdges = 0;
     int _numChildVertices = 0, _numChildEdges = 0;
     QuadTopology _child;
-    bool _childFacesOnly = false, _childFacesDeferred = false;
+    ChildTopology _childTopology = ChildTopology::Full; // what _child holds so far
 };
 
 /// Number of child vertices, faces and edges of an n x m refinement, without building it.
