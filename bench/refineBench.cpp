@@ -82,6 +82,18 @@ void Measure(benchmark::State& state, const std::vector<std::string>& argv, int 
     state.counters["threads"] = threads;
 }
 
+// BM_Refine/<name>/<mesh>/<level>/threads:<threads>: 3 runs of argv.
+void RegisterRun(const std::string& name, const std::vector<std::string>& argv, int threads,
+                 const std::string& output, const std::string& tunables = "") {
+    benchmark::RegisterBenchmark((name + "/threads:" + std::to_string(threads)).c_str(),
+                                 [argv, threads, output, tunables](benchmark::State& s) {
+                                     Measure(s, argv, threads, output, tunables);
+                                 })
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(3);
+}
+
 struct Mesh {
     const char* name;
     std::string spec;
@@ -111,15 +123,10 @@ void Register() {
         const std::string level = std::to_string(l.level);
         const std::string out = Output();
         const std::string suffix = std::string(l.mesh) + "/" + level;
+        const std::vector<std::string> isubd = {ISUBD_CLI,  "refine", spec, "--scheme", "kobbelt",
+                                                "--levels", level,    "-o", out};
         for (int threads : {1, 2}) {
-            const std::vector<std::string> isubd = {
-                ISUBD_CLI, "refine", spec, "--scheme", "kobbelt", "--levels", level, "-o", out};
-            benchmark::RegisterBenchmark(
-                ("BM_Refine/kobbelt/" + suffix + "/threads:" + std::to_string(threads)).c_str(),
-                [isubd, threads, out](benchmark::State& s) { Measure(s, isubd, threads, out); })
-                ->UseManualTime()
-                ->Unit(benchmark::kMillisecond)
-                ->Iterations(3);
+            RegisterRun("BM_Refine/kobbelt/" + suffix, isubd, threads, out);
         }
         // OpenSubdiv's program: its refinement is serial, its writing (isubd's io) runs on
         // the threads given, as isubd's does.
@@ -137,18 +144,9 @@ void Register() {
             {"catmark-far-isubd-heap", ISUBD_OSD_REFINE_HEAP, ""},
         };
         for (const Variant& variant : variants) {
-            const std::vector<std::string> osd = {variant.program, spec, level, out};
-            const std::string tunables = variant.tunables;
             for (int threads : {1, 2}) {
-                benchmark::RegisterBenchmark(("BM_Refine/" + std::string(variant.name) + "/" +
-                                              suffix + "/threads:" + std::to_string(threads))
-                                                 .c_str(),
-                                             [osd, threads, out, tunables](benchmark::State& s) {
-                                                 Measure(s, osd, threads, out, tunables);
-                                             })
-                    ->UseManualTime()
-                    ->Unit(benchmark::kMillisecond)
-                    ->Iterations(3);
+                RegisterRun("BM_Refine/" + std::string(variant.name) + "/" + suffix,
+                            {variant.program, spec, level, out}, threads, out, variant.tunables);
             }
         }
     }
