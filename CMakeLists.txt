@@ -75,7 +75,8 @@ endfunction()
 
 isubd_add_layer(mask PUBLIC PkgConfig::GMPXX)
 isubd_add_layer(topology)
-isubd_add_layer(stencils DIR "${CMAKE_CURRENT_SOURCE_DIR}/stencils" PUBLIC isubd_mask isubd_topology)
+isubd_add_layer(stencils DIR "${CMAKE_CURRENT_SOURCE_DIR}/stencils" PUBLIC isubd_mask isubd_topology
+                PRIVATE Eigen3::Eigen)
 isubd_add_layer(far PUBLIC isubd_stencils OpenSubdiv::osdCPU)
 isubd_add_layer(osd PUBLIC isubd_far)
 isubd_add_layer(io PUBLIC isubd_far PRIVATE OpenMeshCore)

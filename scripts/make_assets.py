@@ -140,8 +140,37 @@ def column(nu, i, j0, j1):
     return pairs
 
 
+def icosphere():
+    """The icosahedron with each triangle split into four, projected to the unit sphere:
+    42 vertices (12 of valence 5, 30 of valence 6), 80 triangles."""
+    t = (1 + 5 ** 0.5) / 2
+    points = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t),
+              (0, -1, -t), (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
+    ico = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4),
+           (11, 10, 2), (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8),
+           (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
+    mid = {}
+
+    def m(a, b):
+        key = (min(a, b), max(a, b))
+        if key not in mid:
+            mid[key] = len(points)
+            points.append(tuple((points[a][k] + points[b][k]) / 2 for k in range(3)))
+        return mid[key]
+    faces = []
+    for a, b, c in ico:
+        ab, bc, ca = m(a, b), m(b, c), m(c, a)
+        faces += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
+    unit = [tuple(x / math.sqrt(sum(y * y for y in p)) for x in p) for p in points]
+    return unit, faces
+
+
 def main():
     prism_points, prism_faces = decagon_prism()
+    write_obj("assets/icosphere.obj", """
+An 80-triangle icosphere on the unit sphere (scripts/make_assets.py): the triangle mesh of
+the split level's tests and goldens (docs/schemes.md, "Triangles and n-gons").
+""", *icosphere())
     write_obj("assets/prism-mixed.obj", """
 isubd asset: a closed decagonal prism whose caps are split into an octagon, a quad, a
 pentagon, a hexagon and a triangle (faces of 3, 4, 5, 6 and 8 vertices).

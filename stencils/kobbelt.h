@@ -28,11 +28,12 @@ namespace stencils {
 /// s sharp, with the largest such s its rule reads (an edge point: the edges and corners
 /// at its two ends; a face point: its four edges), as docs/schemes.md details. Levels
 /// without fractional sharpness take a single pass.
-/// Preconditions: a manifold, consistently oriented mesh; non-quad input is split linearly
-/// first (Refiner::Create). On a regular grid it equals the tensor-product binary 4-point
-/// scheme with tension omega/16. Smoothness (C^1) is proven for 0 < omega < 2(sqrt5 - 1)
-/// on regular meshes; GetWarnings() reports parameters outside that range, and omega >
-/// 1.66 on meshes with an interior vertex of valence 3 (docs/kobbelt.md).
+/// Preconditions: a manifold, consistently oriented mesh; non-quad input is split into quads
+/// first, by this scheme's rules where they apply (stencils::SplitPolygons, Refiner::Create). On a
+/// regular grid it equals the tensor-product binary 4-point scheme with tension omega/16.
+/// Smoothness (C^1) is proven for 0 < omega < 2(sqrt5 - 1) on regular meshes; GetWarnings() reports
+/// parameters outside that range, and omega > 1.66 on meshes with an interior vertex of valence 3
+/// (docs/kobbelt.md).
 class Kobbelt : public LagrangeQuad {
 public:
     /// \pre omega is finite and omega > -8 (else the edge rule's weights change sign).
@@ -44,6 +45,7 @@ public:
     std::vector<std::string> GetWarnings(const topology::QuadTopology& mesh) const override;
 
     double GetOmega() const { return _omega; }
+    double GetSplitOmega() const override { return _omega; }
 
 private:
     double _omega;

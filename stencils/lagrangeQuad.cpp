@@ -3,6 +3,7 @@
 #include "isubd/mask/derivativeMask.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/lagrangeCurve.h"
+#include "isubd/stencils/terms.h"
 
 #include <algorithm>
 #include <cmath>
@@ -23,8 +24,7 @@ namespace {
 using topology::QuadRefinement;
 using topology::QuadTopology;
 
-// Weighted parent vertices: one new point's rule.
-using Terms = std::vector<std::pair<int, double>>;
+using internal::Terms;
 
 int Other(const QuadTopology& mesh, int edge, int vertex) {
     const auto ev = mesh.GetEdgeVertices(edge);
@@ -159,24 +159,7 @@ void AddBehind(const TagView& tags, int p, int edge, double c, double scale, Ter
     }
 }
 
-// Sums repeated vertices, drops zeros.
-void Merge(Terms& terms) {
-    std::sort(terms.begin(), terms.end(),
-              [](const std::pair<int, double>& a, const std::pair<int, double>& b) {
-                  return a.first < b.first;
-              });
-    std::size_t out = 0;
-    for (std::size_t i = 0; i < terms.size();) {
-        std::pair<int, double> t = terms[i];
-        for (++i; i < terms.size() && terms[i].first == t.first; ++i) {
-            t.second += terms[i].second;
-        }
-        if (t.second != 0.0) {
-            terms[out++] = t;
-        }
-    }
-    terms.resize(out);
-}
+using internal::Merge;
 
 // Merges for stencils (the tables keep one entry per vertex, no zeros); points take
 // repeated vertices as they come, a few more additions being cheaper than the sort.
@@ -277,6 +260,13 @@ std::string LagrangeQuad::GetName() const {
 
 bool LagrangeQuad::HasSameRules() const {
     return _rules->sameRules;
+}
+
+double LagrangeQuad::GetSplitOmega() const {
+    if (_arity[0] != 2 || _arity[1] != 2 || !HasSameRules()) {
+        return 1.0;
+    }
+    return -16.0 * mask::RoundTo<double>(_rules->masks[0].GetWeight(1, -1));
 }
 
 double LagrangeQuad::GetVirtualWeight(int directionClass, int shift) const {

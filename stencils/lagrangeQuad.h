@@ -46,6 +46,9 @@ public:
     void Prepare(topology::QuadTopology& level0) const override;
     bool AcceptsAnyPolygons() const override { return true; }
     bool ModelsTags() const override { return true; }
+    /// The binary scheme's own tension (-16 times its far weight) when both directions are
+    /// binary with one rule, else 1 (the plain binary 4-point rule).
+    double GetSplitOmega() const override;
     int GetArity(int directionClass) const override { return _arity[directionClass]; }
     int GetMaxLevelStencilSize() const override { return 64; }
     double GetFactorizedStencilSize(int level) const override;

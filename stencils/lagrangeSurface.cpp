@@ -311,6 +311,10 @@ bool LagrangeSurface::AcceptsAnyPolygons() const {
     return _rules->general != nullptr;
 }
 
+double LagrangeSurface::GetSplitOmega() const {
+    return _rules->general ? _rules->general->GetSplitOmega() : 1.0;
+}
+
 bool LagrangeSurface::ModelsTags() const {
     return _rules->general != nullptr;
 }

@@ -49,6 +49,7 @@ public:
     void Prepare(topology::QuadTopology& level0) const override;
     /// With 4 points: any polygons, split first, and tags, as LagrangeQuad.
     bool AcceptsAnyPolygons() const override;
+    double GetSplitOmega() const override;
     bool ModelsTags() const override;
     int GetArity(int directionClass) const override { return _arity[directionClass]; }
     int GetMaxLevelStencilSize() const override;

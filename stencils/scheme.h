@@ -36,8 +36,12 @@ public:
     /// face and saying why.
     virtual void Prepare(topology::QuadTopology& level0) const = 0;
 
-    /// Whether the scheme refines meshes with faces other than quads (after a linear split).
+    /// Whether the scheme refines meshes with faces other than quads (after a split into
+    /// quads: stencils::SplitPolygons).
     virtual bool AcceptsAnyPolygons() const { return false; }
+    /// The tension omega of Kobbelt's rules that the split of non-quad input uses (its
+    /// first level is binary whatever the scheme's arity): the binary 4-point rule's.
+    virtual double GetSplitOmega() const { return 1.0; }
     /// Whether the scheme models sharp edges and corners (OBJ `t crease`, `t corner`).
     virtual bool ModelsTags() const { return false; }
     /// Warnings about this mesh that do not stop refinement (e.g. a parameter outside the

@@ -20,7 +20,8 @@ add_executable(isubd_tests
     semiSharpTest.cpp
     faceVaryingTest.cpp
     limitTest.cpp
-    lagrangeQuadTest.cpp)
+    lagrangeQuadTest.cpp
+    polygonSplitTest.cpp)
 # OpenMesh directly too: meshReaderTest checks the OpenMesh behaviour the reader guards against.
 # (The same GCC 12 warning about OpenMesh's PropertyT::push_back as for src/isubd/io/meshIO.cpp.)
 set_source_files_properties(meshReaderTest.cpp PROPERTIES

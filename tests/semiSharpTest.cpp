@@ -412,7 +412,8 @@ TEST(SemiSharp, DescriptorWeightsGiveTheSameAsObjTags) {
 TEST(SemiSharp, SharpnessCarriesThroughTheLinearSplit) {
     // prism-mixed.obj (a triangle, pentagon, hexagon, octagon and quad cap) with its bottom
     // rim creased at 2.5, against closed-valences.obj (make_assets.py's own linear split of
-    // it) with both halves of every rim edge tagged 2.5 by hand: the split is not a level.
+    // it) with both halves of every rim edge tagged 2.5 by hand: the linear split is not a
+    // level.
     PolygonMesh prism = isubd::io::ReadMesh(Asset("prism-mixed.obj"));
     PolygonMesh split = isubd::io::ReadMesh(Asset("closed-valences.obj"));
     const Kobbelt kobbelt(1.0);
@@ -431,7 +432,8 @@ TEST(SemiSharp, SharpnessCarriesThroughTheLinearSplit) {
         split.topology.tags.creases.push_back({a, mid, 2.5, 0});
         split.topology.tags.creases.push_back({mid, b, 2.5, 0});
     }
-    auto fromPolygons = Refiner::Create(kobbelt, prism.topology);
+    auto fromPolygons =
+        Refiner::Create(kobbelt, prism.topology, nullptr, isubd::far::SplitRule::Linear);
     auto fromQuads = Refiner::Create(kobbelt, split.topology);
     ASSERT_EQ(fromPolygons->GetLevel(0).GetFaceVertexIndices(),
               fromQuads->GetLevel(0).GetFaceVertexIndices());

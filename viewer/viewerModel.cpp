@@ -164,10 +164,11 @@ void ViewerModel::Build(const ViewerSettings& settings) {
         // Stencil i of the limit table is emitted vertex i: the faces are over those.
         tools::TableJob prepared = tools::PrepareTableJob(job, "viewer");
         far::LimitStencilTableFactory::Options options;
-        options.maxLevel = next._level;
+        options.maxLevel = prepared.options.maxLevel;
         options.memoryLimit = prepared.options.memoryLimit;
         next._limitTable = far::LimitStencilTableFactory::Create(*prepared.refiner, options).table;
-        next._faceVertices = prepared.refiner->GetLevel(next._level).GetEmittedMesh().faceVertices;
+        next._faceVertices =
+            prepared.refiner->GetLevel(options.maxLevel).GetEmittedMesh().faceVertices;
         next._faceSizes.assign(next._faceVertices.size() / 4, 4);
         control = std::move(prepared.mesh);
     } else {
@@ -175,7 +176,7 @@ void ViewerModel::Build(const ViewerSettings& settings) {
         far::StencilTableFactory::Result tables = tools::BuildTable(prepared);
         next._table = std::move(tables.table);
         next._evaluation = std::make_unique<osd::StencilTableEvaluation>(*next._table);
-        const topology::QuadTopology& last = prepared.refiner->GetLevel(next._level);
+        const topology::QuadTopology& last = prepared.refiner->GetLevel(prepared.options.maxLevel);
         next._faceVertices = last.GetEmittedFaceVertices();
         next._faceSizes.assign(next._faceVertices.size() / 4, 4);
         control = std::move(prepared.mesh);

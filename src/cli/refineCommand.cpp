@@ -40,7 +40,7 @@ struct RefinedUvs {
     std::vector<int> faceValues;
 };
 
-RefinedUvs RefineUvs(const RefineOptions& o, const TableJob& job) {
+RefinedUvs RefineUvs(const TableJob& job) {
     RefinedUvs out;
     const std::unique_ptr<far::Refiner> refiner = tools::CreateUvRefiner(job);
     if (!refiner) {
@@ -52,7 +52,7 @@ RefinedUvs RefineUvs(const RefineOptions& o, const TableJob& job) {
         control.push_back({{uv[0], uv[1], 0.0}});
     }
     far::OneShotOptions options;
-    options.maxLevel = o.job.levels;
+    options.maxLevel = job.options.maxLevel;
     options.memoryLimit = job.options.memoryLimit;
     std::vector<stencils::Point3d> values = far::RefineOneShot(*refiner, control, options);
     topology::QuadTopology::EmittedMesh emitted = refiner->TakeLastLevelMesh();
@@ -99,7 +99,7 @@ io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points,
 // Through a factorized stencil table of the last level and an evaluator (float).
 int RefineWithTable(const RefineOptions& o, TableJob& job) {
     const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
-    RefinedUvs uvs = RefineUvs(o, job);
+    RefinedUvs uvs = RefineUvs(job);
     const far::StencilTableFactory::Result tables = tools::BuildTable(job);
     const std::vector<float> control = ToFloats(job.mesh.points);
     const std::vector<float> refined = osd::EvaluateStencils(*tables.table, evaluator, control);
@@ -122,9 +122,9 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
 // stencils are the emitted vertices, in order).
 int RefineWithLimitTable(const RefineOptions& o, TableJob& job) {
     const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
-    RefinedUvs uvs = RefineUvs(o, job);
+    RefinedUvs uvs = RefineUvs(job);
     far::LimitStencilTableFactory::Options options;
-    options.maxLevel = o.job.levels;
+    options.maxLevel = job.options.maxLevel;
     options.memoryLimit = job.options.memoryLimit;
     const far::LimitStencilTableFactory::Result tables =
         far::LimitStencilTableFactory::Create(*job.refiner, options);
@@ -154,9 +154,9 @@ int RefineWithLimitTable(const RefineOptions& o, TableJob& job) {
 
 // One shot: the rules level by level on the positions (double), two levels at a time.
 int RefineDirectly(const RefineOptions& o, TableJob& job) {
-    RefinedUvs uvs = RefineUvs(o, job);
+    RefinedUvs uvs = RefineUvs(job);
     far::OneShotOptions options;
-    options.maxLevel = o.job.levels;
+    options.maxLevel = job.options.maxLevel;
     options.memoryLimit = job.options.memoryLimit;
     options.progress = job.options.progress;
     options.fullTopologyInLastLevel = o.normals;

@@ -94,12 +94,12 @@ int RunStencils(const StencilsOptions& o) {
     std::unique_ptr<far::Refiner> uvRefiner = tools::CreateUvRefiner(job);
     std::unique_ptr<ExportedTable> uv;
     if (uvRefiner) {
-        uv = std::make_unique<ExportedTable>(
-            Export(tools::BuildTable(*uvRefiner, options), *uvRefiner, o.job.levels, o.perLevel));
+        uv = std::make_unique<ExportedTable>(Export(tools::BuildTable(*uvRefiner, options),
+                                                    *uvRefiner, options.maxLevel, o.perLevel));
         uvRefiner.reset();
     }
     const ExportedTable vertices =
-        Export(tools::BuildTable(job), *job.refiner, o.job.levels, o.perLevel);
+        Export(tools::BuildTable(job), *job.refiner, job.options.maxLevel, o.perLevel);
     io::StencilFileContents contents;
     contents.metadataJson = Metadata(o, *job.scheme, job.mesh);
     contents.lastLevelFaces = &vertices.faces;

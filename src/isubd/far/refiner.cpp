@@ -2,6 +2,7 @@
 
 #include "isubd/far/levelCounts.h"
 #include "isubd/stencils/kobbelt.h"
+#include "isubd/stencils/polygonSplit.h"
 #include "isubd/topology/nonManifold.h"
 
 #include <opensubdiv/far/topologyDescriptor.h>
@@ -155,7 +156,7 @@ ControlMap MakeControlMap(int numControl, const topology::SplitMesh* split,
 
 std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
                                          const topology::MeshTopology& input,
-                                         std::vector<std::string>* warnings) {
+                                         std::vector<std::string>* warnings, SplitRule rule) {
     const bool anyTopology = scheme.AcceptsAnyPolygons();
     topology::MeshTopology mesh = input;
     std::vector<std::string> notes = topology::CollapseRepeatedVertices(mesh);
@@ -164,7 +165,9 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
     std::unique_ptr<topology::SplitMesh> split;
     const topology::MeshTopology* quads = &mesh;
     if (!mesh.IsAllQuads() && anyTopology) {
-        split = std::make_unique<topology::SplitMesh>(topology::SplitLinear(mesh));
+        split = std::make_unique<topology::SplitMesh>(
+            rule == SplitRule::Linear ? topology::SplitLinear(mesh)
+                                      : stencils::SplitPolygons(mesh, scheme.GetSplitOmega()));
         quads = &split->mesh;
     }
     topology::ManifoldCut cut;
@@ -190,6 +193,7 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
     Append(notes, scheme.GetWarnings(level0));
     auto refiner = std::make_unique<Refiner>(scheme, std::move(level0),
                                              MakeControlMap(input.numVertices, split.get(), cut));
+    refiner->_numSplitLevels = split && rule == SplitRule::Smooth ? 1 : 0;
     if (warnings) {
         Append(*warnings, notes);
     }
@@ -198,13 +202,14 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
 
 std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
                                          const OpenSubdiv::Far::TopologyDescriptor& descriptor,
-                                         std::vector<std::string>* warnings) {
-    return Create(scheme, FromDescriptor(descriptor), warnings);
+                                         std::vector<std::string>* warnings, SplitRule rule) {
+    return Create(scheme, FromDescriptor(descriptor), warnings, rule);
 }
 
 std::unique_ptr<Refiner> Refiner::CreateFaceVarying(const stencils::Scheme& scheme,
                                                     const topology::MeshTopology& input,
-                                                    int channel, topology::FVarLinear mode) {
+                                                    int channel, topology::FVarLinear mode,
+                                                    SplitRule rule) {
     if (channel < 0 || channel >= static_cast<int>(input.fvarChannels.size())) {
         throw std::invalid_argument("the mesh has no face-varying channel " +
                                     std::to_string(channel));
@@ -218,9 +223,10 @@ std::unique_ptr<Refiner> Refiner::CreateFaceVarying(const stencils::Scheme& sche
         topology::GetChannelTopology(mesh, channel, mode, &copyOf);
     const std::string name = "face-varying channel " + std::to_string(channel);
     try {
-        std::unique_ptr<Refiner> refiner = mode == topology::FVarLinear::All
-                                               ? Create(stencils::Kobbelt(0.0), values)
-                                               : Create(scheme, values);
+        std::unique_ptr<Refiner> refiner =
+            mode == topology::FVarLinear::All
+                ? Create(stencils::Kobbelt(0.0), values, nullptr, rule)
+                : Create(scheme, values, nullptr, rule);
         if (!copyOf.empty()) {
             // The copies of repeated values are those values: over the channel's own.
             const int numValues = mesh.fvarChannels[channel].numValues;
@@ -250,8 +256,8 @@ std::unique_ptr<Refiner> Refiner::CreateFaceVarying(const stencils::Scheme& sche
 std::unique_ptr<Refiner>
 Refiner::CreateFaceVarying(const stencils::Scheme& scheme,
                            const OpenSubdiv::Far::TopologyDescriptor& descriptor, int channel,
-                           topology::FVarLinear mode) {
-    return CreateFaceVarying(scheme, FromDescriptor(descriptor), channel, mode);
+                           topology::FVarLinear mode, SplitRule rule) {
+    return CreateFaceVarying(scheme, FromDescriptor(descriptor), channel, mode, rule);
 }
 
 int Refiner::GetMaxLevelLimit() const {
@@ -272,7 +278,12 @@ void Refiner::ReleaseLevel(int level) {
 
 topology::QuadTopology::EmittedMesh Refiner::TakeLastLevelMesh() {
     if (_refinements.empty()) {
-        throw std::out_of_range("the refiner holds no refined level");
+        if (_numSplitLevels == 0 || !_level0) {
+            throw std::out_of_range("the refiner holds no refined level");
+        }
+        topology::QuadTopology::EmittedMesh mesh = _level0->GetEmittedMesh();
+        _level0.reset();
+        return mesh;
     }
     return _refinements.back()->TakeChildMesh();
 }

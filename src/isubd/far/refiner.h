@@ -34,6 +34,13 @@ struct ControlMap {
     bool IsIdentity() const { return offsets.empty(); }
 };
 
+/// How a mesh with faces other than quads becomes quads (docs/schemes.md, "Triangles and
+/// n-gons"). Smooth: the split is the first level, its new points placed by interpolatory
+/// rules (stencils::SplitPolygons), so that level L has the faces OpenSubdiv gives at level
+/// L. Linear: edge midpoints and centroids before the first level, which the limit then
+/// interpolates too; not counted as a level.
+enum class SplitRule { Smooth, Linear };
+
 /// \brief Uniform refinement of a quad mesh's topology by a scheme, level by level: the
 /// role of Far::TopologyRefiner. Vertex data is refined by far::PrimvarRefiner and
 /// stencil tables are built by far::StencilTableFactory, both from a const Refiner.
@@ -56,9 +63,12 @@ public:
     /// collapsed edges, non-manifold parts, ignored tags, parameters outside the scheme's
     /// proven range) are appended to `warnings`.
     /// \throw std::invalid_argument naming the element the scheme cannot refine.
+    /// Non-quad input is split by `split`; with SplitRule::Smooth the split is level 1 of
+    /// OpenSubdiv's numbering and this refiner's level 0 (GetNumSplitLevels()).
     static std::unique_ptr<Refiner> Create(const stencils::Scheme& scheme,
                                            const topology::MeshTopology& mesh,
-                                           std::vector<std::string>* warnings = nullptr);
+                                           std::vector<std::string>* warnings = nullptr,
+                                           SplitRule split = SplitRule::Smooth);
 
     /// The same from the descriptor a renderer fills for OpenSubdiv: faces, crease edges
     /// and corner vertices with their sharpness (OpenSubdiv's semi-sharp semantics; see
@@ -66,7 +76,8 @@ public:
     /// this refiner ignores them).
     static std::unique_ptr<Refiner> Create(const stencils::Scheme& scheme,
                                            const OpenSubdiv::Far::TopologyDescriptor& descriptor,
-                                           std::vector<std::string>* warnings = nullptr);
+                                           std::vector<std::string>* warnings = nullptr,
+                                           SplitRule split = SplitRule::Smooth);
 
     /// The refiner of face-varying channel `channel` of `mesh` (e.g. UVs): the same scheme on
     /// the channel's own topology (topology::GetChannelTopology), whose seams are boundaries,
@@ -78,12 +89,13 @@ public:
     /// faces (a face that degenerates in one of them only).
     static std::unique_ptr<Refiner> CreateFaceVarying(const stencils::Scheme& scheme,
                                                       const topology::MeshTopology& mesh,
-                                                      int channel, topology::FVarLinear mode);
+                                                      int channel, topology::FVarLinear mode,
+                                                      SplitRule split = SplitRule::Smooth);
     /// The same from a descriptor's FVarChannel (reversed with its faces if left-handed).
     static std::unique_ptr<Refiner>
     CreateFaceVarying(const stencils::Scheme& scheme,
                       const OpenSubdiv::Far::TopologyDescriptor& descriptor, int channel,
-                      topology::FVarLinear mode);
+                      topology::FVarLinear mode, SplitRule split = SplitRule::Smooth);
 
     /// Refines to maxLevel (adds the missing levels). As in Far, the last level gets only
     /// its faces unless fullTopologyInLastLevel; refining further completes it.
@@ -108,7 +120,8 @@ public:
     void ReleaseLevel(int level);
 
     /// The last level's emitted mesh (holes left out, twins emitted once), moved out of the
-    /// refiner, which is then empty: for one-shot output. \pre GetMaxLevel() >= 1.
+    /// refiner, which is then empty: for one-shot output. Level 0 is taken only when it is
+    /// the smooth split (GetNumSplitLevels() == 1). \pre GetMaxLevel() >= 1 otherwise.
     topology::QuadTopology::EmittedMesh TakeLastLevelMesh();
 
     /// The deepest level this scheme may refine to: kMaxLevel for binary schemes, fewer
@@ -123,6 +136,11 @@ public:
         return *_refinements.at(level - 1);
     }
 
+    /// 1 when level 0 is the smooth split of non-quad input, which OpenSubdiv counts as
+    /// level 1: this refiner's level k is then OpenSubdiv's level k + 1 (the tools convert
+    /// --levels so). 0 otherwise (all quads, or SplitRule::Linear).
+    int GetNumSplitLevels() const { return _numSplitLevels; }
+
     /// The control vertices: those of the input mesh (before any split or cut).
     int GetNumControlVertices() const {
         return _map.IsIdentity() ? GetLevel(0).GetNumVertices() : _map.numControlVertices;
@@ -136,6 +154,7 @@ private:
     std::unique_ptr<stencils::Scheme> _scheme;
     std::unique_ptr<topology::QuadTopology> _level0;
     ControlMap _map;
+    int _numSplitLevels = 0;
     std::vector<std::unique_ptr<topology::QuadRefinement>> _refinements;
 };
 

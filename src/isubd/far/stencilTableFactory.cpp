@@ -511,7 +511,8 @@ StencilTableFactory::Result StencilTableFactory::Create(const Refiner& refiner,
     // As Far's factory: the levels the refiner holds, up to options.maxLevel.
     Options o = options;
     o.maxLevel = std::min(options.maxLevel, refiner.GetMaxLevel());
-    if (o.maxLevel < 1) {
+    // Level 0 is a level of its own when it is the smooth split (OpenSubdiv's level 1).
+    if (o.maxLevel < 1 && !(o.maxLevel == 0 && refiner.GetNumSplitLevels() > 0)) {
         throw std::invalid_argument("the refiner holds no refined level (refine it first)");
     }
     CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), o);
@@ -521,6 +522,13 @@ StencilTableFactory::Result StencilTableFactory::Create(const Refiner& refiner,
         b.data.AppendIdentity(b.numControl);
     }
     AddControlMap(b);
+    if (o.maxLevel == 0) {
+        if (!b.cascade) {
+            b.layout.levelBegin.push_back(static_cast<int>(b.data.sizes.size()));
+            b.data.Append(std::move(b.factorized), 0);
+        }
+        return CreateTables(b);
+    }
     // The common request, the last level alone in float: the levels before it as usual,
     // then the last one straight into the table.
     if (IsDirect(o)) {

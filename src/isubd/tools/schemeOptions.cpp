@@ -98,6 +98,10 @@ void TableJobOptions::AddTo(CLI::App& app) {
                    "refuse requests estimated to need more (GiB; default: 3/4 of this machine's "
                    "memory)")
         ->capture_default_str();
+    app.add_option("--split", split,
+                   "non-quad faces: smooth (the first level, its new points by interpolatory "
+                   "rules; default) or linear (edge midpoints and centroids first, not a level)")
+        ->capture_default_str();
     app.add_option("--fvar-linear", fvarLinear,
                    "texture coordinates (OBJ vt, PLY/OFF per vertex) where their topology has "
                    "seams and boundaries, as OpenSubdiv's FVarLinearInterpolation: none (the "
@@ -124,6 +128,7 @@ TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
     }
     TableJob job;
     job.fvarLinear = fvarLinear;
+    job.split = ParseSplitRule(o.split);
     job.options.memoryLimit = ParseMemoryLimit(o.memoryLimitGiB);
     job.scheme = o.scheme.CreateScheme();
     const int maxLevels = far::GetMaxLevelLimit(job.scheme->GetArity(0), job.scheme->GetArity(1));
@@ -136,7 +141,7 @@ TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
     std::vector<std::string> warnings;
     job.mesh = io::ReadMesh(o.input, &warnings);
     io::CheckPositions(job.mesh, o.input);
-    job.refiner = far::Refiner::Create(*job.scheme, job.mesh.topology, &warnings);
+    job.refiner = far::Refiner::Create(*job.scheme, job.mesh.topology, &warnings, job.split);
     if (o.scheme.scheme == "lagrange" && !stencils::IsPlainGrid(job.refiner->GetLevel(0))) {
         // Off plain grids the virtual points' spectra depend on the tensions (Kobbelt's
         // scheme warns for its omega itself).
@@ -148,7 +153,7 @@ TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
     for (const std::string& w : warnings) {
         std::cerr << "isubd " << command << ": warning: " << w << "\n";
     }
-    job.options.maxLevel = o.levels;
+    job.options.maxLevel = o.levels - job.refiner->GetNumSplitLevels();
     job.options.generateIntermediateLevels = false;
     job.options.progress = ProgressReporter(command);
     return job;
@@ -169,7 +174,8 @@ std::unique_ptr<far::Refiner> CreateUvRefiner(const TableJob& job) {
     if (job.mesh.uvs.empty()) {
         return nullptr;
     }
-    return far::Refiner::CreateFaceVarying(*job.scheme, job.mesh.topology, 0, job.fvarLinear);
+    return far::Refiner::CreateFaceVarying(*job.scheme, job.mesh.topology, 0, job.fvarLinear,
+                                           job.split);
 }
 
 void WriteOutputMesh(const std::string& command, const std::string& path,
@@ -179,6 +185,16 @@ void WriteOutputMesh(const std::string& command, const std::string& path,
     for (const std::string& w : warnings) {
         std::cerr << "isubd " << command << ": warning: " << w << "\n";
     }
+}
+
+far::SplitRule ParseSplitRule(const std::string& name) {
+    if (name == "smooth") {
+        return far::SplitRule::Smooth;
+    }
+    if (name == "linear") {
+        return far::SplitRule::Linear;
+    }
+    throw std::invalid_argument("--split " + name + ": need smooth or linear");
 }
 
 std::function<void(int, int)> ProgressReporter(const std::string& command) {

@@ -58,6 +58,7 @@ struct TableJobOptions {
     int levels = 1;
     double memoryLimitGiB;           ///< default: GetDefaultMemoryLimit()
     std::string fvarLinear = "none"; ///< --fvar-linear, for the texture coordinates
+    std::string split = "smooth";    ///< --split: how non-quad faces become quads
 
     TableJobOptions();
 
@@ -91,7 +92,11 @@ struct TableJob {
     std::unique_ptr<far::Refiner> refiner;
     far::StencilTableFactory::Options options;
     topology::FVarLinear fvarLinear = topology::FVarLinear::None;
+    far::SplitRule split = far::SplitRule::Smooth;
 };
+
+/// --split: "smooth" or "linear"; throws std::invalid_argument naming the option otherwise.
+far::SplitRule ParseSplitRule(const std::string& name);
 
 /// "3" -> {3, 3}, "2x3" -> {2, 3}: counts of up to 4 digits. Throws std::invalid_argument
 /// naming the option otherwise.
@@ -103,7 +108,9 @@ void ParsePair(const std::string& option, const std::string& text, int out[2]);
 int RunMain(const char* program, int (*run)(int, char**), int argc, char** argv);
 
 /// Reads the mesh, creates the scheme and the refiner at level 0 (warnings on stderr), and
-/// checks the level count. Throws std::exception with a one-line reason.
+/// checks the level count. options.maxLevel is the refiner's: --levels counts the smooth
+/// split of non-quad input as level 1, as OpenSubdiv does. Throws std::exception with a one-line
+/// reason.
 TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command);
 
 /// Checks the memory estimate, refines the job's refiner to its levels and builds its

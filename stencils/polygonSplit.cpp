@@ -1,0 +1,649 @@
+#include "isubd/stencils/polygonSplit.h"
+
+#include "isubd/stencils/terms.h"
+#include "isubd/topology/halfEdges.h"
+#include "isubd/topology/nonManifold.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+namespace isubd {
+namespace stencils {
+
+namespace {
+
+using internal::Terms;
+using topology::internal::EdgeKey;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInfinite = topology::QuadTopology::kInfiniteSharpness;
+
+void Add(Terms& out, const Terms& in, double scale) {
+    for (const auto& t : in) {
+        out.emplace_back(t.first, scale * t.second);
+    }
+}
+
+using internal::Merge;
+
+// The manifold polygon mesh the rules read, as half-edges: corner i of a face starts the
+// half-edge from fv[i] to fv[next[i]]; twin[i] is the opposite half-edge, -1 on a boundary.
+struct HalfEdgeMesh {
+    int numVertices = 0;
+    std::vector<int> offsets, fv, face, next, prev, twin;
+    std::vector<double> edgeSharpness;     // per half-edge, equal on twins
+    std::vector<double> vertexSharpness;   // per vertex
+    std::vector<std::vector<int>> corners; // per vertex, its corners
+
+    int FaceSize(int f) const { return offsets[f + 1] - offsets[f]; }
+    int CornerFaceSize(int i) const { return FaceSize(face[i]); }
+    // One half-edge per edge names it.
+    int EdgeId(int i) const { return twin[i] >= 0 ? std::min(i, twin[i]) : i; }
+};
+
+HalfEdgeMesh BuildHalfEdges(const topology::MeshTopology& mesh) {
+    HalfEdgeMesh m;
+    m.numVertices = mesh.numVertices;
+    m.fv = mesh.faceVertices;
+    const int numFaces = mesh.GetNumFaces();
+    m.offsets.assign(numFaces + 1, 0);
+    for (int f = 0; f < numFaces; ++f) {
+        m.offsets[f + 1] = m.offsets[f] + mesh.faceSizes[f];
+    }
+    const int numCorners = m.offsets.back();
+    m.face.resize(numCorners);
+    m.next = topology::internal::NextCorners(m.offsets);
+    m.prev.resize(numCorners);
+    m.twin.assign(numCorners, -1);
+    m.corners.resize(mesh.numVertices);
+    for (int f = 0; f < numFaces; ++f) {
+        for (int i = m.offsets[f]; i < m.offsets[f + 1]; ++i) {
+            m.face[i] = f;
+            m.prev[m.next[i]] = i;
+            m.corners[m.fv[i]].push_back(i);
+        }
+    }
+    // An edge is interior when two faces traverse it in opposite directions; any other
+    // use (a third face, the same direction) leaves all its uses boundaries.
+    std::unordered_map<std::uint64_t, int> first;
+    std::vector<char> bad(numCorners, 0);
+    for (int i = 0; i < numCorners; ++i) {
+        auto inserted = first.emplace(EdgeKey(m.fv[i], m.fv[m.next[i]]), i);
+        if (inserted.second) {
+            continue;
+        }
+        const int j = inserted.first->second;
+        if (m.twin[j] < 0 && !bad[j] && m.fv[j] == m.fv[m.next[i]]) {
+            m.twin[i] = j;
+            m.twin[j] = i;
+        } else {
+            if (m.twin[j] >= 0) {
+                bad[m.twin[j]] = 1;
+                m.twin[m.twin[j]] = -1;
+                m.twin[j] = -1;
+            }
+            bad[i] = bad[j] = 1;
+        }
+    }
+    m.edgeSharpness.assign(numCorners, 0.0);
+    m.vertexSharpness.assign(mesh.numVertices, 0.0);
+    return m;
+}
+
+// How one evaluation of the level's rules sees the tags (as in lagrangeQuad.cpp): sharp at
+// s >= 1, and at any s > 0 in the sharp evaluation of a level with fractional tags.
+struct TagView {
+    const HalfEdgeMesh& m;
+    bool fractionalSharp;
+
+    bool Sharp(double s) const { return s >= 1.0 || (fractionalSharp && s > 0.0); }
+    // The edge of half-edge i is a boundary or crease curve edge.
+    bool IsCurve(int i) const { return m.twin[i] < 0 || Sharp(m.edgeSharpness[i]); }
+    bool IsCorner(int v) const { return Sharp(m.vertexSharpness[v]); }
+};
+
+// The rules of the split level over a HalfEdgeMesh, for one view of the tags.
+class SplitRules {
+public:
+    SplitRules(const HalfEdgeMesh& m, bool fractionalSharp, double omega)
+        : _m(m)
+        , _tags{m, fractionalSharp}
+        , _omega(omega)
+        , _a0((8.0 + omega) / 16.0)
+        , _a1(-omega / 16.0) {
+        _curveCount.assign(m.numVertices, 0);
+        _boundary.assign(m.numVertices, 0);
+        for (int v = 0; v < m.numVertices; ++v) {
+            for (int i : m.corners[v]) {
+                _curveCount[v] += _tags.IsCurve(i) + (m.twin[m.prev[i]] < 0);
+                _boundary[v] |= m.twin[i] < 0 || m.twin[m.prev[i]] < 0;
+            }
+        }
+        _edgeRows.resize(m.fv.size());
+        for (int i = 0; i < static_cast<int>(m.fv.size()); ++i) {
+            if (m.EdgeId(i) == i) {
+                _edgeRows[i] = EdgePoint(i);
+            }
+        }
+    }
+
+    const Terms& GetEdgeRow(int i) const { return _edgeRows[_m.EdgeId(i)]; }
+    Terms FacePoint(int f) const;
+
+private:
+    bool EndsCurve(int v) const {
+        return _curveCount[v] != 2 || _tags.IsCorner(v) ||
+               (_boundary[v] && _m.corners[v].size() == 1);
+    }
+    // An interior vertex of valence 3 or more with triangles only and no curve edge: the
+    // modified butterfly's domain.
+    bool IsTriangleInterior(int v) const {
+        if (_curveCount[v] != 0 || _m.corners[v].size() < 3) {
+            return false;
+        }
+        for (int i : _m.corners[v]) {
+            if (_m.CornerFaceSize(i) != 3) {
+                return false;
+            }
+        }
+        return true;
+    }
+    // Across the edge of half-edge i (not a curve edge), the corner at the same vertex.
+    int Clockwise(int c) const { return _tags.IsCurve(c) ? -1 : _m.next[_m.twin[c]]; }
+    int CounterClockwise(int c) const {
+        return _tags.IsCurve(_m.prev[c]) ? -1 : _m.twin[_m.prev[c]];
+    }
+    std::vector<int> Sector(int c) const;
+
+    Terms EdgePoint(int i) const;
+    Terms CurveEdgePoint(int i) const;
+    void AddBehindOnCurve(int v, int i, Terms& out) const;
+    void AddBehind(int c, Terms& out) const;
+    void AddKobbeltBehind(int c, const std::vector<int>& sector, Terms& out) const;
+    void AddFittedBehind(int c, const std::vector<int>& sector, Terms& out) const;
+    Terms OneSidedButterfly(int c) const;
+    Terms Butterfly(int i) const;
+
+    const HalfEdgeMesh& _m;
+    TagView _tags;
+    double _omega, _a0, _a1;
+    std::vector<int> _curveCount;
+    std::vector<char> _boundary;
+    std::vector<Terms> _edgeRows; // at each edge's EdgeId
+};
+
+// The corners at c's vertex between the curve edges around c, counter-clockwise; the whole
+// ring (starting at c) when no curve edge bounds it.
+std::vector<int> SplitRules::Sector(int c) const {
+    int start = c;
+    for (int k = Clockwise(c); k >= 0 && k != c; k = Clockwise(k)) {
+        start = k;
+    }
+    std::vector<int> sector = {start};
+    for (int k = CounterClockwise(start); k >= 0 && k != start; k = CounterClockwise(k)) {
+        sector.push_back(k);
+    }
+    if (CounterClockwise(sector.back()) == start) {
+        // A full ring: begin at c so that c's outgoing edge is at angle 0.
+        std::rotate(sector.begin(), std::find(sector.begin(), sector.end(), c), sector.end());
+    }
+    return sector;
+}
+
+// The 4-point rule along a boundary or crease curve.
+Terms SplitRules::CurveEdgePoint(int i) const {
+    const int a = _m.fv[i], b = _m.fv[_m.next[i]];
+    Terms out = {{a, _a0}, {b, _a0}};
+    AddBehindOnCurve(a, i, out);
+    AddBehindOnCurve(b, i, out);
+    return out;
+}
+
+// The curve point behind v on the curve through half-edge i's edge: the next curve vertex,
+// or 2v - w where the curve ends (w the edge's other end).
+void SplitRules::AddBehindOnCurve(int v, int i, Terms& out) const {
+    const int edge = _m.EdgeId(i);
+    const int w = _m.fv[i] == v ? _m.fv[_m.next[i]] : _m.fv[i];
+    if (!EndsCurve(v)) {
+        for (int c : _m.corners[v]) {
+            if (_tags.IsCurve(c) && _m.EdgeId(c) != edge) {
+                out.emplace_back(_m.fv[_m.next[c]], _a1);
+                return;
+            }
+            const int in = _m.prev[c];
+            if (_m.twin[in] < 0 && _m.EdgeId(in) != edge) {
+                out.emplace_back(_m.fv[in], _a1);
+                return;
+            }
+        }
+    }
+    out.emplace_back(v, 2 * _a1);
+    out.emplace_back(w, -_a1);
+}
+
+Terms SplitRules::EdgePoint(int i) const {
+    if (_tags.IsCurve(i)) {
+        return CurveEdgePoint(i);
+    }
+    const int a = _m.fv[i], b = _m.fv[_m.next[i]], t = _m.twin[i];
+    if (IsTriangleInterior(a) && IsTriangleInterior(b)) {
+        if (_m.corners[a].size() == 6 && _m.corners[b].size() == 6) {
+            return Butterfly(i);
+        }
+        // Zorin et al.: the one-sided rule of each irregular end, averaged; blended with
+        // the midpoint by omega (omega = 1 is theirs, 0 the linear split).
+        Terms out = {{a, 0.5 * (1 - _omega)}, {b, 0.5 * (1 - _omega)}};
+        const bool irregularA = _m.corners[a].size() != 6, irregularB = _m.corners[b].size() != 6;
+        const double share = _omega / (irregularA + irregularB);
+        if (irregularA) {
+            Add(out, OneSidedButterfly(i), share);
+        }
+        if (irregularB) {
+            Add(out, OneSidedButterfly(t), share);
+        }
+        return out;
+    }
+    Terms out = {{a, _a0}, {b, _a0}};
+    AddBehind(i, out);
+    AddBehind(t, out);
+    return out;
+}
+
+// The 8-point butterfly 1/2 (a + b) + 2w (c + d) - w (e + f + g + h), w = omega/16: c, d
+// the apexes of the edge's triangles, e..h those of the triangles across their other edges.
+Terms SplitRules::Butterfly(int i) const {
+    const double w = _omega / 16.0;
+    Terms out = {{_m.fv[i], 0.5}, {_m.fv[_m.next[i]], 0.5}};
+    for (int h : {i, _m.twin[i]}) {
+        const int n1 = _m.next[h], n2 = _m.next[n1];
+        out.emplace_back(_m.fv[n2], 2 * w);
+        for (int side : {n1, n2}) {
+            out.emplace_back(_m.fv[_m.prev[_m.twin[side]]], -w);
+        }
+    }
+    return out;
+}
+
+// Zorin, Schroeder and Sweldens' rule at the irregular end v = fv[c] of the edge of
+// half-edge c (valence k, neighbours q_j counter-clockwise from the edge's other end):
+// 3/4 v + sum s_j q_j.
+Terms SplitRules::OneSidedButterfly(int c) const {
+    std::vector<int> ring;
+    for (int k = c;;) {
+        ring.push_back(_m.fv[_m.next[k]]);
+        k = CounterClockwise(k);
+        if (k == c) {
+            break;
+        }
+    }
+    const int k = static_cast<int>(ring.size());
+    Terms out = {{_m.fv[c], 0.75}};
+    for (int j = 0; j < k; ++j) {
+        double s;
+        if (k == 3) {
+            s = j == 0 ? 5.0 / 12.0 : -1.0 / 12.0;
+        } else if (k == 4) {
+            s = j == 0 ? 3.0 / 8.0 : (j == 2 ? -1.0 / 8.0 : 0.0);
+        } else {
+            const double t = 2 * kPi * j / k;
+            s = (0.25 + std::cos(t) + 0.5 * std::cos(2 * t)) / k;
+        }
+        out.emplace_back(ring[j], s);
+    }
+    return out;
+}
+
+// a1 times the point behind v = fv[c] on the line from the edge's other end through v (c
+// starts the half-edge from v along an interior edge).
+void SplitRules::AddBehind(int c, Terms& out) const {
+    const std::vector<int> sector = Sector(c);
+    const bool quads =
+        std::all_of(sector.begin(), sector.end(), [&](int k) { return _m.CornerFaceSize(k) == 4; });
+    if (quads) {
+        AddKobbeltBehind(c, sector, out);
+    } else {
+        AddFittedBehind(c, sector, out);
+    }
+}
+
+// docs/kobbelt.md sections 2 and 3 on a sector of quads: 2v - m at a vertex with curve
+// edges, the opposite neighbour at valence 4, else the virtual point.
+void SplitRules::AddKobbeltBehind(int c, const std::vector<int>& sector, Terms& out) const {
+    const int v = _m.fv[c];
+    const int n = static_cast<int>(sector.size());
+    auto q = [&](int j) { return _m.fv[_m.next[sector[((j % n) + n) % n]]]; };
+    if (_curveCount[v] > 0) {
+        // The interior edges of the sector: the outgoing ones but the first.
+        out.emplace_back(v, 2 * _a1);
+        for (int j = 1; j < n; ++j) {
+            out.emplace_back(q(j), -_a1 / (n - 1));
+        }
+        return;
+    }
+    if (n == 4) {
+        out.emplace_back(q(2), _a1);
+        return;
+    }
+    auto r = [&](int j) { return _m.fv[_m.next[_m.next[sector[((j % n) + n) % n]]]]; };
+    const double cw = _omega / (8.0 + _omega), mean = 4.0 / n;
+    for (int j = 0; j < n; ++j) {
+        out.emplace_back(q(j), _a1 * mean);
+        out.emplace_back(r(j), -_a1 * cw * mean);
+    }
+    for (int d = -1; d <= 1; ++d) {
+        out.emplace_back(q(d), -_a1);
+    }
+    for (int d = -2; d <= 1; ++d) {
+        out.emplace_back(r(d), _a1 * cw);
+    }
+}
+
+// The point behind v where its sector holds other polygons: the sector's faces laid out
+// as regular polygons around v (angles scaled to 2 pi around an interior vertex, pi at a
+// smooth boundary or crease vertex, as they are at curve ends), the quadratic through v
+// fitted to their vertices by least squares (the quadratic part of least norm where the
+// fit is not unique), evaluated one edge length behind v; a vertex lying exactly there is
+// taken itself (the true grid line).
+void SplitRules::AddFittedBehind(int c, const std::vector<int>& sector, Terms& out) const {
+    const int v = _m.fv[c];
+    double total = 0;
+    for (int k : sector) {
+        const double n = _m.CornerFaceSize(k);
+        total += kPi * (n - 2) / n;
+    }
+    const bool fullRing = _curveCount[v] <= 1 && !_boundary[v];
+    const bool curveVertex = !fullRing && !EndsCurve(v);
+    const double target = fullRing ? 2 * kPi : (curveVertex ? kPi : std::min(total, 2 * kPi));
+    const double scale = target / total;
+
+    struct Node {
+        int vertex;
+        double x, y;
+    };
+    std::vector<Node> nodes;
+    double theta = 0, qx = 1, qy = 0;
+    for (int k : sector) {
+        const int n = _m.CornerFaceSize(k);
+        const double alpha = kPi * (n - 2) / n, spread = alpha * scale;
+        const double d0x = std::cos(theta), d0y = std::sin(theta);
+        const double d1x = std::cos(theta + spread), d1y = std::sin(theta + spread);
+        // The linear map taking the regular n-gon's corner (edges at 0 and alpha) to this
+        // corner (edges at theta and theta + spread).
+        const double e1x = (d1x - std::cos(alpha) * d0x) / std::sin(alpha);
+        const double e1y = (d1y - std::cos(alpha) * d0y) / std::sin(alpha);
+        if (k == c) {
+            qx = d0x;
+            qy = d0y;
+        }
+        double wx = 0, wy = 0;
+        int corner = k;
+        for (int j = 1; j < n; ++j) {
+            wx += std::cos(2 * kPi * (j - 1) / n);
+            wy += std::sin(2 * kPi * (j - 1) / n);
+            corner = _m.next[corner];
+            const Node node{_m.fv[corner], wx * d0x + wy * e1x, wx * d0y + wy * e1y};
+            const bool seen = std::any_of(nodes.begin(), nodes.end(), [&](const Node& o) {
+                return o.vertex == node.vertex && std::hypot(o.x - node.x, o.y - node.y) < 1e-9;
+            });
+            if (!seen) {
+                nodes.push_back(node);
+            }
+        }
+        theta += spread;
+    }
+    const double zx = -qx, zy = -qy;
+    for (const Node& node : nodes) {
+        if (std::hypot(node.x - zx, node.y - zy) < 1e-9) {
+            out.emplace_back(node.vertex, _a1);
+            return;
+        }
+    }
+    // Values relative to v: f(x) - f(v) = L c_L + Q c_Q, L = (x, y), Q = (x^2, xy, y^2).
+    // c_Q = (P Q)^+ P y with P the projection off L's columns, c_L = L^+ (y - Q c_Q): the
+    // least-squares fit whose quadratic part is least, so that linear data is exact.
+    const int m = static_cast<int>(nodes.size());
+    Eigen::MatrixXd L(m, 2), Q(m, 3);
+    for (int i = 0; i < m; ++i) {
+        const double x = nodes[i].x, y = nodes[i].y;
+        L.row(i) << x, y;
+        Q.row(i) << x * x, x * y, y * y;
+    }
+    const Eigen::MatrixXd Lplus = (L.transpose() * L).inverse() * L.transpose();
+    const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(m, m) - L * Lplus;
+    const Eigen::MatrixXd Bplus =
+        Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(P * Q).pseudoInverse();
+    const Eigen::MatrixXd cQ = Bplus * P; // 3 x m: c_Q from y
+    const Eigen::MatrixXd cL = Lplus * (Eigen::MatrixXd::Identity(m, m) - Q * cQ);
+    Eigen::RowVector2d gL(zx, zy);
+    Eigen::RowVector3d gQ(zx * zx, zx * zy, zy * zy);
+    const Eigen::RowVectorXd w = gL * cL + gQ * cQ;
+    double sum = 0;
+    for (int i = 0; i < m; ++i) {
+        out.emplace_back(nodes[i].vertex, _a1 * w(i));
+        sum += w(i);
+    }
+    out.emplace_back(v, _a1 * (1.0 - sum));
+}
+
+// Kobbelt's face rule where the face and its edge neighbours are quads; otherwise
+// alpha mean(E) + (1 - alpha) mean(v), alpha = 1/sin^2(pi/n): exact for quadratics on a
+// regular n-gon, whose edge midpoints lie at cos(pi/n) of its circumradius. On a triangle
+// with triangles across all three edges a third-harmonic term makes it exact for cubics.
+Terms SplitRules::FacePoint(int f) const {
+    const int begin = _m.offsets[f], n = _m.FaceSize(f);
+    Terms out;
+    bool kobbelt = n == 4, triangles = n == 3;
+    for (int i = begin; i < begin + n; ++i) {
+        const bool open = _tags.IsCurve(i);
+        kobbelt = kobbelt && (open || _m.CornerFaceSize(_m.twin[i]) == 4);
+        triangles = triangles && !open && _m.CornerFaceSize(_m.twin[i]) == 3;
+    }
+    if (kobbelt) {
+        for (int dir = 0; dir < 2; ++dir) {
+            const int i0 = begin + dir, i1 = begin + dir + 2;
+            const Terms& e0 = GetEdgeRow(i0);
+            const Terms& e1 = GetEdgeRow(i1);
+            Add(out, e0, 0.5 * _a0);
+            Add(out, e1, 0.5 * _a0);
+            for (const auto& side : {std::make_pair(i0, i1), std::make_pair(i1, i0)}) {
+                if (_tags.IsCurve(side.first)) { // E_-1 = 2 E_0 - E_1
+                    Add(out, GetEdgeRow(side.first), _a1);
+                    Add(out, GetEdgeRow(side.second), -0.5 * _a1);
+                } else {
+                    const int across = _m.next[_m.next[_m.twin[side.first]]];
+                    Add(out, GetEdgeRow(across), 0.5 * _a1);
+                }
+            }
+        }
+        return out;
+    }
+    const double s = std::sin(kPi / n), alpha = 1.0 / (s * s);
+    double edgeWeight = alpha / n, vertexWeight = (1 - alpha) / n;
+    if (triangles) {
+        // - omega/27 (mean(o) + 4 mean(E) - 5 mean(v)), o the apexes across the edges: it
+        // vanishes on quadratics and cancels the r^3 cos 3 theta error of the rule above.
+        edgeWeight -= _omega * 4.0 / 81.0;
+        vertexWeight += _omega * 5.0 / 81.0;
+        for (int i = begin; i < begin + n; ++i) {
+            out.emplace_back(_m.fv[_m.prev[_m.twin[i]]], -_omega / 81.0);
+        }
+    }
+    for (int i = begin; i < begin + n; ++i) {
+        Add(out, GetEdgeRow(i), edgeWeight);
+        out.emplace_back(_m.fv[i], vertexWeight);
+    }
+    return out;
+}
+
+// The largest fractional sharpness (0 < s < 1) of the edges and the corner at each vertex.
+std::vector<double> FractionalAt(const HalfEdgeMesh& m, bool* any) {
+    std::vector<double> at(m.numVertices, 0.0);
+    auto fractional = [](double s) { return s > 0.0 && s < 1.0 ? s : 0.0; };
+    for (int v = 0; v < m.numVertices; ++v) {
+        at[v] = fractional(m.vertexSharpness[v]);
+        for (int i : m.corners[v]) {
+            at[v] = std::max(
+                {at[v], fractional(m.edgeSharpness[i]), fractional(m.edgeSharpness[m.prev[i]])});
+        }
+        *any = *any || at[v] > 0;
+    }
+    return at;
+}
+
+// (1 - s) smooth + s sharp.
+Terms Blend(const Terms& smooth, const Terms& sharp, double s) {
+    if (s <= 0) {
+        return smooth;
+    }
+    Terms out;
+    Add(out, smooth, 1 - s);
+    Add(out, sharp, s);
+    return out;
+}
+
+// The children's sharpness of a parent element of sharpness s (uniform rule).
+double Decrement(double s) {
+    return s >= kInfinite ? s : std::max(0.0, s - 1.0);
+}
+
+} // namespace
+
+topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double omega) {
+    topology::SplitMesh split = topology::SplitLinear(mesh);
+    const topology::ManifoldCut cut = topology::CutNonManifold(mesh);
+    const topology::MeshTopology& poly = cut.IsIdentity() ? mesh : cut.mesh;
+    auto origin = [&](int v) { return cut.IsIdentity() ? v : cut.origin[v]; };
+
+    // The tags as the split level reads them, the last of repeated tags winning.
+    std::unordered_map<std::uint64_t, double> edgeSharpness;
+    for (const topology::CreaseTag& t : mesh.tags.creases) {
+        edgeSharpness[EdgeKey(t.a, t.b)] = t.sharpness > 0 ? t.sharpness : 0.0;
+    }
+    HalfEdgeMesh m = BuildHalfEdges(poly);
+    for (std::size_t i = 0; i < m.fv.size(); ++i) {
+        auto it = edgeSharpness.find(EdgeKey(origin(m.fv[i]), origin(m.fv[m.next[i]])));
+        m.edgeSharpness[i] = it == edgeSharpness.end() ? 0.0 : it->second;
+    }
+    std::vector<double> cornerSharpness(mesh.numVertices, 0.0);
+    for (const topology::CornerTag& t : mesh.tags.corners) {
+        cornerSharpness[t.vertex] = t.sharpness > 0 ? t.sharpness : 0.0;
+    }
+    for (int v = 0; v < m.numVertices; ++v) {
+        m.vertexSharpness[v] = cornerSharpness[origin(v)];
+    }
+    if (!cut.IsIdentity()) {
+        // docs/kobbelt.md section 7: every copy of a fan-split vertex is a corner, and the
+        // uses of a non-manifold edge that stay joined are infinitely sharp.
+        for (int v = cut.numInputVertices; v < m.numVertices; ++v) {
+            m.vertexSharpness[v] = m.vertexSharpness[cut.origin[v]] = kInfinite;
+        }
+        std::unordered_map<std::uint64_t, char> sharp;
+        for (const auto& e : cut.sharpEdges) {
+            sharp[EdgeKey(e[0], e[1])] = 1;
+        }
+        for (std::size_t i = 0; i < m.fv.size(); ++i) {
+            if (sharp.count(EdgeKey(m.fv[i], m.fv[m.next[i]]))) {
+                m.edgeSharpness[i] = kInfinite;
+            }
+        }
+    }
+
+    bool anyFractional = false;
+    const std::vector<double> fractionalAt = FractionalAt(m, &anyFractional);
+    const SplitRules smooth(m, false, omega);
+    std::unique_ptr<SplitRules> sharp;
+    if (anyFractional) {
+        sharp = std::make_unique<SplitRules>(m, true, omega);
+    }
+    auto rowOver = [&](Terms row, double s, const Terms* sharpRow) {
+        if (sharpRow) {
+            row = Blend(row, *sharpRow, s);
+        }
+        for (auto& t : row) {
+            t.first = origin(t.first);
+        }
+        Merge(row);
+        return row;
+    };
+
+    // SplitLinear's numbering: vertices, one face point per face, then one edge point per
+    // edge in the order edges first appear.
+    std::vector<Terms> rows;
+    rows.reserve(split.offsets.size());
+    for (int v = 0; v < mesh.numVertices; ++v) {
+        rows.push_back({{v, 1.0}});
+    }
+    const int numFaces = mesh.GetNumFaces();
+    for (int f = 0; f < numFaces; ++f) {
+        double s = 0;
+        for (int i = m.offsets[f]; i < m.offsets[f + 1]; ++i) {
+            s = std::max(s, fractionalAt[m.fv[i]]);
+        }
+        Terms sharpRow = sharp ? sharp->FacePoint(f) : Terms();
+        rows.push_back(rowOver(smooth.FacePoint(f), s, sharp ? &sharpRow : nullptr));
+    }
+    std::unordered_map<std::uint64_t, char> seen;
+    for (std::size_t i = 0; i < m.fv.size(); ++i) {
+        const int a = mesh.faceVertices[i], b = mesh.faceVertices[m.next[i]];
+        if (!seen.emplace(EdgeKey(a, b), 1).second) {
+            continue;
+        }
+        const double s = std::max(fractionalAt[m.fv[i]], fractionalAt[m.fv[m.next[i]]]);
+        rows.push_back(rowOver(smooth.GetEdgeRow(static_cast<int>(i)), s,
+                               sharp ? &sharp->GetEdgeRow(static_cast<int>(i)) : nullptr));
+    }
+    split.offsets.assign(1, 0);
+    split.controlIndices.clear();
+    split.controlWeights.clear();
+    for (const Terms& row : rows) {
+        for (const auto& t : row) {
+            split.controlIndices.push_back(t.first);
+            split.controlWeights.push_back(t.second);
+        }
+        split.offsets.push_back(static_cast<int>(split.controlIndices.size()));
+    }
+
+    // The split is a level: its children's sharpness.
+    std::vector<std::vector<double>> semiSharpAt(mesh.numVertices);
+    for (const auto& e : edgeSharpness) {
+        if (e.second > 0 && e.second < kInfinite) {
+            semiSharpAt[static_cast<int>(e.first & 0xffffffffu)].push_back(e.second);
+            semiSharpAt[static_cast<int>(e.first >> 32)].push_back(e.second);
+        }
+    }
+    // OpenSubdiv's Chaikin rule at the parent vertex end of a half (as quadRefinement.cpp).
+    auto chaikin = [&](double s, int vertex) {
+        const std::vector<double>& at = semiSharpAt[vertex];
+        if (s <= 0 || s >= kInfinite || at.size() < 2) {
+            return Decrement(s);
+        }
+        double sum = 0;
+        for (double x : at) {
+            sum += x;
+        }
+        return std::max(0.0, 0.75 * s + 0.25 * (sum - s) / double(at.size() - 1) - 1.0);
+    };
+    for (topology::CreaseTag& t : split.mesh.tags.creases) {
+        const bool halfOfEdge = t.a >= mesh.numVertices || t.b >= mesh.numVertices;
+        if (!halfOfEdge) {
+            continue; // not an edge: left for validation to report
+        }
+        const int parentEnd = t.a < mesh.numVertices ? t.a : t.b;
+        // Repeated tags repeat their halves, and the last still wins (ApplyTags).
+        const double s = t.sharpness > 0 ? t.sharpness : 0.0;
+        t.sharpness = mesh.tags.chaikin ? chaikin(s, parentEnd) : Decrement(s);
+    }
+    for (topology::CornerTag& t : split.mesh.tags.corners) {
+        t.sharpness = Decrement(t.sharpness > 0 ? t.sharpness : 0.0);
+    }
+    return split;
+}
+
+} // namespace stencils
+} // namespace isubd
