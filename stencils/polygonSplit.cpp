@@ -522,8 +522,11 @@ topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double ome
 
     // The tags as the split level reads them, the last of repeated tags winning.
     std::unordered_map<std::uint64_t, double> edgeSharpness;
+    auto inRange = [&](int v) { return v >= 0 && v < mesh.numVertices; };
     for (const topology::CreaseTag& t : mesh.tags.creases) {
-        edgeSharpness[EdgeKey(t.a, t.b)] = t.sharpness > 0 ? t.sharpness : 0.0;
+        if (inRange(t.a) && inRange(t.b)) { // others are left for ApplyTags to refuse
+            edgeSharpness[EdgeKey(t.a, t.b)] = t.sharpness > 0 ? t.sharpness : 0.0;
+        }
     }
     HalfEdgeMesh m = BuildHalfEdges(poly);
     for (std::size_t i = 0; i < m.fv.size(); ++i) {
@@ -532,7 +535,9 @@ topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double ome
     }
     std::vector<double> cornerSharpness(mesh.numVertices, 0.0);
     for (const topology::CornerTag& t : mesh.tags.corners) {
-        cornerSharpness[t.vertex] = t.sharpness > 0 ? t.sharpness : 0.0;
+        if (inRange(t.vertex)) {
+            cornerSharpness[t.vertex] = t.sharpness > 0 ? t.sharpness : 0.0;
+        }
     }
     for (int v = 0; v < m.numVertices; ++v) {
         m.vertexSharpness[v] = cornerSharpness[origin(v)];
@@ -630,11 +635,11 @@ topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double ome
         return std::max(0.0, 0.75 * s + 0.25 * (sum - s) / double(at.size() - 1) - 1.0);
     };
     for (topology::CreaseTag& t : split.mesh.tags.creases) {
-        const bool halfOfEdge = t.a >= mesh.numVertices || t.b >= mesh.numVertices;
+        const bool halfOfEdge = inRange(t.a) != inRange(t.b); // a vertex and a new point
         if (!halfOfEdge) {
             continue; // not an edge: left for validation to report
         }
-        const int parentEnd = t.a < mesh.numVertices ? t.a : t.b;
+        const int parentEnd = inRange(t.a) ? t.a : t.b;
         // Repeated tags repeat their halves, and the last still wins (ApplyTags).
         const double s = t.sharpness > 0 ? t.sharpness : 0.0;
         t.sharpness = mesh.tags.chaikin ? chaikin(s, parentEnd) : Decrement(s);

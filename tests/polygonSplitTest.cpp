@@ -21,8 +21,6 @@
 #include <functional>
 #include <map>
 
-namespace {
-
 using isubd::far::Refiner;
 using isubd::io::PolygonMesh;
 using isubd::stencils::Kobbelt;
@@ -33,7 +31,7 @@ using isubd::topology::SplitMesh;
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::vector<Point3d> ApplyRows(const SplitMesh& s, const std::vector<Point3d>& points) {
+static std::vector<Point3d> ApplyRows(const SplitMesh& s, const std::vector<Point3d>& points) {
     std::vector<Point3d> out(s.offsets.size() - 1);
     for (std::size_t r = 0; r + 1 < s.offsets.size(); ++r) {
         for (int k = s.offsets[r]; k < s.offsets[r + 1]; ++k) {
@@ -43,7 +41,7 @@ std::vector<Point3d> ApplyRows(const SplitMesh& s, const std::vector<Point3d>& p
     return out;
 }
 
-std::map<int, double> RowOf(const SplitMesh& s, int r) {
+static std::map<int, double> RowOf(const SplitMesh& s, int r) {
     std::map<int, double> row;
     for (int k = s.offsets[r]; k < s.offsets[r + 1]; ++k) {
         row[s.controlIndices[k]] += s.controlWeights[k];
@@ -53,16 +51,16 @@ std::map<int, double> RowOf(const SplitMesh& s, int r) {
 
 // The split vertex of corner i's edge (to the next corner) and of its face: quad i of the
 // split starts at corner i (its vertices: the corner, the edge point, the face point, ...).
-int EdgePointOf(const SplitMesh& s, int corner) {
+static int EdgePointOf(const SplitMesh& s, int corner) {
     return s.mesh.faceVertices[4 * corner + 1];
 }
-int FacePointOf(const SplitMesh& s, int corner) {
+static int FacePointOf(const SplitMesh& s, int corner) {
     return s.mesh.faceVertices[4 * corner + 2];
 }
 
 // Grid (i, j), 0 <= i, j <= n, each square cut by its diagonal from (i, j) to (i+1, j+1):
 // an affine image of the regular triangle lattice.
-PolygonMesh TriangleGrid(int n, const std::function<double(double, double)>& f) {
+static PolygonMesh TriangleGrid(int n, const std::function<double(double, double)>& f) {
     PolygonMesh mesh;
     auto id = [&](int i, int j) { return j * (n + 1) + i; };
     for (int j = 0; j <= n; ++j) {
@@ -85,12 +83,12 @@ PolygonMesh TriangleGrid(int n, const std::function<double(double, double)>& f) 
     return mesh;
 }
 
-double Cubic(double x, double y) {
+static double Cubic(double x, double y) {
     return 0.3 * x * x * x - 0.2 * x * x * y + 0.1 * x * y * y + 0.05 * y * y * y + x * x -
            3 * x * y + 2 * y - 1;
 }
 
-double Quadratic(double x, double y) {
+static double Quadratic(double x, double y) {
     return 0.7 * x * x - 1.3 * x * y + 0.4 * y * y + x - 2;
 }
 
@@ -112,15 +110,17 @@ TEST(PolygonSplit, ButterflyAndTriangleFaceRuleReproduceCubics) {
         if (!inside) {
             continue;
         }
-        for (int point : {EdgePointOf(split, int(c)), FacePointOf(split, int(c))}) {
+        const int corner = static_cast<int>(c);
+        const std::array<int, 2> points = {EdgePointOf(split, corner), FacePointOf(split, corner)};
+        for (int point : points) {
             EXPECT_NEAR(p[point][2], Cubic(p[point][0], p[point][1]), 1e-11) << "point " << point;
             ++checked;
         }
     }
     EXPECT_GT(checked, 20);
     // And the weights are the published ones: 1/2, 1/8, -1/16 (exact in binary).
-    const int corner = 3 * (2 * (4 * 8 + 4)); // face (4, 4)'s first triangle, edge (4,4)-(5,4)
-    const std::map<int, double> row = RowOf(split, EdgePointOf(split, corner));
+    const int middle = 3 * (2 * (4 * 8 + 4)); // face (4, 4)'s first triangle, edge (4,4)-(5,4)
+    const std::map<int, double> row = RowOf(split, EdgePointOf(split, middle));
     std::map<double, int> counts;
     for (const auto& t : row) {
         ++counts[t.second];
@@ -130,7 +130,7 @@ TEST(PolygonSplit, ButterflyAndTriangleFaceRuleReproduceCubics) {
 
 // A fan of k triangles around vertex 0 (ring 1 on the unit circle, every ring vertex
 // interior of valence 6 through an outer ring): the modified butterfly's one-sided domain.
-PolygonMesh Fan(int k, const std::function<double(double, double)>& f) {
+static PolygonMesh Fan(int k, const std::function<double(double, double)>& f) {
     PolygonMesh mesh;
     auto add = [&](double x, double y) {
         mesh.points.push_back({{x, y, f(x, y)}});
@@ -193,7 +193,7 @@ TEST(PolygonSplit, IrregularTriangleVerticesTakeZorinsWeights) {
 
 // The elongated triangular tiling: rows of unit squares above and below a row of
 // equilateral triangles (quads meet triangles along straight lines).
-PolygonMesh MixedTiling(const std::function<double(double, double)>& f) {
+static PolygonMesh MixedTiling(const std::function<double(double, double)>& f) {
     PolygonMesh mesh;
     const int w = 10, rows = 4;
     const double h = std::sqrt(3.0) / 2;
@@ -292,7 +292,7 @@ TEST(PolygonSplit, QuadsAwayFromOtherPolygonsTakeKobbeltsRules) {
 }
 
 // Cube sphere of 6 n^2 quads, and its triangulation; the 80-triangle icosphere.
-PolygonMesh CubeSphere(int n, bool triangles) {
+static PolygonMesh CubeSphere(int n, bool triangles) {
     PolygonMesh mesh;
     std::map<std::array<long, 3>, int> ids;
     auto vertex = [&](std::array<double, 3> p) {
@@ -337,7 +337,7 @@ PolygonMesh CubeSphere(int n, bool triangles) {
     return mesh;
 }
 
-PolygonMesh Icosphere() {
+static PolygonMesh Icosphere() {
     const double t = (1 + std::sqrt(5.0)) / 2;
     PolygonMesh mesh;
     mesh.points = {{{-1, t, 0}}, {{1, t, 0}}, {{-1, -t, 0}}, {{1, -t, 0}},
@@ -382,7 +382,7 @@ struct Radii {
     double min, max, std;
 };
 
-Radii Refined(const PolygonMesh& mesh, int levels, isubd::far::SplitRule rule) {
+static Radii Refined(const PolygonMesh& mesh, int levels, isubd::far::SplitRule rule) {
     auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology, nullptr, rule);
     isubd::far::OneShotOptions options;
     options.maxLevel = levels - refiner->GetNumSplitLevels();
@@ -424,7 +424,7 @@ TEST(PolygonSplit, TriangulatedSpheresComeCloseToTheQuadSphere) {
 }
 
 // The refined points of a mesh at level 2, sorted, for comparison up to numbering.
-std::vector<Point3d> SortedLevel2(const PolygonMesh& mesh) {
+static std::vector<Point3d> SortedLevel2(const PolygonMesh& mesh) {
     auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology);
     isubd::far::OneShotOptions options;
     options.maxLevel = 1;
@@ -436,7 +436,7 @@ std::vector<Point3d> SortedLevel2(const PolygonMesh& mesh) {
     return p;
 }
 
-double MaxDistance(const std::vector<Point3d>& a, const std::vector<Point3d>& b) {
+static double MaxDistance(const std::vector<Point3d>& a, const std::vector<Point3d>& b) {
     double d = a.size() == b.size() ? 0 : 1e9;
     for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
         for (int k = 0; k < 3; ++k) {
@@ -519,7 +519,7 @@ TEST(PolygonSplit, CreasesAndBoundariesOfTriangleMeshesAreFourPointCurves) {
             add(i, 9.0 / 16);
             add(i + 1, 9.0 / 16);
             add(i + 2, -1.0 / 16);
-            EXPECT_EQ(RowOf(split, EdgePointOf(split, int(c))), expected)
+            EXPECT_EQ(RowOf(split, EdgePointOf(split, static_cast<int>(c))), expected)
                 << "row " << j << " edge " << i;
         }
     }
@@ -560,7 +560,7 @@ TEST(PolygonSplit, SharpnessCountsTheSplitAsALevel) {
 }
 
 // Faces at OpenSubdiv's levels 1..3 (Catmull-Clark, any polygon) of a mesh.
-int OsdFaces(const MeshTopology& mesh, int level) {
+static int OsdFaces(const MeshTopology& mesh, int level) {
     using namespace OpenSubdiv::Far;
     TopologyDescriptor d;
     d.numVertices = mesh.numVertices;
@@ -599,5 +599,3 @@ TEST(PolygonSplit, LevelsCountFacesAsOpenSubdivDoes) {
     // All quads: no split level.
     EXPECT_EQ(Refiner::Create(Kobbelt(1.0), isubd::test::Cube().topology)->GetNumSplitLevels(), 0);
 }
-
-} // namespace
