@@ -517,6 +517,44 @@ TEST(Cli, RefineWritesTextureCoordinates) {
                        Temp("never.obj"));
 }
 
+TEST(Cli, RefineCountsTheSmoothSplitAsLevelOne) {
+    // A k-gon becomes k quads in the split, then 4 each per level: --levels L has the face
+    // count OpenSubdiv gives at level L; --split linear adds a level before those.
+    const std::string in = std::string(ISUBD_ASSETS) + "/prism-mixed.obj";
+    std::istringstream lines(Slurp(in));
+    int corners = 0;
+    for (std::string line; std::getline(lines, line);) {
+        if (line.rfind("f ", 0) == 0) {
+            std::istringstream words(line.substr(2));
+            for (std::string w; words >> w;) {
+                ++corners;
+            }
+        }
+    }
+    auto faces = [](const std::string& path) {
+        std::istringstream out(Slurp(path));
+        int count = 0;
+        for (std::string line; std::getline(out, line);) {
+            count += line.rfind("f ", 0) == 0;
+        }
+        return count;
+    };
+    const std::string out = Temp("split.obj");
+    ASSERT_EQ(RunIsubd("refine " + in + " --scheme kobbelt --levels 1 -o " + out).exitCode, 0);
+    EXPECT_EQ(faces(out), corners);
+    ASSERT_EQ(RunIsubd("refine " + in + " --scheme kobbelt --levels 2 --evaluator isubd -o " + out)
+                  .exitCode,
+              0);
+    EXPECT_EQ(faces(out), 4 * corners);
+    ASSERT_EQ(
+        RunIsubd("refine " + in + " --scheme kobbelt --levels 1 --split linear -o " + out).exitCode,
+        0);
+    EXPECT_EQ(faces(out), 4 * corners);
+    ExpectCleanFailure("refine " + in + " --scheme kobbelt --split midpoint -o " +
+                           Temp("never.obj"),
+                       "--split 'midpoint': expected smooth or linear", Temp("never.obj"));
+}
+
 TEST(Cli, RefineKobbeltRefusesBadMeshes) {
     const std::string out = Temp("never.obj");
     const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";

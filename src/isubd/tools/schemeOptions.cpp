@@ -8,8 +8,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <iostream>
 #include <stdexcept>
+#include <utility>
 
 #include <unistd.h>
 
@@ -25,6 +27,26 @@ bool ParseCount(const std::string& text, int& out) {
     }
     out = std::stoi(text);
     return true;
+}
+
+// The value `name` stands for among `names` (spelled as the option takes them); throws
+// std::invalid_argument naming the option and the accepted names otherwise.
+template <class T>
+T ParseName(const std::string& option, const std::string& name,
+            std::initializer_list<std::pair<const char*, T>> names) {
+    std::string expected;
+    std::size_t i = 0;
+    for (const auto& n : names) {
+        if (name == n.first) {
+            return n.second;
+        }
+        if (i > 0) {
+            expected += i + 1 == names.size() ? " or " : ", ";
+        }
+        expected += n.first;
+        ++i;
+    }
+    throw std::invalid_argument(option + " '" + name + "': expected " + expected);
 }
 
 } // namespace
@@ -188,13 +210,8 @@ void WriteOutputMesh(const std::string& command, const std::string& path,
 }
 
 far::SplitRule ParseSplitRule(const std::string& name) {
-    if (name == "smooth") {
-        return far::SplitRule::Smooth;
-    }
-    if (name == "linear") {
-        return far::SplitRule::Linear;
-    }
-    throw std::invalid_argument("--split " + name + ": need smooth or linear");
+    return ParseName<far::SplitRule>(
+        "--split", name, {{"smooth", far::SplitRule::Smooth}, {"linear", far::SplitRule::Linear}});
 }
 
 std::function<void(int, int)> ProgressReporter(const std::string& command) {
@@ -258,30 +275,18 @@ void CheckRefinedPositions(const io::PolygonMesh& refined, const SchemeCliOption
 }
 
 stencils::EndMode ParseEndMode(const std::string& name) {
-    if (name == "paper") {
-        return stencils::EndMode::Paper;
-    }
-    if (name == "polynomial") {
-        return stencils::EndMode::Polynomial;
-    }
-    throw std::invalid_argument("--ends '" + name + "': expected paper or polynomial");
+    return ParseName<stencils::EndMode>(
+        "--ends", name,
+        {{"paper", stencils::EndMode::Paper}, {"polynomial", stencils::EndMode::Polynomial}});
 }
 
 topology::FVarLinear ParseFVarLinear(const std::string& name) {
-    if (name == "none") {
-        return topology::FVarLinear::None;
-    }
-    if (name == "corners-only") {
-        return topology::FVarLinear::CornersOnly;
-    }
-    if (name == "boundaries") {
-        return topology::FVarLinear::Boundaries;
-    }
-    if (name == "all") {
-        return topology::FVarLinear::All;
-    }
-    throw std::invalid_argument("--fvar-linear '" + name +
-                                "': expected none, corners-only, boundaries or all");
+    using topology::FVarLinear;
+    return ParseName<FVarLinear>("--fvar-linear", name,
+                                 {{"none", FVarLinear::None},
+                                  {"corners-only", FVarLinear::CornersOnly},
+                                  {"boundaries", FVarLinear::Boundaries},
+                                  {"all", FVarLinear::All}});
 }
 
 std::vector<mask::Rational> ParseTensions(const std::string& option, int arity,
