@@ -4,6 +4,7 @@
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/lagrangeCurve.h"
 #include "isubd/stencils/terms.h"
+#include "isubd/stencils/virtualPoint.h"
 
 #include <algorithm>
 #include <cmath>
@@ -78,9 +79,8 @@ int IndexInRing(const QuadTopology& mesh, int v, int edge) {
     throw std::logic_error("edge not at vertex");
 }
 
-// The virtual point behind interior vertex p of valence n != 4, opposite q_k:
-//   v_k = (4/n) sum q_i - (q_{k-1} + q_k + q_{k+1})
-//         + c [(r_{k-2} + r_{k-1} + r_k + r_{k+1}) - (4/n) sum r_i].
+// The virtual point behind interior vertex p of valence n != 4, opposite q_k (its ring in
+// the order of p's edges and faces).
 void AddVirtualPoint(const QuadTopology& mesh, int p, int k, double c, double scale, Terms& out) {
     const int n = mesh.GetNumVertexFaces(p);
     auto q = [&](int i) { return Other(mesh, mesh.GetVertexEdge(p, ((i % n) + n) % n), p); };
@@ -89,17 +89,7 @@ void AddVirtualPoint(const QuadTopology& mesh, int p, int k, double c, double sc
         return mesh.GetFaceVertices(
             mesh.GetVertexFace(p, j))[(mesh.GetVertexFaceCorner(p, j) + 2) & 3];
     };
-    const double mean = 4.0 / n;
-    for (int i = 0; i < n; ++i) {
-        out.emplace_back(q(i), scale * mean);
-        out.emplace_back(r(i), -scale * c * mean);
-    }
-    for (int d = -1; d <= 1; ++d) {
-        out.emplace_back(q(k + d), -scale);
-    }
-    for (int d = -2; d <= 1; ++d) {
-        out.emplace_back(r(k + d), scale * c);
-    }
+    internal::AddVirtualPoint(n, k, c, scale, q, r, out);
 }
 
 // P = 2p - m, m the mean of p's neighbours across the interior edges of the sector (the
@@ -124,10 +114,11 @@ void AddSectorReflection(const TagView& tags, int p, int k, double scale, Terms&
     // On a cyclic ring without curve edges on one side both walks meet: keep each once.
     std::sort(sector.begin(), sector.end());
     sector.erase(std::unique(sector.begin(), sector.end()), sector.end());
-    out.emplace_back(p, 2 * scale);
+    std::vector<int> neighbours;
     for (int e : sector) {
-        out.emplace_back(Other(mesh, e, p), -scale / static_cast<double>(sector.size()));
+        neighbours.push_back(Other(mesh, e, p));
     }
+    internal::AddSectorReflection(p, neighbours, scale, out);
 }
 
 // The point behind p on the line through q and p (q the other end of `edge`); c is the

@@ -1,6 +1,7 @@
 #include "isubd/stencils/polygonSplit.h"
 
 #include "isubd/stencils/terms.h"
+#include "isubd/stencils/virtualPoint.h"
 #include "isubd/topology/halfEdges.h"
 #include "isubd/topology/nonManifold.h"
 
@@ -320,10 +321,11 @@ void SplitRules::AddKobbeltBehind(int c, const std::vector<int>& sector, Terms& 
     auto q = [&](int j) { return _m.fv[_m.next[sector[((j % n) + n) % n]]]; };
     if (_curveCount[v] > 0) {
         // The interior edges of the sector: the outgoing ones but the first.
-        out.emplace_back(v, 2 * _a1);
+        std::vector<int> neighbours;
         for (int j = 1; j < n; ++j) {
-            out.emplace_back(q(j), -_a1 / (n - 1));
+            neighbours.push_back(q(j));
         }
+        internal::AddSectorReflection(v, neighbours, _a1, out);
         return;
     }
     if (n == 4) {
@@ -331,17 +333,7 @@ void SplitRules::AddKobbeltBehind(int c, const std::vector<int>& sector, Terms& 
         return;
     }
     auto r = [&](int j) { return _m.fv[_m.next[_m.next[sector[((j % n) + n) % n]]]]; };
-    const double cw = _omega / (8.0 + _omega), mean = 4.0 / n;
-    for (int j = 0; j < n; ++j) {
-        out.emplace_back(q(j), _a1 * mean);
-        out.emplace_back(r(j), -_a1 * cw * mean);
-    }
-    for (int d = -1; d <= 1; ++d) {
-        out.emplace_back(q(d), -_a1);
-    }
-    for (int d = -2; d <= 1; ++d) {
-        out.emplace_back(r(d), _a1 * cw);
-    }
+    internal::AddVirtualPoint(n, 0, _omega / (8.0 + _omega), _a1, q, r, out);
 }
 
 // The point behind v where its sector holds other polygons: the sector's faces laid out
@@ -512,53 +504,59 @@ double Decrement(double s) {
     return s >= kInfinite ? s : std::max(0.0, s - 1.0);
 }
 
-} // namespace
-
-topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double omega) {
-    topology::SplitMesh split = topology::SplitLinear(mesh);
-    const topology::ManifoldCut cut = topology::CutNonManifold(mesh);
-    const topology::MeshTopology& poly = cut.IsIdentity() ? mesh : cut.mesh;
-    auto origin = [&](int v) { return cut.IsIdentity() ? v : cut.origin[v]; };
-
-    // The tags as the split level reads them, the last of repeated tags winning.
-    std::unordered_map<std::uint64_t, double> edgeSharpness;
-    auto inRange = [&](int v) { return v >= 0 && v < mesh.numVertices; };
+// Crease sharpness by the edge's input vertices, the last of repeated tags winning; tags
+// naming vertices that do not exist are left for ApplyTags to refuse.
+std::unordered_map<std::uint64_t, double> GetEdgeSharpness(const topology::MeshTopology& mesh) {
+    std::unordered_map<std::uint64_t, double> sharpness;
     for (const topology::CreaseTag& t : mesh.tags.creases) {
-        if (inRange(t.a) && inRange(t.b)) { // others are left for ApplyTags to refuse
-            edgeSharpness[EdgeKey(t.a, t.b)] = t.sharpness > 0 ? t.sharpness : 0.0;
+        if (t.a >= 0 && t.a < mesh.numVertices && t.b >= 0 && t.b < mesh.numVertices) {
+            sharpness[EdgeKey(t.a, t.b)] = t.sharpness > 0 ? t.sharpness : 0.0;
         }
     }
-    HalfEdgeMesh m = BuildHalfEdges(poly);
+    return sharpness;
+}
+
+// The tags on the half-edges of the cut mesh: the input's, and docs/kobbelt.md section 7's
+// for the cut (every copy of a fan-split vertex a corner, the uses of a non-manifold edge
+// that stay joined infinitely sharp).
+void SetTags(const topology::MeshTopology& mesh, const topology::ManifoldCut& cut,
+             const std::unordered_map<std::uint64_t, double>& edgeSharpness, HalfEdgeMesh& m) {
+    auto origin = [&](int v) { return cut.IsIdentity() ? v : cut.origin[v]; };
     for (std::size_t i = 0; i < m.fv.size(); ++i) {
         auto it = edgeSharpness.find(EdgeKey(origin(m.fv[i]), origin(m.fv[m.next[i]])));
         m.edgeSharpness[i] = it == edgeSharpness.end() ? 0.0 : it->second;
     }
     std::vector<double> cornerSharpness(mesh.numVertices, 0.0);
     for (const topology::CornerTag& t : mesh.tags.corners) {
-        if (inRange(t.vertex)) {
+        if (t.vertex >= 0 && t.vertex < mesh.numVertices) {
             cornerSharpness[t.vertex] = t.sharpness > 0 ? t.sharpness : 0.0;
         }
     }
     for (int v = 0; v < m.numVertices; ++v) {
         m.vertexSharpness[v] = cornerSharpness[origin(v)];
     }
-    if (!cut.IsIdentity()) {
-        // docs/kobbelt.md section 7: every copy of a fan-split vertex is a corner, and the
-        // uses of a non-manifold edge that stay joined are infinitely sharp.
-        for (int v = cut.numInputVertices; v < m.numVertices; ++v) {
-            m.vertexSharpness[v] = m.vertexSharpness[cut.origin[v]] = kInfinite;
-        }
-        std::unordered_map<std::uint64_t, char> sharp;
-        for (const auto& e : cut.sharpEdges) {
-            sharp[EdgeKey(e[0], e[1])] = 1;
-        }
-        for (std::size_t i = 0; i < m.fv.size(); ++i) {
-            if (sharp.count(EdgeKey(m.fv[i], m.fv[m.next[i]]))) {
-                m.edgeSharpness[i] = kInfinite;
-            }
+    if (cut.IsIdentity()) {
+        return;
+    }
+    for (int v = cut.numInputVertices; v < m.numVertices; ++v) {
+        m.vertexSharpness[v] = m.vertexSharpness[cut.origin[v]] = kInfinite;
+    }
+    std::unordered_map<std::uint64_t, char> sharp;
+    for (const auto& e : cut.sharpEdges) {
+        sharp[EdgeKey(e[0], e[1])] = 1;
+    }
+    for (std::size_t i = 0; i < m.fv.size(); ++i) {
+        if (sharp.count(EdgeKey(m.fv[i], m.fv[m.next[i]]))) {
+            m.edgeSharpness[i] = kInfinite;
         }
     }
+}
 
+// The rows of the split's new points over the input's vertices, in SplitLinear's
+// numbering: face f's point is vertex numVertices + f, and quad i of the split (corner i's)
+// holds corner i's edge point as its second vertex.
+void SetRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut, int numVertices, double omega,
+             topology::SplitMesh& split) {
     bool anyFractional = false;
     const std::vector<double> fractionalAt = FractionalAt(m, &anyFractional);
     const SplitRules smooth(m, false, omega);
@@ -566,42 +564,38 @@ topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double ome
     if (anyFractional) {
         sharp = std::make_unique<SplitRules>(m, true, omega);
     }
-    auto rowOver = [&](Terms row, double s, const Terms* sharpRow) {
-        if (sharpRow) {
-            row = Blend(row, *sharpRow, s);
-        }
-        for (auto& t : row) {
-            t.first = origin(t.first);
-        }
-        Merge(row);
-        return row;
-    };
-
-    // SplitLinear's numbering: vertices, one face point per face, then one edge point per
-    // edge in the order edges first appear.
-    std::vector<Terms> rows;
-    rows.reserve(split.offsets.size());
-    for (int v = 0; v < mesh.numVertices; ++v) {
-        rows.push_back({{v, 1.0}});
+    const int numRows = static_cast<int>(split.offsets.size()) - 1;
+    std::vector<Terms> rows(numRows);
+    for (int v = 0; v < numVertices; ++v) {
+        rows[v] = {{v, 1.0}};
     }
-    const int numFaces = mesh.GetNumFaces();
-    for (int f = 0; f < numFaces; ++f) {
+    // Blended where the tags are fractional, over the input's vertices.
+    auto set = [&](int row, Terms terms, double s, const Terms* sharpTerms) {
+        if (sharpTerms) {
+            terms = Blend(terms, *sharpTerms, s);
+        }
+        for (auto& t : terms) {
+            t.first = cut.IsIdentity() ? t.first : cut.origin[t.first];
+        }
+        Merge(terms);
+        rows[row] = std::move(terms);
+    };
+    for (int f = 0; f + 1 < static_cast<int>(m.offsets.size()); ++f) {
         double s = 0;
         for (int i = m.offsets[f]; i < m.offsets[f + 1]; ++i) {
             s = std::max(s, fractionalAt[m.fv[i]]);
         }
-        Terms sharpRow = sharp ? sharp->FacePoint(f) : Terms();
-        rows.push_back(rowOver(smooth.FacePoint(f), s, sharp ? &sharpRow : nullptr));
+        const Terms sharpRow = sharp ? sharp->FacePoint(f) : Terms();
+        set(numVertices + f, smooth.FacePoint(f), s, sharp ? &sharpRow : nullptr);
     }
-    std::unordered_map<std::uint64_t, char> seen;
-    for (std::size_t i = 0; i < m.fv.size(); ++i) {
-        const int a = mesh.faceVertices[i], b = mesh.faceVertices[m.next[i]];
-        if (!seen.emplace(EdgeKey(a, b), 1).second) {
-            continue;
-        }
+    for (int i = 0; i < static_cast<int>(m.fv.size()); ++i) {
         const double s = std::max(fractionalAt[m.fv[i]], fractionalAt[m.fv[m.next[i]]]);
-        rows.push_back(rowOver(smooth.GetEdgeRow(static_cast<int>(i)), s,
-                               sharp ? &sharp->GetEdgeRow(static_cast<int>(i)) : nullptr));
+        // An edge's two corners name the same point (the first sets it; non-manifold
+        // copies agree, their curve rule reading the seam alone).
+        const int row = split.mesh.faceVertices[4 * i + 1];
+        if (rows[row].empty()) {
+            set(row, smooth.GetEdgeRow(i), s, sharp ? &sharp->GetEdgeRow(i) : nullptr);
+        }
     }
     split.offsets.assign(1, 0);
     split.controlIndices.clear();
@@ -613,8 +607,13 @@ topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double ome
         }
         split.offsets.push_back(static_cast<int>(split.controlIndices.size()));
     }
+}
 
-    // The split is a level: its children's sharpness.
+// The split is a level: its children's sharpness, halves of an edge by the uniform rule or
+// OpenSubdiv's Chaikin rule at their parent vertex (as quadRefinement.cpp), corners s - 1.
+void SetChildSharpness(const topology::MeshTopology& mesh,
+                       const std::unordered_map<std::uint64_t, double>& edgeSharpness,
+                       topology::SplitMesh& split) {
     std::vector<std::vector<double>> semiSharpAt(mesh.numVertices);
     for (const auto& e : edgeSharpness) {
         if (e.second > 0 && e.second < kInfinite) {
@@ -622,7 +621,6 @@ topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double ome
             semiSharpAt[static_cast<int>(e.first >> 32)].push_back(e.second);
         }
     }
-    // OpenSubdiv's Chaikin rule at the parent vertex end of a half (as quadRefinement.cpp).
     auto chaikin = [&](double s, int vertex) {
         const std::vector<double>& at = semiSharpAt[vertex];
         if (s <= 0 || s >= kInfinite || at.size() < 2) {
@@ -634,20 +632,35 @@ topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double ome
         }
         return std::max(0.0, 0.75 * s + 0.25 * (sum - s) / double(at.size() - 1) - 1.0);
     };
+    auto inRange = [&](int v) { return v >= 0 && v < mesh.numVertices; };
     for (topology::CreaseTag& t : split.mesh.tags.creases) {
-        const bool halfOfEdge = inRange(t.a) != inRange(t.b); // a vertex and a new point
-        if (!halfOfEdge) {
-            continue; // not an edge: left for validation to report
+        if (inRange(t.a) == inRange(t.b)) {
+            continue; // not a half (a vertex and a new point): left for validation to report
         }
-        const int parentEnd = inRange(t.a) ? t.a : t.b;
         // Repeated tags repeat their halves, and the last still wins (ApplyTags).
         const double s = t.sharpness > 0 ? t.sharpness : 0.0;
-        t.sharpness = mesh.tags.chaikin ? chaikin(s, parentEnd) : Decrement(s);
+        t.sharpness = mesh.tags.chaikin ? chaikin(s, inRange(t.a) ? t.a : t.b) : Decrement(s);
     }
     for (topology::CornerTag& t : split.mesh.tags.corners) {
         t.sharpness = Decrement(t.sharpness > 0 ? t.sharpness : 0.0);
     }
+}
+
+} // namespace
+
+topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh,
+                                  const topology::ManifoldCut& cut, double omega) {
+    topology::SplitMesh split = topology::SplitLinear(mesh);
+    HalfEdgeMesh m = BuildHalfEdges(cut.IsIdentity() ? mesh : cut.mesh);
+    const std::unordered_map<std::uint64_t, double> edgeSharpness = GetEdgeSharpness(mesh);
+    SetTags(mesh, cut, edgeSharpness, m);
+    SetRows(m, cut, mesh.numVertices, omega, split);
+    SetChildSharpness(mesh, edgeSharpness, split);
     return split;
+}
+
+topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double omega) {
+    return SplitPolygons(mesh, topology::CutNonManifold(mesh), omega);
 }
 
 } // namespace stencils

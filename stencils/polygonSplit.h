@@ -2,6 +2,7 @@
 #define ISUBD_STENCILS_POLYGON_SPLIT_H
 
 #include "isubd/topology/meshTopology.h"
+#include "isubd/topology/nonManifold.h"
 
 namespace isubd {
 namespace stencils {
@@ -29,6 +30,9 @@ namespace stencils {
 /// omega is Kobbelt's tension; omega = 0 gives the linear split.
 /// \pre mesh passed topology::ValidateTopology(mesh, NonManifold::Allow).
 topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh, double omega);
+/// The same with the mesh's cut already made (cut = topology::CutNonManifold(mesh)).
+topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh,
+                                  const topology::ManifoldCut& cut, double omega);
 
 } // namespace stencils
 } // namespace isubd

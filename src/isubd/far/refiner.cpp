@@ -164,18 +164,22 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
                                                                : topology::NonManifold::Refuse));
     std::unique_ptr<topology::SplitMesh> split;
     const topology::MeshTopology* quads = &mesh;
+    // The input's own cut: the smooth split's rules read it, and the warning names the
+    // input's vertices, which the user knows (the split adds some).
+    topology::ManifoldCut inputCut;
     if (!mesh.IsAllQuads() && anyTopology) {
+        inputCut = topology::CutNonManifold(mesh);
         split = std::make_unique<topology::SplitMesh>(
-            rule == SplitRule::Linear ? topology::SplitLinear(mesh)
-                                      : stencils::SplitPolygons(mesh, scheme.GetSplitOmega()));
+            rule == SplitRule::Linear
+                ? topology::SplitLinear(mesh)
+                : stencils::SplitPolygons(mesh, inputCut, scheme.GetSplitOmega()));
         quads = &split->mesh;
     }
     topology::ManifoldCut cut;
     if (anyTopology) {
         cut = topology::CutNonManifold(*quads);
         if (!cut.IsIdentity()) {
-            // Named on the input, whose vertices the user knows (the split adds some).
-            notes.push_back(split ? topology::CutNonManifold(mesh).warning : cut.warning);
+            notes.push_back(split ? inputCut.warning : cut.warning);
             quads = &cut.mesh;
         }
     }
