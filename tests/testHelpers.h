@@ -136,7 +136,7 @@ inline far::StencilTableFactory::Result BuildTables(far::Refiner& refiner,
 }
 
 /// Refines control points `levels` times through the scheme's rules directly (no tables):
-/// the control map first (the linear split of non-quad input), then level by level.
+/// the control map first (the split of non-quad input), then level by level.
 /// \pre refiner.GetMaxLevel() >= levels.
 inline std::vector<Point3d> RefineDirect(const far::Refiner& refiner,
                                          const std::vector<Point3d>& control, int levels) {

@@ -158,7 +158,7 @@ Compose(const StencilTableReal<VERTEX_REAL>& vertexTable, const std::vector<int>
 
 LimitStencilTableFactory::Result LimitStencilTableFactory::Create(Refiner& refiner,
                                                                   const Options& options) {
-    if (options.maxLevel < 1 && !(options.maxLevel == 0 && refiner.GetNumSplitLevels() > 0)) {
+    if (options.maxLevel < refiner.GetFirstRefinedLevel()) {
         throw std::invalid_argument("limit stencils need at least one level of refinement");
     }
     StencilTableFactory::Options vertexOptions;

@@ -22,7 +22,7 @@ namespace far {
 class LimitStencilTableFactory {
 public:
     struct Options {
-        int maxLevel = 1;                 ///< the level whose vertices get stencils, >= 1
+        int maxLevel = 1;                 ///< the level whose vertices get stencils
         bool generateDoubleTable = false; ///< also Result::tableDouble
         /// Refuse (std::length_error) a vertex table estimated to need more.
         std::uint64_t memoryLimit = std::uint64_t(4) << 30;
@@ -36,8 +36,8 @@ public:
         int numExact = 0;
     };
     /// Refines `refiner` to options.maxLevel with the last level's topology complete.
-    /// \throw std::invalid_argument if maxLevel < 1; std::length_error as
-    /// StencilTableFactory for a table that would not fit.
+    /// \throw std::invalid_argument if maxLevel < refiner.GetFirstRefinedLevel(); std::length_error
+    /// as StencilTableFactory for a table that would not fit.
     static Result Create(Refiner& refiner, const Options& options);
 };
 

@@ -35,7 +35,7 @@ public:
     void Interpolate(int level, const T* src, T* dst) const;
 
     /// Level-0 vertex data from control vertex data: a copy unless the input was split
-    /// into quads (non-quad input), then the split's linear weights.
+    /// into quads (non-quad input), then the split's weights (Refiner::GetControlMap()).
     template <class T>
     void InterpolateControl(const T* control, T* level0) const;
 

@@ -281,10 +281,10 @@ void Refiner::ReleaseLevel(int level) {
 }
 
 topology::QuadTopology::EmittedMesh Refiner::TakeLastLevelMesh() {
-    if (_refinements.empty()) {
-        if (_numSplitLevels == 0 || !_level0) {
-            throw std::out_of_range("the refiner holds no refined level");
-        }
+    if (GetMaxLevel() < GetFirstRefinedLevel() || !_level0) {
+        throw std::out_of_range("the refiner holds no refined level");
+    }
+    if (_refinements.empty()) { // level 0, the smooth split
         topology::QuadTopology::EmittedMesh mesh = _level0->GetEmittedMesh();
         _level0.reset();
         return mesh;

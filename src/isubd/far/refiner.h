@@ -24,7 +24,7 @@ namespace isubd {
 namespace far {
 
 /// Level-0 vertices as combinations of the control vertices, when they differ (e.g. the
-/// linear split that turns non-quad input into quads). Row v: indices/weights
+/// split that turns non-quad input into quads). Row v: indices/weights
 /// [offsets[v], offsets[v+1]). Empty offsets: level 0 is the control mesh itself.
 struct ControlMap {
     int numControlVertices = 0;
@@ -57,8 +57,8 @@ public:
 
     /// From a polygon mesh's topology (positions are not needed): takes faces with a
     /// collapsed edge without the repeat, validates it (topology::ValidateTopology), and if
-    /// the scheme takes any topology splits it linearly unless it is all quads and cuts its
-    /// non-manifold parts open (topology::CutNonManifold); applies its tags if the scheme
+    /// the scheme takes any topology splits it unless it is all quads (as `split` says) and cuts
+    /// its non-manifold parts open (topology::CutNonManifold); applies its tags if the scheme
     /// models them, marks its holes and prepares level 0. Warnings (isolated vertices,
     /// collapsed edges, non-manifold parts, ignored tags, parameters outside the scheme's
     /// proven range) are appended to `warnings`.
@@ -120,8 +120,8 @@ public:
     void ReleaseLevel(int level);
 
     /// The last level's emitted mesh (holes left out, twins emitted once), moved out of the
-    /// refiner, which is then empty: for one-shot output. Level 0 is taken only when it is
-    /// the smooth split (GetNumSplitLevels() == 1). \pre GetMaxLevel() >= 1 otherwise.
+    /// refiner, which is then empty: for one-shot output.
+    /// \pre GetMaxLevel() >= GetFirstRefinedLevel().
     topology::QuadTopology::EmittedMesh TakeLastLevelMesh();
 
     /// The deepest level this scheme may refine to: kMaxLevel for binary schemes, fewer
@@ -137,9 +137,12 @@ public:
     }
 
     /// 1 when level 0 is the smooth split of non-quad input, which OpenSubdiv counts as
-    /// level 1: this refiner's level k is then OpenSubdiv's level k + 1 (the tools convert
-    /// --levels so). 0 otherwise (all quads, or SplitRule::Linear).
+    /// level 1: this refiner's level k is then OpenSubdiv's level k + 1. 0 otherwise (all
+    /// quads, or SplitRule::Linear).
     int GetNumSplitLevels() const { return _numSplitLevels; }
+    /// The first level that refines the control mesh, the least a table or an output can
+    /// be of: 1, or 0 when level 0 is the smooth split.
+    int GetFirstRefinedLevel() const { return 1 - _numSplitLevels; }
 
     /// The control vertices: those of the input mesh (before any split or cut).
     int GetNumControlVertices() const {

@@ -511,8 +511,7 @@ StencilTableFactory::Result StencilTableFactory::Create(const Refiner& refiner,
     // As Far's factory: the levels the refiner holds, up to options.maxLevel.
     Options o = options;
     o.maxLevel = std::min(options.maxLevel, refiner.GetMaxLevel());
-    // Level 0 is a level of its own when it is the smooth split (OpenSubdiv's level 1).
-    if (o.maxLevel < 1 && !(o.maxLevel == 0 && refiner.GetNumSplitLevels() > 0)) {
+    if (o.maxLevel < refiner.GetFirstRefinedLevel()) {
         throw std::invalid_argument("the refiner holds no refined level (refine it first)");
     }
     CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), o);
