@@ -5,6 +5,7 @@
 
 #include "testHelpers.h"
 
+#include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/shapes.h"
 #include "isubd/stencils/kobbelt.h"
@@ -58,6 +59,33 @@ static int FacePointOf(const SplitMesh& s, int corner) {
     return s.mesh.faceVertices[4 * corner + 2];
 }
 
+// Where each split vertex belongs on the control polygon: the old vertices, the centroid of
+// each face, the midpoint of each edge (x and y; what linear reproduction puts them at).
+static std::vector<Point3d> SplitLocations(const PolygonMesh& mesh, const SplitMesh& s) {
+    std::vector<Point3d> at(s.offsets.size() - 1);
+    const std::vector<int>& fv = mesh.topology.faceVertices;
+    for (int v = 0; v < mesh.topology.numVertices; ++v) {
+        at[v] = mesh.points[v];
+    }
+    int begin = 0;
+    for (int size : mesh.topology.faceSizes) {
+        for (int k = 0; k < size; ++k) {
+            const int c = begin + k;
+            Point3d mid;
+            mid.AddWithWeight(mesh.points[fv[c]], 0.5);
+            mid.AddWithWeight(mesh.points[fv[begin + (k + 1) % size]], 0.5);
+            at[EdgePointOf(s, c)] = mid;
+            Point3d& centroid = at[FacePointOf(s, c)];
+            if (k == 0) {
+                centroid = Point3d{};
+            }
+            centroid.AddWithWeight(mesh.points[fv[c]], 1.0 / size);
+        }
+        begin += size;
+    }
+    return at;
+}
+
 // Grid (i, j), 0 <= i, j <= n, each square cut by its diagonal from (i, j) to (i+1, j+1):
 // an affine image of the regular triangle lattice.
 static PolygonMesh TriangleGrid(int n, const std::function<double(double, double)>& f) {
@@ -98,6 +126,7 @@ TEST(PolygonSplit, ButterflyAndTriangleFaceRuleReproduceCubics) {
     const PolygonMesh mesh = TriangleGrid(8, Cubic);
     const SplitMesh split = SplitPolygons(mesh.topology, 1.0);
     const std::vector<Point3d> p = ApplyRows(split, mesh.points);
+    const std::vector<Point3d> at = SplitLocations(mesh, split);
     const std::vector<int>& fv = mesh.topology.faceVertices;
     int checked = 0;
     for (std::size_t c = 0; c < fv.size(); ++c) {
@@ -113,7 +142,9 @@ TEST(PolygonSplit, ButterflyAndTriangleFaceRuleReproduceCubics) {
         const int corner = static_cast<int>(c);
         const std::array<int, 2> points = {EdgePointOf(split, corner), FacePointOf(split, corner)};
         for (int point : points) {
-            EXPECT_NEAR(p[point][2], Cubic(p[point][0], p[point][1]), 1e-11) << "point " << point;
+            EXPECT_NEAR(p[point][0], at[point][0], 1e-12) << "point " << point;
+            EXPECT_NEAR(p[point][1], at[point][1], 1e-12) << "point " << point;
+            EXPECT_NEAR(p[point][2], Cubic(at[point][0], at[point][1]), 1e-11) << "point " << point;
             ++checked;
         }
     }
@@ -186,6 +217,7 @@ TEST(PolygonSplit, IrregularTriangleVerticesTakeZorinsWeights) {
             // For k >= 4 the rule is the least-squares quadratic of the ring: exact on it.
             const Point3d e = ApplyRows(split, mesh.points)[EdgePointOf(split, 0)];
             EXPECT_NEAR(e[0], 0.5, 1e-14);
+            EXPECT_NEAR(e[1], 0.0, 1e-14);
             EXPECT_NEAR(e[2], Quadratic(e[0], e[1]), 1e-13) << "valence " << k;
         }
     }
@@ -237,12 +269,15 @@ TEST(PolygonSplit, MixedRegularTilingReproducesQuadratics) {
     const PolygonMesh mesh = MixedTiling(Quadratic);
     const SplitMesh split = SplitPolygons(mesh.topology, 1.0);
     const std::vector<Point3d> p = ApplyRows(split, mesh.points);
+    const std::vector<Point3d> at = SplitLocations(mesh, split);
     int checked = 0;
     for (int v = mesh.topology.numVertices; v < static_cast<int>(p.size()); ++v) {
-        const double x = p[v][0], y = p[v][1];
+        const double x = at[v][0], y = at[v][1];
         if (x < 3.5 || x > 6.5 || y < -2.5 || y > 1.6) {
             continue; // the boundary's rules read further
         }
+        EXPECT_NEAR(p[v][0], x, 1e-12) << "split vertex " << v << " at " << x << ", " << y;
+        EXPECT_NEAR(p[v][1], y, 1e-12) << "split vertex " << v << " at " << x << ", " << y;
         EXPECT_NEAR(p[v][2], Quadratic(x, y), 1e-12)
             << "split vertex " << v << " at " << x << ", " << y;
         ++checked;
@@ -494,6 +529,7 @@ TEST(PolygonSplit, CreasesAndBoundariesOfTriangleMeshesAreFourPointCurves) {
     }
     const SplitMesh split = SplitPolygons(mesh.topology, 1.0);
     const std::vector<int>& fv = mesh.topology.faceVertices;
+    int checked = 0;
     for (int j : {0, 4}) {
         for (std::size_t c = 0; c < fv.size(); ++c) {
             const int a = fv[c], b = fv[c % 3 == 2 ? c - 2 : c + 1];
@@ -521,8 +557,39 @@ TEST(PolygonSplit, CreasesAndBoundariesOfTriangleMeshesAreFourPointCurves) {
             add(i + 2, -1.0 / 16);
             EXPECT_EQ(RowOf(split, EdgePointOf(split, static_cast<int>(c))), expected)
                 << "row " << j << " edge " << i;
+            ++checked;
         }
     }
+    EXPECT_EQ(checked, 8 + 2 * 8); // the boundary's 8 half-edges, both sides of the crease's
+}
+
+TEST(PolygonSplit, FittedPointsAtBoundariesAndCreasesReproduceLinearData) {
+    // Boundary and crease vertices of the triangle grid have 3 triangles on each side, laid
+    // out over pi as the lattice has them: their fitted points, and every rule, are exact
+    // for linear data. The corners (0, 0) and (8, 8) have 2 triangles (120 degrees in the
+    // lattice) laid out over pi, so the points next to them are left out.
+    auto linear = [](double x, double y) { return 2 * x - 3 * y + 1; };
+    PolygonMesh mesh = TriangleGrid(8, linear);
+    for (int i = 0; i < 8; ++i) {
+        mesh.topology.tags.creases.push_back({4 * 9 + i, 4 * 9 + i + 1, 10.0, 0});
+    }
+    const SplitMesh split = SplitPolygons(mesh.topology, 1.0);
+    const std::vector<Point3d> p = ApplyRows(split, mesh.points);
+    const std::vector<Point3d> at = SplitLocations(mesh, split);
+    int checked = 0;
+    for (int v = mesh.topology.numVertices; v < static_cast<int>(p.size()); ++v) {
+        const double x = at[v][0], y = at[v][1];
+        if (std::hypot(x, y) < 1.2 || std::hypot(x - 8, y - 8) < 1.2) {
+            continue;
+        }
+        // Points are (x, y, f(x, y)) with f linear, so z follows x and y: x and y must be
+        // the edge midpoints and centroids themselves.
+        EXPECT_NEAR(p[v][0], x, 1e-12) << "split vertex " << v << " at " << x << ", " << y;
+        EXPECT_NEAR(p[v][1], y, 1e-12) << "split vertex " << v << " at " << x << ", " << y;
+        EXPECT_NEAR(p[v][2], linear(x, y), 1e-12);
+        ++checked;
+    }
+    EXPECT_GT(checked, 300);
 }
 
 TEST(PolygonSplit, SharpnessCountsTheSplitAsALevel) {
@@ -598,4 +665,30 @@ TEST(PolygonSplit, LevelsCountFacesAsOpenSubdivDoes) {
     }
     // All quads: no split level.
     EXPECT_EQ(Refiner::Create(Kobbelt(1.0), isubd::test::Cube().topology)->GetNumSplitLevels(), 0);
+}
+
+TEST(PolygonSplit, LevelOneIsTheSplitInTablesOneShotAndLimitTables) {
+    // --levels 1 on triangles is the refiner's level 0: its table is the split's rows, a
+    // one-shot run emits 3 quads per triangle at those points, a limit table has a stencil
+    // per vertex; an all-quad refiner has no such level.
+    const PolygonMesh ico = Icosphere();
+    const std::vector<Point3d> expected = ApplyRows(SplitPolygons(ico.topology, 1.0), ico.points);
+    auto refiner = Refiner::Create(Kobbelt(1.0), ico.topology);
+    ASSERT_EQ(refiner->GetFirstRefinedLevel(), 0);
+    const auto tables = isubd::test::BuildTables(*refiner, isubd::test::LastLevel(0));
+    EXPECT_EQ(MaxDistance(isubd::test::Apply(*tables.tableDouble, ico.points), expected), 0.0);
+    auto oneShot = Refiner::Create(Kobbelt(1.0), ico.topology);
+    const isubd::test::Emitted e = isubd::test::RefineAndEmit(*oneShot, ico.points, 0);
+    EXPECT_EQ(e.faces.size(), 4u * 3 * 80);
+    EXPECT_EQ(MaxDistance(e.points, expected), 0.0);
+    auto limit = Refiner::Create(Kobbelt(1.0), ico.topology);
+    isubd::far::LimitStencilTableFactory::Options options;
+    options.maxLevel = 0;
+    EXPECT_EQ(isubd::far::LimitStencilTableFactory::Create(*limit, options).table->GetNumStencils(),
+              int(expected.size()));
+    auto cube = Refiner::Create(Kobbelt(1.0), isubd::test::Cube().topology);
+    EXPECT_EQ(cube->GetFirstRefinedLevel(), 1);
+    EXPECT_THROW(isubd::far::StencilTableFactory::Create(*cube, isubd::test::LastLevel(0)),
+                 std::invalid_argument);
+    EXPECT_THROW(cube->TakeLastLevelMesh(), std::out_of_range);
 }
