@@ -692,3 +692,20 @@ TEST(PolygonSplit, LevelOneIsTheSplitInTablesOneShotAndLimitTables) {
                  std::invalid_argument);
     EXPECT_THROW(cube->TakeLastLevelMesh(), std::out_of_range);
 }
+
+TEST(PolygonSplit, OmegaZeroIsTheLinearSplit) {
+    // Every rule is linear in omega with the midpoint (centroid) at 0: the split then is
+    // SplitLinear's, row for row (what --fvar-linear all relies on), tags aside.
+    const MeshTopology prism = isubd::io::ReadMesh(isubd::test::Asset("prism-mixed.obj")).topology;
+    const SplitMesh smooth = SplitPolygons(prism, 0.0);
+    const SplitMesh linear = isubd::topology::SplitLinear(prism);
+    ASSERT_EQ(smooth.offsets.size(), linear.offsets.size());
+    EXPECT_EQ(smooth.mesh.faceVertices, linear.mesh.faceVertices);
+    for (std::size_t r = 0; r + 1 < linear.offsets.size(); ++r) {
+        const std::map<int, double> a = RowOf(smooth, int(r)), b = RowOf(linear, int(r));
+        ASSERT_EQ(a.size(), b.size()) << "row " << r;
+        for (const auto& t : b) {
+            EXPECT_NEAR(a.at(t.first), t.second, 1e-15) << "row " << r;
+        }
+    }
+}
