@@ -115,6 +115,7 @@ void AddSectorReflection(const TagView& tags, int p, int k, double scale, Terms&
     std::sort(sector.begin(), sector.end());
     sector.erase(std::unique(sector.begin(), sector.end()), sector.end());
     std::vector<int> neighbours;
+    neighbours.reserve(sector.size());
     for (int e : sector) {
         neighbours.push_back(Other(mesh, e, p));
     }

@@ -322,6 +322,7 @@ void SplitRules::AddKobbeltBehind(int c, const std::vector<int>& sector, Terms& 
     if (_curveCount[v] > 0) {
         // The interior edges of the sector: the outgoing ones but the first.
         std::vector<int> neighbours;
+        neighbours.reserve(std::size_t(n - 1));
         for (int j = 1; j < n; ++j) {
             neighbours.push_back(q(j));
         }
