@@ -126,15 +126,26 @@ public:
                 _boundary[v] |= m.twin[i] < 0 || m.twin[m.prev[i]] < 0;
             }
         }
+        const int numCorners = static_cast<int>(m.fv.size());
+        // Each vertex's points behind it, a sector at a time (a vertex writes its own
+        // corners only); then the edge points, which read them.
+        _behind.resize(m.fv.size());
+#pragma omp parallel for schedule(dynamic, 256)
+        for (int v = 0; v < m.numVertices; ++v) {
+            SetBehind(v);
+        }
         _edgeRows.resize(m.fv.size());
-        for (int i = 0; i < static_cast<int>(m.fv.size()); ++i) {
+#pragma omp parallel for schedule(dynamic, 256)
+        for (int i = 0; i < numCorners; ++i) {
             if (m.EdgeId(i) == i) {
                 _edgeRows[i] = EdgePoint(i);
             }
         }
     }
 
-    const Terms& GetEdgeRow(int i) const { return _edgeRows[_m.EdgeId(i)]; }
+    const Terms& GetEdgeRow(int i) const {
+        return _edgeRows[_m.EdgeId(i)];
+    }
     Terms FacePoint(int f) const;
 
 private:
@@ -156,7 +167,9 @@ private:
         return true;
     }
     // Across the edge of half-edge i (not a curve edge), the corner at the same vertex.
-    int Clockwise(int c) const { return _tags.IsCurve(c) ? -1 : _m.next[_m.twin[c]]; }
+    int Clockwise(int c) const {
+        return _tags.IsCurve(c) ? -1 : _m.next[_m.twin[c]];
+    }
     int CounterClockwise(int c) const {
         return _tags.IsCurve(_m.prev[c]) ? -1 : _m.twin[_m.prev[c]];
     }
@@ -165,9 +178,9 @@ private:
     Terms EdgePoint(int i) const;
     Terms CurveEdgePoint(int i) const;
     void AddBehindOnCurve(int v, int i, Terms& out) const;
-    void AddBehind(int c, Terms& out) const;
-    void AddKobbeltBehind(int c, const std::vector<int>& sector, Terms& out) const;
-    void AddFittedBehind(int c, const std::vector<int>& sector, Terms& out) const;
+    void SetBehind(int v);
+    void SetKobbeltBehind(const std::vector<int>& sector);
+    void SetFittedBehind(const std::vector<int>& sector);
     Terms OneSidedButterfly(int c) const;
     Terms Butterfly(int i) const;
 
@@ -176,11 +189,14 @@ private:
     double _omega, _a0, _a1;
     std::vector<int> _curveCount;
     std::vector<char> _boundary;
+    // At each corner c starting an interior edge: the point behind fv[c] on the line from
+    // the edge's other end (where a Kobbelt-type rule reads it).
+    std::vector<Terms> _behind;
     std::vector<Terms> _edgeRows; // at each edge's EdgeId
 };
 
 // The corners at c's vertex between the curve edges around c, counter-clockwise; the whole
-// ring (starting at c) when no curve edge bounds it.
+// ring when no curve edge bounds it.
 std::vector<int> SplitRules::Sector(int c) const {
     int start = c;
     for (int k = Clockwise(c); k >= 0 && k != c; k = Clockwise(k)) {
@@ -189,10 +205,6 @@ std::vector<int> SplitRules::Sector(int c) const {
     std::vector<int> sector = {start};
     for (int k = CounterClockwise(start); k >= 0 && k != start; k = CounterClockwise(k)) {
         sector.push_back(k);
-    }
-    if (CounterClockwise(sector.back()) == start) {
-        // A full ring: begin at c so that c's outgoing edge is at angle 0.
-        std::rotate(sector.begin(), std::find(sector.begin(), sector.end(), c), sector.end());
     }
     return sector;
 }
@@ -251,8 +263,8 @@ Terms SplitRules::EdgePoint(int i) const {
         return out;
     }
     Terms out = {{a, _a0}, {b, _a0}};
-    AddBehind(i, out);
-    AddBehind(t, out);
+    Add(out, _behind[i], _a1);
+    Add(out, _behind[t], _a1);
     return out;
 }
 
@@ -300,69 +312,84 @@ Terms SplitRules::OneSidedButterfly(int c) const {
     return out;
 }
 
-// a1 times the point behind v = fv[c] on the line from the edge's other end through v (c
-// starts the half-edge from v along an interior edge).
-void SplitRules::AddBehind(int c, Terms& out) const {
-    const std::vector<int> sector = Sector(c);
-    const bool quads =
-        std::all_of(sector.begin(), sector.end(), [&](int k) { return _m.CornerFaceSize(k) == 4; });
-    if (quads) {
-        AddKobbeltBehind(c, sector, out);
-    } else {
-        AddFittedBehind(c, sector, out);
+// The points behind v for every interior edge at v, one sector at a time; none where
+// every edge at v takes the butterfly family (both ends interior with triangles only).
+void SplitRules::SetBehind(int v) {
+    bool needed = !IsTriangleInterior(v);
+    for (std::size_t k = 0; k < _m.corners[v].size() && !needed; ++k) {
+        needed = !IsTriangleInterior(_m.fv[_m.next[_m.corners[v][k]]]);
+    }
+    if (!needed) {
+        return;
+    }
+    for (int c : _m.corners[v]) {
+        if (_tags.IsCurve(c) || !_behind[c].empty()) {
+            continue;
+        }
+        const std::vector<int> sector = Sector(c);
+        const bool quads = std::all_of(sector.begin(), sector.end(),
+                                       [&](int k) { return _m.CornerFaceSize(k) == 4; });
+        if (quads) {
+            SetKobbeltBehind(sector);
+        } else {
+            SetFittedBehind(sector);
+        }
     }
 }
 
 // docs/kobbelt.md sections 2 and 3 on a sector of quads: 2v - m at a vertex with curve
 // edges, the opposite neighbour at valence 4, else the virtual point.
-void SplitRules::AddKobbeltBehind(int c, const std::vector<int>& sector, Terms& out) const {
-    const int v = _m.fv[c];
+void SplitRules::SetKobbeltBehind(const std::vector<int>& sector) {
+    const int v = _m.fv[sector[0]];
     const int n = static_cast<int>(sector.size());
     auto q = [&](int j) { return _m.fv[_m.next[sector[((j % n) + n) % n]]]; };
-    if (_curveCount[v] > 0) {
-        // The interior edges of the sector: the outgoing ones but the first.
-        std::vector<int> neighbours;
-        neighbours.reserve(std::size_t(n - 1));
-        for (int j = 1; j < n; ++j) {
-            neighbours.push_back(q(j));
-        }
-        internal::AddSectorReflection(v, neighbours, _a1, out);
-        return;
-    }
-    if (n == 4) {
-        out.emplace_back(q(2), _a1);
-        return;
-    }
     auto r = [&](int j) { return _m.fv[_m.next[_m.next[sector[((j % n) + n) % n]]]]; };
-    internal::AddVirtualPoint(n, 0, _omega / (8.0 + _omega), _a1, q, r, out);
+    std::vector<int> neighbours; // the interior edges of a bounded sector: all but the first
+    for (int j = 1; j < n && _curveCount[v] > 0; ++j) {
+        neighbours.push_back(q(j));
+    }
+    for (int j = 0; j < n; ++j) {
+        Terms& out = _behind[sector[j]];
+        if (_tags.IsCurve(sector[j])) {
+            continue;
+        } else if (_curveCount[v] > 0) {
+            internal::AddSectorReflection(v, neighbours, 1.0, out);
+        } else if (n == 4) {
+            out.emplace_back(q(j + 2), 1.0);
+        } else {
+            internal::AddVirtualPoint(n, j, _omega / (8.0 + _omega), 1.0, q, r, out);
+        }
+    }
 }
 
-// The point behind v where its sector holds other polygons: the sector's faces laid out
-// as regular polygons around v (angles scaled to 2 pi around an interior vertex, pi at a
-// smooth boundary or crease vertex, as they are at curve ends), the quadratic through v
-// fitted to their vertices by least squares (the quadratic part of least norm where the
-// fit is not unique), evaluated one edge length behind v; a vertex lying exactly there is
-// taken itself (the true grid line).
-void SplitRules::AddFittedBehind(int c, const std::vector<int>& sector, Terms& out) const {
-    const int v = _m.fv[c];
-    double total = 0;
-    for (int k : sector) {
-        const double n = _m.CornerFaceSize(k);
-        total += kPi * (n - 2) / n;
-    }
-    const bool fullRing = _curveCount[v] <= 1 && !_boundary[v];
-    const bool curveVertex = !fullRing && !EndsCurve(v);
-    const double target = fullRing ? 2 * kPi : (curveVertex ? kPi : std::min(total, 2 * kPi));
-    const double scale = target / total;
-
+// A sector's faces laid out around their vertex as regular polygons with unit edges: each
+// face's other vertices (once each), and the angle of each corner's outgoing edge.
+struct SectorLayout {
     struct Node {
         int vertex;
         double x, y;
     };
     std::vector<Node> nodes;
-    double theta = 0, qx = 1, qy = 0;
+    std::vector<double> angles;
+};
+
+// The sum of the regular interior angles of the sector's faces.
+double GetNaturalAngle(const HalfEdgeMesh& m, const std::vector<int>& sector) {
+    double total = 0;
     for (int k : sector) {
-        const int n = _m.CornerFaceSize(k);
+        const double n = m.CornerFaceSize(k);
+        total += kPi * (n - 2) / n;
+    }
+    return total;
+}
+
+// The layout with the angles scaled to sum to `target`.
+SectorLayout LayOut(const HalfEdgeMesh& m, const std::vector<int>& sector, double target) {
+    const double scale = target / GetNaturalAngle(m, sector);
+    SectorLayout layout;
+    double theta = 0;
+    for (int k : sector) {
+        const int n = m.CornerFaceSize(k);
         const double alpha = kPi * (n - 2) / n, spread = alpha * scale;
         const double d0x = std::cos(theta), d0y = std::sin(theta);
         const double d1x = std::cos(theta + spread), d1y = std::sin(theta + spread);
@@ -370,58 +397,94 @@ void SplitRules::AddFittedBehind(int c, const std::vector<int>& sector, Terms& o
         // corner (edges at theta and theta + spread).
         const double e1x = (d1x - std::cos(alpha) * d0x) / std::sin(alpha);
         const double e1y = (d1y - std::cos(alpha) * d0y) / std::sin(alpha);
-        if (k == c) {
-            qx = d0x;
-            qy = d0y;
-        }
+        layout.angles.push_back(theta);
         double wx = 0, wy = 0;
         int corner = k;
         for (int j = 1; j < n; ++j) {
             wx += std::cos(2 * kPi * (j - 1) / n);
             wy += std::sin(2 * kPi * (j - 1) / n);
-            corner = _m.next[corner];
-            const Node node{_m.fv[corner], wx * d0x + wy * e1x, wx * d0y + wy * e1y};
-            const bool seen = std::any_of(nodes.begin(), nodes.end(), [&](const Node& o) {
-                return o.vertex == node.vertex && std::hypot(o.x - node.x, o.y - node.y) < 1e-9;
-            });
+            corner = m.next[corner];
+            const SectorLayout::Node node{m.fv[corner], wx * d0x + wy * e1x, wx * d0y + wy * e1y};
+            const bool seen = std::any_of(
+                layout.nodes.begin(), layout.nodes.end(), [&](const SectorLayout::Node& o) {
+                    return o.vertex == node.vertex && std::hypot(o.x - node.x, o.y - node.y) < 1e-9;
+                });
             if (!seen) {
-                nodes.push_back(node);
+                layout.nodes.push_back(node);
             }
         }
         theta += spread;
     }
-    const double zx = -qx, zy = -qy;
-    for (const Node& node : nodes) {
-        if (std::hypot(node.x - zx, node.y - zy) < 1e-9) {
-            out.emplace_back(node.vertex, _a1);
-            return;
+    return layout;
+}
+
+// The least-squares quadratic through the origin's value fitted to the nodes' values,
+// whose quadratic part is least where the fit is not unique (so that linear data is
+// exact): f(x) - f(0) = L c_L + Q c_Q with L = (x, y), Q = (x^2, xy, y^2), c_Q = (P Q)^+ P y
+// (P the projection off L's columns), c_L = L^+ (y - Q c_Q). The rows map y to c_L, c_Q.
+struct QuadraticFit {
+    Eigen::MatrixXd cL, cQ;
+
+    explicit QuadraticFit(const std::vector<SectorLayout::Node>& nodes) {
+        const int m = static_cast<int>(nodes.size());
+        Eigen::MatrixXd L(m, 2), Q(m, 3);
+        for (int i = 0; i < m; ++i) {
+            const double x = nodes[i].x, y = nodes[i].y;
+            L.row(i) << x, y;
+            Q.row(i) << x * x, x * y, y * y;
         }
+        const Eigen::MatrixXd Lplus = (L.transpose() * L).inverse() * L.transpose();
+        const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(m, m) - L * Lplus;
+        cQ = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(P * Q).pseudoInverse() * P;
+        cL = Lplus * (Eigen::MatrixXd::Identity(m, m) - Q * cQ);
     }
-    // Values relative to v: f(x) - f(v) = L c_L + Q c_Q, L = (x, y), Q = (x^2, xy, y^2).
-    // c_Q = (P Q)^+ P y with P the projection off L's columns, c_L = L^+ (y - Q c_Q): the
-    // least-squares fit whose quadratic part is least, so that linear data is exact.
-    const int m = static_cast<int>(nodes.size());
-    Eigen::MatrixXd L(m, 2), Q(m, 3);
-    for (int i = 0; i < m; ++i) {
-        const double x = nodes[i].x, y = nodes[i].y;
-        L.row(i) << x, y;
-        Q.row(i) << x * x, x * y, y * y;
+
+    // The weights of the nodes' values (relative to the origin's) at (x, y).
+    Eigen::RowVectorXd At(double x, double y) const {
+        return Eigen::RowVector2d(x, y) * cL + Eigen::RowVector3d(x * x, x * y, y * y) * cQ;
     }
-    const Eigen::MatrixXd Lplus = (L.transpose() * L).inverse() * L.transpose();
-    const Eigen::MatrixXd P = Eigen::MatrixXd::Identity(m, m) - L * Lplus;
-    const Eigen::MatrixXd Bplus =
-        Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(P * Q).pseudoInverse();
-    const Eigen::MatrixXd cQ = Bplus * P; // 3 x m: c_Q from y
-    const Eigen::MatrixXd cL = Lplus * (Eigen::MatrixXd::Identity(m, m) - Q * cQ);
-    Eigen::RowVector2d gL(zx, zy);
-    Eigen::RowVector3d gQ(zx * zx, zx * zy, zy * zy);
-    const Eigen::RowVectorXd w = gL * cL + gQ * cQ;
-    double sum = 0;
-    for (int i = 0; i < m; ++i) {
-        out.emplace_back(nodes[i].vertex, _a1 * w(i));
-        sum += w(i);
+};
+
+// The points behind v where its sector holds other polygons: the sector laid out as
+// regular polygons (angles scaled to 2 pi around an interior vertex, pi at a smooth
+// boundary or crease vertex, as they are at curve ends), the quadratic fitted to it once,
+// evaluated one edge length behind v opposite each edge; a vertex lying exactly there is
+// taken itself (the true grid line).
+void SplitRules::SetFittedBehind(const std::vector<int>& sector) {
+    const int v = _m.fv[sector[0]];
+    const bool fullRing = _curveCount[v] <= 1 && !_boundary[v];
+    const bool curveVertex = !fullRing && !EndsCurve(v);
+    const double target = fullRing      ? 2 * kPi
+                          : curveVertex ? kPi
+                                        : std::min(GetNaturalAngle(_m, sector), 2 * kPi);
+    const SectorLayout layout = LayOut(_m, sector, target);
+    std::unique_ptr<QuadraticFit> fit;
+    for (std::size_t j = 0; j < sector.size(); ++j) {
+        if (_tags.IsCurve(sector[j])) {
+            continue;
+        }
+        Terms& out = _behind[sector[j]];
+        const double zx = -std::cos(layout.angles[j]), zy = -std::sin(layout.angles[j]);
+        for (const SectorLayout::Node& node : layout.nodes) {
+            if (std::hypot(node.x - zx, node.y - zy) < 1e-9) {
+                out.emplace_back(node.vertex, 1.0);
+                break;
+            }
+        }
+        if (!out.empty()) {
+            continue;
+        }
+        if (!fit) {
+            fit = std::make_unique<QuadraticFit>(layout.nodes);
+        }
+        const Eigen::RowVectorXd w = fit->At(zx, zy);
+        double sum = 0;
+        for (std::size_t i = 0; i < layout.nodes.size(); ++i) {
+            out.emplace_back(layout.nodes[i].vertex, w(Eigen::Index(i)));
+            sum += w(Eigen::Index(i));
+        }
+        out.emplace_back(v, 1.0 - sum);
     }
-    out.emplace_back(v, _a1 * (1.0 - sum));
 }
 
 // Kobbelt's face rule where the face and its edge neighbours are quads; otherwise
@@ -581,7 +644,9 @@ void SetRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut, int numVer
         Merge(terms);
         rows[row] = std::move(terms);
     };
-    for (int f = 0; f + 1 < static_cast<int>(m.offsets.size()); ++f) {
+    const int numFaces = static_cast<int>(m.offsets.size()) - 1;
+#pragma omp parallel for schedule(dynamic, 256)
+    for (int f = 0; f < numFaces; ++f) {
         double s = 0;
         for (int i = m.offsets[f]; i < m.offsets[f + 1]; ++i) {
             s = std::max(s, fractionalAt[m.fv[i]]);
@@ -589,12 +654,18 @@ void SetRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut, int numVer
         const Terms sharpRow = sharp ? sharp->FacePoint(f) : Terms();
         set(numVertices + f, smooth.FacePoint(f), s, sharp ? &sharpRow : nullptr);
     }
-    for (int i = 0; i < static_cast<int>(m.fv.size()); ++i) {
-        const double s = std::max(fractionalAt[m.fv[i]], fractionalAt[m.fv[m.next[i]]]);
-        // An edge's two corners name the same point (the first sets it; non-manifold
-        // copies agree, their curve rule reading the seam alone).
+    // An edge's corners name the same point: the first sets it (non-manifold copies agree,
+    // their curve rule reading the seam alone).
+    const int numCorners = static_cast<int>(m.fv.size());
+    std::vector<int> first(std::size_t(numRows), -1);
+    for (int i = numCorners - 1; i >= 0; --i) {
+        first[split.mesh.faceVertices[4 * i + 1]] = i;
+    }
+#pragma omp parallel for schedule(dynamic, 256)
+    for (int i = 0; i < numCorners; ++i) {
         const int row = split.mesh.faceVertices[4 * i + 1];
-        if (rows[row].empty()) {
+        if (first[row] == i) {
+            const double s = std::max(fractionalAt[m.fv[i]], fractionalAt[m.fv[m.next[i]]]);
             set(row, smooth.GetEdgeRow(i), s, sharp ? &sharp->GetEdgeRow(i) : nullptr);
         }
     }
