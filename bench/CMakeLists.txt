@@ -5,6 +5,13 @@ target_link_libraries(isubd_bench PRIVATE isubd benchmark::benchmark OpenMP::Ope
 target_compile_definitions(isubd_bench PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 isubd_set_warnings(isubd_bench)
 
+# The split level of a triangle mesh next to a Kobbelt level, in process, with the isubd
+# executable's heap policy (src/cli/heap.cpp): the allocator the CLI refines with, and no
+# fresh pages per run to blur the figures.
+add_executable(isubd_split_bench splitBench.cpp scanMesh.cpp ${PROJECT_SOURCE_DIR}/src/cli/heap.cpp)
+target_link_libraries(isubd_split_bench PRIVATE isubd benchmark::benchmark OpenMP::OpenMP_CXX)
+isubd_set_warnings(isubd_split_bench)
+
 # Reading large PLY/OFF files: isubd's checks plus OpenMesh, against OpenMesh alone.
 add_executable(isubd_mesh_read_bench meshReadBench.cpp)
 target_link_libraries(isubd_mesh_read_bench PRIVATE isubd OpenMeshCore benchmark::benchmark)
@@ -23,8 +30,8 @@ isubd_set_warnings(isubd_osd_refine)
 add_executable(isubd_osd_refine_heap osdRefine.cpp ${PROJECT_SOURCE_DIR}/src/cli/heap.cpp)
 target_link_libraries(isubd_osd_refine_heap PRIVATE isubd)
 isubd_set_warnings(isubd_osd_refine_heap)
-add_executable(isubd_refine_bench refineBench.cpp)
-target_link_libraries(isubd_refine_bench PRIVATE benchmark::benchmark)
+add_executable(isubd_refine_bench refineBench.cpp scanMesh.cpp)
+target_link_libraries(isubd_refine_bench PRIVATE isubd benchmark::benchmark)
 target_compile_definitions(isubd_refine_bench PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets"
     ISUBD_CLI="$<TARGET_FILE:isubd_cli>" ISUBD_OSD_REFINE="$<TARGET_FILE:isubd_osd_refine>"
     ISUBD_OSD_REFINE_HEAP="$<TARGET_FILE:isubd_osd_refine_heap>")
@@ -38,6 +45,9 @@ if(ISUBD_BUILD_TESTS)
                      --benchmark_min_time=0.01)
     add_test(NAME Benchmarks.FVarLimitSmokeRun
              COMMAND isubd_bench --benchmark_filter=valences1k/3$
+                     --benchmark_min_time=0.01)
+    add_test(NAME Benchmarks.SplitSmokeRun
+             COMMAND isubd_split_bench --benchmark_filter=BM_SplitLevel/smooth/2t
                      --benchmark_min_time=0.01)
     add_test(NAME Benchmarks.RefineSmokeRun
              COMMAND isubd_refine_bench --benchmark_filter=valences1k/3)

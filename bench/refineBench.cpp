@@ -3,6 +3,11 @@
 // on one and on two threads, against bench/osdRefine.cpp, the same with OpenSubdiv's
 // Far::PrimvarRefiner on Catmull-Clark at the same level (same output vertex count for a
 // binary scheme). The ratios in docs/performance.md are the printed times divided.
+// scan72k is the scan-like triangle mesh of scanMesh.h, written to /tmp for the run: there
+// isubd's level 1 is the smooth split, and `--split linear` at one level less (the old path,
+// the same faces) runs beside it.
+
+#include "scanMesh.h"
 
 #include <benchmark/benchmark.h>
 
@@ -103,16 +108,22 @@ std::string Output() {
     return "/tmp/isubd-refine-bench-" + std::to_string(getpid()) + ".obj";
 }
 
+std::string ScanPath() {
+    return "/tmp/isubd-refine-bench-scan-" + std::to_string(getpid()) + ".obj";
+}
+
 void Register() {
     const std::vector<Mesh> meshes = {
         {"grid512", "grid:512x512"}, // 262,144 quads
         {"valences1k", std::string(ISUBD_ASSETS) + "/closed-valences-1k.obj"},
+        {"scan72k", ScanPath()}, // 72,200 triangles
     };
     struct Level {
         const char* mesh;
         int level;
     };
-    const Level levels[] = {{"grid512", 1}, {"grid512", 2}, {"valences1k", 3}, {"valences1k", 4}};
+    const Level levels[] = {
+        {"grid512", 1}, {"grid512", 2}, {"valences1k", 3}, {"valences1k", 4}, {"scan72k", 3}};
     for (const Level& l : levels) {
         std::string spec;
         for (const Mesh& m : meshes) {
@@ -127,6 +138,22 @@ void Register() {
                                                 "--levels", level,    "-o", out};
         for (int threads : {1, 2}) {
             RegisterRun("BM_Refine/kobbelt/" + suffix, isubd, threads, out);
+        }
+        if (std::string(l.mesh) == "scan72k") {
+            const std::vector<std::string> linear = {ISUBD_CLI,
+                                                     "refine",
+                                                     spec,
+                                                     "--scheme",
+                                                     "kobbelt",
+                                                     "--levels",
+                                                     std::to_string(l.level - 1),
+                                                     "--split",
+                                                     "linear",
+                                                     "-o",
+                                                     out};
+            for (int threads : {1, 2}) {
+                RegisterRun("BM_Refine/kobbelt-linear-split/" + suffix, linear, threads, out);
+            }
         }
         // OpenSubdiv's program: its refinement is serial, its writing (isubd's io) runs on
         // the threads given, as isubd's does.
@@ -155,9 +182,11 @@ void Register() {
 } // namespace
 
 int main(int argc, char** argv) {
+    isubd::io::WriteMesh(ScanPath(), isubd_bench::ScanMesh());
     Register();
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
+    std::remove(ScanPath().c_str());
     return 0;
 }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numeric>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -19,11 +20,14 @@ namespace stencils {
 
 namespace {
 
+using internal::RowTable;
 using internal::Terms;
 using topology::internal::EdgeKey;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kInfinite = topology::QuadTopology::kInfiniteSharpness;
+
+using internal::Add;
 
 void Add(Terms& out, const Terms& in, double scale) {
     for (const auto& t : in) {
@@ -48,7 +52,9 @@ struct HalfEdgeMesh {
     int EdgeId(int i) const { return twin[i] >= 0 ? std::min(i, twin[i]) : i; }
 };
 
-HalfEdgeMesh BuildHalfEdges(const topology::MeshTopology& mesh) {
+// `split` is SplitLinear's of the same faces: corner i's edge is its point
+// split.mesh.faceVertices[4 i + 1], which groups the corners by edge without a hash.
+HalfEdgeMesh BuildHalfEdges(const topology::MeshTopology& mesh, const topology::SplitMesh& split) {
     HalfEdgeMesh m;
     m.numVertices = mesh.numVertices;
     m.fv = mesh.faceVertices;
@@ -70,26 +76,44 @@ HalfEdgeMesh BuildHalfEdges(const topology::MeshTopology& mesh) {
             m.corners[m.fv[i]].push_back(i);
         }
     }
-    // An edge is interior when two faces traverse it in opposite directions; any other
-    // use (a third face, the same direction) leaves all its uses boundaries.
-    std::unordered_map<std::uint64_t, int> first;
-    std::vector<char> bad(numCorners, 0);
+    // The corners of each edge, in corner order.
+    const int numPoints = static_cast<int>(split.offsets.size()) - 1;
+    std::vector<int> edgeStart(std::size_t(numPoints) + 1, 0), edgeCorners(numCorners);
     for (int i = 0; i < numCorners; ++i) {
-        auto inserted = first.emplace(EdgeKey(m.fv[i], m.fv[m.next[i]]), i);
-        if (inserted.second) {
-            continue;
-        }
-        const int j = inserted.first->second;
-        if (m.twin[j] < 0 && !bad[j] && m.fv[j] == m.fv[m.next[i]]) {
-            m.twin[i] = j;
-            m.twin[j] = i;
-        } else {
-            if (m.twin[j] >= 0) {
-                bad[m.twin[j]] = 1;
-                m.twin[m.twin[j]] = -1;
-                m.twin[j] = -1;
+        ++edgeStart[split.mesh.faceVertices[4 * i + 1] + 1];
+    }
+    std::partial_sum(edgeStart.begin(), edgeStart.end(), edgeStart.begin());
+    std::vector<int> fill(edgeStart.begin(), edgeStart.end() - 1);
+    for (int i = 0; i < numCorners; ++i) {
+        edgeCorners[fill[split.mesh.faceVertices[4 * i + 1]]++] = i;
+    }
+    // An edge is interior when two faces traverse it in opposite directions; any other
+    // use (a third face, the same direction) leaves all its uses boundaries. The uses of an
+    // input edge are one edge of `mesh` unless the cut gave them different vertices.
+    std::vector<char> bad(numCorners, 0);
+    for (int e = 0; e < numPoints; ++e) {
+        for (int u = edgeStart[e]; u < edgeStart[e + 1]; ++u) {
+            const int i = edgeCorners[u];
+            const std::uint64_t key = EdgeKey(m.fv[i], m.fv[m.next[i]]);
+            int j = -1;
+            for (int w = edgeStart[e]; w < u && j < 0; ++w) {
+                const int k = edgeCorners[w];
+                j = EdgeKey(m.fv[k], m.fv[m.next[k]]) == key ? k : -1;
             }
-            bad[i] = bad[j] = 1;
+            if (j < 0) {
+                continue;
+            }
+            if (m.twin[j] < 0 && !bad[j] && m.fv[j] == m.fv[m.next[i]]) {
+                m.twin[i] = j;
+                m.twin[j] = i;
+            } else {
+                if (m.twin[j] >= 0) {
+                    bad[m.twin[j]] = 1;
+                    m.twin[m.twin[j]] = -1;
+                    m.twin[j] = -1;
+                }
+                bad[i] = bad[j] = 1;
+            }
         }
     }
     m.edgeSharpness.assign(numCorners, 0.0);
@@ -126,7 +150,17 @@ public:
                 _boundary[v] |= m.twin[i] < 0 || m.twin[m.prev[i]] < 0;
             }
         }
-        const int numCorners = static_cast<int>(m.fv.size());
+        // Zorin's one-sided weights, for each interior valence of 5 or more there is.
+        _zorin.resize(m.corners.size());
+        for (const std::vector<int>& ring : m.corners) {
+            const std::size_t k = ring.size();
+            if (k >= 5 && _zorin.size() > k && _zorin[k].empty()) {
+                for (std::size_t j = 0; j < k; ++j) {
+                    const double t = 2 * kPi * double(j) / double(k);
+                    _zorin[k].push_back((0.25 + std::cos(t) + 0.5 * std::cos(2 * t)) / double(k));
+                }
+            }
+        }
         // Each vertex's points behind it, a sector at a time (a vertex writes its own
         // corners only); then the edge points, which read them.
         _behind.resize(m.fv.size());
@@ -134,19 +168,17 @@ public:
         for (int v = 0; v < m.numVertices; ++v) {
             SetBehind(v);
         }
-        _edgeRows.resize(m.fv.size());
-#pragma omp parallel for schedule(dynamic, 256)
-        for (int i = 0; i < numCorners; ++i) {
-            if (m.EdgeId(i) == i) {
-                _edgeRows[i] = EdgePoint(i);
+        _edgeRows = internal::BuildRows(static_cast<int>(m.fv.size()), [this](int i, Terms& out) {
+            if (_m.EdgeId(i) == i) {
+                EdgePoint(i, out);
             }
-        }
+        });
     }
 
-    const Terms& GetEdgeRow(int i) const {
+    RowTable::Row GetEdgeRow(int i) const {
         return _edgeRows[_m.EdgeId(i)];
     }
-    Terms FacePoint(int f) const;
+    void FacePoint(int f, Terms& out) const;
 
 private:
     bool EndsCurve(int v) const {
@@ -175,14 +207,14 @@ private:
     }
     std::vector<int> Sector(int c) const;
 
-    Terms EdgePoint(int i) const;
-    Terms CurveEdgePoint(int i) const;
+    void EdgePoint(int i, Terms& out) const;
+    void CurveEdgePoint(int i, Terms& out) const;
     void AddBehindOnCurve(int v, int i, Terms& out) const;
     void SetBehind(int v);
     void SetKobbeltBehind(const std::vector<int>& sector);
     void SetFittedBehind(const std::vector<int>& sector);
-    Terms OneSidedButterfly(int c) const;
-    Terms Butterfly(int i) const;
+    void AddOneSidedButterfly(int c, double scale, Terms& out) const;
+    void Butterfly(int i, Terms& out) const;
 
     const HalfEdgeMesh& _m;
     TagView _tags;
@@ -192,7 +224,8 @@ private:
     // At each corner c starting an interior edge: the point behind fv[c] on the line from
     // the edge's other end (where a Kobbelt-type rule reads it).
     std::vector<Terms> _behind;
-    std::vector<Terms> _edgeRows; // at each edge's EdgeId
+    RowTable _edgeRows; // at each edge's EdgeId
+    std::vector<std::vector<double>> _zorin;
 };
 
 // The corners at c's vertex between the curve edges around c, counter-clockwise; the whole
@@ -210,12 +243,12 @@ std::vector<int> SplitRules::Sector(int c) const {
 }
 
 // The 4-point rule along a boundary or crease curve.
-Terms SplitRules::CurveEdgePoint(int i) const {
+void SplitRules::CurveEdgePoint(int i, Terms& out) const {
     const int a = _m.fv[i], b = _m.fv[_m.next[i]];
-    Terms out = {{a, _a0}, {b, _a0}};
+    out.emplace_back(a, _a0);
+    out.emplace_back(b, _a0);
     AddBehindOnCurve(a, i, out);
     AddBehindOnCurve(b, i, out);
-    return out;
 }
 
 // The curve point behind v on the curve through half-edge i's edge: the next curve vertex,
@@ -240,39 +273,43 @@ void SplitRules::AddBehindOnCurve(int v, int i, Terms& out) const {
     out.emplace_back(w, -_a1);
 }
 
-Terms SplitRules::EdgePoint(int i) const {
+void SplitRules::EdgePoint(int i, Terms& out) const {
     if (_tags.IsCurve(i)) {
-        return CurveEdgePoint(i);
+        CurveEdgePoint(i, out);
+        return;
     }
     const int a = _m.fv[i], b = _m.fv[_m.next[i]], t = _m.twin[i];
     if (IsTriangleInterior(a) && IsTriangleInterior(b)) {
         if (_m.corners[a].size() == 6 && _m.corners[b].size() == 6) {
-            return Butterfly(i);
+            Butterfly(i, out);
+            return;
         }
         // Zorin et al.: the one-sided rule of each irregular end, averaged; blended with
         // the midpoint by omega (omega = 1 is theirs, 0 the linear split).
-        Terms out = {{a, 0.5 * (1 - _omega)}, {b, 0.5 * (1 - _omega)}};
+        out.emplace_back(a, 0.5 * (1 - _omega));
+        out.emplace_back(b, 0.5 * (1 - _omega));
         const bool irregularA = _m.corners[a].size() != 6, irregularB = _m.corners[b].size() != 6;
         const double share = _omega / (irregularA + irregularB);
         if (irregularA) {
-            Add(out, OneSidedButterfly(i), share);
+            AddOneSidedButterfly(i, share, out);
         }
         if (irregularB) {
-            Add(out, OneSidedButterfly(t), share);
+            AddOneSidedButterfly(t, share, out);
         }
-        return out;
+        return;
     }
-    Terms out = {{a, _a0}, {b, _a0}};
+    out.emplace_back(a, _a0);
+    out.emplace_back(b, _a0);
     Add(out, _behind[i], _a1);
     Add(out, _behind[t], _a1);
-    return out;
 }
 
 // The 8-point butterfly 1/2 (a + b) + 2w (c + d) - w (e + f + g + h), w = omega/16: c, d
 // the apexes of the edge's triangles, e..h those of the triangles across their other edges.
-Terms SplitRules::Butterfly(int i) const {
+void SplitRules::Butterfly(int i, Terms& out) const {
     const double w = _omega / 16.0;
-    Terms out = {{_m.fv[i], 0.5}, {_m.fv[_m.next[i]], 0.5}};
+    out.emplace_back(_m.fv[i], 0.5);
+    out.emplace_back(_m.fv[_m.next[i]], 0.5);
     for (int h : {i, _m.twin[i]}) {
         const int n1 = _m.next[h], n2 = _m.next[n1];
         out.emplace_back(_m.fv[n2], 2 * w);
@@ -280,36 +317,26 @@ Terms SplitRules::Butterfly(int i) const {
             out.emplace_back(_m.fv[_m.prev[_m.twin[side]]], -w);
         }
     }
-    return out;
 }
 
 // Zorin, Schroeder and Sweldens' rule at the irregular end v = fv[c] of the edge of
 // half-edge c (valence k, neighbours q_j counter-clockwise from the edge's other end):
-// 3/4 v + sum s_j q_j.
-Terms SplitRules::OneSidedButterfly(int c) const {
-    std::vector<int> ring;
-    for (int k = c;;) {
-        ring.push_back(_m.fv[_m.next[k]]);
-        k = CounterClockwise(k);
-        if (k == c) {
-            break;
-        }
-    }
-    const int k = static_cast<int>(ring.size());
-    Terms out = {{_m.fv[c], 0.75}};
-    for (int j = 0; j < k; ++j) {
+// 3/4 v + sum s_j q_j, scaled, appended to out.
+void SplitRules::AddOneSidedButterfly(int c, double scale, Terms& out) const {
+    const int k = static_cast<int>(_m.corners[_m.fv[c]].size());
+    out.emplace_back(_m.fv[c], 0.75 * scale);
+    int corner = c;
+    for (int j = 0; j < k; ++j, corner = CounterClockwise(corner)) {
         double s;
         if (k == 3) {
             s = j == 0 ? 5.0 / 12.0 : -1.0 / 12.0;
         } else if (k == 4) {
             s = j == 0 ? 3.0 / 8.0 : (j == 2 ? -1.0 / 8.0 : 0.0);
         } else {
-            const double t = 2 * kPi * j / k;
-            s = (0.25 + std::cos(t) + 0.5 * std::cos(2 * t)) / k;
+            s = _zorin[k][j];
         }
-        out.emplace_back(ring[j], s);
+        out.emplace_back(_m.fv[_m.next[corner]], s * scale);
     }
-    return out;
 }
 
 // The points behind v for every interior edge at v, one sector at a time; none where
@@ -491,20 +518,22 @@ void SplitRules::SetFittedBehind(const std::vector<int>& sector) {
 // alpha mean(E) + (1 - alpha) mean(v), alpha = 1/sin^2(pi/n): exact for quadratics on a
 // regular n-gon, whose edge midpoints lie at cos(pi/n) of its circumradius. On a triangle
 // with triangles across all three edges a third-harmonic term makes it exact for cubics.
-Terms SplitRules::FacePoint(int f) const {
+void SplitRules::FacePoint(int f, Terms& out) const {
     const int begin = _m.offsets[f], n = _m.FaceSize(f);
-    Terms out;
+    std::size_t size = 2 * std::size_t(n);
     bool kobbelt = n == 4, triangles = n == 3;
     for (int i = begin; i < begin + n; ++i) {
+        size += 2 * std::size_t(GetEdgeRow(i).size); // Kobbelt's rule reads the edges across too
         const bool open = _tags.IsCurve(i);
         kobbelt = kobbelt && (open || _m.CornerFaceSize(_m.twin[i]) == 4);
         triangles = triangles && !open && _m.CornerFaceSize(_m.twin[i]) == 3;
     }
+    out.reserve(out.size() + size);
     if (kobbelt) {
         for (int dir = 0; dir < 2; ++dir) {
             const int i0 = begin + dir, i1 = begin + dir + 2;
-            const Terms& e0 = GetEdgeRow(i0);
-            const Terms& e1 = GetEdgeRow(i1);
+            const RowTable::Row e0 = GetEdgeRow(i0);
+            const RowTable::Row e1 = GetEdgeRow(i1);
             Add(out, e0, 0.5 * _a0);
             Add(out, e1, 0.5 * _a0);
             for (const auto& side : {std::make_pair(i0, i1), std::make_pair(i1, i0)}) {
@@ -517,7 +546,7 @@ Terms SplitRules::FacePoint(int f) const {
                 }
             }
         }
-        return out;
+        return;
     }
     const double s = std::sin(kPi / n), alpha = 1.0 / (s * s);
     double edgeWeight = alpha / n, vertexWeight = (1 - alpha) / n;
@@ -534,7 +563,6 @@ Terms SplitRules::FacePoint(int f) const {
         Add(out, GetEdgeRow(i), edgeWeight);
         out.emplace_back(_m.fv[i], vertexWeight);
     }
-    return out;
 }
 
 // The largest fractional sharpness (0 < s < 1) of the edges and the corner at each vertex.
@@ -550,17 +578,6 @@ std::vector<double> FractionalAt(const HalfEdgeMesh& m, bool* any) {
         *any = *any || at[v] > 0;
     }
     return at;
-}
-
-// (1 - s) smooth + s sharp.
-Terms Blend(const Terms& smooth, const Terms& sharp, double s) {
-    if (s <= 0) {
-        return smooth;
-    }
-    Terms out;
-    Add(out, smooth, 1 - s);
-    Add(out, sharp, s);
-    return out;
 }
 
 // The children's sharpness of a parent element of sharpness s (uniform rule).
@@ -629,31 +646,7 @@ void SetRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut, int numVer
         sharp = std::make_unique<SplitRules>(m, true, omega);
     }
     const int numRows = static_cast<int>(split.offsets.size()) - 1;
-    std::vector<Terms> rows(numRows);
-    for (int v = 0; v < numVertices; ++v) {
-        rows[v] = {{v, 1.0}};
-    }
-    // Blended where the tags are fractional, over the input's vertices.
-    auto set = [&](int row, Terms terms, double s, const Terms* sharpTerms) {
-        if (sharpTerms) {
-            terms = Blend(terms, *sharpTerms, s);
-        }
-        for (auto& t : terms) {
-            t.first = cut.IsIdentity() ? t.first : cut.origin[t.first];
-        }
-        Merge(terms);
-        rows[row] = std::move(terms);
-    };
     const int numFaces = static_cast<int>(m.offsets.size()) - 1;
-#pragma omp parallel for schedule(dynamic, 256)
-    for (int f = 0; f < numFaces; ++f) {
-        double s = 0;
-        for (int i = m.offsets[f]; i < m.offsets[f + 1]; ++i) {
-            s = std::max(s, fractionalAt[m.fv[i]]);
-        }
-        const Terms sharpRow = sharp ? sharp->FacePoint(f) : Terms();
-        set(numVertices + f, smooth.FacePoint(f), s, sharp ? &sharpRow : nullptr);
-    }
     // An edge's corners name the same point: the first sets it (non-manifold copies agree,
     // their curve rule reading the seam alone).
     const int numCorners = static_cast<int>(m.fv.size());
@@ -661,24 +654,43 @@ void SetRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut, int numVer
     for (int i = numCorners - 1; i >= 0; --i) {
         first[split.mesh.faceVertices[4 * i + 1]] = i;
     }
-#pragma omp parallel for schedule(dynamic, 256)
-    for (int i = 0; i < numCorners; ++i) {
-        const int row = split.mesh.faceVertices[4 * i + 1];
-        if (first[row] == i) {
+    // (1 - s) smooth + s sharp where the tags are fractional, over the input's vertices.
+    auto blend = [&](Terms& out, double s, const auto& rule) {
+        rule(smooth, out);
+        if (sharp && s > 0) {
+            const std::size_t mid = out.size();
+            rule(*sharp, out);
+            for (std::size_t k = 0; k < out.size(); ++k) {
+                out[k].second *= k < mid ? 1 - s : s;
+            }
+        }
+        if (!cut.IsIdentity()) {
+            for (auto& t : out) {
+                t.first = cut.origin[t.first];
+            }
+        }
+        Merge(out);
+    };
+    RowTable rows = internal::BuildRows(numRows, [&](int r, Terms& out) {
+        if (r < numVertices) {
+            out.emplace_back(r, 1.0);
+        } else if (first[r] >= 0) {
+            const int i = first[r];
             const double s = std::max(fractionalAt[m.fv[i]], fractionalAt[m.fv[m.next[i]]]);
-            set(row, smooth.GetEdgeRow(i), s, sharp ? &sharp->GetEdgeRow(i) : nullptr);
+            blend(out, s,
+                  [i](const SplitRules& rules, Terms& o) { Add(o, rules.GetEdgeRow(i), 1.0); });
+        } else if (r - numVertices < numFaces) {
+            const int f = r - numVertices;
+            double s = 0;
+            for (int i = m.offsets[f]; i < m.offsets[f + 1]; ++i) {
+                s = std::max(s, fractionalAt[m.fv[i]]);
+            }
+            blend(out, s, [f](const SplitRules& rules, Terms& o) { rules.FacePoint(f, o); });
         }
-    }
-    split.offsets.assign(1, 0);
-    split.controlIndices.clear();
-    split.controlWeights.clear();
-    for (const Terms& row : rows) {
-        for (const auto& t : row) {
-            split.controlIndices.push_back(t.first);
-            split.controlWeights.push_back(t.second);
-        }
-        split.offsets.push_back(static_cast<int>(split.controlIndices.size()));
-    }
+    });
+    split.offsets = std::move(rows.offsets);
+    split.controlIndices = std::move(rows.indices);
+    split.controlWeights = std::move(rows.weights);
 }
 
 // The split is a level: its children's sharpness, halves of an edge by the uniform rule or
@@ -723,7 +735,7 @@ void SetChildSharpness(const topology::MeshTopology& mesh,
 topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh,
                                   const topology::ManifoldCut& cut, double omega) {
     topology::SplitMesh split = topology::SplitLinear(mesh);
-    HalfEdgeMesh m = BuildHalfEdges(cut.IsIdentity() ? mesh : cut.mesh);
+    HalfEdgeMesh m = BuildHalfEdges(cut.IsIdentity() ? mesh : cut.mesh, split);
     const std::unordered_map<std::uint64_t, double> edgeSharpness = GetEdgeSharpness(mesh);
     SetTags(mesh, cut, edgeSharpness, m);
     SetRows(m, cut, mesh.numVertices, omega, split);

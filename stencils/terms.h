@@ -1,10 +1,11 @@
 #ifndef ISUBD_STENCILS_TERMS_H
 #define ISUBD_STENCILS_TERMS_H
 
-// One new point's rule as weighted parent vertices, shared by the rules of stencils/.
-// Internal: not part of the API.
+// One new point's rule as weighted parent vertices, shared by the rules of stencils/, and a
+// table of such rows built in parallel. Internal: not part of the API.
 
 #include <algorithm>
+#include <numeric>
 #include <utility>
 #include <vector>
 
@@ -31,6 +32,70 @@ inline void Merge(Terms& terms) {
         }
     }
     terms.resize(out);
+}
+
+/// Rows of terms in one table, row r at [offsets[r], offsets[r + 1]) of indices and weights
+/// (the layout of Far::StencilTable and topology::SplitMesh): a level's hundreds of
+/// thousands of rows without an allocation each.
+struct RowTable {
+    std::vector<int> offsets{0};
+    std::vector<int> indices;
+    std::vector<double> weights;
+
+    struct Row {
+        const int* indices;
+        const double* weights;
+        int size;
+    };
+    Row operator[](int r) const {
+        return {indices.data() + offsets[r], weights.data() + offsets[r],
+                offsets[r + 1] - offsets[r]};
+    }
+};
+
+/// Appends scale * row to out.
+inline void Add(Terms& out, const RowTable::Row& row, double scale) {
+    for (int k = 0; k < row.size; ++k) {
+        out.emplace_back(row.indices[k], scale * row.weights[k]);
+    }
+}
+
+/// The table of rows 0 .. numRows - 1, compute(r, out) appending row r's terms to an empty
+/// `out`; rows are computed in parallel (OpenMP), in chunks each appended to a buffer of its
+/// own, then copied into place.
+template <class Compute>
+RowTable BuildRows(int numRows, const Compute& compute) {
+    constexpr int kChunk = 2048;
+    const int numChunks = (numRows + kChunk - 1) / kChunk;
+    std::vector<Terms> chunks(static_cast<std::size_t>(numChunks));
+    RowTable table;
+    table.offsets.assign(static_cast<std::size_t>(numRows) + 1, 0);
+#pragma omp parallel
+    {
+        Terms row;
+#pragma omp for schedule(dynamic, 1)
+        for (int c = 0; c < numChunks; ++c) {
+            for (int r = c * kChunk; r < std::min(numRows, (c + 1) * kChunk); ++r) {
+                row.clear();
+                compute(r, row);
+                table.offsets[r + 1] = static_cast<int>(row.size());
+                chunks[c].insert(chunks[c].end(), row.begin(), row.end());
+            }
+        }
+    }
+    std::partial_sum(table.offsets.begin(), table.offsets.end(), table.offsets.begin());
+    table.indices.resize(static_cast<std::size_t>(table.offsets.back()));
+    table.weights.resize(static_cast<std::size_t>(table.offsets.back()));
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int c = 0; c < numChunks; ++c) {
+        int k = table.offsets[c * kChunk];
+        for (const auto& t : chunks[c]) {
+            table.indices[k] = t.first;
+            table.weights[k++] = t.second;
+        }
+        Terms().swap(chunks[c]);
+    }
+    return table;
 }
 
 } // namespace internal

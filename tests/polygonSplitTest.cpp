@@ -417,7 +417,18 @@ struct Radii {
     double min, max, std;
 };
 
-static Radii Refined(const PolygonMesh& mesh, int levels, isubd::far::SplitRule rule) {
+// The distance of a point from the centre the true surface keeps at a constant radius: the
+// origin for the unit sphere, and the torus's core circle (radius 1 in z = 0) for the torus.
+static double SphereRadius(const Point3d& q) {
+    return std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+}
+static double TubeRadius(const Point3d& q) {
+    const double rho = std::sqrt(q[0] * q[0] + q[1] * q[1]) - 1.0;
+    return std::sqrt(rho * rho + q[2] * q[2]);
+}
+
+static Radii Refined(const PolygonMesh& mesh, int levels, isubd::far::SplitRule rule,
+                     double (*radius)(const Point3d&) = SphereRadius) {
     auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology, nullptr, rule);
     isubd::far::OneShotOptions options;
     options.maxLevel = levels - refiner->GetNumSplitLevels();
@@ -425,7 +436,7 @@ static Radii Refined(const PolygonMesh& mesh, int levels, isubd::far::SplitRule 
     Radii r{1e9, 0, 0};
     double sum = 0, sum2 = 0;
     for (const Point3d& q : p) {
-        const double x = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        const double x = radius(q);
         r.min = std::min(r.min, x);
         r.max = std::max(r.max, x);
         sum += x;
@@ -456,6 +467,34 @@ TEST(PolygonSplit, TriangulatedSpheresComeCloseToTheQuadSphere) {
     EXPECT_LT(ico.std, quads.std);
     EXPECT_GT(ico.min, 0.99);
     EXPECT_LT(ico.std, 0.25 * icoLinear.std);
+}
+
+// Each quad of a mesh cut along one diagonal into two triangles.
+static PolygonMesh Triangulated(PolygonMesh mesh) {
+    std::vector<int> fv;
+    for (std::size_t f = 0; f < mesh.topology.faceSizes.size(); ++f) {
+        const int* q = &mesh.topology.faceVertices[4 * f];
+        fv.insert(fv.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+    }
+    mesh.topology.faceVertices = fv;
+    mesh.topology.faceSizes.assign(2 * mesh.topology.faceSizes.size(), 3);
+    return mesh;
+}
+
+TEST(PolygonSplit, TriangulatedTorusComesCloseToTheQuadTorus) {
+    // A 12 x 8 torus (core radius 1, tube 0.4) as quads and cut into triangles, at level 3.
+    // The deviation is the refined points' distance from the core circle against 0.4.
+    // Measured: quads std 0.00138, max |dev| 0.00556; triangles std 0.00222 (1.61x), max
+    // 0.00876 (1.58x); the linear split std 0.01922, max 0.0727 (8.7x and 13x the quads').
+    const PolygonMesh quad = isubd::io::CreateTorus(12, 8);
+    const PolygonMesh tri = Triangulated(quad);
+    const Radii quads = Refined(quad, 3, isubd::far::SplitRule::Smooth, TubeRadius);
+    const Radii triangles = Refined(tri, 3, isubd::far::SplitRule::Smooth, TubeRadius);
+    const Radii linear = Refined(tri, 2, isubd::far::SplitRule::Linear, TubeRadius);
+    auto maxDev = [](const Radii& r) { return std::max(0.4 - r.min, r.max - 0.4); };
+    EXPECT_LT(triangles.std, 1.7 * quads.std);
+    EXPECT_LT(maxDev(triangles), 1.7 * maxDev(quads));
+    EXPECT_LT(triangles.std, 0.15 * linear.std);
 }
 
 // The refined points of a mesh at level 2, sorted, for comparison up to numbering.

@@ -176,7 +176,9 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
         quads = &split->mesh;
     }
     topology::ManifoldCut cut;
-    if (anyTopology) {
+    // The split of a manifold mesh is manifold (its new edges lie inside the old faces):
+    // only a cut input needs its split cut again.
+    if (anyTopology && (!split || !inputCut.IsIdentity())) {
         cut = topology::CutNonManifold(*quads);
         if (!cut.IsIdentity()) {
             notes.push_back(split ? inputCut.warning : cut.warning);

@@ -177,39 +177,46 @@ SplitMesh SplitLinear(const MeshTopology& mesh) {
     const int numVertices = mesh.numVertices;
     const int numFaces = mesh.GetNumFaces();
     MeshTopology& out = split.mesh;
-    auto addRow = [&](const std::vector<int>& sources) {
-        const double w = 1.0 / static_cast<double>(sources.size());
-        for (int s : sources) {
-            split.controlIndices.push_back(s);
+    // The mean of `count` sources.
+    auto addRow = [&](const int* sources, int count) {
+        const double w = 1.0 / static_cast<double>(count);
+        for (int k = 0; k < count; ++k) {
+            split.controlIndices.push_back(sources[k]);
             split.controlWeights.push_back(w);
         }
         split.offsets.push_back(static_cast<int>(split.controlIndices.size()));
         return out.numVertices++;
     };
+    const std::size_t numEdgesEstimate = mesh.faceVertices.size() / 2 + 1;
+    split.offsets.reserve(std::size_t(numVertices + numFaces) + numEdgesEstimate + 1);
+    split.controlIndices.reserve(std::size_t(numVertices) + 2 * mesh.faceVertices.size() + 2);
+    split.controlWeights.reserve(split.controlIndices.capacity());
     for (int v = 0; v < numVertices; ++v) {
-        addRow({v});
+        addRow(&v, 1);
     }
     // Centroids, then midpoints in the order edges first appear.
     std::vector<int> faceOffsets(numFaces + 1, 0);
     for (int f = 0; f < numFaces; ++f) {
         faceOffsets[f + 1] = faceOffsets[f] + mesh.faceSizes[f];
-        addRow(std::vector<int>(mesh.faceVertices.begin() + faceOffsets[f],
-                                mesh.faceVertices.begin() + faceOffsets[f + 1]));
+        addRow(mesh.faceVertices.data() + faceOffsets[f], mesh.faceSizes[f]);
     }
     std::unordered_map<std::uint64_t, int> midpoints;
+    midpoints.reserve(numEdgesEstimate);
     std::vector<int> faceEdgeMid(mesh.faceVertices.size());
     for (int f = 0; f < numFaces; ++f) {
         const int size = mesh.faceSizes[f];
         for (int k = 0; k < size; ++k) {
-            const int a = mesh.faceVertices[faceOffsets[f] + k];
-            const int b = mesh.faceVertices[faceOffsets[f] + (k + 1) % size];
-            auto inserted = midpoints.emplace(EdgeKey(a, b), out.numVertices);
+            const int ab[2] = {mesh.faceVertices[faceOffsets[f] + k],
+                               mesh.faceVertices[faceOffsets[f] + (k + 1) % size]};
+            auto inserted = midpoints.emplace(EdgeKey(ab[0], ab[1]), out.numVertices);
             if (inserted.second) {
-                addRow({a, b});
+                addRow(ab, 2);
             }
             faceEdgeMid[faceOffsets[f] + k] = inserted.first->second;
         }
     }
+    out.faceSizes.reserve(mesh.faceVertices.size());
+    out.faceVertices.reserve(4 * mesh.faceVertices.size());
     std::vector<int> firstQuad(numFaces);
     for (int f = 0; f < numFaces; ++f) {
         const int size = mesh.faceSizes[f];
