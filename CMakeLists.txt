@@ -14,6 +14,7 @@ option(ISUBD_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ISUBD_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
 option(ISUBD_BUILD_VIEWER "Build isubd-viewer (GLFW window, OSMesa headless)" ON)
 option(ISUBD_WERROR "Treat warnings in isubd's own code as errors" ON)
+option(ISUBD_BUILD_PYTHON "Build the Python package (pybind11; python/)" ON)
 option(ISUBD_BUILD_FUZZERS "Build the libFuzzer targets (clang; scripts/fuzz.sh)" OFF)
 set(ISUBD_SANITIZE "" CACHE STRING "Sanitizers for the whole build, e.g. address,undefined")
 
@@ -83,7 +84,8 @@ isubd_add_layer(io PUBLIC isubd_far PRIVATE OpenMeshCore)
 isubd_add_layer(analysis PUBLIC isubd_far PRIVATE Eigen3::Eigen)
 # The tools layer (option parsing and scheme names shared by the two front ends) is built
 # for them and not installed: its interface is CLI11's.
-isubd_add_layer(tools PUBLIC isubd_far isubd_io isubd_analysis CLI11::CLI11)
+isubd_add_layer(tools PUBLIC isubd_far isubd_io isubd_analysis CLI11::CLI11
+                PRIVATE nlohmann_json::nlohmann_json)
 
 # isubd::isubd: every installed layer.
 set(ISUBD_LAYERS isubd_mask isubd_topology isubd_stencils isubd_far isubd_osd isubd_io
@@ -140,4 +142,7 @@ if(ISUBD_BUILD_TESTS)
 endif()
 if(ISUBD_BUILD_BENCHMARKS)
     add_subdirectory(bench)
+endif()
+if(ISUBD_BUILD_PYTHON)
+    add_subdirectory(python)
 endif()

@@ -23,8 +23,9 @@ build/release/bench/isubd_scale_check
 
 if [ "${1:-}" != "--quick" ]; then
     scripts/fuzz.sh --runs 5000000 250000
+    # The Python package stays out: an ASan module cannot load into an uninstrumented Python.
     scripts/build.sh sanitize -DISUBD_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        -DISUBD_BUILD_BENCHMARKS=OFF
+        -DISUBD_BUILD_BENCHMARKS=OFF -DISUBD_BUILD_PYTHON=OFF
     echo "run_tests: AddressSanitizer + UndefinedBehaviorSanitizer build, running ctest"
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
         ctest --test-dir build/sanitize --output-on-failure -j "$(nproc)"
@@ -32,7 +33,7 @@ if [ "${1:-}" != "--quick" ]; then
     # OpenMP stays on one thread and the test's own std::threads give the concurrency
     # (docs/reliability.md).
     ISUBD_TARGETS=isubd_thread_tests scripts/build.sh tsan -DISUBD_SANITIZE=thread \
-        -DCMAKE_BUILD_TYPE=RelWithDebInfo -DISUBD_BUILD_BENCHMARKS=OFF
+        -DCMAKE_BUILD_TYPE=RelWithDebInfo -DISUBD_BUILD_BENCHMARKS=OFF -DISUBD_BUILD_PYTHON=OFF
     echo "run_tests: ThreadSanitizer build, running the thread-safety test"
     OMP_NUM_THREADS=1 TSAN_OPTIONS=halt_on_error=1 build/tsan/tests/isubd_thread_tests
 fi

@@ -65,7 +65,7 @@ run_fuzzer "$dir/stencilReaderFuzzer" stencil-reader "${runs[0]}" "$dir/corpus"
 # The mesh fuzzer links the whole library: a clang build of its own, that one target only.
 ISUBD_TARGETS=isubd_mesh_fuzzer "$root/scripts/build.sh" fuzz-mesh -DCMAKE_CXX_COMPILER=clang++ \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DISUBD_SANITIZE=address,undefined,fuzzer-no-link \
-    -DISUBD_BUILD_FUZZERS=ON -DISUBD_BUILD_BENCHMARKS=OFF
+    -DISUBD_BUILD_FUZZERS=ON -DISUBD_BUILD_BENCHMARKS=OFF -DISUBD_BUILD_PYTHON=OFF
 # Seeds beyond assets/ and the regressions: a PLY and an OFF file as isubd writes them.
 "$isubd" refine "$root/assets/cube.obj" --scheme kobbelt --levels 1 -o "$dir/mesh-corpus/cube.ply" 2>/dev/null
 "$isubd" refine grid:3x2 --levels 1 -o "$dir/mesh-corpus/grid.off" 2>/dev/null

@@ -9,7 +9,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=$(realpath "${1:-$root/build/release}")
 jobs=${LINT_JOBS:-2}
-dirs=${LINT_DIRS:-src stencils viewer tests bench}
+dirs=${LINT_DIRS:-src stencils viewer tests bench python}
 if [ ! -f "$build/compile_commands.json" ]; then
     cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 fi

@@ -2,9 +2,10 @@
 """Fails if any file of isubd includes a layer above its own, or if CMakeLists.txt links a
 layer to one above it. The stack, lowest first (docs/architecture.md):
 
-    mask < topology < stencils < far < {osd, io} < analysis < tools < {cli, viewer}
+    mask < topology < stencils < far < {osd, io} < analysis < tools < {cli, viewer, python}
 
-osd and io sit side by side and include neither each other; nor do cli and viewer.
+osd and io sit side by side and include neither each other; nor do the front ends (cli,
+viewer and the Python bindings in python/src).
 Usage: layersTest.py SOURCE_DIR
 """
 import pathlib
@@ -12,7 +13,7 @@ import re
 import sys
 
 RANK = {"mask": 0, "topology": 1, "stencils": 2, "far": 3, "osd": 4, "io": 4,
-        "analysis": 5, "tools": 6, "cli": 7, "viewer": 7}
+        "analysis": 5, "tools": 6, "cli": 7, "viewer": 7, "python": 7}
 INCLUDE = re.compile(r'^\s*#\s*include\s+"isubd/([a-z]+)/')
 
 
@@ -22,6 +23,8 @@ def layer_of(root, path):
         return "stencils"
     if rel[0] == "viewer":
         return "viewer"
+    if rel[0] == "python":
+        return "python"
     if rel[:2] == ("src", "cli"):
         return "cli"
     if rel[:2] == ("src", "isubd"):
@@ -36,7 +39,7 @@ def allowed(own, other):
 def main():
     root = pathlib.Path(sys.argv[1]).resolve()
     problems = []
-    files = [p for d in ("src", "stencils", "viewer") for p in (root / d).rglob("*")
+    files = [p for d in ("src", "stencils", "viewer", "python") for p in (root / d).rglob("*")
              if p.suffix in (".h", ".cpp")]
     for path in sorted(files):
         own = layer_of(root, path)
@@ -61,7 +64,7 @@ def main():
             if other in RANK and not (other != own and RANK[other] < RANK[own]):
                 problems.append(f"CMakeLists.txt: layer {own} links isubd_{other}")
     layers = re.findall(r"isubd_add_layer\((\w+)", cmake)
-    if sorted(layers) != sorted(k for k in RANK if k not in ("cli", "viewer")):
+    if sorted(layers) != sorted(k for k in RANK if k not in ("cli", "viewer", "python")):
         problems.append(f"CMakeLists.txt: the layer targets are {layers}")
     for p in problems:
         print(p)

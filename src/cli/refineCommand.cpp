@@ -8,6 +8,7 @@
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/osd/evaluator.h"
+#include "isubd/tools/refineJob.h"
 
 #include <iostream>
 #include <memory>
@@ -33,73 +34,10 @@ std::vector<float> ToFloats(const std::vector<stencils::Point3d>& points) {
     return out;
 }
 
-// Texture coordinates refined on their own topology by the same scheme, directly (in both
-// paths: they are not what a table is asked for): values and faces over them.
-struct RefinedUvs {
-    std::vector<std::array<double, 2>> values;
-    std::vector<int> faceValues;
-};
-
-RefinedUvs RefineUvs(const TableJob& job) {
-    RefinedUvs out;
-    const std::unique_ptr<far::Refiner> refiner = tools::CreateUvRefiner(job);
-    if (!refiner) {
-        return out;
-    }
-    std::vector<stencils::Point3d> control;
-    control.reserve(job.mesh.uvs.size());
-    for (const auto& uv : job.mesh.uvs) {
-        control.push_back({{uv[0], uv[1], 0.0}});
-    }
-    far::OneShotOptions options;
-    options.maxLevel = job.options.maxLevel;
-    options.memoryLimit = job.options.memoryLimit;
-    std::vector<stencils::Point3d> values = far::RefineOneShot(*refiner, control, options);
-    topology::QuadTopology::EmittedMesh emitted = refiner->TakeLastLevelMesh();
-    out.faceValues = std::move(emitted.faceVertices);
-    const std::vector<stencils::Point3d> kept = emitted.Select(std::move(values));
-    for (const stencils::Point3d& p : kept) {
-        out.values.push_back({p[0], p[1]});
-    }
-    return out;
-}
-
-// The last level's faces (holes left out) beside its positions (copies that non-manifold
-// input needed written once); the refiner is released first, so that its topology and the
-// output are not held at once for long. Points and normals are of every vertex of the
-// level, or with `emittedOnly` already of the emitted ones (a limit table's stencils).
-io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points, RefinedUvs uvs,
-                           std::vector<stencils::Point3d> normals = {}, bool emittedOnly = false) {
-    io::PolygonMesh out;
-    topology::QuadTopology::EmittedMesh emitted = job.refiner->TakeLastLevelMesh();
-    job.refiner.reset();
-    if (emittedOnly) {
-        emitted.vertices.clear(); // Select() then moves the data through
-    }
-    out.topology.faceVertices = std::move(emitted.faceVertices);
-    out.points = emitted.Select(std::move(points));
-    if (!normals.empty()) {
-        out.normals = emitted.Select(std::move(normals));
-    }
-    out.topology.numVertices = static_cast<int>(out.points.size());
-    out.topology.faceSizes.assign(out.topology.faceVertices.size() / 4, 4);
-    if (!uvs.values.empty()) {
-        if (uvs.faceValues.size() != out.topology.faceVertices.size()) {
-            throw std::logic_error("the texture coordinates' faces are not the vertices'");
-        }
-        out.uvs = std::move(uvs.values);
-        topology::FVarChannel channel;
-        channel.numValues = static_cast<int>(out.uvs.size());
-        channel.valueIndices = std::move(uvs.faceValues);
-        out.topology.fvarChannels.push_back(std::move(channel));
-    }
-    return out;
-}
-
 // Through a factorized stencil table of the last level and an evaluator (float).
 int RefineWithTable(const RefineOptions& o, TableJob& job) {
     const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
-    RefinedUvs uvs = RefineUvs(job);
+    tools::RefinedUvs uvs = tools::RefineUvs(job);
     const far::StencilTableFactory::Result tables = tools::BuildTable(job);
     const std::vector<float> control = ToFloats(job.mesh.points);
     const std::vector<float> refined = osd::EvaluateStencils(*tables.table, evaluator, control);
@@ -107,7 +45,7 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
     for (std::size_t i = 0; i < points.size(); ++i) {
         points[i] = {{refined[3 * i], refined[3 * i + 1], refined[3 * i + 2]}};
     }
-    const io::PolygonMesh out = TakeOutput(job, std::move(points), std::move(uvs));
+    const io::PolygonMesh out = tools::TakeOutput(job, std::move(points), std::move(uvs));
     tools::CheckRefinedPositions(out, o.job.scheme);
     tools::WriteOutputMesh("refine", o.output, out, io::Precision::Float);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
@@ -122,7 +60,7 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
 // stencils are the emitted vertices, in order).
 int RefineWithLimitTable(const RefineOptions& o, TableJob& job) {
     const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
-    RefinedUvs uvs = RefineUvs(job);
+    tools::RefinedUvs uvs = tools::RefineUvs(job);
     far::LimitStencilTableFactory::Options options;
     options.maxLevel = job.options.maxLevel;
     options.memoryLimit = job.options.memoryLimit;
@@ -141,7 +79,7 @@ int RefineWithLimitTable(const RefineOptions& o, TableJob& job) {
         }
     }
     const io::PolygonMesh out =
-        TakeOutput(job, std::move(points), std::move(uvs), far::GetNormals(du, dv), true);
+        tools::TakeOutput(job, std::move(points), std::move(uvs), far::GetNormals(du, dv), true);
     tools::CheckRefinedPositions(out, o.job.scheme);
     tools::WriteOutputMesh("refine", o.output, out, io::Precision::Float);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels << " level(s), "
@@ -154,23 +92,7 @@ int RefineWithLimitTable(const RefineOptions& o, TableJob& job) {
 
 // One shot: the rules level by level on the positions (double), two levels at a time.
 int RefineDirectly(const RefineOptions& o, TableJob& job) {
-    RefinedUvs uvs = RefineUvs(job);
-    far::OneShotOptions options;
-    options.maxLevel = job.options.maxLevel;
-    options.memoryLimit = job.options.memoryLimit;
-    options.progress = job.options.progress;
-    options.fullTopologyInLastLevel = o.normals;
-    std::vector<stencils::Point3d> points =
-        far::RefineOneShot(*job.refiner, job.mesh.points, options);
-    job.mesh = io::PolygonMesh(); // the control mesh is not needed any more
-    std::vector<stencils::Point3d> normals;
-    if (o.normals) {
-        std::vector<stencils::Point3d> du, dv;
-        far::EvaluateLimitTangents(*job.refiner, points, {}, du, dv);
-        normals = far::GetNormals(du, dv);
-    }
-    const io::PolygonMesh out =
-        TakeOutput(job, std::move(points), std::move(uvs), std::move(normals));
+    const io::PolygonMesh out = tools::RefineDirectly(job, o.normals);
     tools::CheckRefinedPositions(out, o.job.scheme);
     tools::WriteOutputMesh("refine", o.output, out, io::Precision::Double);
     std::cerr << "isubd refine: " << job.scheme->GetName() << ", " << o.job.levels

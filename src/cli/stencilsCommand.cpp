@@ -7,8 +7,7 @@
 #include "isubd/io/meshIO.h"
 #include "isubd/io/stencilFile.h"
 #include "isubd/osd/evaluator.h"
-
-#include <nlohmann/json.hpp>
+#include "isubd/tools/refineJob.h"
 
 #include <cstdio>
 #include <iostream>
@@ -24,56 +23,6 @@ struct StencilsOptions {
     std::string output, precision = "float", format = "binary";
     bool perLevel = false;
 };
-
-std::string Metadata(const StencilsOptions& o, const stencils::Scheme& scheme,
-                     const io::PolygonMesh& mesh) {
-    nlohmann::ordered_json j;
-    j["scheme"] = scheme.GetName();
-    nlohmann::ordered_json params;
-    params["scheme"] = o.job.scheme.scheme;
-    params["arity"] = o.job.scheme.arity;
-    params["points"] = o.job.scheme.points;
-    params["tension"] = o.job.scheme.tensions;
-    params["tension_v"] = o.job.scheme.tensionsV;
-    params["ends"] = o.job.scheme.ends;
-    params["omega"] = o.job.scheme.omega;
-    j["parameters"] = params;
-    j["levels"] = o.job.levels;
-    j["layout"] = o.perLevel ? "per-level" : "factorized";
-    j["control_vertices"] = mesh.points.size();
-    char hash[24];
-    std::snprintf(hash, sizeof hash, "%016llx",
-                  static_cast<unsigned long long>(io::HashTopology(mesh.topology)));
-    j["topology_hash"] = hash;
-    j["input"] = o.job.input;
-    return j.dump();
-}
-
-// A table as the file holds it with the faces over its last level: a factorized table
-// keeps the vertices (values) the mesh emits, each once; a per-level one every vertex of
-// every level (levels cascade), its faces over the last level's.
-struct ExportedTable {
-    far::StencilTableFactory::Result tables;
-    std::vector<int> faces;
-};
-
-ExportedTable Export(far::StencilTableFactory::Result tables, const far::Refiner& refiner,
-                     int levels, bool perLevel) {
-    ExportedTable out{std::move(tables), {}};
-    topology::QuadTopology::EmittedMesh emitted = refiner.GetLevel(levels).GetEmittedMesh();
-    if (!emitted.vertices.empty() && !perLevel) {
-        out.tables.table = std::make_unique<far::StencilTable>(
-            far::SelectStencils(*out.tables.table, emitted.vertices));
-        if (out.tables.tableDouble) {
-            out.tables.tableDouble = std::make_unique<far::StencilTableDouble>(
-                far::SelectStencils(*out.tables.tableDouble, emitted.vertices));
-        }
-    } else if (!emitted.vertices.empty()) {
-        emitted.faceVertices = refiner.GetLevel(levels).GetEmittedFaceVertices();
-    }
-    out.faces = std::move(emitted.faceVertices);
-    return out;
-}
 
 template <class REAL>
 void Write(const StencilsOptions& o, const far::StencilTableReal<REAL>& table,
@@ -92,16 +41,16 @@ int RunStencils(const StencilsOptions& o) {
     // The texture coordinates first: a channel the scheme cannot refine is refused before
     // the vertex table's work.
     std::unique_ptr<far::Refiner> uvRefiner = tools::CreateUvRefiner(job);
-    std::unique_ptr<ExportedTable> uv;
+    std::unique_ptr<tools::ExportedTable> uv;
     if (uvRefiner) {
-        uv = std::make_unique<ExportedTable>(Export(tools::BuildTable(*uvRefiner, options),
-                                                    *uvRefiner, options.maxLevel, o.perLevel));
+        uv = std::make_unique<tools::ExportedTable>(tools::ExportTable(
+            tools::BuildTable(*uvRefiner, options), *uvRefiner, options.maxLevel, o.perLevel));
         uvRefiner.reset();
     }
-    const ExportedTable vertices =
-        Export(tools::BuildTable(job), *job.refiner, job.options.maxLevel, o.perLevel);
+    const tools::ExportedTable vertices =
+        tools::ExportTable(tools::BuildTable(job), *job.refiner, job.options.maxLevel, o.perLevel);
     io::StencilFileContents contents;
-    contents.metadataJson = Metadata(o, *job.scheme, job.mesh);
+    contents.metadataJson = tools::GetTableMetadata(o.job, *job.scheme, job.mesh, o.perLevel);
     contents.lastLevelFaces = &vertices.faces;
     if (o.precision == "double") {
         std::vector<io::StencilFileChannel<double>> channels;

@@ -143,7 +143,10 @@ std::uint64_t ParseMemoryLimit(double gib) {
     return bytes < 1.8e19 ? static_cast<std::uint64_t>(bytes) : UINT64_MAX;
 }
 
-TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
+namespace {
+
+// The options' checks, before any mesh is read.
+TableJob StartTableJob(const TableJobOptions& o) {
     const topology::FVarLinear fvarLinear = ParseFVarLinear(o.fvarLinear);
     if (o.levels < 1) {
         throw std::invalid_argument("--levels " + std::to_string(o.levels) + " (need at least 1)");
@@ -160,9 +163,13 @@ TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
                                     std::to_string(maxLevels) +
                                     " levels (more than any mesh can hold)");
     }
-    std::vector<std::string> warnings;
-    job.mesh = io::ReadMesh(o.input, &warnings);
-    io::CheckPositions(job.mesh, o.input);
+    return job;
+}
+
+// The refiner of job.mesh at level 0 and the factory options.
+void FinishTableJob(const TableJobOptions& o, const std::string& name, TableJob& job,
+                    std::vector<std::string>& warnings) {
+    io::CheckPositions(job.mesh, name);
     job.refiner = far::Refiner::Create(*job.scheme, job.mesh.topology, &warnings, job.split);
     if (o.scheme.scheme == "lagrange" && !stencils::IsPlainGrid(job.refiner->GetLevel(0))) {
         // Off plain grids the virtual points' spectra depend on the tensions (Kobbelt's
@@ -172,12 +179,29 @@ TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
             warnings.push_back(w + "; isubd analyze --valence shows the spectra");
         }
     }
+    job.options.maxLevel = o.levels - job.refiner->GetNumSplitLevels();
+    job.options.generateIntermediateLevels = false;
+}
+
+} // namespace
+
+TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command) {
+    TableJob job = StartTableJob(o);
+    std::vector<std::string> warnings;
+    job.mesh = io::ReadMesh(o.input, &warnings);
+    FinishTableJob(o, o.input, job, warnings);
     for (const std::string& w : warnings) {
         std::cerr << "isubd " << command << ": warning: " << w << "\n";
     }
-    job.options.maxLevel = o.levels - job.refiner->GetNumSplitLevels();
-    job.options.generateIntermediateLevels = false;
     job.options.progress = ProgressReporter(command);
+    return job;
+}
+
+TableJob PrepareTableJob(const TableJobOptions& o, io::PolygonMesh mesh, const std::string& name,
+                         std::vector<std::string>& warnings) {
+    TableJob job = StartTableJob(o);
+    job.mesh = std::move(mesh);
+    FinishTableJob(o, name, job, warnings);
     return job;
 }
 

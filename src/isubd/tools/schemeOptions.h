@@ -112,6 +112,10 @@ int RunMain(const char* program, int (*run)(int, char**), int argc, char** argv)
 /// split of non-quad input as level 1, as OpenSubdiv does. Throws std::exception with a one-line
 /// reason.
 TableJob PrepareTableJob(const TableJobOptions& o, const std::string& command);
+/// The same for a mesh in memory (o.input is not read; `name` names the mesh in messages),
+/// its warnings appended to `warnings` instead of printed, and no progress lines.
+TableJob PrepareTableJob(const TableJobOptions& o, io::PolygonMesh mesh, const std::string& name,
+                         std::vector<std::string>& warnings);
 
 /// Checks the memory estimate, refines the job's refiner to its levels and builds its
 /// table (the last level, factorized, unless the options say otherwise).
