@@ -51,6 +51,10 @@ echo "== The same mesh with the ternary 4-point rules on arbitrary topology (doc
     --normals -o out/closed-valences-ternary.obj
 
 echo
+echo "== From Python: a least-squares fit through the subdivision matrix, an animated cage =="
+PYTHONPATH=build/release/python /usr/bin/python3 python/examples/fit_and_animate.py
+
+echo
 echo "== Rendering it headless with isubd-viewer (OSMesa, isophotes) =="
 env -u DISPLAY build/release/viewer/isubd-viewer assets/closed-valences.obj --scheme kobbelt \
     --levels 3 --size 800x600 --cage --up z --offscreen out/closed-valences-kobbelt.png

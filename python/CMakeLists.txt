@@ -44,6 +44,12 @@ if(ISUBD_BUILD_TESTS)
     add_test(NAME Python.pytest
              COMMAND "${PYTHON_EXECUTABLE}" -m pytest -q -p no:cacheprovider
                      "${CMAKE_CURRENT_SOURCE_DIR}/tests")
+    # The apply benchmark on small sizes: keeps it working, asserts nothing about time.
+    add_test(NAME Python.ApplyBenchSmoke
+             COMMAND "${PYTHON_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/bench/python_apply_bench.py"
+                     --smoke)
+    set_tests_properties(Python.ApplyBenchSmoke PROPERTIES
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OMP_NUM_THREADS=2")
     set_tests_properties(Python.pytest PROPERTIES
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ISUBD_CLI=$<TARGET_FILE:isubd_cli>;ISUBD_ASSETS=${PROJECT_SOURCE_DIR}/assets;OMP_NUM_THREADS=2")
 endif()

@@ -283,3 +283,21 @@ def test_survives_random_malformed_input():
         except (ValueError, MemoryError):
             pass
     assert ok > 0  # some draws are valid meshes
+
+
+def test_the_worked_example_fits_better_than_the_cage(capsys):
+    # docs/python.md's example: least squares through .matrix lowers the refined surface's
+    # distance from the sphere (rms 0.0045 with the cage on the sphere, 0.0025 fitted).
+    import importlib.util
+    path = pathlib.Path(__file__).parents[1] / "examples" / "fit_and_animate.py"
+    spec = importlib.util.spec_from_file_location("fit_and_animate", path)
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    import sys
+    argv, sys.argv = sys.argv, [str(path), str(ASSETS / "icosphere.obj")]
+    try:
+        after = example.main()
+    finally:
+        sys.argv = argv
+    assert np.sqrt(np.mean((after - 1) ** 2)) < 0.003
+    assert "24 frames of 3842 refined vertices" in capsys.readouterr().out

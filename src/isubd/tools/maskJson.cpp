@@ -34,6 +34,7 @@ std::string GetMaskJson(const mask::LagrangeMask& m) {
     j["rules"] = rules;
     auto support = m.GetSupport();
     j["support"] = {support.first, support.second};
+    j["symbol"] = m.GetSymbol().ToString();
     j["sum_rule"] = m.SatisfiesSumRule();
     j["reproduction_degree"] = m.GetReproductionDegree();
     return j.dump(2);

@@ -12,7 +12,8 @@ namespace isubd {
 namespace tools {
 
 /// arity, points, name, tensions, default_tension, vertex_parameter, rules (shift, nodes,
-/// weights), support, sum_rule, reproduction_degree; rationals as "p/q" strings, exact.
+/// weights), support, symbol (the Laurent polynomial as text), sum_rule,
+/// reproduction_degree; rationals as "p/q" strings, exact.
 /// Indented by 2.
 std::string GetMaskJson(const mask::LagrangeMask& m);
 
