@@ -29,12 +29,13 @@ endforeach()
 add_custom_target(isubd_python_files ALL DEPENDS ${copied})
 add_dependencies(isubd_python isubd_python_files)
 
-# cmake --install: where that Python finds packages under the install prefix
-# (/usr/local/lib/python3/dist-packages on Debian for the default prefix).
+# cmake --install: where that Python finds packages under the install prefix, relative to
+# it (so that --prefix moves it too). Debian's Python searches lib/python3.X/dist-packages
+# (its default scheme would add a second "local" to the prefix); others site-packages.
 if(NOT ISUBD_PYTHON_INSTALL_DIR)
     execute_process(
         COMMAND "${PYTHON_EXECUTABLE}" -c
-                "import sysconfig; print(sysconfig.get_path('platlib', vars={'platbase': '${CMAKE_INSTALL_PREFIX}', 'base': '${CMAKE_INSTALL_PREFIX}'}))"
+                "import sys, sysconfig; p = sysconfig.get_path('platlib', 'posix_prefix', vars={'platbase': '/', 'base': '/'}).lstrip('/'); print(p.replace('site-packages', 'dist-packages') if any(x.endswith('dist-packages') for x in sys.path) else p)"
         OUTPUT_VARIABLE ISUBD_PYTHON_INSTALL_DIR OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
 install(TARGETS isubd_python LIBRARY DESTINATION "${ISUBD_PYTHON_INSTALL_DIR}/isubd")
@@ -50,6 +51,14 @@ if(ISUBD_BUILD_TESTS)
                      --smoke)
     set_tests_properties(Python.ApplyBenchSmoke PROPERTIES
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OMP_NUM_THREADS=2")
+    if(NOT ISUBD_SANITIZE)
+        add_test(NAME Python.InstalledPackageImports
+                 COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                         -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-work
+                         -DPYTHON=${PYTHON_EXECUTABLE} -DPACKAGE_DIR=${ISUBD_PYTHON_INSTALL_DIR}
+                         -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/installed.cmake)
+        set_tests_properties(Python.InstalledPackageImports PROPERTIES TIMEOUT 120)
+    endif()
     set_tests_properties(Python.pytest PROPERTIES
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ISUBD_CLI=$<TARGET_FILE:isubd_cli>;ISUBD_ASSETS=${PROJECT_SOURCE_DIR}/assets;OMP_NUM_THREADS=2")
 endif()

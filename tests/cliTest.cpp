@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -770,4 +771,90 @@ TEST(Cli, ApplyRefusesTextureCoordinatesThatDoNotFitTheChannel) {
     EXPECT_EQ(uv["stencils"].size(), 2u * 15 - 1);
     EXPECT_EQ(uv["face_values"].size(), j["faces"].size());
     EXPECT_EQ(uv["face_values"].size(), 16u);
+}
+
+// The "v x y z" lines of an OBJ file.
+static std::vector<std::array<double, 3>> ReadObjPositions(const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::array<double, 3>> points;
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.rfind("v ", 0) == 0) {
+            std::istringstream s(line.substr(2));
+            std::array<double, 3> p{};
+            s >> p[0] >> p[1] >> p[2];
+            points.push_back(p);
+        }
+    }
+    return points;
+}
+
+TEST(Cli, ApplyFramesEqualRefineRunsAndRefuseOtherTopology) {
+    // Three frames of a deforming cube: the table applied to each equals a refine run of it.
+    const std::string cube = Slurp(Asset("cube.obj"));
+    std::vector<std::string> frames;
+    for (int k = 0; k < 3; ++k) {
+        std::istringstream in(cube);
+        std::ostringstream out;
+        std::string line;
+        while (std::getline(in, line)) {
+            if (line.rfind("v ", 0) == 0) {
+                std::istringstream s(line.substr(2));
+                double x = 0, y = 0, z = 0;
+                s >> x >> y >> z;
+                out << "v " << x * (1 + 0.1 * k) << " " << y + 0.05 * k * z << " " << z << "\n";
+            } else {
+                out << line << "\n";
+            }
+        }
+        frames.push_back(Write("frame" + std::to_string(k) + ".obj", out.str()));
+    }
+    const std::string table = Temp("frames.isst");
+    ASSERT_EQ(
+        RunIsubd("stencils " + frames[0] + " --scheme kobbelt --levels 2 -o " + table).exitCode, 0);
+    Result r = RunIsubd("apply " + table + " " + frames[0] + " " + frames[1] + " " + frames[2] +
+                        " --first-frame 7 -o " + Temp("applied_%04d.obj"));
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(r.err.find("3 frames; wrote " + Temp("applied_0007.obj") + " .. " +
+                         Temp("applied_0009.obj")),
+              std::string::npos)
+        << r.err;
+    for (int k = 0; k < 3; ++k) {
+        const std::string refined = Temp("refined" + std::to_string(k) + ".obj");
+        ASSERT_EQ(
+            RunIsubd("refine " + frames[k] + " --scheme kobbelt --levels 2 -o " + refined).exitCode,
+            0);
+        const auto expected = ReadObjPositions(refined);
+        const auto got = ReadObjPositions(Temp("applied_000" + std::to_string(7 + k) + ".obj"));
+        ASSERT_EQ(got.size(), expected.size());
+        ASSERT_EQ(got.size(), 98u);
+        for (std::size_t v = 0; v < got.size(); ++v) {
+            for (int i = 0; i < 3; ++i) {
+                EXPECT_NEAR(got[v][i], expected[v][i], 1e-5) << "frame " << k << " vertex " << v;
+            }
+        }
+    }
+    // {} names frames too; a frame whose faces differ (same vertex count) is refused by name
+    // after the frames before it, and nothing of it is written.
+    std::string other = cube;
+    const std::size_t f = other.find("\nf ");
+    ASSERT_NE(f, std::string::npos);
+    const std::size_t end = other.find('\n', f + 1);
+    std::istringstream face(other.substr(f + 3, end - f - 3));
+    std::vector<std::string> corners{std::istream_iterator<std::string>(face), {}};
+    std::rotate(corners.begin(), corners.begin() + 1, corners.end()); // same face, other start
+    std::string rotated = "\nf";
+    for (const std::string& c : corners) {
+        rotated += " " + c;
+    }
+    other.replace(f, end - f, rotated);
+    const std::string otherFrame = Write("other.obj", other);
+    std::remove(Temp("b-1.obj").c_str());
+    ExpectCleanFailure("apply " + table + " " + frames[0] + " " + otherFrame + " -o " +
+                           Temp("b-{}.obj"),
+                       "other.obj: its faces are not those", Temp("b-2.obj"));
+    EXPECT_TRUE(std::filesystem::exists(Temp("b-1.obj")));
+    ExpectCleanFailure("apply " + table + " " + frames[0] + " " + frames[1] + " -o " +
+                           Temp("plain.obj"),
+                       "2 control meshes need an output pattern", Temp("plain.obj"));
 }

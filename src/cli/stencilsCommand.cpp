@@ -9,7 +9,11 @@
 #include "isubd/osd/evaluator.h"
 #include "isubd/tools/refineJob.h"
 
+#include <nlohmann/json.hpp>
+
+#include <cctype>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 
@@ -79,34 +83,98 @@ int RunStencils(const StencilsOptions& o) {
 }
 
 struct ApplyOptions {
-    std::string table, control, output;
+    std::string table;
+    std::vector<std::string> controls;
+    std::string output;
+    int firstFrame = 1;
 };
 
-// A table applied to control points of `dim` floats each: the last level's values.
-std::vector<float> ApplyLastLevel(const isubd_reader::StencilTableData& data,
-                                  const std::vector<float>& control, int dim) {
-    io::LoadedTables tables = io::ToStencilTables(data);
-    const std::vector<float> all =
-        osd::EvaluateStencils(*tables.table, osd::EvaluatorKind::Isubd, control, dim);
-    return std::vector<float>(all.begin() + std::ptrdiff_t(dim) * data.GetLastLevelBegin(),
-                              all.end());
+// A loaded table applied to control values of `dim` floats each: the last level's values.
+struct LoadedTable {
+    io::LoadedTables tables;
+    std::uint32_t lastLevelBegin = 0;
+
+    explicit LoadedTable(const isubd_reader::StencilTableData& data)
+        : tables(io::ToStencilTables(data))
+        , lastLevelBegin(data.GetLastLevelBegin()) {}
+
+    std::vector<float> Apply(const std::vector<float>& control, int dim) const {
+        const std::vector<float> all =
+            osd::EvaluateStencils(*tables.table, osd::EvaluatorKind::Isubd, control, dim);
+        return std::vector<float>(all.begin() + std::ptrdiff_t(dim) * lastLevelBegin, all.end());
+    }
+};
+
+// Whether an output path names frames: %d, %0Nd or {}.
+bool HasFramePattern(const std::string& pattern) {
+    if (pattern.find("{}") != std::string::npos) {
+        return true;
+    }
+    for (std::size_t at = pattern.find('%'); at != std::string::npos;
+         at = pattern.find('%', at + 1)) {
+        std::size_t k = at + 1;
+        while (k < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[k]))) {
+            ++k;
+        }
+        if (k < pattern.size() && pattern[k] == 'd') {
+            return true;
+        }
+    }
+    return false;
+}
+
+// The pattern with its first %0Nd (or %d, or {}) replaced by the frame number.
+std::string FramePath(const std::string& pattern, int frame) {
+    const std::size_t braces = pattern.find("{}");
+    for (std::size_t at = pattern.find('%'); at != std::string::npos;
+         at = pattern.find('%', at + 1)) {
+        std::size_t k = at + 1;
+        while (k < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[k]))) {
+            ++k;
+        }
+        if (k < pattern.size() && pattern[k] == 'd' &&
+            (braces == std::string::npos || at < braces)) {
+            const int width = k > at + 1 ? std::stoi(pattern.substr(at + 1, k - at - 1)) : 0;
+            std::string number = std::to_string(frame);
+            if (int(number.size()) < width) {
+                number.insert(number.begin() + (frame < 0 ? 1 : 0), width - number.size(), '0');
+            }
+            return pattern.substr(0, at) + number + pattern.substr(k + 1);
+        }
+    }
+    return pattern.substr(0, braces) + std::to_string(frame) + pattern.substr(braces + 2);
+}
+
+// The table's topology hash (its metadata's "topology_hash"), empty if it has none.
+std::string GetTableHash(const isubd_reader::StencilFile& file) {
+    const nlohmann::json j = nlohmann::json::parse(file.metadata, nullptr, false);
+    if (j.is_object() && j.contains("topology_hash") && j["topology_hash"].is_string()) {
+        return j["topology_hash"].get<std::string>();
+    }
+    return {};
+}
+
+std::string FormatHash(std::uint64_t hash) {
+    char text[24];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+    return text;
 }
 
 // The table's uv channel applied to the control mesh's texture coordinates, into `out`;
 // a warning where one of the two has them and the other not.
-void ApplyUvs(const ApplyOptions& o, const isubd_reader::StencilFile& file,
+void ApplyUvs(const ApplyOptions& o, const std::string& controlPath,
+              const isubd_reader::FVarChannel* channel, const LoadedTable* uvTable,
               const io::PolygonMesh& control, io::PolygonMesh& out) {
-    const isubd_reader::FVarChannel* channel = file.FindChannel("uv");
     if (!channel || control.uvs.empty()) {
         if (channel || !control.uvs.empty()) {
             std::cerr << "isubd apply: warning: no texture coordinates written: "
-                      << (channel ? o.control + " has none" : o.table + " has no uv channel")
+                      << (channel ? controlPath + " has none" : o.table + " has no uv channel")
                       << "\n";
         }
         return;
     }
     if (control.uvs.size() != channel->numControlVertices) {
-        throw std::invalid_argument(o.control + " has " + std::to_string(control.uvs.size()) +
+        throw std::invalid_argument(controlPath + " has " + std::to_string(control.uvs.size()) +
                                     " texture coordinates, but the uv channel of " + o.table +
                                     " needs " + std::to_string(channel->numControlVertices));
     }
@@ -114,7 +182,7 @@ void ApplyUvs(const ApplyOptions& o, const isubd_reader::StencilFile& file,
     for (const std::array<double, 2>& uv : control.uvs) {
         values.insert(values.end(), {float(uv[0]), float(uv[1])});
     }
-    const std::vector<float> refined = ApplyLastLevel(*channel, values, 2);
+    const std::vector<float> refined = uvTable->Apply(values, 2);
     for (std::size_t i = 0; i < refined.size(); i += 2) {
         out.uvs.push_back({refined[i], refined[i + 1]});
     }
@@ -125,35 +193,76 @@ void ApplyUvs(const ApplyOptions& o, const isubd_reader::StencilFile& file,
 }
 
 int RunApply(const ApplyOptions& o) {
+    const bool frames = HasFramePattern(o.output);
+    if (o.controls.size() > 1 && !frames) {
+        throw std::invalid_argument("-o " + o.output + ": " + std::to_string(o.controls.size()) +
+                                    " control meshes need an output pattern with %04d or {}");
+    }
     isubd_reader::StencilFile file;
     std::string error;
     if (!isubd_reader::ReadStencilFile(o.table.c_str(), file, error)) {
         throw std::runtime_error(error);
     }
-    const io::PolygonMesh control = io::ReadMesh(o.control);
-    if (control.points.size() != file.numControlVertices) {
-        throw std::invalid_argument(o.control + " has " + std::to_string(control.points.size()) +
-                                    " vertices, but " + o.table + " needs " +
-                                    std::to_string(file.numControlVertices));
+    const std::string tableHash = GetTableHash(file);
+    if (tableHash.empty()) {
+        std::cerr << "isubd apply: warning: " << o.table
+                  << " has no topology hash: the control meshes' faces are not checked\n";
     }
-    std::vector<float> points;
-    for (const stencils::Point3d& p : control.points) {
-        points.insert(points.end(), {float(p[0]), float(p[1]), float(p[2])});
+    const LoadedTable vertices(file);
+    const isubd_reader::FVarChannel* channel = file.FindChannel("uv");
+    std::unique_ptr<LoadedTable> uvTable;
+    if (channel) {
+        uvTable = std::make_unique<LoadedTable>(*channel);
     }
-    const std::vector<float> refined = ApplyLastLevel(file, points, 3);
-    io::PolygonMesh out;
-    for (std::size_t i = 0; i < refined.size(); i += 3) {
-        out.points.push_back({{refined[i], refined[i + 1], refined[i + 2]}});
+    const std::function<void(int, int)> progress = tools::ProgressReporter("apply");
+    for (std::size_t k = 0; k < o.controls.size(); ++k) {
+        const std::string& path = o.controls[k];
+        const std::string output =
+            frames ? FramePath(o.output, o.firstFrame + static_cast<int>(k)) : o.output;
+        if (progress && o.controls.size() > 1) {
+            std::fprintf(stderr, "isubd apply: frame %zu of %zu\n", k + 1, o.controls.size());
+        }
+        const io::PolygonMesh control = io::ReadMesh(path);
+        if (control.points.size() != file.numControlVertices) {
+            throw std::invalid_argument(path + " has " + std::to_string(control.points.size()) +
+                                        " vertices, but " + o.table + " needs " +
+                                        std::to_string(file.numControlVertices));
+        }
+        const std::string hash = FormatHash(io::HashTopology(control.topology));
+        if (!tableHash.empty() && hash != tableHash) {
+            throw std::invalid_argument(path + ": its faces are not those " + o.table +
+                                        " was built for (topology hash " + hash + ", the table's " +
+                                        tableHash + ")");
+        }
+        io::CheckPositions(control, path);
+        std::vector<float> points;
+        points.reserve(3 * control.points.size());
+        for (const stencils::Point3d& p : control.points) {
+            points.insert(points.end(), {float(p[0]), float(p[1]), float(p[2])});
+        }
+        const std::vector<float> refined = vertices.Apply(points, 3);
+        io::PolygonMesh out;
+        for (std::size_t i = 0; i < refined.size(); i += 3) {
+            out.points.push_back({{refined[i], refined[i + 1], refined[i + 2]}});
+        }
+        out.topology.numVertices = static_cast<int>(out.points.size());
+        out.topology.faceVertices.assign(file.faceVertices.begin(), file.faceVertices.end());
+        out.topology.faceSizes.assign(file.faceVertices.size() / 4, 4);
+        ApplyUvs(o, path, channel, uvTable.get(), control, out);
+        tools::WriteOutputMesh("apply", output, out, io::Precision::Float); // evaluated in float
+        if (o.controls.size() == 1) {
+            std::cerr << "isubd apply: " << file.numStencils << " stencils on "
+                      << control.points.size() << " control points; wrote " << out.points.size()
+                      << " vertices"
+                      << (out.uvs.empty() ? "" : ", " + std::to_string(out.uvs.size()) + " uvs")
+                      << " and " << out.GetNumFaces() << " faces to " << output << "\n";
+        }
     }
-    out.topology.numVertices = static_cast<int>(out.points.size());
-    out.topology.faceVertices.assign(file.faceVertices.begin(), file.faceVertices.end());
-    out.topology.faceSizes.assign(file.faceVertices.size() / 4, 4);
-    ApplyUvs(o, file, control, out);
-    tools::WriteOutputMesh("apply", o.output, out, io::Precision::Float); // evaluated in float
-    std::cerr << "isubd apply: " << file.numStencils << " stencils on " << control.points.size()
-              << " control points; wrote " << out.points.size() << " vertices"
-              << (out.uvs.empty() ? "" : ", " + std::to_string(out.uvs.size()) + " uvs") << " and "
-              << out.GetNumFaces() << " faces to " << o.output << "\n";
+    if (o.controls.size() > 1) {
+        std::cerr << "isubd apply: " << file.numStencils << " stencils on " << o.controls.size()
+                  << " frames; wrote " << FramePath(o.output, o.firstFrame) << " .. "
+                  << FramePath(o.output, o.firstFrame + int(o.controls.size()) - 1) << "\n";
+    }
     return 0;
 }
 
@@ -180,11 +289,20 @@ Command AddStencilsCommand(CLI::App& app) {
 Command AddApplyCommand(CLI::App& app) {
     auto options = std::make_shared<ApplyOptions>();
     CLI::App* sub = app.add_subcommand(
-        "apply", "Apply an exported stencil table to control points from a mesh file");
+        "apply", "Apply an exported stencil table to control points from mesh files (one, or "
+                 "the frames of an animated cage)");
     sub->add_option("TABLE", options->table, "a table written by isubd stencils")->required();
-    sub->add_option("CONTROL", options->control, "mesh whose vertices are the control points")
+    sub->add_option("CONTROL", options->controls,
+                    "meshes whose vertices are the control points, with the table's faces "
+                    "(checked by its topology hash); several are frames")
         ->required();
-    sub->add_option("-o,--output", options->output, "output mesh (.obj, .ply, .off)")->required();
+    sub->add_option("-o,--output", options->output,
+                    "output mesh (.obj, .ply, .off); for frames a pattern with %04d or {} "
+                    "(the frame number)")
+        ->required();
+    sub->add_option("--first-frame", options->firstFrame,
+                    "the frame number of the first control mesh in the output names")
+        ->capture_default_str();
     return {sub, [options]() { return RunApply(*options); }};
 }
 
