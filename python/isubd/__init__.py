@@ -22,8 +22,8 @@ import numpy as np
 
 from . import _isubd
 
-__all__ = ["Kobbelt", "Lagrange", "refine", "stencils", "load", "StencilTable", "Refined",
-           "mask"]
+__all__ = ["Kobbelt", "Lagrange", "refine", "stencils", "load", "StencilTable", "LimitTable",
+           "Refined", "mask", "analyze"]
 
 
 def _rational(value, name):
@@ -124,7 +124,10 @@ def _library_message(e):
                        ("--tension", "tensions"), ("--omega", "omega"), ("--arity", "arity"),
                        ("--points", "points"), ("--ends", "ends"), ("--split", "split"),
                        ("--fvar-linear", "fvar_linear"), ("--memory-limit", "memory_limit_gib"),
-                       ("--scheme", "scheme")):
+                       ("--scheme", "scheme"), ("--max-steps", "max_steps"),
+                       ("--valence", "valences"), ("--order", "order"),
+                       ("--vertex-parameter", "vertex_parameter"),
+                       ("--scan-tension", "scan_tension")):
         text = text.replace(flag, name)
     return text
 
@@ -270,6 +273,16 @@ def refine(V, F, scheme, levels, creases=None, corners=None, holes=None, uv=None
                          bool(normals), limit))
 
 
+def _apply(table, P):
+    """A compiled table's apply in P's precision (float32 or float64)."""
+    a = np.asarray(P)
+    if a.dtype == np.float32:
+        return _call(table.apply_float, np.ascontiguousarray(a))
+    if a.dtype == np.float64:
+        return _call(table.apply_double, np.ascontiguousarray(a))
+    raise ValueError(f"values must be float32 or float64, not {a.dtype}")
+
+
 class StencilTable:
     """A stencil table: refined values as weighted sums of control values.
 
@@ -277,6 +290,7 @@ class StencilTable:
     .apply(P)    (n, d) or (frames, n, d) float32/float64 -> (.., refined, d)
     .faces       (M, 4) int32 quads over the refined vertices
     .uv          the face-varying (texture coordinate) table, or None
+    .limit       the limit table (positions, du, dv), with stencils(..., limit=True)
     .save(path)  the binary stencil format (docs/stencil-format.md), read by isubd apply"""
 
     def __init__(self, table, owner, name="vertices"):
@@ -306,27 +320,27 @@ class StencilTable:
         return StencilTable(self._owner.uv, self._owner, "uv")
 
     @property
+    def limit(self):
+        """The limit table (positions, du, dv) of the same vertices, when built with
+        limit=True; else None."""
+        if self._name != "vertices" or self._owner.limit is None:
+            return None
+        return LimitTable(self._owner.limit, self._owner)
+
+    @property
     def warnings(self):
         return list(self._owner.warnings)
 
     @property
     def matrix(self):
         if self._matrix is None:
-            import scipy.sparse
-            indptr, indices, data = _call(self._table.csr)
-            self._matrix = scipy.sparse.csr_matrix(
-                (data, indices, indptr), shape=(self.num_stencils, self.num_control))
+            self._matrix = _csr(_call(self._table.csr), (self.num_stencils, self.num_control))
         return self._matrix
 
     def apply(self, P):
         """The table applied to P: (n, d) or (frames, n, d), float32 or float64 (the result
         keeps it); taken without a copy when C-contiguous."""
-        a = np.asarray(P)
-        if a.dtype == np.float32:
-            return _call(self._table.apply_float, np.ascontiguousarray(a))
-        if a.dtype == np.float64:
-            return _call(self._table.apply_double, np.ascontiguousarray(a))
-        raise ValueError(f"values must be float32 or float64, not {a.dtype}")
+        return _apply(self._table, P)
 
     def save(self, path, precision="float"):
         """Writes the table (and its uv channel) atomically; precision 'float' or 'double'."""
@@ -337,19 +351,60 @@ class StencilTable:
                 f"control values, {len(self.faces)} faces>")
 
 
+def _csr(arrays, shape):
+    import scipy.sparse
+    indptr, indices, data = arrays
+    return scipy.sparse.csr_matrix((data, indices, indptr), shape=shape)
+
+
+class LimitTable:
+    """The limit surface at the refined vertices: positions (for an interpolatory scheme the
+    refined points themselves) and the tangents du, dv, in the control mesh's parameter
+    (docs/limit.md). Rows are the vertex table's.
+
+    .apply(P)     -> (positions, du, dv), each shaped as StencilTable.apply's result
+    .normals(P)   -> unit normals du x dv
+    .matrices     -> (positions, du, dv) as scipy.sparse.csr_matrix"""
+
+    def __init__(self, table, owner):
+        self._table, self._owner, self._matrices = table, owner, None
+
+    @property
+    def num_stencils(self):
+        return self._table.num_stencils
+
+    @property
+    def matrices(self):
+        if self._matrices is None:
+            shape = (self.num_stencils, self._owner.vertices.num_control)
+            self._matrices = tuple(_csr(a, shape) for a in _call(self._table.csr))
+        return self._matrices
+
+    def apply(self, P):
+        """(positions, du, dv) of P: (n, d) or (frames, n, d), float32 or float64."""
+        return _apply(self._table, P)
+
+    def normals(self, P):
+        _, du, dv = self.apply(P)
+        n = np.cross(du, dv)
+        length = np.linalg.norm(n, axis=-1, keepdims=True)
+        return np.divide(n, length, out=np.zeros_like(n), where=length > 0)
+
+
 def stencils(F, scheme, levels, V=None, creases=None, corners=None, holes=None, uv=None,
-             fvar_linear="none", split="smooth", memory_limit_gib=None):
+             fvar_linear="none", split="smooth", limit=False, memory_limit_gib=None):
     """The last level's stencil table of a mesh's topology (factorized, over the control
     points), as `isubd stencils` builds it. V is optional: the table depends on the
     topology only (its metadata's topology hash ties it to it). uv=(values, indices) adds
-    the uv channel's table (.uv)."""
-    levels, limit = _job(levels, fvar_linear, split, memory_limit_gib)
+    the uv channel's table (.uv); limit=True the limit table (.limit: positions, du, dv)."""
+    levels, limit_gib = _job(levels, fvar_linear, split, memory_limit_gib)
     counts, _ = _faces(F)
     if V is None:
         n = int(_faces(F)[1].max()) + 1 if len(counts) else 0
         V = np.zeros((n, 3))
     mesh = _mesh(V, F, creases, corners, holes, uv)
-    owner = _call(_isubd.stencils, mesh, _scheme(scheme), levels, fvar_linear, split, limit)
+    owner = _call(_isubd.stencils, mesh, _scheme(scheme), levels, fvar_linear, split,
+                  bool(limit), limit_gib)
     return StencilTable(owner.vertices, owner)
 
 
@@ -378,3 +433,46 @@ def mask(arity, points, tensions=None, vertex_parameter=0):
         rule["weights"] = [_fraction(w) for w in rule["weights"]]
     j["support"] = tuple(j["support"])
     return j
+
+
+def _fractions_in(report):
+    """The analysis report's exact values (rational strings) as Fractions."""
+    if "tensions" in report:
+        report["tensions"] = [_fraction(x) for x in report["tensions"]]
+    if "vertex_parameter" in report:
+        report["vertex_parameter"] = _fraction(report["vertex_parameter"])
+    continuity = report.get("continuity")
+    if isinstance(continuity, dict) and "norm" in continuity:
+        continuity["norm"] = _fraction(continuity["norm"])
+    holder = report.get("holder")
+    if isinstance(holder, dict) and "lambda_star_exact" in holder:
+        holder["lambda_star_exact"] = _fraction(holder["lambda_star_exact"])
+    for d in report.get("directions", []):
+        _fractions_in(d)
+    return report
+
+
+def analyze(scheme=None, arity=2, points=4, tensions=None, vertex_parameter=0,
+            scan_tension=False, order=1, max_steps=24, valences=None):
+    """What `isubd analyze --format json` gives, as Python objects (exact values as
+    Fractions, floating-point ones as floats; None for no bound):
+
+      analyze(arity=3, points=4)                the curve scheme: sum rules, symbol, Dyn's
+                                                test (exact), Hoelder bounds, eigenvalues
+      analyze(isubd.Lagrange(arity=(2, 3)))     a tensor product, both directions
+      analyze(isubd.Kobbelt(omega=1))           the spectra at valences 3..12 (valences=)
+      analyze(arity=2, scan_tension=True)       the tension interval where C^order is proved
+    """
+    if scheme is None:
+        options = Lagrange(arity=arity, points=points, tensions=tensions)._options()
+        given = False
+    else:
+        options, given = _scheme(scheme), True
+        if isinstance(scheme, Lagrange) and not isinstance(scheme.arity, (tuple, list)) \
+                and not isinstance(scheme.points, (tuple, list)) and not valences:
+            given = False  # one arity and points: the curve scheme, as the CLI without --scheme
+    v = [_count(k, "valences") for k in (valences or [])]
+    text = _call(_isubd.analyze_json, options, given, _rational(vertex_parameter,
+                                                                 "vertex_parameter"),
+                 bool(scan_tension), _count(order, "order"), _count(max_steps, "max_steps"), v)
+    return _fractions_in(json.loads(text))

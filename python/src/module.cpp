@@ -3,11 +3,13 @@
 // file turns arrays into isubd's types, runs the same tools-layer code as the CLI, and
 // returns arrays. docs/python.md.
 
+#include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/stencilFile.h"
 #include "isubd/io/stencilReader.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/osd/stencilEvaluator.h"
+#include "isubd/tools/analysisReport.h"
 #include "isubd/tools/maskJson.h"
 #include "isubd/tools/refineJob.h"
 #include "isubd/tools/schemeOptions.h"
@@ -19,6 +21,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -220,9 +223,17 @@ struct Table {
     std::vector<int> faces;
 };
 
+// Limit positions and tangents of the same vertices as the vertex table (docs/limit.md).
+struct LimitTable {
+    std::unique_ptr<far::LimitStencilTable> table;
+    std::unique_ptr<far::LimitStencilTableDouble> tableDouble;
+    Table shape; // the control count (the stencils' order is the vertex table's)
+};
+
 struct StencilSet {
     Table vertices;
     std::unique_ptr<Table> uv;
+    std::unique_ptr<LimitTable> limit;
     std::string metadata;
     std::vector<std::string> warnings;
 };
@@ -238,7 +249,8 @@ Table FromExport(tools::ExportedTable e, int numControl) {
 
 std::unique_ptr<StencilSet> BuildStencils(const MeshArrays& arrays, const py::dict& scheme,
                                           int levels, const std::string& fvar,
-                                          const std::string& split, double memoryLimitGiB) {
+                                          const std::string& split, bool limit,
+                                          double memoryLimitGiB) {
     const tools::TableJobOptions o = ToJobOptions(scheme, levels, fvar, split, memoryLimitGiB);
     io::PolygonMesh mesh = ToMesh(arrays);
     auto set = std::make_unique<StencilSet>();
@@ -250,6 +262,21 @@ std::unique_ptr<StencilSet> BuildStencils(const MeshArrays& arrays, const py::di
             FromExport(tools::ExportTable(tools::BuildTable(*uvRefiner, job.options), *uvRefiner,
                                           job.options.maxLevel, false),
                        static_cast<int>(job.mesh.uvs.size())));
+    }
+    if (limit) {
+        // A refiner of its own: the limit factory refines it with the last level complete.
+        std::unique_ptr<far::Refiner> refiner =
+            far::Refiner::Create(*job.scheme, job.mesh.topology, nullptr, job.split);
+        far::LimitStencilTableFactory::Options options;
+        options.maxLevel = job.options.maxLevel;
+        options.generateDoubleTable = true;
+        options.memoryLimit = job.options.memoryLimit;
+        far::LimitStencilTableFactory::Result r =
+            far::LimitStencilTableFactory::Create(*refiner, options);
+        set->limit = std::make_unique<LimitTable>();
+        set->limit->table = std::move(r.table);
+        set->limit->tableDouble = std::move(r.tableDouble);
+        set->limit->shape.numControl = static_cast<int>(job.mesh.points.size());
     }
     set->vertices = FromExport(
         tools::ExportTable(tools::BuildTable(job), *job.refiner, job.options.maxLevel, false),
@@ -355,7 +382,8 @@ void CheckFinite(const REAL* p, std::int64_t count, const char* what) {
 // The table applied to (n, d) or (frames, n, d) values, on every core with the GIL released:
 // the (…, stencils, d) refined values, of the last level for a cascading table.
 template <class REAL, class TABLE>
-py::array_t<REAL> ApplyTable(const Table& t, const TABLE& table, const Array<REAL>& values) {
+py::array_t<REAL> ApplyTable(const Table& t, const TABLE& table, const Array<REAL>& values,
+                             const std::vector<REAL>* weightsOf = nullptr) {
     Require(values.ndim() == 2 || values.ndim() == 3,
             "values must be (n, d) or (frames, n, d), not " + std::to_string(values.ndim()) +
                 "-dimensional");
@@ -387,7 +415,7 @@ py::array_t<REAL> ApplyTable(const Table& t, const TABLE& table, const Array<REA
             const int* sizes = &table.GetSizes()[0];
             const int* offsets = &table.GetOffsets()[0];
             const int* indices = &table.GetControlIndices()[0];
-            const REAL* weights = &table.GetWeights()[0];
+            const REAL* weights = weightsOf ? weightsOf->data() : &table.GetWeights()[0];
             if (!t.cascading) {
                 osd::StencilEvaluator::EvalStencils(in, srcDesc, target, dstDesc, sizes, offsets,
                                                     indices, weights, 0, numStencils, 0);
@@ -432,7 +460,7 @@ PYBIND11_MODULE(_isubd, m) {
           py::arg("fvar_linear"), py::arg("split"), py::arg("normals"),
           py::arg("memory_limit_gib"));
     m.def("stencils", &BuildStencils, py::arg("mesh"), py::arg("scheme"), py::arg("levels"),
-          py::arg("fvar_linear"), py::arg("split"), py::arg("memory_limit_gib"));
+          py::arg("fvar_linear"), py::arg("split"), py::arg("limit"), py::arg("memory_limit_gib"));
     m.def("load", &Load, py::arg("path"));
     m.def("mask_json", [](int arity, int points, const std::vector<std::string>& tensions,
                           const std::string& vertexParameter) {
@@ -445,6 +473,26 @@ PYBIND11_MODULE(_isubd, m) {
         }
         return tools::GetMaskJson(mask::LagrangeMask(arity, points, resolved, v));
     });
+
+    m.def("analyze_json",
+          [](const py::dict& scheme, bool schemeGiven, const std::string& vertexParameter,
+             bool scanTension, int order, int maxSteps, const std::vector<int>& valences) {
+              tools::AnalyzeOptions o;
+              o.scheme = ToSchemeOptions(scheme);
+              o.schemeGiven = schemeGiven;
+              o.vertexParameter = vertexParameter;
+              o.scanTension = scanTension;
+              o.order = order;
+              o.maxSteps = maxSteps;
+              o.valences = valences;
+              o.format = "json";
+              std::ostringstream out;
+              {
+                  py::gil_scoped_release release;
+                  tools::WriteAnalysis(o, out);
+              }
+              return out.str();
+          });
 
     py::class_<Table>(m, "_Table")
         .def_property_readonly("num_control", [](const Table& t) { return t.numControl; })
@@ -466,12 +514,58 @@ PYBIND11_MODULE(_isubd, m) {
             return ApplyTable(t, *t.tableDouble, v);
         });
 
+    py::class_<LimitTable>(m, "_LimitTable")
+        .def_property_readonly("num_stencils",
+                               [](const LimitTable& l) { return l.table->GetNumStencils(); })
+        .def("csr",
+             [](const LimitTable& l) {
+                 // Positions, du, dv: three matrices over the same rows and columns.
+                 py::list out;
+                 const far::LimitStencilTableDouble& d = *l.tableDouble;
+                 for (const std::vector<double>* w :
+                      {&d.GetWeights(), &d.GetDuWeights(), &d.GetDvWeights()}) {
+                     const int n = d.GetNumStencils();
+                     py::array_t<std::int64_t> indptr(n + 1);
+                     const std::size_t size = d.GetControlIndices().size();
+                     py::array_t<std::int32_t> indices(static_cast<py::ssize_t>(size));
+                     py::array_t<double> data(static_cast<py::ssize_t>(size));
+                     std::int64_t k = 0;
+                     indptr.mutable_data()[0] = 0;
+                     for (int s = 0; s < n; ++s) {
+                         for (int j = d.GetOffsets()[s]; j < d.GetOffsets()[s] + d.GetSizes()[s];
+                              ++j, ++k) {
+                             indices.mutable_data()[k] = d.GetControlIndices()[j];
+                             data.mutable_data()[k] = (*w)[j];
+                         }
+                         indptr.mutable_data()[s + 1] = k;
+                     }
+                     out.append(py::make_tuple(indptr, indices, data));
+                 }
+                 return out;
+             })
+        .def("apply_float",
+             [](const LimitTable& l, const Array<float>& v) {
+                 const far::LimitStencilTable& t = *l.table;
+                 return py::make_tuple(ApplyTable(l.shape, t, v, &t.GetWeights()),
+                                       ApplyTable(l.shape, t, v, &t.GetDuWeights()),
+                                       ApplyTable(l.shape, t, v, &t.GetDvWeights()));
+             })
+        .def("apply_double", [](const LimitTable& l, const Array<double>& v) {
+            const far::LimitStencilTableDouble& t = *l.tableDouble;
+            return py::make_tuple(ApplyTable(l.shape, t, v, &t.GetWeights()),
+                                  ApplyTable(l.shape, t, v, &t.GetDuWeights()),
+                                  ApplyTable(l.shape, t, v, &t.GetDvWeights()));
+        });
+
     py::class_<StencilSet>(m, "_StencilSet")
         .def_property_readonly(
             "vertices", [](const StencilSet& s) -> const Table& { return s.vertices; },
             py::return_value_policy::reference_internal)
         .def_property_readonly(
             "uv", [](const StencilSet& s) -> const Table* { return s.uv.get(); },
+            py::return_value_policy::reference_internal)
+        .def_property_readonly(
+            "limit", [](const StencilSet& s) -> const LimitTable* { return s.limit.get(); },
             py::return_value_policy::reference_internal)
         .def_readonly("metadata", &StencilSet::metadata)
         .def_readonly("warnings", &StencilSet::warnings)

@@ -249,6 +249,8 @@ QUAD = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
      ValueError, "not finite"),
     (lambda: isubd.load("/nonexistent/table.isst"), ValueError, "table.isst"),
     (lambda: isubd.mask(1, 4), ValueError, "arity"),
+    (lambda: isubd.analyze(arity=2, points=4, max_steps=0), ValueError, "max_steps 0"),
+    (lambda: isubd.analyze(isubd.Kobbelt(), valences=[2]), ValueError, "valences 2"),
     (lambda: isubd.mask(2, 5), ValueError, "points"),
 ])
 def test_bad_input_raises_with_one_line(call, error, words):
@@ -301,3 +303,54 @@ def test_the_worked_example_fits_better_than_the_cage(capsys):
         sys.argv = argv
     assert np.sqrt(np.mean((after - 1) ** 2)) < 0.003
     assert "24 frames of 3842 refined vertices" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("asset,scheme,levels", [
+    ("closed-valences.obj", isubd.Kobbelt(), 2),
+    ("creased-grid.obj", isubd.Kobbelt(), 2),
+    ("closed-valences.obj", isubd.Lagrange(arity=3), 1),
+])
+def test_limit_table_gives_refines_points_and_normals(asset, scheme, levels):
+    mesh = read_obj(ASSETS / asset)
+    k = kwargs_of(mesh)
+    t = isubd.stencils(mesh["F"], scheme, levels, limit=True, **k)
+    r = isubd.refine(mesh["V"], mesh["F"], scheme, levels, normals=True, **k)
+    positions, du, dv = t.limit.apply(mesh["V"])
+    # Interpolatory: the limit surface passes through every refined vertex.
+    np.testing.assert_allclose(positions, r.V, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(t.limit.normals(mesh["V"]), r.normals, rtol=0, atol=1e-9)
+    P, U, W = t.limit.matrices
+    np.testing.assert_allclose(U @ mesh["V"], du, atol=1e-12)
+    np.testing.assert_allclose(W @ mesh["V"], dv, atol=1e-12)
+    assert isubd.stencils(mesh["F"], scheme, levels, **k).limit is None
+
+
+def _as_cli_json(value):
+    """Fractions back to the CLI's "p/q" strings, tuples to lists."""
+    if isinstance(value, fractions.Fraction):
+        return str(value.numerator) if value.denominator == 1 else \
+            f"{value.numerator}/{value.denominator}"
+    if isinstance(value, dict):
+        return {k: _as_cli_json(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_as_cli_json(v) for v in value]
+    return value
+
+
+@pytest.mark.parametrize("kwargs,flags", [
+    (dict(arity=2, points=4), ["--arity", 2, "--points", 4]),
+    (dict(arity=3, points=4, tensions=["1/20", "1/20"]),
+     ["--arity", 3, "--points", 4, "--tension", "1/20", "--tension", "1/20"]),
+    (dict(scheme=isubd.Lagrange(arity=(2, 3), points=(4, 6))),
+     ["--scheme", "lagrange", "--arity", "2x3", "--points", "4x6"]),
+    (dict(scheme=isubd.Kobbelt(omega=1), valences=[3, 5]),
+     ["--scheme", "kobbelt", "--valence", "3,5"]),
+    (dict(arity=2, points=4, scan_tension=True, max_steps=4),
+     ["--arity", 2, "--points", 4, "--scan-tension", "--max-steps", 4]),
+])
+def test_analyze_equals_the_cli_json(kwargs, flags):
+    expected = json.loads(cli("analyze", *flags, "--format", "json").stdout)
+    got = isubd.analyze(**kwargs)
+    assert _as_cli_json(got) == expected
+    if "scan_tension" not in kwargs and "scheme" not in kwargs:
+        assert isinstance(got["continuity"]["norm"], fractions.Fraction)

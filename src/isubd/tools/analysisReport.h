@@ -1,0 +1,37 @@
+#ifndef ISUBD_TOOLS_ANALYSIS_REPORT_H
+#define ISUBD_TOOLS_ANALYSIS_REPORT_H
+
+// The report of `isubd analyze`, text or JSON, written to a stream: the CLI writes it to
+// stdout, the Python package's isubd.analyze() parses its JSON.
+
+#include "isubd/tools/schemeOptions.h"
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace isubd {
+namespace tools {
+
+struct AnalyzeOptions {
+    SchemeCliOptions scheme;
+    std::string vertexParameter = "0";
+    bool scanTension = false;
+    int order = 1;
+    int maxSteps = 24;
+    std::string format = "text"; ///< or "json"
+    std::vector<int> valences;   ///< local subdivision matrices at these interior valences
+    /// --scheme was given: a surface's analysis (both directions) even with one arity.
+    bool schemeGiven = false;
+};
+
+/// The analysis the options ask for: the spectra at irregular vertices (kobbelt, or
+/// valences given), a tension scan, a tensor product's directions, or one curve scheme.
+/// Returns the exit code (0); throws std::invalid_argument with a one-line reason naming
+/// the option.
+int WriteAnalysis(const AnalyzeOptions& o, std::ostream& out);
+
+} // namespace tools
+} // namespace isubd
+
+#endif // ISUBD_TOOLS_ANALYSIS_REPORT_H
