@@ -145,4 +145,5 @@ if(ISUBD_BUILD_BENCHMARKS)
 endif()
 if(ISUBD_BUILD_PYTHON)
     add_subdirectory(python)
+    add_subdirectory(blender) # the add-on carries the Python package
 endif()

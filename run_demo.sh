@@ -55,6 +55,12 @@ echo "== From Python: a least-squares fit through the subdivision matrix, an ani
 PYTHONPATH=build/release/python /usr/bin/python3 python/examples/fit_and_animate.py
 
 echo
+echo "== In Blender (headless): the add-on on Suzanne, level 3, rendered with Cycles =="
+PYTHONPATH=build/release/python blender -b --factory-startup --python-exit-code 1 \
+    --python blender/tests/test_addon.py -- --addon-dir blender --cli "$isubd" \
+    --render "$PWD/out/suzanne-isubd-cycles.png" 2>&1 | grep -E "^(blender add-on|  rendered)"
+
+echo
 echo "== Rendering it headless with isubd-viewer (OSMesa, isophotes) =="
 env -u DISPLAY build/release/viewer/isubd-viewer assets/closed-valences.obj --scheme kobbelt \
     --levels 3 --size 800x600 --cage --up z --offscreen out/closed-valences-kobbelt.png
@@ -72,3 +78,4 @@ echo "  closed-valences-applied.obj                 and that table applied again
 echo "  closed-valences-ternary.obj                 the same mesh, ternary 4-point rules, 2 levels"
 echo "  closed-valences-kobbelt.png                 the refined mesh rendered, with its cage"
 echo "  closed-valences-isophotes.png               the same in isophotes (smoothness at a glance)"
+echo "  suzanne-isubd-cycles.png                    Suzanne through the Blender add-on, level 3, Cycles"

@@ -18,6 +18,7 @@ isubd_set_warnings(isubd_python)
 
 # The pure-Python files, copied next to the module whenever they change.
 file(GLOB ISUBD_PYTHON_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/isubd/*.py")
+set(ISUBD_PYTHON_SOURCES ${ISUBD_PYTHON_SOURCES} PARENT_SCOPE) # the Blender add-on bundles them
 set(copied)
 foreach(source ${ISUBD_PYTHON_SOURCES})
     get_filename_component(name "${source}" NAME)

@@ -11,6 +11,7 @@ packages=(
     python3-glad xvfb xauth
     clang-tidy cppcheck
     pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest
+    blender
 )
 
 missing=()

@@ -220,7 +220,9 @@ def _mesh(V, F, creases, corners, holes, uv):
             raise ValueError("uv must be (values, indices): (u, 2) values and one index per "
                              "face corner, laid out as F")
         uvv = _float_array(uv[0], "uv values", 2)
-        uvi = _faces(uv[1])[1] if not isinstance(uv[1], tuple) else _faces(uv[1])[1]
+        # Laid out as F (an (m, k) array, lists, (counts, indices)), or flat: one per corner.
+        flat = isinstance(uv[1], np.ndarray) and uv[1].ndim == 1
+        uvi = _int_array(uv[1], "uv indices", ndim=1) if flat else _faces(uv[1])[1]
     return _isubd._Mesh(points, counts, indices, pairs, sharp, cv, cs, h, uvv, uvi)
 
 
