@@ -36,6 +36,13 @@ if(ISUBD_BUILD_TESTS AND ISUBD_BLENDER AND NOT ISUBD_SANITIZE)
                          --tolerance 12 --max-fraction 0.01)
         set_tests_properties(Blender.CyclesRenderMatchesGolden PROPERTIES DEPENDS Blender.AddOn)
     endif()
+    # The live-update benchmark on a few moves: keeps it working, asserts nothing on time.
+    add_test(NAME Blender.LiveBenchSmoke
+             COMMAND ${ISUBD_BLENDER} -b --factory-startup --python-exit-code 1
+                     --python "${PROJECT_SOURCE_DIR}/bench/blender_live_bench.py" --
+                     --addon-dir "${CMAKE_CURRENT_SOURCE_DIR}" --smoke)
+    set_tests_properties(Blender.LiveBenchSmoke PROPERTIES TIMEOUT 300
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OMP_NUM_THREADS=2")
     # From the zip, as a user installs it: into a scratch user-scripts directory.
     add_test(NAME Blender.InstallFromZip
              COMMAND ${CMAKE_COMMAND} -E env

@@ -61,17 +61,7 @@ def _cage_arrays(cage, depsgraph):
         n, m, nl = len(me.vertices), len(me.polygons), len(me.loops)
         V = np.empty(3 * n, np.float64)
         me.vertices.foreach_get("co", V)
-        counts = np.empty(m, np.int32)
-        starts = np.empty(m, np.int32)
-        me.polygons.foreach_get("loop_total", counts)
-        me.polygons.foreach_get("loop_start", starts)
-        loops = np.empty(nl, np.int32)
-        me.loops.foreach_get("vertex_index", loops)
-        # Corners in face order (Blender keeps them so; reorder if not).
-        order = np.concatenate([np.arange(s, s + c) for s, c in zip(starts, counts)]) \
-            if m and not np.array_equal(starts, np.concatenate(([0], np.cumsum(counts)[:-1]))) \
-            else np.arange(nl)
-        indices = loops[order]
+        counts, indices, order = _face_corners(me)
         edges = np.empty(2 * len(me.edges), np.int32)
         me.edges.foreach_get("vertices", edges)
         crease = _creases(me, "crease_edge", len(me.edges), "edge")
@@ -97,8 +87,42 @@ def _cage_arrays(cage, depsgraph):
     creases = (e[sharp], crease_to_sharpness(crease[sharp])) if sharp.any() else None
     cv = np.nonzero(vertex_crease > 0)[0].astype(np.int32)
     corners = (cv, crease_to_sharpness(vertex_crease[cv])) if len(cv) else None
+    key = (n, counts.tobytes(), indices.tobytes())  # as _cage_positions takes it
     return dict(V=V.reshape(-1, 3), F=(counts, indices), creases=creases, corners=corners,
-                uvs=uvs, materials=materials, smooth=smooth)
+                uvs=uvs, materials=materials, smooth=smooth, key=key)
+
+
+def _face_corners(me):
+    """Face sizes and the corners' vertices in face order (Blender keeps loops so, except
+    transiently; they are reordered by loop_start if not)."""
+    m = len(me.polygons)
+    counts = np.empty(m, np.int32)
+    starts = np.empty(m, np.int32)
+    me.polygons.foreach_get("loop_total", counts)
+    me.polygons.foreach_get("loop_start", starts)
+    loops = np.empty(len(me.loops), np.int32)
+    me.loops.foreach_get("vertex_index", loops)
+    order = np.arange(len(loops))
+    if m and not np.array_equal(starts[1:], np.cumsum(counts)[:-1]) or (m and starts[0]):
+        order = np.concatenate([np.arange(s, s + c) for s, c in zip(starts, counts)])
+    return counts, loops[order], order
+
+
+def _cage_positions(cage, depsgraph):
+    """The live path's read: the evaluated cage's positions and its topology key, without
+    a mesh copy (the evaluated object's own mesh)."""
+    ob = cage.evaluated_get(depsgraph) if depsgraph else cage
+    # In edit mode the evaluated object's data is not the edited mesh: copy it out.
+    editing = cage.mode == 'EDIT'
+    me = ob.to_mesh() if editing else ob.data
+    try:
+        V = np.empty(3 * len(me.vertices), np.float64)
+        me.vertices.foreach_get("co", V)
+        counts, indices, _ = _face_corners(me)
+    finally:
+        if editing:
+            ob.to_mesh_clear()
+    return V.reshape(-1, 3), (len(V) // 3, counts.tobytes(), indices.tobytes())
 
 
 def _scheme(settings):
@@ -110,8 +134,9 @@ def _scheme(settings):
 
 
 def _topology_key(a):
-    counts, indices = a["F"]
-    return (len(a["V"]), counts.tobytes(), indices.tobytes())
+    """Vertex count, face sizes and corners: what the table depends on, taken as the live
+    path (_cage_positions) takes it."""
+    return a["key"]
 
 
 def _build(settings, a):
@@ -159,9 +184,11 @@ def _fill_mesh(me, state, a):
     me.validate(verbose=False)
 
 
-def _update_positions(me, state, a):
-    P = state["table"].apply(a["V"])
-    me.vertices.foreach_set("co", P.astype(np.float32).ravel())
+def _update_positions(me, state, V):
+    # In float32 throughout: Blender's coordinates are, and the table's float weights halve
+    # the memory the application reads.
+    P = state["table"].apply(V.astype(np.float32))
+    me.vertices.foreach_set("co", P.ravel())
     me.update()
 
 
@@ -255,13 +282,15 @@ def update_live(depsgraph=None):
             continue
         cage = settings.cage
         state = _state.get(ob.name)
-        a = _cage_arrays(cage, depsgraph)
-        if state is not None and state["key"] == _topology_key(a):
-            if np.array_equal(state["V"], a["V"]):
+        V, key = _cage_positions(cage, depsgraph)
+        if key[0] == 0:
+            continue  # nothing to refine (a cage emptied, or not readable in this state)
+        if state is not None and state["key"] == key:
+            if np.array_equal(state["V"], V):
                 continue  # this update was ours (or changed nothing the table reads)
             start = time.perf_counter()
-            _update_positions(ob.data, state, a)
-            state["V"] = a["V"]
+            _update_positions(ob.data, state, V)
+            state["V"] = V
             settings.last_update_ms = 1e3 * (time.perf_counter() - start)
         else:
             try:

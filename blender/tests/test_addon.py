@@ -209,6 +209,19 @@ def test_live_updates_without_rebuilding():
     bpy.context.scene.frame_set(5)
     P, _, _ = mesh_arrays(ob)
     check(np.abs(P - expected()).max() < 1e-6, "a keyframed frame change updates it")
+    # A move in edit mode (bmesh), as the viewport's grab does.
+    import bmesh
+    bpy.context.view_layer.objects.active = cage
+    bpy.ops.object.mode_set(mode='EDIT')
+    bm = bmesh.from_edit_mesh(cage.data)
+    bm.verts.ensure_lookup_table()
+    bm.verts[20].co.x += 0.25
+    bmesh.update_edit_mesh(cage.data)
+    bpy.context.view_layer.update()
+    P, _, _ = mesh_arrays(ob)
+    check(np.abs(P - expected()).max() < 1e-6, "an edit-mode move updates it")
+    bpy.ops.object.mode_set(mode='OBJECT')
+    bpy.context.view_layer.update()
     check(isubd_blender.stats["builds"] == builds, "none of these rebuilt the table")
     # A topology change rebuilds once.
     for k in list(cage.data.shape_keys.key_blocks)[::-1]:
@@ -222,6 +235,27 @@ def test_live_updates_without_rebuilding():
     check(isubd_blender.stats["builds"] == builds + 1, "a topology change rebuilt it once")
     P, _, _ = mesh_arrays(ob)
     check(np.abs(P - expected()).max() < 1e-6, "and the rebuilt mesh equals the CLI's")
+
+
+def test_a_saved_file_keeps_the_settings_and_rebuilds_on_load():
+    fresh_scene()
+    cage = monkey()
+    subdivide(cage, levels=2, live=True, omega=0.5)
+    path = TMP / "saved.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    isubd_blender._state.clear()
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    ob = bpy.data.objects["Suzanne.isubd"]
+    check(ob.isubd.live and ob.isubd.levels == 2 and ob.isubd.omega == 0.5 and
+          ob.isubd.cage.name == "Suzanne", "the settings are kept in the .blend")
+    check("Suzanne.isubd" in isubd_blender._state, "the table is rebuilt on load")
+    cage = bpy.data.objects["Suzanne"]
+    cage.data.vertices[3].co.y -= 0.2
+    cage.data.update()
+    bpy.context.view_layer.update()
+    (V, _, _, _), _ = cli_refine(cage, 2, ["--omega", "1/2"])
+    P, _, _ = mesh_arrays(ob)
+    check(np.abs(P - V).max() < 1e-6, "and it follows the cage again")
 
 
 def test_a_refused_mesh_reports_one_line_and_creates_nothing():
@@ -270,6 +304,7 @@ def render(path):
 tests = [test_suzanne_equals_the_cli, test_creases_map_as_blender_maps_them,
          test_materials_and_smooth_flags_follow_the_parent_faces,
          test_live_updates_without_rebuilding,
+         test_a_saved_file_keeps_the_settings_and_rebuilds_on_load,
          test_a_refused_mesh_reports_one_line_and_creates_nothing]
 for t in tests:
     print(t.__name__)
