@@ -60,7 +60,11 @@ def _pair(value, name):
 
 
 class _Scheme:
-    """A surface scheme as a value; its parameters are checked when it first refines."""
+    """A surface scheme as a value; its parameters are checked by the library when it is
+    made (ValueError with the library's one-line reason)."""
+
+    def _check(self):
+        _call(_isubd.check_scheme, self._options())
 
     def _options(self):
         raise NotImplementedError
@@ -79,6 +83,7 @@ class Kobbelt(_Scheme):
     def __init__(self, omega=1):
         self.omega = omega
         self._omega = _rational(omega, "omega")
+        self._check()
 
     def _options(self):
         return {"scheme": "kobbelt", "arity": "2", "points": "4", "tensions": [],
@@ -105,6 +110,7 @@ class Lagrange(_Scheme):
         self._tensions_v = [_rational(t, "tensions_v") for t in (tensions_v or [])]
         if ends not in ("paper", "polynomial"):
             raise ValueError(f"ends must be 'paper' or 'polynomial', not {ends!r}")
+        self._check()
 
     def _options(self):
         return {"scheme": "lagrange", "arity": self._arity, "points": self._points,

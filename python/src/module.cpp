@@ -474,6 +474,10 @@ PYBIND11_MODULE(_isubd, m) {
         return tools::GetMaskJson(mask::LagrangeMask(arity, points, resolved, v));
     });
 
+    m.def("check_scheme", [](const py::dict& scheme) {
+        // The scheme's parameters as the library takes them: a bad one raises now.
+        ToSchemeOptions(scheme).CreateScheme();
+    });
     m.def("analyze_json",
           [](const py::dict& scheme, bool schemeGiven, const std::string& vertexParameter,
              bool scanTension, int order, int maxSteps, const std::vector<int>& valences) {

@@ -226,10 +226,10 @@ QUAD = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
      "integers"),
     (lambda: isubd.refine(QUAD, [[0, 1]], isubd.Kobbelt(), 1), ValueError, "at least 3"),
     (lambda: isubd.refine(QUAD, [[0, 1, 2, 3]], "kobbelt", 1), ValueError, "scheme"),
-    (lambda: isubd.refine(QUAD, [[0, 1, 2, 3]], isubd.Lagrange(arity=1), 1), ValueError,
-     "arity"),
-    (lambda: isubd.refine(QUAD, [[0, 1, 2, 3]], isubd.Kobbelt(omega="x"), 1), ValueError,
-     "omega"),
+    (lambda: isubd.Lagrange(arity=1), ValueError, "arity 1"),
+    (lambda: isubd.Lagrange(arity=3, tensions=["1/20"]), ValueError, "tensions"),
+    (lambda: isubd.Lagrange(arity=(2, 3), points=(4, 5)), ValueError, "points"),
+    (lambda: isubd.Kobbelt(omega="x"), ValueError, "omega"),
     (lambda: isubd.refine(QUAD, [[0, 1, 2, 3]], isubd.Kobbelt(), 40), ValueError, "at most"),
     (lambda: isubd.refine(QUAD, [[0, 1, 2, 3]], isubd.Kobbelt(), 14, memory_limit_gib=0.01),
      MemoryError, "memory"),
@@ -277,9 +277,9 @@ def test_survives_random_malformed_input():
         if rng.random() < 0.2:
             kwargs["holes"] = list(rng.integers(-1, m + 1, size=1))
         levels = int(rng.choice([-1, 0, 1, 1, 2, 99]))
-        scheme = isubd.Kobbelt() if rng.random() < 0.6 else isubd.Lagrange(
-            arity=int(rng.integers(1, 4)))
+        kobbelt, arity = rng.random() < 0.6, int(rng.integers(1, 4))
         try:
+            scheme = isubd.Kobbelt() if kobbelt else isubd.Lagrange(arity=arity)
             isubd.refine(V, F, scheme, levels, **kwargs)
             ok += 1
         except (ValueError, MemoryError):
