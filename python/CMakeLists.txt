@@ -27,6 +27,12 @@ foreach(source ${ISUBD_PYTHON_SOURCES})
                        DEPENDS "${source}")
     list(APPEND copied "${ISUBD_PYTHON_DIR}/${name}")
 endforeach()
+# The dependency-free stencil-file reader, a module of its own beside the package.
+add_custom_command(OUTPUT "${CMAKE_BINARY_DIR}/python/isubd_stencils.py"
+                   COMMAND ${CMAKE_COMMAND} -E copy "${CMAKE_CURRENT_SOURCE_DIR}/isubd_stencils.py"
+                           "${CMAKE_BINARY_DIR}/python/isubd_stencils.py"
+                   DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/isubd_stencils.py")
+list(APPEND copied "${CMAKE_BINARY_DIR}/python/isubd_stencils.py")
 add_custom_target(isubd_python_files ALL DEPENDS ${copied})
 add_dependencies(isubd_python isubd_python_files)
 
@@ -41,6 +47,7 @@ if(NOT ISUBD_PYTHON_INSTALL_DIR)
 endif()
 install(TARGETS isubd_python LIBRARY DESTINATION "${ISUBD_PYTHON_INSTALL_DIR}/isubd")
 install(FILES ${ISUBD_PYTHON_SOURCES} DESTINATION "${ISUBD_PYTHON_INSTALL_DIR}/isubd")
+install(FILES isubd_stencils.py DESTINATION "${ISUBD_PYTHON_INSTALL_DIR}")
 
 if(ISUBD_BUILD_TESTS)
     add_test(NAME Python.pytest
