@@ -858,3 +858,29 @@ TEST(Cli, ApplyFramesEqualRefineRunsAndRefuseOtherTopology) {
                            Temp("plain.obj"),
                        "2 control meshes need an output pattern", Temp("plain.obj"));
 }
+
+TEST(Cli, ApplyRefusesOtherUvIndicesAndJsonTablesAndKeepsNoPaths) {
+    // A table of uv-seam.obj; the same mesh with two corners' texture indices swapped (same
+    // counts, same faces) is refused by its uv topology hash.
+    const std::string table = Temp("uv.isst"), json = Temp("uv.json"), out = Temp("no.obj");
+    ASSERT_EQ(
+        RunIsubd("stencils " + Asset("uv-seam.obj") + " --scheme kobbelt -o " + table).exitCode, 0);
+    std::string text = Slurp(Asset("uv-seam.obj"));
+    const std::size_t f = text.find("\nf 1/1 2/2 5/3 4/4");
+    ASSERT_NE(f, std::string::npos);
+    text.replace(f, 18, "\nf 1/2 2/1 5/3 4/4");
+    const std::string swapped = Write("uv-swapped.obj", text);
+    ExpectCleanFailure("apply " + table + " " + swapped + " -o " + out,
+                       "uv-swapped.obj: its texture coordinates' indices are not those", out);
+    ASSERT_EQ(RunIsubd("apply " + table + " " + Asset("uv-seam.obj") + " -o " + out).exitCode, 0);
+    // The JSON form is refused by name, and records the input's file name only.
+    ASSERT_EQ(
+        RunIsubd("stencils " + Asset("uv-seam.obj") + " --scheme kobbelt --format json -o " + json)
+            .exitCode,
+        0);
+    ExpectCleanFailure("apply " + json + " " + Asset("uv-seam.obj") + " -o " + Temp("no2.obj"),
+                       "the JSON form of a table", Temp("no2.obj"));
+    const nlohmann::json j = nlohmann::json::parse(Slurp(json));
+    EXPECT_EQ(j["metadata"]["input"], "uv-seam.obj");
+    EXPECT_EQ(j["metadata"]["uv_topology_hash"].get<std::string>().size(), 16u);
+}

@@ -13,6 +13,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -145,26 +146,20 @@ std::string FramePath(const std::string& pattern, int frame) {
     return pattern.substr(0, braces) + std::to_string(frame) + pattern.substr(braces + 2);
 }
 
-// The table's topology hash (its metadata's "topology_hash"), empty if it has none.
-std::string GetTableHash(const isubd_reader::StencilFile& file) {
+// A string of the table's metadata (e.g. "topology_hash"), empty if it has none.
+std::string GetMetadataString(const isubd_reader::StencilFile& file, const char* key) {
     const nlohmann::json j = nlohmann::json::parse(file.metadata, nullptr, false);
-    if (j.is_object() && j.contains("topology_hash") && j["topology_hash"].is_string()) {
-        return j["topology_hash"].get<std::string>();
+    if (j.is_object() && j.contains(key) && j[key].is_string()) {
+        return j[key].get<std::string>();
     }
     return {};
-}
-
-std::string FormatHash(std::uint64_t hash) {
-    char text[24];
-    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-    return text;
 }
 
 // The table's uv channel applied to the control mesh's texture coordinates, into `out`;
 // a warning where one of the two has them and the other not.
 void ApplyUvs(const ApplyOptions& o, const std::string& controlPath,
               const isubd_reader::FVarChannel* channel, const LoadedTable* uvTable,
-              const io::PolygonMesh& control, io::PolygonMesh& out) {
+              const std::string& uvHash, const io::PolygonMesh& control, io::PolygonMesh& out) {
     if (!channel || control.uvs.empty()) {
         if (channel || !control.uvs.empty()) {
             std::cerr << "isubd apply: warning: no texture coordinates written: "
@@ -177,6 +172,17 @@ void ApplyUvs(const ApplyOptions& o, const std::string& controlPath,
         throw std::invalid_argument(controlPath + " has " + std::to_string(control.uvs.size()) +
                                     " texture coordinates, but the uv channel of " + o.table +
                                     " needs " + std::to_string(channel->numControlVertices));
+    }
+    if (!uvHash.empty() && !control.topology.fvarChannels.empty()) {
+        const std::string hash =
+            tools::FormatHash(io::HashChannelTopology(control.topology.fvarChannels[0]));
+        if (hash != uvHash) {
+            throw std::invalid_argument(controlPath +
+                                        ": its texture coordinates' indices are not "
+                                        "those the uv channel of " +
+                                        o.table + " was built for (uv topology hash " + hash +
+                                        ", the table's " + uvHash + ")");
+        }
     }
     std::vector<float> values;
     for (const std::array<double, 2>& uv : control.uvs) {
@@ -201,9 +207,19 @@ int RunApply(const ApplyOptions& o) {
     isubd_reader::StencilFile file;
     std::string error;
     if (!isubd_reader::ReadStencilFile(o.table.c_str(), file, error)) {
+        char first = 0;
+        std::ifstream(o.table, std::ios::binary).get(first);
+        if (first == '{') {
+            // The JSON form is for reading by eye; it is not read back (its numbers are
+            // decimal, the binary form's exact).
+            throw std::runtime_error(o.table + ": the JSON form of a table (stencils --format "
+                                               "json) is for inspection; apply reads the "
+                                               "binary form (stencils without --format json)");
+        }
         throw std::runtime_error(error);
     }
-    const std::string tableHash = GetTableHash(file);
+    const std::string tableHash = GetMetadataString(file, "topology_hash");
+    const std::string uvHash = GetMetadataString(file, "uv_topology_hash");
     if (tableHash.empty()) {
         std::cerr << "isubd apply: warning: " << o.table
                   << " has no topology hash: the control meshes' faces are not checked\n";
@@ -228,7 +244,7 @@ int RunApply(const ApplyOptions& o) {
                                         " vertices, but " + o.table + " needs " +
                                         std::to_string(file.numControlVertices));
         }
-        const std::string hash = FormatHash(io::HashTopology(control.topology));
+        const std::string hash = tools::FormatHash(io::HashTopology(control.topology));
         if (!tableHash.empty() && hash != tableHash) {
             throw std::invalid_argument(path + ": its faces are not those " + o.table +
                                         " was built for (topology hash " + hash + ", the table's " +
@@ -248,7 +264,7 @@ int RunApply(const ApplyOptions& o) {
         out.topology.numVertices = static_cast<int>(out.points.size());
         out.topology.faceVertices.assign(file.faceVertices.begin(), file.faceVertices.end());
         out.topology.faceSizes.assign(file.faceVertices.size() / 4, 4);
-        ApplyUvs(o, path, channel, uvTable.get(), control, out);
+        ApplyUvs(o, path, channel, uvTable.get(), uvHash, control, out);
         tools::WriteOutputMesh("apply", output, out, io::Precision::Float); // evaluated in float
         if (o.controls.size() == 1) {
             std::cerr << "isubd apply: " << file.numStencils << " stencils on "

@@ -378,5 +378,15 @@ std::uint64_t HashTopology(const topology::MeshTopology& mesh) {
     return isubd_reader::Fnv1a64(b.bytes.data(), b.bytes.size());
 }
 
+std::uint64_t HashChannelTopology(const topology::FVarChannel& channel) {
+    ByteWriter b;
+    b.U32(static_cast<std::uint32_t>(channel.numValues));
+    b.U32(static_cast<std::uint32_t>(channel.valueIndices.size()));
+    for (int v : channel.valueIndices) {
+        b.U32(static_cast<std::uint32_t>(v));
+    }
+    return isubd_reader::Fnv1a64(b.bytes.data(), b.bytes.size());
+}
+
 } // namespace io
 } // namespace isubd

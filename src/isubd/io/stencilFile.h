@@ -59,6 +59,9 @@ LoadedTables ToStencilTables(const isubd_reader::StencilTableData& file);
 /// FNV-1a 64 of the mesh's topology (vertex count, face sizes and indices): ties a table to
 /// the input it was built for.
 std::uint64_t HashTopology(const topology::MeshTopology& mesh);
+/// FNV-1a 64 of a face-varying channel's topology (value count, index count, indices): ties
+/// a table's channel to the value indexing it was built for (metadata `uv_topology_hash`).
+std::uint64_t HashChannelTopology(const topology::FVarChannel& channel);
 
 } // namespace io
 } // namespace isubd

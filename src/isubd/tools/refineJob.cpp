@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 namespace isubd {
@@ -101,6 +102,12 @@ ExportedTable ExportTable(far::StencilTableFactory::Result tables, const far::Re
     return out;
 }
 
+std::string FormatHash(std::uint64_t hash) {
+    char text[24];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+    return text;
+}
+
 std::string GetTableMetadata(const TableJobOptions& o, const stencils::Scheme& scheme,
                              const io::PolygonMesh& mesh, bool perLevel) {
     nlohmann::ordered_json j;
@@ -117,11 +124,12 @@ std::string GetTableMetadata(const TableJobOptions& o, const stencils::Scheme& s
     j["levels"] = o.levels;
     j["layout"] = perLevel ? "per-level" : "factorized";
     j["control_vertices"] = mesh.points.size();
-    char hash[24];
-    std::snprintf(hash, sizeof hash, "%016llx",
-                  static_cast<unsigned long long>(io::HashTopology(mesh.topology)));
-    j["topology_hash"] = hash;
-    j["input"] = o.input;
+    j["topology_hash"] = FormatHash(io::HashTopology(mesh.topology));
+    if (!mesh.uvs.empty() && !mesh.topology.fvarChannels.empty()) {
+        j["uv_topology_hash"] = FormatHash(io::HashChannelTopology(mesh.topology.fvarChannels[0]));
+    }
+    // The file name alone: a shipped table does not carry the directory it was made in.
+    j["input"] = std::filesystem::path(o.input).filename().string();
     return j.dump();
 }
 

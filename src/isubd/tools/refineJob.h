@@ -44,8 +44,12 @@ struct ExportedTable {
 ExportedTable ExportTable(far::StencilTableFactory::Result tables, const far::Refiner& refiner,
                           int levels, bool perLevel);
 
+/// A topology hash as stencil files print it: 16 lower-case hex digits.
+std::string FormatHash(std::uint64_t hash);
+
 /// The metadata JSON of a stencil file (docs/stencil-format.md): scheme, parameters, levels,
-/// layout, control vertex count, topology hash, input name.
+/// layout, control vertex count, topology hash (and the uv channel's, when the mesh has
+/// texture coordinates), the input's file name.
 std::string GetTableMetadata(const TableJobOptions& o, const stencils::Scheme& scheme,
                              const io::PolygonMesh& mesh, bool perLevel);
 
