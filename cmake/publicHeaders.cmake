@@ -45,6 +45,7 @@ set(ISUBD_PUBLIC_HEADERS
     far/limitStencilTable.h
     far/limitStencilTableFactory.h
     far/farTopology.h
+    far/oneShotRefinement.h
     osd/evaluator.h
     osd/stencilEvaluator.h
     io/polygonMesh.h
