@@ -71,7 +71,17 @@ struct MeshArrays {
 };
 
 io::PolygonMesh ToMesh(const MeshArrays& a) {
+    // The package checks these too; checked again here, so that _isubd._Mesh called
+    // directly with arrays that disagree raises instead of reading past them.
     Require(a.points.ndim() == 2 && a.points.shape(1) == 3, "V must be an (n, 3) array");
+    Require(a.counts.ndim() == 1 && a.indices.ndim() == 1, "F: counts and indices must be 1-D");
+    Require(a.creases.ndim() == 2 && a.creases.shape(1) == 2 &&
+                a.creases.shape(0) == a.creaseSharpness.size(),
+            "creases: a (k, 2) array of pairs and k sharpness values");
+    Require(a.corners.size() == a.cornerSharpness.size(),
+            "corners: as many sharpness values as vertices");
+    Require(a.uv.size() == 0 || (a.uv.ndim() == 2 && a.uv.shape(1) == 2),
+            "uv values must be a (u, 2) array");
     const py::ssize_t n = a.points.shape(0);
     io::PolygonMesh mesh;
     mesh.points.resize(std::size_t(n));
@@ -340,29 +350,36 @@ void Save(const StencilSet& s, const std::string& path, const std::string& preci
     }
 }
 
-// The table's rows as CSR arrays over double weights (float ones widened): indptr,
-// indices, data, for scipy.sparse.csr_matrix.
-py::tuple GetCsr(const Table& t) {
-    Require(!t.cascading, "a per-level (cascading) table has no single matrix over the control "
-                          "points; build it with isubd.stencils or export it factorized");
-    const int n = t.table->GetNumStencils();
+// A table's rows as CSR arrays (indptr, indices, data) for scipy.sparse.csr_matrix, with
+// `weight(j)` the double weight of entry j.
+template <class TABLE, class WEIGHT>
+py::tuple ToCsr(const TABLE& table, const WEIGHT& weight) {
+    const int n = table.GetNumStencils();
+    const auto& sizes = table.GetSizes();
+    const auto& offsets = table.GetOffsets();
+    const auto& controls = table.GetControlIndices();
     py::array_t<std::int64_t> indptr(n + 1);
-    const auto& sizes = t.table->GetSizes();
-    const auto& offsets = t.table->GetOffsets();
-    const std::size_t numWeights = t.table->GetControlIndices().size();
-    py::array_t<std::int32_t> indices(static_cast<py::ssize_t>(numWeights));
-    py::array_t<double> data(static_cast<py::ssize_t>(numWeights));
+    py::array_t<std::int32_t> indices(static_cast<py::ssize_t>(controls.size()));
+    py::array_t<double> data(static_cast<py::ssize_t>(controls.size()));
     std::int64_t k = 0;
     indptr.mutable_data()[0] = 0;
     for (int s = 0; s < n; ++s) {
         for (int j = offsets[s]; j < offsets[s] + sizes[s]; ++j, ++k) {
-            indices.mutable_data()[k] = t.table->GetControlIndices()[j];
-            data.mutable_data()[k] =
-                t.tableDouble ? t.tableDouble->GetWeights()[j] : double(t.table->GetWeights()[j]);
+            indices.mutable_data()[k] = controls[j];
+            data.mutable_data()[k] = weight(j);
         }
         indptr.mutable_data()[s + 1] = k;
     }
     return py::make_tuple(indptr, indices, data);
+}
+
+// The vertex table's matrix, in double weights where the table has them.
+py::tuple GetCsr(const Table& t) {
+    Require(!t.cascading, "a per-level (cascading) table has no single matrix over the control "
+                          "points; build it with isubd.stencils or export it factorized");
+    return ToCsr(*t.table, [&t](int j) {
+        return t.tableDouble ? t.tableDouble->GetWeights()[j] : double(t.table->GetWeights()[j]);
+    });
 }
 
 // Every value finite, checked in parallel before a table reads them.
@@ -524,26 +541,11 @@ PYBIND11_MODULE(_isubd, m) {
         .def("csr",
              [](const LimitTable& l) {
                  // Positions, du, dv: three matrices over the same rows and columns.
-                 py::list out;
                  const far::LimitStencilTableDouble& d = *l.tableDouble;
+                 py::list out;
                  for (const std::vector<double>* w :
                       {&d.GetWeights(), &d.GetDuWeights(), &d.GetDvWeights()}) {
-                     const int n = d.GetNumStencils();
-                     py::array_t<std::int64_t> indptr(n + 1);
-                     const std::size_t size = d.GetControlIndices().size();
-                     py::array_t<std::int32_t> indices(static_cast<py::ssize_t>(size));
-                     py::array_t<double> data(static_cast<py::ssize_t>(size));
-                     std::int64_t k = 0;
-                     indptr.mutable_data()[0] = 0;
-                     for (int s = 0; s < n; ++s) {
-                         for (int j = d.GetOffsets()[s]; j < d.GetOffsets()[s] + d.GetSizes()[s];
-                              ++j, ++k) {
-                             indices.mutable_data()[k] = d.GetControlIndices()[j];
-                             data.mutable_data()[k] = (*w)[j];
-                         }
-                         indptr.mutable_data()[s + 1] = k;
-                     }
-                     out.append(py::make_tuple(indptr, indices, data));
+                     out.append(ToCsr(d, [w](int j) { return (*w)[j]; }));
                  }
                  return out;
              })

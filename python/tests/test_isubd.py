@@ -259,6 +259,30 @@ def test_bad_input_raises_with_one_line(call, error, words):
     assert words in str(e.value) and "\n" not in str(e.value)
 
 
+def test_the_compiled_core_refuses_arrays_that_disagree():
+    # _isubd._Mesh is private, but reachable: arrays of inconsistent shapes raise ValueError
+    # instead of being read past their ends.
+    i32 = lambda *a: np.array(a, dtype=np.int32)
+    f64 = lambda *a: np.array(a, dtype=np.float64)
+    V, counts, idx = np.zeros((4, 3)), i32(4), i32(0, 1, 2, 3)
+    none_i, none_f = np.zeros(0, np.int32), np.zeros(0)
+    pairs0 = np.zeros((0, 2), np.int32)
+    cases = [
+        (V, counts, idx, i32(0, 1), f64(2.0, 2.0, 2.0), none_i, none_f, none_i,
+         np.zeros((0, 2)), none_i, "creases"),  # pairs not (k, 2)
+        (V, counts, idx, np.array([[0, 1]], np.int32), f64(1.0, 2.0), none_i, none_f, none_i,
+         np.zeros((0, 2)), none_i, "creases"),  # k pairs, k + 1 sharpness values
+        (V, counts, idx, pairs0, none_f, i32(0), f64(1.0, 2.0), none_i, np.zeros((0, 2)),
+         none_i, "corners"),  # corners and sharpness differ
+        (V, counts, idx, pairs0, none_f, none_i, none_f, none_i, f64(0.5, 0.5, 0.5),
+         i32(0, 0, 0, 0), "uv values"),  # uv values not (u, 2)
+    ]
+    for *args, words in cases:
+        with pytest.raises(ValueError, match=words):
+            isubd._isubd.refine(isubd._isubd._Mesh(*args), isubd.Kobbelt()._options(), 1,
+                                "none", "smooth", False, 0.0)
+
+
 def test_survives_random_malformed_input():
     # A seeded fuzz loop: shapes, dtypes, indices, tags and levels drawn at random; every
     # call either returns or raises ValueError/MemoryError (a crash would end the test run).
