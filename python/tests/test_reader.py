@@ -76,3 +76,15 @@ def test_corrupted_files_raise_only_the_readers_error(tmp_path):
     assert refused >= len(cases)  # every corruption is caught by the checksums at least
     with pytest.raises(isubd_stencils.StencilFileError, match="missing.isst: cannot open"):
         isubd_stencils.read(tmp_path / "missing.isst")
+
+
+def test_the_documented_topology_hash(tmp_path):
+    # docs/stencil-format.md's worked example: one quad over 4 vertices.
+    quad = tmp_path / "quad.obj"
+    quad.write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")
+    table = tmp_path / "quad.isst"
+    subprocess.run([CLI, "stencils", quad, "--scheme", "kobbelt", "-o", table], check=True,
+                   capture_output=True)
+    data = np.array([4, 1, 4, 0, 1, 2, 3], dtype="<u4").tobytes()
+    assert "%016x" % isubd_stencils.fnv1a64(data) == "722a02afd6881e34"
+    assert isubd_stencils.read(table).metadata["topology_hash"] == "722a02afd6881e34"

@@ -106,44 +106,39 @@ struct LoadedTable {
     }
 };
 
-// Whether an output path names frames: %d, %0Nd or {}.
-bool HasFramePattern(const std::string& pattern) {
-    if (pattern.find("{}") != std::string::npos) {
-        return true;
+// Where an output path names its frame: the first %d, %0Nd or {} (size 0: none).
+struct FramePattern {
+    std::size_t at = std::string::npos, size = 0;
+    int width = 0;
+};
+
+FramePattern FindFramePattern(const std::string& pattern) {
+    FramePattern out;
+    const std::size_t braces = pattern.find("{}");
+    if (braces != std::string::npos) {
+        out = {braces, 2, 0};
     }
-    for (std::size_t at = pattern.find('%'); at != std::string::npos;
+    for (std::size_t at = pattern.find('%'); at != std::string::npos && at < out.at;
          at = pattern.find('%', at + 1)) {
         std::size_t k = at + 1;
         while (k < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[k]))) {
             ++k;
         }
         if (k < pattern.size() && pattern[k] == 'd') {
-            return true;
+            const int width = k > at + 1 ? std::stoi(pattern.substr(at + 1, k - at - 1)) : 0;
+            return {at, k + 1 - at, width};
         }
     }
-    return false;
+    return out;
 }
 
-// The pattern with its first %0Nd (or %d, or {}) replaced by the frame number.
-std::string FramePath(const std::string& pattern, int frame) {
-    const std::size_t braces = pattern.find("{}");
-    for (std::size_t at = pattern.find('%'); at != std::string::npos;
-         at = pattern.find('%', at + 1)) {
-        std::size_t k = at + 1;
-        while (k < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[k]))) {
-            ++k;
-        }
-        if (k < pattern.size() && pattern[k] == 'd' &&
-            (braces == std::string::npos || at < braces)) {
-            const int width = k > at + 1 ? std::stoi(pattern.substr(at + 1, k - at - 1)) : 0;
-            std::string number = std::to_string(frame);
-            if (int(number.size()) < width) {
-                number.insert(number.begin() + (frame < 0 ? 1 : 0), width - number.size(), '0');
-            }
-            return pattern.substr(0, at) + number + pattern.substr(k + 1);
-        }
+// The pattern with its frame field replaced by the (zero-padded) frame number.
+std::string FramePath(const std::string& pattern, const FramePattern& field, int frame) {
+    std::string number = std::to_string(frame);
+    if (int(number.size()) < field.width) {
+        number.insert(number.begin() + (frame < 0 ? 1 : 0), field.width - number.size(), '0');
     }
-    return pattern.substr(0, braces) + std::to_string(frame) + pattern.substr(braces + 2);
+    return pattern.substr(0, field.at) + number + pattern.substr(field.at + field.size);
 }
 
 // A string of the table's metadata (e.g. "topology_hash"), empty if it has none.
@@ -199,7 +194,8 @@ void ApplyUvs(const ApplyOptions& o, const std::string& controlPath,
 }
 
 int RunApply(const ApplyOptions& o) {
-    const bool frames = HasFramePattern(o.output);
+    const FramePattern field = FindFramePattern(o.output);
+    const bool frames = field.size > 0;
     if (o.controls.size() > 1 && !frames) {
         throw std::invalid_argument("-o " + o.output + ": " + std::to_string(o.controls.size()) +
                                     " control meshes need an output pattern with %04d or {}");
@@ -234,7 +230,7 @@ int RunApply(const ApplyOptions& o) {
     for (std::size_t k = 0; k < o.controls.size(); ++k) {
         const std::string& path = o.controls[k];
         const std::string output =
-            frames ? FramePath(o.output, o.firstFrame + static_cast<int>(k)) : o.output;
+            frames ? FramePath(o.output, field, o.firstFrame + static_cast<int>(k)) : o.output;
         if (progress && o.controls.size() > 1) {
             std::fprintf(stderr, "isubd apply: frame %zu of %zu\n", k + 1, o.controls.size());
         }
@@ -276,8 +272,8 @@ int RunApply(const ApplyOptions& o) {
     }
     if (o.controls.size() > 1) {
         std::cerr << "isubd apply: " << file.numStencils << " stencils on " << o.controls.size()
-                  << " frames; wrote " << FramePath(o.output, o.firstFrame) << " .. "
-                  << FramePath(o.output, o.firstFrame + int(o.controls.size()) - 1) << "\n";
+                  << " frames; wrote " << FramePath(o.output, field, o.firstFrame) << " .. "
+                  << FramePath(o.output, field, o.firstFrame + int(o.controls.size()) - 1) << "\n";
     }
     return 0;
 }

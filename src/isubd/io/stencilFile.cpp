@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 #include <iomanip>
 #include <limits>
 #include <stdexcept>
@@ -365,27 +366,33 @@ LoadedTables ToStencilTables(const isubd_reader::StencilTableData& f) {
     return loaded;
 }
 
-std::uint64_t HashTopology(const topology::MeshTopology& mesh) {
+namespace {
+
+// FNV-1a 64 of u32 little-endian numbers: the counts given, then every element of each list.
+std::uint64_t HashU32s(std::initializer_list<std::size_t> counts,
+                       std::initializer_list<const std::vector<int>*> lists) {
     ByteWriter b;
-    b.U32(static_cast<std::uint32_t>(mesh.numVertices));
-    b.U32(static_cast<std::uint32_t>(mesh.faceSizes.size()));
-    for (int s : mesh.faceSizes) {
-        b.U32(static_cast<std::uint32_t>(s));
+    for (std::size_t c : counts) {
+        b.U32(static_cast<std::uint32_t>(c));
     }
-    for (int v : mesh.faceVertices) {
-        b.U32(static_cast<std::uint32_t>(v));
+    for (const std::vector<int>* list : lists) {
+        for (int v : *list) {
+            b.U32(static_cast<std::uint32_t>(v));
+        }
     }
     return isubd_reader::Fnv1a64(b.bytes.data(), b.bytes.size());
 }
 
+} // namespace
+
+std::uint64_t HashTopology(const topology::MeshTopology& mesh) {
+    return HashU32s({std::size_t(mesh.numVertices), mesh.faceSizes.size()},
+                    {&mesh.faceSizes, &mesh.faceVertices});
+}
+
 std::uint64_t HashChannelTopology(const topology::FVarChannel& channel) {
-    ByteWriter b;
-    b.U32(static_cast<std::uint32_t>(channel.numValues));
-    b.U32(static_cast<std::uint32_t>(channel.valueIndices.size()));
-    for (int v : channel.valueIndices) {
-        b.U32(static_cast<std::uint32_t>(v));
-    }
-    return isubd_reader::Fnv1a64(b.bytes.data(), b.bytes.size());
+    return HashU32s({std::size_t(channel.numValues), channel.valueIndices.size()},
+                    {&channel.valueIndices});
 }
 
 } // namespace io
