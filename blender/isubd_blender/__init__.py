@@ -144,18 +144,18 @@ def _build(settings, a):
     of every refined face (a face-varying channel of one value per face, refined)."""
     scheme, levels = _scheme(settings), settings.levels
     kw = dict(creases=a["creases"], corners=a["corners"])
-    table = isubd.stencils(a["F"], scheme, levels, V=a["V"], **kw)
+    # The vertex table carries, as its uv channel, one value per face (the face's index):
+    # refined bilinearly, each refined face's corners hold its parent's index.
+    counts = a["F"][0]
+    ids = np.column_stack([np.arange(len(counts)), np.zeros(len(counts))]).astype(np.float64)
+    face_of_corner = np.repeat(np.arange(len(counts)), counts).astype(np.int32)
+    table = isubd.stencils(a["F"], scheme, levels, V=a["V"], uv=(ids, face_of_corner),
+                           fvar_linear="all", **kw)
+    parents = np.rint(table.uv.apply(ids)[table.uv.faces[:, 0], 0]).astype(np.int64)
     uv_tables = []
     for name, values, index in a["uvs"]:
         t = isubd.stencils(a["F"], scheme, levels, V=a["V"], uv=(values, index), **kw)
         uv_tables.append((name, t.uv, values))
-    counts = a["F"][0]
-    face_of_corner = np.repeat(np.arange(len(counts)), counts).astype(np.int32)
-    ids = np.column_stack([np.arange(len(counts)), np.zeros(len(counts))]).astype(np.float64)
-    parent = isubd.refine(a["V"], a["F"], scheme, levels, uv=(ids, face_of_corner),
-                          fvar_linear="all", **kw)
-    # Each refined face's corners carry its parent's index (constants are reproduced).
-    parents = np.rint(parent.uv[parent.uv_indices[:, 0], 0]).astype(np.int64)
     stats["builds"] += 1
     return dict(table=table, uv_tables=uv_tables, parents=parents, key=_topology_key(a))
 
@@ -264,7 +264,8 @@ def create_refined(cage, settings, depsgraph=None):
     for material in cage.data.materials:
         me.materials.append(material)
     _fill_mesh(me, state, a)
-    ob.matrix_world = cage.matrix_world.copy()
+    # The evaluated object's matrix: the original's is stale until the next update.
+    ob.matrix_world = (cage.evaluated_get(depsgraph) if depsgraph else cage).matrix_world.copy()
     _copy_settings(settings, ob.isubd)
     ob.isubd.cage = cage
     ob.isubd.last_update_ms = 1e3 * (time.perf_counter() - start)

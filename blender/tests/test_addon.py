@@ -120,6 +120,7 @@ def test_suzanne_equals_the_cli():
     for levels in (1, 2, 3):
         fresh_scene()
         cage = monkey()
+        cage.location, cage.rotation_euler = (0.5, -1.0, 2.0), (0.3, 0.0, 1.2)
         result, ob = subdivide(cage, levels=levels, live=False)
         check(result == {'FINISHED'} and ob is not None, f"operator ran at level {levels}")
         (V, F, VT, FT), a = cli_refine(cage, levels)
@@ -130,7 +131,9 @@ def test_suzanne_equals_the_cli():
         # Interpolatory: every cage vertex is a refined vertex.
         d = np.linalg.norm(P[None, :, :] - a["V"][:, None, :], axis=2).min(axis=1)
         check(d.max() < 1e-6, f"level {levels}: every cage vertex is interpolated")
-        check(ob.matrix_world == cage.matrix_world, "the cage's transform")
+        bpy.context.view_layer.update()
+        difference = np.abs(np.array(ob.matrix_world) - np.array(cage.matrix_world)).max()
+        check(difference < 1e-6 and abs(ob.location.z - 2.0) < 1e-6, "the cage's transform")
 
 
 def test_creases_map_as_blender_maps_them():
@@ -267,14 +270,14 @@ def test_a_refused_mesh_reports_one_line_and_creates_nothing():
     ob = bpy.data.objects.new("eight", me)
     bpy.context.scene.collection.objects.link(ob)
     before = len(bpy.data.objects)
+    message = []
     try:
-        result, refined = subdivide(ob, levels=1)
+        subdivide(ob, levels=1)
     except RuntimeError as e:  # the operator's error report, raised in background mode
-        result, refined = {'CANCELLED'}, None
         message = str(e).strip().splitlines()
-        check(len(message) == 1 and "isubd: eight:" in message[0],
-              f"one line: {message[0] if message else ''}")
-    check(result == {'CANCELLED'} and refined is None, "the figure-eight face is refused")
+    check(len(message) == 1 and "isubd: eight: face 0 repeats vertex 0" in message[0],
+          f"the figure-eight face is refused in one line: {message}")
+    check(bpy.data.objects.get("eight.isubd") is None, "no refined object")
     check(len(bpy.data.objects) == before, "nothing was created")
 
 

@@ -406,10 +406,10 @@ def stencils(F, scheme, levels, V=None, creases=None, corners=None, holes=None, 
     topology only (its metadata's topology hash ties it to it). uv=(values, indices) adds
     the uv channel's table (.uv); limit=True the limit table (.limit: positions, du, dv)."""
     levels, limit_gib = _job(levels, fvar_linear, split, memory_limit_gib)
-    counts, _ = _faces(F)
     if V is None:
-        n = int(_faces(F)[1].max()) + 1 if len(counts) else 0
-        V = np.zeros((n, 3))
+        # The vertex count the faces name: give V when the mesh has vertices no face uses.
+        indices = _faces(F)[1]
+        V = np.zeros((int(indices.max()) + 1 if indices.size else 0, 3))
     mesh = _mesh(V, F, creases, corners, holes, uv)
     owner = _call(_isubd.stencils, mesh, _scheme(scheme), levels, fvar_linear, split,
                   bool(limit), limit_gib)
