@@ -403,7 +403,8 @@ def stencils(F, scheme, levels, V=None, creases=None, corners=None, holes=None, 
              fvar_linear="none", split="smooth", limit=False, memory_limit_gib=None):
     """The last level's stencil table of a mesh's topology (factorized, over the control
     points), as `isubd stencils` builds it. V is optional: the table depends on the
-    topology only (its metadata's topology hash ties it to it). uv=(values, indices) adds
+    topology only (its metadata's topology hash ties it to it); without V the vertex count
+    is the largest index in F plus one, so give V when some vertices are in no face. uv=(values, indices) adds
     the uv channel's table (.uv); limit=True the limit table (.limit: positions, du, dv)."""
     levels, limit_gib = _job(levels, fvar_linear, split, memory_limit_gib)
     if V is None:

@@ -451,6 +451,71 @@ py::array_t<REAL> ApplyTable(const Table& t, const TABLE& table, const Array<REA
     return result;
 }
 
+// The table classes Python holds (their Python-side wrappers are in isubd/__init__.py).
+void BindTables(py::module_& m) {
+    py::class_<Table>(m, "_Table")
+        .def_property_readonly("num_control", [](const Table& t) { return t.numControl; })
+        .def_property_readonly(
+            "num_stencils",
+            [](const Table& t) { return t.table->GetNumStencils() - t.lastLevelBegin; })
+        .def_property_readonly("has_double", [](const Table& t) { return bool(t.tableDouble); })
+        .def_property_readonly("cascading", [](const Table& t) { return t.cascading; })
+        .def("csr", &GetCsr)
+        .def("faces",
+             [](const Table& t) {
+                 return ToArray(t.faces, {py::ssize_t(t.faces.size() / 4), 4});
+             })
+        .def("apply_float",
+             [](const Table& t, const Array<float>& v) { return ApplyTable(t, *t.table, v); })
+        .def("apply_double", [](const Table& t, const Array<double>& v) {
+            Require(bool(t.tableDouble), "this table holds float weights only (it was loaded "
+                                         "from a float file): apply float32 values");
+            return ApplyTable(t, *t.tableDouble, v);
+        });
+
+    py::class_<LimitTable>(m, "_LimitTable")
+        .def_property_readonly("num_stencils",
+                               [](const LimitTable& l) { return l.table->GetNumStencils(); })
+        .def("csr",
+             [](const LimitTable& l) {
+                 // Positions, du, dv: three matrices over the same rows and columns.
+                 const far::LimitStencilTableDouble& d = *l.tableDouble;
+                 py::list out;
+                 for (const std::vector<double>* w :
+                      {&d.GetWeights(), &d.GetDuWeights(), &d.GetDvWeights()}) {
+                     out.append(ToCsr(d, [w](int j) { return (*w)[j]; }));
+                 }
+                 return out;
+             })
+        .def("apply_float",
+             [](const LimitTable& l, const Array<float>& v) {
+                 const far::LimitStencilTable& t = *l.table;
+                 return py::make_tuple(ApplyTable(l.shape, t, v, &t.GetWeights()),
+                                       ApplyTable(l.shape, t, v, &t.GetDuWeights()),
+                                       ApplyTable(l.shape, t, v, &t.GetDvWeights()));
+             })
+        .def("apply_double", [](const LimitTable& l, const Array<double>& v) {
+            const far::LimitStencilTableDouble& t = *l.tableDouble;
+            return py::make_tuple(ApplyTable(l.shape, t, v, &t.GetWeights()),
+                                  ApplyTable(l.shape, t, v, &t.GetDuWeights()),
+                                  ApplyTable(l.shape, t, v, &t.GetDvWeights()));
+        });
+
+    py::class_<StencilSet>(m, "_StencilSet")
+        .def_property_readonly(
+            "vertices", [](const StencilSet& s) -> const Table& { return s.vertices; },
+            py::return_value_policy::reference_internal)
+        .def_property_readonly(
+            "uv", [](const StencilSet& s) -> const Table* { return s.uv.get(); },
+            py::return_value_policy::reference_internal)
+        .def_property_readonly(
+            "limit", [](const StencilSet& s) -> const LimitTable* { return s.limit.get(); },
+            py::return_value_policy::reference_internal)
+        .def_readonly("metadata", &StencilSet::metadata)
+        .def_readonly("warnings", &StencilSet::warnings)
+        .def("save", &Save, py::arg("path"), py::arg("precision"));
+}
+
 } // namespace
 
 PYBIND11_MODULE(_isubd, m) {
@@ -515,65 +580,5 @@ PYBIND11_MODULE(_isubd, m) {
               return out.str();
           });
 
-    py::class_<Table>(m, "_Table")
-        .def_property_readonly("num_control", [](const Table& t) { return t.numControl; })
-        .def_property_readonly(
-            "num_stencils",
-            [](const Table& t) { return t.table->GetNumStencils() - t.lastLevelBegin; })
-        .def_property_readonly("has_double", [](const Table& t) { return bool(t.tableDouble); })
-        .def_property_readonly("cascading", [](const Table& t) { return t.cascading; })
-        .def("csr", &GetCsr)
-        .def("faces",
-             [](const Table& t) {
-                 return ToArray(t.faces, {py::ssize_t(t.faces.size() / 4), 4});
-             })
-        .def("apply_float",
-             [](const Table& t, const Array<float>& v) { return ApplyTable(t, *t.table, v); })
-        .def("apply_double", [](const Table& t, const Array<double>& v) {
-            Require(bool(t.tableDouble), "this table holds float weights only (it was loaded "
-                                         "from a float file): apply float32 values");
-            return ApplyTable(t, *t.tableDouble, v);
-        });
-
-    py::class_<LimitTable>(m, "_LimitTable")
-        .def_property_readonly("num_stencils",
-                               [](const LimitTable& l) { return l.table->GetNumStencils(); })
-        .def("csr",
-             [](const LimitTable& l) {
-                 // Positions, du, dv: three matrices over the same rows and columns.
-                 const far::LimitStencilTableDouble& d = *l.tableDouble;
-                 py::list out;
-                 for (const std::vector<double>* w :
-                      {&d.GetWeights(), &d.GetDuWeights(), &d.GetDvWeights()}) {
-                     out.append(ToCsr(d, [w](int j) { return (*w)[j]; }));
-                 }
-                 return out;
-             })
-        .def("apply_float",
-             [](const LimitTable& l, const Array<float>& v) {
-                 const far::LimitStencilTable& t = *l.table;
-                 return py::make_tuple(ApplyTable(l.shape, t, v, &t.GetWeights()),
-                                       ApplyTable(l.shape, t, v, &t.GetDuWeights()),
-                                       ApplyTable(l.shape, t, v, &t.GetDvWeights()));
-             })
-        .def("apply_double", [](const LimitTable& l, const Array<double>& v) {
-            const far::LimitStencilTableDouble& t = *l.tableDouble;
-            return py::make_tuple(ApplyTable(l.shape, t, v, &t.GetWeights()),
-                                  ApplyTable(l.shape, t, v, &t.GetDuWeights()),
-                                  ApplyTable(l.shape, t, v, &t.GetDvWeights()));
-        });
-
-    py::class_<StencilSet>(m, "_StencilSet")
-        .def_property_readonly(
-            "vertices", [](const StencilSet& s) -> const Table& { return s.vertices; },
-            py::return_value_policy::reference_internal)
-        .def_property_readonly(
-            "uv", [](const StencilSet& s) -> const Table* { return s.uv.get(); },
-            py::return_value_policy::reference_internal)
-        .def_property_readonly(
-            "limit", [](const StencilSet& s) -> const LimitTable* { return s.limit.get(); },
-            py::return_value_policy::reference_internal)
-        .def_readonly("metadata", &StencilSet::metadata)
-        .def_readonly("warnings", &StencilSet::warnings)
-        .def("save", &Save, py::arg("path"), py::arg("precision"));
+    BindTables(m);
 }
