@@ -22,8 +22,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 
 find_package(OpenSubdiv 3.4 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(GMPXX REQUIRED IMPORTED_TARGET gmpxx)
+find_package(Boost 1.74 CONFIG REQUIRED) # headers only: Boost.Multiprecision's cpp_int
 find_package(OpenMesh CONFIG REQUIRED) # no version file is shipped: no version argument
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 CONFIG REQUIRED)
@@ -39,6 +38,10 @@ endif()
 # Warnings as errors on our own targets only (third-party headers are included as SYSTEM).
 function(isubd_set_warnings target)
     target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+    # GCC 12 flags memory it cannot see initialised inside inlined third-party code:
+    # cpp_int's inline limbs (Boost.Multiprecision) and OpenMesh's PropertyT::push_back,
+    # which appends a deliberately uninitialised VectorT. Clang has no such warning.
+    target_compile_options(${target} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
     if(ISUBD_WERROR)
         target_compile_options(${target} PRIVATE -Werror)
     endif()
@@ -74,14 +77,17 @@ function(isubd_add_layer layer)
     isubd_set_warnings(isubd_${layer})
 endfunction()
 
-isubd_add_layer(mask PUBLIC PkgConfig::GMPXX)
+# Header-only dependencies that no installed header includes (Eigen) are build-time only, so
+# that the installed package need not find them; Boost's headers are mask's interface, and
+# isubdConfig.cmake adds them to isubd::mask when a component that includes them is asked for.
+isubd_add_layer(mask PUBLIC $<BUILD_INTERFACE:Boost::headers>)
 isubd_add_layer(topology)
 isubd_add_layer(stencils DIR "${CMAKE_CURRENT_SOURCE_DIR}/stencils" PUBLIC isubd_mask isubd_topology
-                PRIVATE Eigen3::Eigen)
+                PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 isubd_add_layer(far PUBLIC isubd_stencils OpenSubdiv::osdCPU)
 isubd_add_layer(osd PUBLIC isubd_far)
 isubd_add_layer(io PUBLIC isubd_far PRIVATE OpenMeshCore)
-isubd_add_layer(analysis PUBLIC isubd_far PRIVATE Eigen3::Eigen)
+isubd_add_layer(analysis PUBLIC isubd_far PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 # The tools layer (option parsing and scheme names shared by the two front ends) is built
 # for them and not installed: its interface is CLI11's.
 isubd_add_layer(tools PUBLIC isubd_far isubd_io isubd_analysis CLI11::CLI11
@@ -93,10 +99,6 @@ set(ISUBD_LAYERS isubd_mask isubd_topology isubd_stencils isubd_far isubd_osd is
 add_library(isubd INTERFACE)
 add_library(isubd::isubd ALIAS isubd)
 target_link_libraries(isubd INTERFACE ${ISUBD_LAYERS})
-# OpenMesh's PropertyT::push_back appends a deliberately uninitialised VectorT, which GCC 12
-# flags when inlined into our code; the warning is about OpenMesh, not isubd.
-set_source_files_properties(src/isubd/io/meshIO.cpp PROPERTIES
-    COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
 file(GLOB ISUBD_CLI_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.cpp")
 add_executable(isubd_cli ${ISUBD_CLI_SOURCES})

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
     build-essential cmake pkg-config clang-format
     libosd-dev libopenmesh-dev libglfw3-dev libosmesa6-dev libegl-dev libegl-mesa0
-    libgtest-dev libbenchmark-dev libpng-dev libgmp-dev
+    libgtest-dev libbenchmark-dev libpng-dev libboost-dev
     libcli11-dev nlohmann-json3-dev libeigen3-dev clang libclang-rt-14-dev
     python3-glad xvfb xauth
     clang-tidy cppcheck

@@ -87,8 +87,8 @@ endif()
 add_test(NAME Layers.NoFileIncludesAHigherLayer
          COMMAND ${ISUBD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/layersTest.py ${PROJECT_SOURCE_DIR})
 
-# The headers a renderer needs pull in neither GMP nor OpenMesh (cmake/publicHeaders.cmake).
-add_test(NAME Layers.RendererHeadersNeedNoGmpNorOpenMesh
+# The headers a renderer needs pull in neither Boost nor OpenMesh (cmake/publicHeaders.cmake).
+add_test(NAME Layers.RendererHeadersNeedNoBoostNorOpenMesh
          COMMAND ${CMAKE_COMMAND}
              -DCXX=${CMAKE_CXX_COMPILER}
              -DSOURCE_DIR=${PROJECT_SOURCE_DIR}

@@ -275,9 +275,6 @@ TEST(Analysis, ScansAreRefusedOutsideTheFourPointFamilies) {
 
 TEST(Analysis, LogBaseOfHugeRationals) {
     // 3^200 / 2^10 overflows a double; its log_3 does not.
-    mpz_class big;
-    mpz_ui_pow_ui(big.get_mpz_t(), 3, 200);
-    Rational x(big, 1024);
-    x.canonicalize();
+    const Rational x(boost::multiprecision::pow(isubd::mask::Integer(3), 200), 1024);
     EXPECT_NEAR(LogBase(x, 3), 200 - 10 * std::log(2.0) / std::log(3.0), 1e-9);
 }

@@ -138,8 +138,7 @@ TEST(LagrangeMask, DefaultTensionReproducesDegreeExactly2NPlus3) {
             LagrangeMask m(n, 2 * N + 4);
             EXPECT_EQ(m.GetReproductionDegree(), 2 * N + 3) << "n=" << n << " N=" << N;
             // Independent check of the failure at 2N+4: the rule for s = 1 on x^(2N+4).
-            Rational x(1, n);
-            x.canonicalize();
+            const Rational x(1, n);
             Rational value = 0, expected = 1;
             for (int mu = m.GetFirstNode(); mu <= m.GetLastNode(); ++mu) {
                 Rational p = 1;
@@ -228,7 +227,7 @@ TEST(LagrangeMask, LargeMasksStayExact) {
     EXPECT_TRUE(m.SatisfiesSumRule());
     EXPECT_TRUE(m.IsSymmetric());
     EXPECT_EQ(m.GetReproductionDegree(), 19);
-    EXPECT_GT(mpz_sizeinbase(m.GetWeight(1, -9).get_den().get_mpz_t(), 2), 64u);
+    EXPECT_GE(msb(denominator(m.GetWeight(1, -9))), 64u); // more than 64 bits
     for (int k : {1, 7, 16, 33, 100, 150, 159}) {
         EXPECT_EQ(ClosedFormCoefficient(16, 8, k), m.GetCoefficient(k)) << k;
     }

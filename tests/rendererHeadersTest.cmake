@@ -1,6 +1,6 @@
 # Each header a renderer needs (ISUBD_RENDERER_HEADERS in cmake/publicHeaders.cmake) compiles
-# on its own and pulls in neither GMP nor OpenMesh: a renderer that embeds isubd's tables
-# needs OpenSubdiv and the standard library only.
+# on its own and pulls in neither Boost (the exact arithmetic), GMP nor OpenMesh: a renderer
+# that embeds isubd's tables needs OpenSubdiv and the standard library only.
 # Arguments: CXX, SOURCE_DIR, INCLUDE_DIRS (a list), WORK_DIR.
 include("${SOURCE_DIR}/cmake/publicHeaders.cmake")
 file(MAKE_DIRECTORY "${WORK_DIR}")
@@ -20,8 +20,8 @@ foreach(header ${ISUBD_RENDERER_HEADERS})
         continue()
     endif()
     execute_process(COMMAND "${CXX}" ${flags} -M "${tu}" OUTPUT_VARIABLE deps)
-    if(deps MATCHES "gmp" OR deps MATCHES "OpenMesh")
-        string(REGEX MATCHALL "[^ \\\n]*(gmp|OpenMesh)[^ \\\n]*" culprits "${deps}")
+    if(deps MATCHES "gmp|boost" OR deps MATCHES "OpenMesh")
+        string(REGEX MATCHALL "[^ \\\n]*(gmp|boost|OpenMesh)[^ \\\n]*" culprits "${deps}")
         list(GET culprits 0 first)
         string(APPEND failures "isubd/${header} pulls in ${first}\n")
     endif()
@@ -30,4 +30,4 @@ if(failures)
     message(FATAL_ERROR "${failures}")
 endif()
 list(LENGTH ISUBD_RENDERER_HEADERS count)
-message(STATUS "${count} renderer headers: self-contained, no GMP, no OpenMesh")
+message(STATUS "${count} renderer headers: self-contained, no Boost, GMP or OpenMesh")

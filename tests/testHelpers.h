@@ -87,9 +87,7 @@ inline int ExitCode(int status) {
 #ifdef ISUBD_TEST_HELPERS_EXACT
 /// The exact fraction num / den, canonical.
 inline mask::Rational Q(long num, long den = 1) {
-    mask::Rational r(num, den);
-    r.canonicalize();
-    return r;
+    return mask::MakeRational(num, den);
 }
 
 /// x^d for d >= 0, exactly.

@@ -4,6 +4,7 @@
 enable_language(C)
 find_package(glfw3 3.3 CONFIG REQUIRED)
 find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 if(NOT TARGET OpenSubdiv::osdGPU)

@@ -29,17 +29,16 @@ void PrintText(const mask::LagrangeMask& m) {
     std::cout << "\n";
     for (int s = 0; s < m.GetArity(); ++s) {
         std::cout << "shift " << s << ":";
-        mpz_class common = 1;
+        const mask::Integer common = mask::GetCommonDenominator(m.GetRule(s));
         for (const mask::Rational& w : m.GetRule(s)) {
             std::cout << ' ' << mask::ToString(w);
-            mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), w.get_den_mpz_t());
         }
         if (common != 1) {
             // The paper's way of printing a rule: integers over a common denominator.
             std::cout << "   = (";
             const char* separator = "";
             for (const mask::Rational& w : m.GetRule(s)) {
-                std::cout << separator << mask::Rational(w * common).get_num();
+                std::cout << separator << numerator(mask::Rational(w * common));
                 separator = " ";
             }
             std::cout << ")/" << common;

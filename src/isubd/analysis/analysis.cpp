@@ -10,6 +10,7 @@
 namespace isubd {
 namespace analysis {
 
+using mask::Integer;
 using mask::RoundTo;
 using mask::ToString;
 
@@ -41,11 +42,8 @@ bool DivideBySigma(const LaurentPolynomial& p, int arity, LaurentPolynomial& quo
     return true;
 }
 
-// num/den in lowest terms (mpq_class does not reduce on construction).
 Rational Fraction(long num, long den) {
-    Rational r(num, den);
-    r.canonicalize();
-    return r;
+    return mask::MakeRational(num, den);
 }
 
 Rational Power(const Rational& base, int exponent) {
@@ -59,29 +57,28 @@ Rational Power(const Rational& base, int exponent) {
 // The symbol b as integers B over one denominator D, so that the iterated products are
 // exact integer arithmetic (much faster than rationals, which reduce after every step).
 struct IntegerSymbol {
-    std::vector<mpz_class> coefficients;
-    mpz_class denominator = 1;
+    std::vector<Integer> coefficients;
+    Integer denominator = 1;
 };
 
 IntegerSymbol ToIntegers(const LaurentPolynomial& b) {
     IntegerSymbol out;
+    out.denominator = mask::GetCommonDenominator(b.GetCoefficients());
     for (const Rational& c : b.GetCoefficients()) {
-        mpz_lcm(out.denominator.get_mpz_t(), out.denominator.get_mpz_t(), c.get_den_mpz_t());
-    }
-    for (const Rational& c : b.GetCoefficients()) {
-        out.coefficients.emplace_back(c.get_num() * (out.denominator / c.get_den()));
+        out.coefficients.emplace_back(numerator(c) *
+                                      (out.denominator / boost::multiprecision::denominator(c)));
     }
     return out;
 }
 
 // max_r sum_j |B_L[r + period j]|, the numerator of the norm of S_b^L.
-mpz_class MaxResidueSum(const std::vector<mpz_class>& coefficients, std::size_t period) {
-    std::vector<mpz_class> sums(std::min(period, coefficients.size()));
+Integer MaxResidueSum(const std::vector<Integer>& coefficients, std::size_t period) {
+    std::vector<Integer> sums(std::min(period, coefficients.size()));
     for (std::size_t k = 0; k < coefficients.size(); ++k) {
         sums[k % period] += abs(coefficients[k]);
     }
-    mpz_class best = 0;
-    for (const mpz_class& s : sums) {
+    Integer best = 0;
+    for (const Integer& s : sums) {
         if (s > best) {
             best = s;
         }
@@ -210,12 +207,11 @@ std::vector<Rational> GetIteratedNorms(const LaurentPolynomial& b, int arity,
         return norms;
     }
     const IntegerSymbol base = ToIntegers(b);
-    std::vector<mpz_class> current = base.coefficients;
-    mpz_class denominator = base.denominator;
+    std::vector<Integer> current = base.coefficients;
+    Integer denominator = base.denominator;
     std::size_t period = static_cast<std::size_t>(arity); // n^L
     for (int L = 1; L <= options.maxSteps; ++L) {
-        Rational norm(MaxResidueSum(current, period), denominator);
-        norm.canonicalize();
+        const Rational norm = mask::MakeRational(MaxResidueSum(current, period), denominator);
         norms.push_back(norm);
         if ((stopBelowOne && norm < 1) || L == options.maxSteps) {
             break;
@@ -226,14 +222,15 @@ std::vector<Rational> GetIteratedNorms(const LaurentPolynomial& b, int arity,
         if (size > options.maxCoefficients || period > options.maxCoefficients / arity) {
             break;
         }
-        std::vector<mpz_class> next(size);
+        std::vector<Integer> next(size);
+        Integer product; // reused: the products are the inner loop's only allocations
         for (std::size_t i = 0; i < base.coefficients.size(); ++i) {
             if (base.coefficients[i] == 0) {
                 continue;
             }
             for (std::size_t k = 0; k < current.size(); ++k) {
-                mpz_addmul(next[k + i * period].get_mpz_t(), base.coefficients[i].get_mpz_t(),
-                           current[k].get_mpz_t());
+                boost::multiprecision::multiply(product, base.coefficients[i], current[k]);
+                next[k + i * period] += product;
             }
         }
         current.swap(next);
@@ -281,12 +278,14 @@ double LogBase(const Rational& x, int base) {
         return -std::numeric_limits<double>::infinity();
     }
     // log of a big integer: mantissa and binary exponent, so nothing overflows a double.
-    auto logOf = [](const mpz_class& z) {
-        long exponent = 0;
-        const double mantissa = mpz_get_d_2exp(&exponent, z.get_mpz_t());
-        return std::log(mantissa) + static_cast<double>(exponent) * std::log(2.0);
+    auto logOf = [](const Integer& z) {
+        // The top 64 bits as a double, scaled back by the bits shifted out.
+        const unsigned bits = msb(z) + 1, dropped = bits > 64 ? bits - 64 : 0;
+        const Integer top = z >> dropped;
+        return std::log(top.convert_to<double>()) + static_cast<double>(dropped) * std::log(2.0);
     };
-    return (logOf(x.get_num()) - logOf(x.get_den())) / std::log(static_cast<double>(base));
+    return (logOf(numerator(x)) - logOf(boost::multiprecision::denominator(x))) /
+           std::log(static_cast<double>(base));
 }
 
 HolderLowerBound ComputeHolderLowerBound(const SymbolFactorization& factorization, int arity,
@@ -359,21 +358,19 @@ bool IsExactEigenvalue(const LaurentPolynomial& symbol, int arity, int halfWidth
                        const Rational& lambda) {
     const int W = halfWidth, size = 2 * W + 1;
     // One common denominator for the mask and lambda turns M - lambda I into integers.
-    mpz_class common = lambda.get_den();
-    for (const Rational& c : symbol.GetCoefficients()) {
-        mpz_lcm(common.get_mpz_t(), common.get_mpz_t(), c.get_den_mpz_t());
-    }
-    std::vector<std::vector<mpz_class>> m(size, std::vector<mpz_class>(size));
+    const Integer common = lcm(boost::multiprecision::denominator(lambda),
+                               mask::GetCommonDenominator(symbol.GetCoefficients()));
+    std::vector<std::vector<Integer>> m(size, std::vector<Integer>(size));
     for (int p = -W; p <= W; ++p) {
         for (int q = -W; q <= W; ++q) {
             const Rational entry =
                 (symbol.GetCoefficient(p - arity * q) - (p == q ? lambda : Rational(0))) *
                 Rational(common);
-            m[p + W][q + W] = entry.get_num(); // an integer: the denominator divides common
+            m[p + W][q + W] = numerator(entry); // an integer: the denominator divides common
         }
     }
     // Bareiss: every division is exact, the last pivot is the determinant.
-    mpz_class previous = 1;
+    Integer previous = 1;
     for (int k = 0; k < size - 1; ++k) {
         int pivot = k;
         while (pivot < size && m[pivot][k] == 0) {
@@ -404,11 +401,11 @@ void RefineHolderUpperBound(HolderUpperBound& bound, const LaurentPolynomial& sy
     // Continued-fraction convergents of lambda*: those close enough are the candidates (a
     // double root is off by about 1e-8, a simple one by about 1e-15).
     double x = bound.lambda.real();
-    mpz_class h0 = 1, h1 = 0, k0 = 0, k1 = 1; // h/k: the convergents
+    Integer h0 = 1, h1 = 0, k0 = 0, k1 = 1; // h/k: the convergents
     for (int i = 0; i < 40; ++i) {
         const double a = std::floor(x);
-        const mpz_class ai(a);
-        mpz_class h = ai * h0 + h1, k = ai * k0 + k1;
+        const Integer ai(a);
+        Integer h = ai * h0 + h1, k = ai * k0 + k1;
         h1 = h0;
         h0 = h;
         k1 = k0;
@@ -416,10 +413,9 @@ void RefineHolderUpperBound(HolderUpperBound& bound, const LaurentPolynomial& sy
         if (k0 > (1 << 24)) {
             return;
         }
-        Rational candidate(h0, k0);
-        candidate.canonicalize();
-        if (std::abs(candidate.get_d() - bound.lambda.real()) < 1e-7 && ++candidates <= 4 &&
-            IsExactEigenvalue(symbol, arity, halfWidth, candidate)) {
+        const Rational candidate = mask::MakeRational(h0, k0);
+        if (std::abs(mask::RoundTo<double>(candidate) - bound.lambda.real()) < 1e-7 &&
+            ++candidates <= 4 && IsExactEigenvalue(symbol, arity, halfWidth, candidate)) {
             bound.exact = true;
             bound.exactLambda = candidate;
             bound.value = -LogBase(abs(candidate), arity);

@@ -21,24 +21,27 @@ void DivMod(int k, int n, int& q, int& r) {
     }
 }
 
-// p(i + x) sampled exactly at the rule's nodes and evaluated by it, for p(t) = t^degree.
-bool ReproducesMonomial(const LagrangeMask& mask, int degree) {
+// A rule as integers over one denominator: the sums below are then integer arithmetic,
+// several times faster than rationals, which reduce after every operation.
+struct IntegerRule {
+    std::vector<Integer> numerators; // weight times denominator, per node
+    Integer denominator;
+};
+
+// p(i + x) sampled exactly at the rule's nodes and evaluated by it, for p(t) = t^degree:
+// sum_mu w_mu mu^degree = (s/n)^degree, in integers.
+bool ReproducesMonomial(const LagrangeMask& mask, const std::vector<IntegerRule>& rules,
+                        int degree) {
+    const unsigned d = static_cast<unsigned>(degree);
+    const Integer scale = boost::multiprecision::pow(Integer(mask.GetArity()), d);
     for (int s = 0; s < mask.GetArity(); ++s) {
-        Rational x(s, mask.GetArity());
-        x.canonicalize();
-        Rational value = 0;
+        const IntegerRule& rule = rules[static_cast<std::size_t>(s)];
+        Integer value = 0;
         for (int mu = mask.GetFirstNode(); mu <= mask.GetLastNode(); ++mu) {
-            Rational sample = 1;
-            for (int d = 0; d < degree; ++d) {
-                sample *= mu;
-            }
-            value += mask.GetWeight(s, mu) * sample;
+            value += rule.numerators[static_cast<std::size_t>(mu - mask.GetFirstNode())] *
+                     boost::multiprecision::pow(Integer(mu), d);
         }
-        Rational expected = 1;
-        for (int d = 0; d < degree; ++d) {
-            expected *= x;
-        }
-        if (value != expected) {
+        if (value * scale != boost::multiprecision::pow(Integer(s), d) * rule.denominator) {
             return false;
         }
     }
@@ -50,8 +53,7 @@ bool ReproducesMonomial(const LagrangeMask& mask, int degree) {
 std::vector<Rational> LagrangeMask::GetDefaultTensions(int arity, int halfWidth) {
     std::vector<Rational> tensions;
     for (int s = 1; s < arity; ++s) {
-        Rational x(s, arity);
-        x.canonicalize();
+        const Rational x(s, arity);
         tensions.push_back(LagrangeWeights(-halfWidth - 1, halfWidth + 2, x).front());
     }
     return tensions;
@@ -95,8 +97,7 @@ LagrangeMask::LagrangeMask(int arity, int numPoints, std::vector<Rational> tensi
         _rules[0][mu - first] = (mu == 0 ? Rational(1) : Rational(0)) + _v * c;
     }
     for (int s = 1; s < arity; ++s) {
-        Rational x(s, arity);
-        x.canonicalize();
+        const Rational x(s, arity);
         const Rational& a = _tensions[s - 1];
         const Rational& b = _tensions[arity - s - 1];
         std::vector<Rational> inner = LagrangeWeights(-N, N + 1, x);
@@ -176,7 +177,15 @@ int LagrangeMask::GetReproductionDegree() const {
     int degree = -1;
     // A rule with 2N+4 weights cannot reproduce degree 2N+4 unless it is degenerate; the
     // bound keeps the loop finite for any input.
-    while (degree < GetNumPoints() + 1 && ReproducesMonomial(*this, degree + 1)) {
+    std::vector<IntegerRule> rules;
+    for (const std::vector<Rational>& weights : _rules) {
+        IntegerRule rule{{}, GetCommonDenominator(weights)};
+        for (const Rational& w : weights) {
+            rule.numerators.push_back(numerator(w) * (rule.denominator / denominator(w)));
+        }
+        rules.push_back(std::move(rule));
+    }
+    while (degree < GetNumPoints() + 1 && ReproducesMonomial(*this, rules, degree + 1)) {
         ++degree;
     }
     return degree;

@@ -155,7 +155,7 @@ std::string LaurentPolynomial::ToString() const {
         first = false;
         bool unit = (c == 1) && p != 0;
         if (!unit) {
-            out << (c.get_den() == 1 && c > 0 ? c.get_str() : "(" + c.get_str() + ")");
+            out << (denominator(c) == 1 && c > 0 ? c.str() : "(" + c.str() + ")");
         }
         if (p != 0) {
             out << (unit ? "" : " ") << "z";

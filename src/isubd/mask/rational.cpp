@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <stdexcept>
@@ -22,6 +23,12 @@ bool IsDigits(const std::string& s) {
         }
     }
     return true;
+}
+
+// Digits as an integer. Leading zeros are dropped first: Boost reads "0..." as octal.
+Integer FromDigits(const std::string& digits) {
+    const std::size_t first = digits.find_first_not_of('0');
+    return first == std::string::npos ? Integer(0) : Integer(digits.substr(first));
 }
 
 // Reads [+-]digits[.digits][e[+-]digits] exactly.
@@ -55,13 +62,11 @@ bool ParseDecimal(const std::string& text, Rational& out) {
         (!fracPart.empty() && !IsDigits(fracPart))) {
         return false;
     }
-    mpz_class digits(intPart + fracPart, 10);
+    const Integer digits = FromDigits(intPart + fracPart);
     exponent -= static_cast<long>(fracPart.size());
-    mpz_class scale;
-    mpz_ui_pow_ui(scale.get_mpz_t(), 10,
-                  static_cast<unsigned long>(exponent < 0 ? -exponent : exponent));
-    out = exponent < 0 ? Rational(digits, scale) : Rational(digits * scale);
-    out.canonicalize();
+    const Integer scale =
+        boost::multiprecision::pow(Integer(10), static_cast<unsigned>(std::labs(exponent)));
+    out = exponent < 0 ? MakeRational(digits, scale) : Rational(digits * scale);
     if (negative) {
         out = -out;
     }
@@ -69,6 +74,18 @@ bool ParseDecimal(const std::string& text, Rational& out) {
 }
 
 } // namespace
+
+Rational MakeRational(const Integer& num, const Integer& den) {
+    return den < 0 ? Rational(Integer(-num), Integer(-den)) : Rational(num, den);
+}
+
+Integer GetCommonDenominator(const std::vector<Rational>& values) {
+    Integer common = 1;
+    for (const Rational& v : values) {
+        common = lcm(common, denominator(v));
+    }
+    return common;
+}
 
 Rational ParseRational(const std::string& text) {
     std::size_t slash = text.find('/');
@@ -78,12 +95,11 @@ Rational ParseRational(const std::string& text) {
         std::string numDigits =
             (!num.empty() && (num[0] == '-' || num[0] == '+')) ? num.substr(1) : num;
         if (IsDigits(numDigits) && IsDigits(den)) {
-            mpz_class d(den, 10);
+            const Integer d = FromDigits(den);
             if (d == 0) {
                 throw std::invalid_argument("'" + text + "' has a zero denominator");
             }
-            Rational r(mpz_class(numDigits, 10), d);
-            r.canonicalize();
+            const Rational r = MakeRational(FromDigits(numDigits), d);
             return num[0] == '-' ? Rational(-r) : r;
         }
     } else {
@@ -110,12 +126,25 @@ bool IsEvenSignificand(float x) {
     return (bits & 1u) == 0;
 }
 
+// Within one ulp of value: a quotient of 63 to 64 bits, rounded once to double and scaled.
+double NearlyRound(const Rational& value) {
+    if (value == 0) {
+        return 0;
+    }
+    const Integer num = abs(numerator(value)), den = denominator(value);
+    const long shift = 63 - (static_cast<long>(msb(num)) - static_cast<long>(msb(den)));
+    const Integer q = shift >= 0 ? Integer((num << static_cast<unsigned>(shift)) / den)
+                                 : Integer(num / (den << static_cast<unsigned>(-shift)));
+    const double magnitude = std::ldexp(q.convert_to<double>(), static_cast<int>(-shift));
+    return value < 0 ? -magnitude : magnitude;
+}
+
 } // namespace
 
 template <class REAL>
 REAL RoundTo(const Rational& value) {
-    // mpq_get_d truncates toward zero; the nearest REAL is it or one of its neighbours.
-    REAL guess = static_cast<REAL>(value.get_d());
+    // The nearest REAL is the guess or one of its neighbours.
+    REAL guess = static_cast<REAL>(NearlyRound(value));
     REAL best = guess;
     Rational bestError = abs(value - Rational(static_cast<double>(guess)));
     const REAL inf = std::numeric_limits<REAL>::infinity();
@@ -124,8 +153,7 @@ REAL RoundTo(const Rational& value) {
             continue;
         }
         Rational error = abs(value - Rational(static_cast<double>(candidate)));
-        int order = cmp(error, bestError);
-        if (order < 0 || (order == 0 && IsEvenSignificand(candidate))) {
+        if (error < bestError || (error == bestError && IsEvenSignificand(candidate))) {
             best = candidate;
             bestError = error;
         }
@@ -137,34 +165,45 @@ template float RoundTo<float>(const Rational&);
 template double RoundTo<double>(const Rational&);
 
 std::string ToString(const Rational& value) {
-    return value.get_str(10);
+    return value.str();
 }
 
 Rational Binomial(int n, int k) {
     if (k < 0 || n < 0 || k > n) {
         return 0;
     }
-    mpz_class b;
-    mpz_bin_uiui(b.get_mpz_t(), static_cast<unsigned long>(n), static_cast<unsigned long>(k));
+    Integer b = 1; // C(n, i) for i = 1 .. k, each step an exact division
+    for (int i = 1; i <= k; ++i) {
+        b = b * (n - k + i) / i;
+    }
     return Rational(b);
 }
 
 Rational Factorial(int n) {
-    mpz_class f;
-    mpz_fac_ui(f.get_mpz_t(), static_cast<unsigned long>(n < 0 ? 0 : n));
+    Integer f = 1;
+    for (int i = 2; i <= n; ++i) {
+        f *= i;
+    }
     return Rational(f);
 }
 
 std::vector<Rational> LagrangeWeights(const std::vector<Rational>& nodes, const Rational& x) {
+    // Each factor (x - x_j) / (x_i - x_j) in integers, x = a/b and x_k = c_k/d_k:
+    // (a d_j - c_j b) d_i / (b (c_i d_j - c_j d_i)). Products of integers and one reduction
+    // per weight are several times faster than reducing after every factor.
+    const Integer a = numerator(x), b = denominator(x);
     std::vector<Rational> weights(nodes.size());
     for (std::size_t i = 0; i < nodes.size(); ++i) {
-        Rational w = 1;
+        const Integer ci = numerator(nodes[i]), di = denominator(nodes[i]);
+        Integer num = 1, den = 1;
         for (std::size_t j = 0; j < nodes.size(); ++j) {
             if (j != i) {
-                w *= (x - nodes[j]) / (nodes[i] - nodes[j]);
+                const Integer cj = numerator(nodes[j]), dj = denominator(nodes[j]);
+                num *= (a * dj - cj * b) * di;
+                den *= b * (ci * dj - cj * di);
             }
         }
-        weights[i] = w;
+        weights[i] = MakeRational(num, den);
     }
     return weights;
 }

@@ -1,7 +1,7 @@
 #ifndef ISUBD_MASK_RATIONAL_H
 #define ISUBD_MASK_RATIONAL_H
 
-#include <gmpxx.h>
+#include <boost/multiprecision/cpp_int.hpp>
 
 #include <string>
 #include <vector>
@@ -9,18 +9,31 @@
 namespace isubd {
 namespace mask {
 
-/// Exact rational number (GMP's mpq_class, always kept canonical: reduced, positive
-/// denominator). GMP is used because mask denominators grow like n^(2N+3) (2N+3)! and
-/// overflow 64-bit integers already for n = 8, N = 4.
-using Rational = mpq_class;
+/// Exact integer and rational numbers (Boost.Multiprecision's cpp_int, header-only, so that a
+/// program using isubd's schemes needs no multiprecision library at run time). Arbitrary
+/// precision because mask denominators grow like n^(2N+3) (2N+3)! and overflow 64-bit
+/// integers already for n = 8, N = 4. Expression templates are off: these are plain values.
+/// A Rational is always canonical (reduced, positive denominator).
+using Integer = boost::multiprecision::number<boost::multiprecision::cpp_int_backend<>,
+                                              boost::multiprecision::et_off>;
+using Rational = boost::multiprecision::number<
+    boost::multiprecision::rational_adaptor<boost::multiprecision::cpp_int_backend<>>,
+    boost::multiprecision::et_off>;
+
+/// num / den in lowest terms. Boost 1.74 refuses a negative denominator: this takes any.
+/// \pre den != 0
+Rational MakeRational(const Integer& num, const Integer& den);
+
+/// The least common multiple of the denominators (1 for none): values times it are integers.
+Integer GetCommonDenominator(const std::vector<Rational>& values);
 
 /// Parses "p", "p/q", or a decimal such as "-0.0625" or "1.5e-2" exactly (a decimal is
 /// read as the fraction it spells, not as the nearest double).
 /// Throws std::invalid_argument naming the text when it is not a finite number.
 Rational ParseRational(const std::string& text);
 
-/// The REAL (float or double) nearest to value, ties to even: correctly rounded, unlike
-/// mpq_get_d, which truncates.
+/// The REAL (float or double) nearest to value, ties to even: correctly rounded (the
+/// conversion that comes with the number type does not promise it).
 template <class REAL>
 REAL RoundTo(const Rational& value);
 
