@@ -10,7 +10,7 @@ packages=(
     libcli11-dev nlohmann-json3-dev libeigen3-dev clang libclang-rt-14-dev
     python3-glad xvfb xauth
     clang-tidy cppcheck
-    pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest
+    pybind11-dev python3-dev python3-numpy python3-scipy python3-pytest python3-jsonschema
     blender
 )
 
