@@ -5,3 +5,7 @@ set(CMAKE_CXX_STANDARD 17)
 find_package(isubd REQUIRED)
 add_executable(rendererKobbelt rendererKobbelt.cpp)
 target_link_libraries(rendererKobbelt PRIVATE isubd::isubd)
+# Warning-free with the library's own flags (isubd_set_warnings).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(rendererKobbelt PRIVATE -Wall -Wextra -Wpedantic)
+endif()
