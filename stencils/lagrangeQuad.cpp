@@ -236,6 +236,9 @@ LagrangeQuad::LagrangeQuad(const mask::LagrangeMask& maskU, const mask::Lagrange
     _rules = std::make_shared<Rules>(maskU, maskV, ends);
 }
 
+LagrangeQuad::LagrangeQuad(int arityU, int arityV, EndMode ends)
+    : LagrangeQuad(mask::LagrangeMask(arityU, 4), mask::LagrangeMask(arityV, 4), ends) {}
+
 std::string GetSurfaceSchemeName(const mask::LagrangeMask& u, const mask::LagrangeMask& v) {
     if (u.GetArity() == v.GetArity() && u.GetNumPoints() == v.GetNumPoints() &&
         u.GetTensions() == v.GetTensions() && u.GetVertexParameter() == v.GetVertexParameter()) {

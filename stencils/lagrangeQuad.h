@@ -38,6 +38,10 @@ public:
     /// \throw std::invalid_argument otherwise.
     LagrangeQuad(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
                  EndMode ends = EndMode::Paper);
+    /// The 4-point rules of arities n (u) and m (v) with their default (Lagrange) tension,
+    /// for callers that include no exact arithmetic (the renderer headers).
+    /// \throw std::invalid_argument for an arity outside 2 .. mask::LagrangeMask::kMaxArity.
+    LagrangeQuad(int arityU, int arityV, EndMode ends = EndMode::Paper);
 
     std::unique_ptr<Scheme> Clone() const override { return std::make_unique<LagrangeQuad>(*this); }
     std::string GetName() const override;

@@ -81,6 +81,15 @@ if(NOT ISUBD_SANITIZE)
                  -DCOMPARE=${CMAKE_CURRENT_SOURCE_DIR}/compareObj.py
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/runRenderer.cmake)
     set_tests_properties(InstalledPackage.RendererExample PROPERTIES TIMEOUT 300)
+    # find_package(isubd COMPONENTS far osd) with OpenMesh, Boost and Eigen unfindable, and
+    # a program of Kobbelt's and the ternary rules that ldd shows loading none of them.
+    add_test(NAME InstalledPackage.RendererComponentsNeedOnlyOpenSubdiv
+             COMMAND ${CMAKE_COMMAND}
+                 -DISUBD_BUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/components-work
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/runComponents.cmake)
+    set_tests_properties(InstalledPackage.RendererComponentsNeedOnlyOpenSubdiv
+                         PROPERTIES TIMEOUT 300)
 endif()
 
 # The layer stack: no file includes a layer above its own, no layer target links upward.

@@ -410,3 +410,15 @@ TEST(LagrangeQuad, SixPointsOffPlainGridsAreRefusedNamingTheVertex) {
     }
     EXPECT_THROW(LagrangeQuad(LagrangeMask(3, 6), LagrangeMask(3, 6)), std::invalid_argument);
 }
+
+// The arity-only constructor (for callers without exact arithmetic) is the Lagrange
+// tension's 4-point rules: c_s = -w_{-1}(s) / w_0(s) from the cubic's weights at s/n.
+TEST(LagrangeQuad, ArityConstructorIsTheLagrangeTension) {
+    const LagrangeQuad byArity(3, 2);
+    EXPECT_EQ(byArity.GetName(), "lagrange-3x2ary-4x4pt");
+    // The cubic through -1, 0, 1, 2 at x = 1/3: w_{-1} = -5/81, w_0 = 60/81; c_1 = 1/12.
+    EXPECT_DOUBLE_EQ(byArity.GetVirtualWeight(0, 1), 1.0 / 12);
+    // At x = 1/2: w_{-1} = -1/16, w_0 = 9/16; c_1 = 1/9.
+    EXPECT_DOUBLE_EQ(byArity.GetVirtualWeight(1, 1), 1.0 / 9);
+    EXPECT_THROW(LagrangeQuad(1, 3), std::invalid_argument);
+}
