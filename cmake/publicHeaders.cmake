@@ -7,6 +7,7 @@ set(ISUBD_RENDERER_HEADERS
     stencils/point.h
     stencils/limitTangents.h
     stencils/scheme.h
+    stencils/refineLevel.h
     stencils/lagrangeQuad.h
     stencils/kobbelt.h
     stencils/lagrangeSurface.h
@@ -33,6 +34,7 @@ set(ISUBD_PUBLIC_HEADERS
     stencils/limitTangents.h
     stencils/endMode.h
     stencils/scheme.h
+    stencils/refineLevel.h
     stencils/lagrangeCurve.h
     stencils/lagrangeSurface.h
     stencils/lagrangeQuad.h

@@ -151,17 +151,6 @@ void AddBehind(const TagView& tags, int p, int edge, double c, double scale, Ter
     }
 }
 
-using internal::Merge;
-
-// Merges for stencils (the tables keep one entry per vertex, no zeros); points take
-// repeated vertices as they come, a few more additions being cheaper than the sort.
-template <class T>
-void MergeFor(Terms& terms) {
-    if constexpr (!std::is_same<T, Point3d>::value) {
-        Merge(terms);
-    }
-}
-
 } // namespace
 
 struct LagrangeQuad::Rules {
@@ -473,14 +462,6 @@ Blend MakeBlend(const QuadRefinement& refinement) {
     return blend;
 }
 
-// out = sum of weight * point(index) over merged terms.
-template <class T, class Lookup>
-void Accumulate(const Terms& terms, const Lookup& point, T& out) {
-    for (const auto& t : terms) {
-        out.AddWithWeight(point(t.first), t.second);
-    }
-}
-
 // The child vertex at parameter t of face g's local edge `edge`, t counted from the
 // edge's first corner in the face's own order.
 int GetEdgePoint(const QuadRefinement& refinement, int g, int edge, int t) {
@@ -497,51 +478,87 @@ int GetEdgePoint(const QuadRefinement& refinement, int g, int edge, int t) {
     }
 }
 
-} // namespace
+// The masks of one level: phase 0 the old vertices (interpolatory), phase 1 the edge
+// points (group: an edge, its shifts 1 .. k-1) over the parent's vertices, phase 2 the
+// face points (group: a face, its interior grid points) over the new edge points.
+class QuadMasks : public LevelMasks {
+public:
+    QuadMasks(const LagrangeQuad::Rules& rules, const int* arity, const QuadRefinement& refinement)
+        : _rules(rules)
+        , _arity{arity[0], arity[1]}
+        , _refinement(refinement)
+        , _mesh(refinement.GetParent())
+        , _blend(_mesh.HasFractionalSharpness() ? MakeBlend(refinement) : Blend()) {
+        _phases = {{_mesh.GetNumVertices(), false},
+                   {_mesh.GetNumEdges(), false},
+                   {_mesh.GetNumFaces(), true}};
+    }
 
-template <class T>
-void LagrangeQuad::RefineLevel(const QuadRefinement& refinement, const T* src, T* dst) const {
-    const QuadTopology& mesh = refinement.GetParent();
-    const int numVertices = mesh.GetNumVertices();
-    const int numEdges = mesh.GetNumEdges();
-    const int numFaces = mesh.GetNumFaces();
-    const int firstEdgeChild = refinement.GetFirstChildVertexFromEdges();
-    const TagView smooth{mesh, false}, sharp{mesh, true};
-    const Rules& rules = *_rules;
-    // Only levels with fractional elements evaluate twice (the others: smooth == sharp).
-    const Blend blend = mesh.HasFractionalSharpness() ? MakeBlend(refinement) : Blend();
-    std::vector<T> smoothEdges(blend.numSlots), sharpEdges(blend.numSlots);
-    auto fromSrc = [&](int i) -> const T& { return src[i]; };
+    const std::vector<MaskPhase>& GetPhases() const override { return _phases; }
+    float GetBlend(int phase, int group) const override {
+        if (_blend.edge.empty() || phase == 0) {
+            return 0.0f;
+        }
+        return phase == 1 ? _blend.edge[std::size_t(group)] : _blend.face[std::size_t(group)];
+    }
+    bool RepeatsPoints() const override { return true; }
+
+    void Compute(MaskEvaluation evaluation, int phase, int group, double weight, MaskScratch*,
+                 MaskRows& out) const override {
+        const TagView tags{_mesh, evaluation == MaskEvaluation::Sharp};
+        if (phase == 0) {
+            out.BeginChild(group);
+            out.GetTerms().emplace_back(group, weight); // interpolatory
+        } else if (phase == 1) {
+            const int k = _arity[_mesh.GetEdgeDirection(group)];
+            for (int s = 1; s < k; ++s) {
+                out.BeginChild(_refinement.GetEdgeChildVertex(group, s));
+                EdgeTerms(tags, group, s, weight, out.GetTerms());
+            }
+        } else {
+            const int na = _refinement.GetFaceArityA(group), nb = _refinement.GetFaceArityB(group);
+            for (int b = 1; b < nb; ++b) {
+                for (int a = 1; a < na; ++a) {
+                    out.BeginChild(_refinement.GetGridVertex(group, a, b));
+                    FaceTerms(tags, group, a, b, weight, out.GetTerms());
+                }
+            }
+        }
+    }
+
+private:
     // The edge point of shift s (from the edge's first vertex) of edge e, times weight, as
     // weighted parent vertices.
-    auto edgeTerms = [&](const TagView& tags, int e, int s, double weight, Terms& terms) {
-        const auto ev = mesh.GetEdgeVertices(e);
-        const int d = mesh.GetEdgeDirection(e);
-        const std::vector<double>& w = rules.curves[d].GetRule(s);
-        const std::vector<double>& c = rules.virtualWeights[d];
+    void EdgeTerms(const TagView& tags, int e, int s, double weight, Terms& terms) const {
+        const auto ev = _mesh.GetEdgeVertices(e);
+        const int d = _mesh.GetEdgeDirection(e);
+        const std::vector<double>& w = _rules.curves[d].GetRule(s);
+        const std::vector<double>& c = _rules.virtualWeights[d];
         const int k = _arity[d];
         terms.emplace_back(ev[0], weight * w[1]);
         terms.emplace_back(ev[1], weight * w[2]);
         AddBehind(tags, ev[0], e, c[std::size_t(s)], weight * w[0], terms);
         AddBehind(tags, ev[1], e, c[std::size_t(k - s)], weight * w[3], terms);
-    };
+    }
+
+    // The edge point on the line beyond face f's local edge k, crossed at parameter t from
+    // its first corner; -1 where the line ends.
+    int Across(const TagView& tags, int f, int k, int t) const {
+        if (!_mesh.HasFaceNeighbor(f, k) || tags.IsSharp(_mesh.GetFaceEdges(f)[k])) {
+            return -1;
+        }
+        // The neighbour's opposite edge, crossed at the same parameter from its first
+        // corner (the strip's two sides run oppositely in the neighbour's order).
+        return GetEdgePoint(_refinement, _mesh.GetFaceNeighbor(f, k),
+                            _mesh.GetFaceNeighborEdge(f, k) + 2, t);
+    }
+
     // The face point at grid point (a, b) of face f, times weight, as weighted child edge
     // points: the mean of the curve rule on the new edge points across the face in its two
     // directions, along the lines of the refined net.
-    auto faceTerms = [&](const TagView& tags, int f, int a, int b, double weight, Terms& terms) {
-        const int* fe = mesh.GetFaceEdges(f);
-        const int na = refinement.GetFaceArityA(f), nb = refinement.GetFaceArityB(f);
-        // The edge point on the line beyond local edge k, where f's edge k is crossed at
-        // parameter t from its first corner; -1 where the line ends.
-        auto across = [&](int k, int t) {
-            if (!mesh.HasFaceNeighbor(f, k) || tags.IsSharp(fe[k])) {
-                return -1;
-            }
-            // The neighbour's opposite edge, crossed at the same parameter from its first
-            // corner (the strip's two sides run oppositely in the neighbour's order).
-            return GetEdgePoint(refinement, mesh.GetFaceNeighbor(f, k),
-                                mesh.GetFaceNeighborEdge(f, k) + 2, t);
-        };
+    void FaceTerms(const TagView& tags, int f, int a, int b, double weight, Terms& terms) const {
+        const int* fe = _mesh.GetFaceEdges(f);
+        const int na = _refinement.GetFaceArityA(f), nb = _refinement.GetFaceArityB(f);
         // Direction 0: the line at a from local edge 0 to edge 2 (the class of edge 1,
         // shift b); direction 1: the line at b from local edge 1 to edge 3 (the class of
         // edge 0, shift na - a).
@@ -549,11 +566,12 @@ void LagrangeQuad::RefineLevel(const QuadRefinement& refinement, const T* src, T
             const int kBefore = direction, kAfter = direction + 2;
             const int tBefore = direction == 0 ? a : b;
             const int tAfter = direction == 0 ? na - a : nb - b;
-            const int e0 = GetEdgePoint(refinement, f, kBefore, tBefore);
-            const int e1 = GetEdgePoint(refinement, f, kAfter, tAfter);
-            const int d = mesh.GetEdgeDirection(fe[1 - direction]);
-            const std::vector<double>& w = rules.curves[d].GetRule(direction == 0 ? b : na - a);
-            const int before = across(kBefore, tBefore), after = across(kAfter, tAfter);
+            const int e0 = GetEdgePoint(_refinement, f, kBefore, tBefore);
+            const int e1 = GetEdgePoint(_refinement, f, kAfter, tAfter);
+            const int d = _mesh.GetEdgeDirection(fe[1 - direction]);
+            const std::vector<double>& w = _rules.curves[d].GetRule(direction == 0 ? b : na - a);
+            const int before = Across(tags, f, kBefore, tBefore);
+            const int after = Across(tags, f, kAfter, tAfter);
             // E_-1 = 2 E_0 - E_1 and E_2 = 2 E_1 - E_0 where the line ends.
             double w0 = w[1], w1 = w[2];
             if (before >= 0) {
@@ -571,119 +589,21 @@ void LagrangeQuad::RefineLevel(const QuadRefinement& refinement, const T* src, T
             terms.emplace_back(e0, 0.5 * weight * w0);
             terms.emplace_back(e1, 0.5 * weight * w1);
         }
-    };
-    std::vector<int> childSlot; // per child edge point: its blended slot, or -1
-    if (blend.numSlots > 0) {
-        childSlot.assign(std::size_t(refinement.GetNumChildVertices() - firstEdgeChild), -1);
-        for (int e = 0; e < numEdges; ++e) {
-            if (blend.slot[e] >= 0) {
-                const int k = _arity[mesh.GetEdgeDirection(e)];
-                for (int s = 1; s < k; ++s) {
-                    childSlot[std::size_t(refinement.GetEdgeChildVertex(e, s) - firstEdgeChild)] =
-                        blend.slot[e] + s - 1;
-                }
-            }
-        }
     }
-    std::exception_ptr error;
-#pragma omp parallel
-    {
-        Terms terms, other;
-#pragma omp for schedule(static)
-        for (int v = 0; v < numVertices; ++v) {
-            dst[v].Clear();
-            dst[v].AddWithWeight(src[v], 1.0); // interpolatory
-        }
-        // Edge points from the parent's vertices.
-#pragma omp for schedule(dynamic, 1024)
-        for (int e = 0; e < numEdges; ++e) {
-            try {
-                const int k = _arity[mesh.GetEdgeDirection(e)];
-                const int slot = blend.slot.empty() ? -1 : blend.slot[e];
-                for (int s = 1; s < k; ++s) {
-                    T& out = dst[refinement.GetEdgeChildVertex(e, s)];
-                    out.Clear();
-                    terms.clear();
-                    if (slot < 0) {
-                        edgeTerms(smooth, e, s, 1.0, terms);
-                        MergeFor<T>(terms);
-                        Accumulate(terms, fromSrc, out);
-                        continue;
-                    }
-                    // Both evaluations (the face points read them), then the blend.
-                    const double sharpness = blend.edge[e];
-                    for (const TagView* tags : {&smooth, &sharp}) {
-                        other.clear();
-                        edgeTerms(*tags, e, s, 1.0, other);
-                        MergeFor<T>(other);
-                        T& evaluation =
-                            tags == &smooth ? smoothEdges[slot + s - 1] : sharpEdges[slot + s - 1];
-                        evaluation.Clear();
-                        Accumulate(other, fromSrc, evaluation);
-                        const double part = tags == &smooth ? 1 - sharpness : sharpness;
-                        for (const auto& t : other) {
-                            terms.emplace_back(t.first, t.second * part);
-                        }
-                    }
-                    MergeFor<T>(terms);
-                    Accumulate(terms, fromSrc, out);
-                }
-            } catch (...) {
-#pragma omp critical
-                if (!error) {
-                    error = std::current_exception();
-                }
-            }
-        }
-        // Face points from the new edge points.
-#pragma omp for schedule(static)
-        for (int f = 0; f < numFaces; ++f) {
-            const int na = refinement.GetFaceArityA(f), nb = refinement.GetFaceArityB(f);
-            const double sharpness = blend.face.empty() ? 0.0 : blend.face[f];
-            for (int b = 1; b < nb; ++b) {
-                for (int a = 1; a < na; ++a) {
-                    T& out = dst[refinement.GetGridVertex(f, a, b)];
-                    out.Clear();
-                    if (sharpness == 0.0) {
-                        terms.clear();
-                        faceTerms(smooth, f, a, b, 1.0, terms);
-                        MergeFor<T>(terms);
-                        Accumulate(
-                            terms, [&](int i) -> const T& { return dst[i]; }, out);
-                        continue;
-                    }
-                    for (const TagView* tags : {&smooth, &sharp}) {
-                        const std::vector<T>& evaluation =
-                            tags == &smooth ? smoothEdges : sharpEdges;
-                        terms.clear();
-                        faceTerms(*tags, f, a, b, tags == &smooth ? 1 - sharpness : sharpness,
-                                  terms);
-                        MergeFor<T>(terms);
-                        Accumulate(
-                            terms,
-                            [&](int i) -> const T& {
-                                const int slot = childSlot[std::size_t(i - firstEdgeChild)];
-                                return slot < 0 ? dst[i] : evaluation[std::size_t(slot)];
-                            },
-                            out);
-                    }
-                }
-            }
-        }
-    }
-    if (error) {
-        std::rethrow_exception(error);
-    }
-}
 
-void LagrangeQuad::Refine(const topology::QuadRefinement& refinement, const Point3d* src,
-                          Point3d* dst) const {
-    RefineLevel(refinement, src, dst);
-}
+    const LagrangeQuad::Rules& _rules;
+    int _arity[2];
+    const QuadRefinement& _refinement;
+    const QuadTopology& _mesh;
+    Blend _blend;
+    std::vector<MaskPhase> _phases;
+};
 
-void LagrangeQuad::Refine(const topology::QuadRefinement& refinement,
-                          const SparseStencil<double>* src, SparseStencil<double>* dst) const {
-    RefineLevel(refinement, src, dst);
+} // namespace
+
+std::unique_ptr<LevelMasks>
+LagrangeQuad::CreateLevelMasks(const topology::QuadRefinement& refinement) const {
+    return std::make_unique<QuadMasks>(*_rules, _arity, refinement);
 }
 
 } // namespace stencils

@@ -57,10 +57,8 @@ public:
     int GetMaxLevelStencilSize() const override { return 64; }
     double GetFactorizedStencilSize(int level) const override;
 
-    void Refine(const topology::QuadRefinement& refinement, const Point3d* src,
-                Point3d* dst) const override;
-    void Refine(const topology::QuadRefinement& refinement, const SparseStencil<double>* src,
-                SparseStencil<double>* dst) const override;
+    std::unique_ptr<LevelMasks>
+    CreateLevelMasks(const topology::QuadRefinement& refinement) const override;
     /// Inside: the left eigenvectors of the subdominant pair of the local subdivision
     /// matrix of the vertex's fan (n = m); on boundary and crease curves: the curve's exact
     /// derivative along, each side's eigenvector across; one-ring differences at curve ends
@@ -78,10 +76,6 @@ public:
     struct Rules;
 
 private:
-    // The rules, for any point type T (the one implementation; lagrangeQuad.cpp).
-    template <class T>
-    void RefineLevel(const topology::QuadRefinement& refinement, const T* src, T* dst) const;
-
     // Shared by copies, and held by pointer so that this header needs no exact arithmetic.
     std::shared_ptr<Rules> _rules;
     int _arity[2];

@@ -175,96 +175,97 @@ void Resolve(const LagrangeCurve<REAL>& curve, int x, const GridPatch& patch, in
     }
 }
 
-// The children evaluated in face f: each is sum_mu sum_nu w_mu w'_nu over the grid around f.
-template <class REAL, class T>
-void RefineFace(const LagrangeCurve<REAL>& curveU, const LagrangeCurve<REAL>& curveV,
-                const QuadRefinement& refinement, int f, const int* children, int numChildren,
-                GridPatch& patch, std::vector<REAL>& scratch, std::vector<std::pair<int, REAL>>& wu,
-                std::vector<std::pair<int, REAL>>& wv, const T* src, T* dst) {
-    const QuadTopology& parent = refinement.GetParent();
-    patch.Build(parent, f);
-    const bool rotated = parent.GetEdgeDirection(parent.GetFaceEdges(f)[0]) != 0;
-    const int na = refinement.GetFaceArityA(f);
-    for (int k = 0; k < numChildren; ++k) {
-        const int c = children[k];
-        const QuadRefinement::Home home = refinement.GetChildVertexHome(c);
-        // Local grid point (a, b) in the face's frame (x along class 0, y along class 1).
-        const int x = rotated ? home.b : home.a;
-        const int y = rotated ? na - home.a : home.b;
-        Resolve(curveU, x, patch, 0, f, scratch, wu);
-        Resolve(curveV, y, patch, 1, f, scratch, wv);
-        T& out = dst[c];
-        out.Clear();
-        for (const auto& v : wv) {
-            for (const auto& u : wu) {
-                const int vertex = patch.At(u.first, v.first);
-                if (vertex < 0) {
-                    throw std::invalid_argument("face " + std::to_string(f) +
-                                                ": the mesh around it is not a grid");
-                }
-                out.AddWithWeight(src[vertex], u.second * v.second);
-            }
+// The working memory of one thread: the grid around the face, and the 1-D weights.
+struct GridScratch : MaskScratch {
+    GridScratch(int reachU, int reachV)
+        : patch(reachU, reachV) {}
+    GridPatch patch;
+    std::vector<double> scratch;
+    std::vector<std::pair<int, double>> wu, wv;
+};
+
+// The masks of one level of the tensor product: one phase, every child over the parent's
+// vertices, grouped by the face it is evaluated in so that each face's grid neighbourhood
+// is gathered once (groups 0 .. F-1), and the isolated vertices copied (group F).
+class GridMasks : public LevelMasks {
+public:
+    GridMasks(const LagrangeCurve<double>& curveU, const LagrangeCurve<double>& curveV,
+              const QuadRefinement& refinement)
+        : _curves{&curveU, &curveV}
+        , _refinement(refinement)
+        , _reach{2 * curveU.GetNumAuxiliary() - 1, 2 * curveV.GetNumAuxiliary() - 1} {
+        const int numFaces = refinement.GetParent().GetNumFaces();
+        const int numChildren = refinement.GetNumChildVertices();
+        // After this, _offsets[f] .. _offsets[f + 1] hold face f's children, and
+        // 0 .. _offsets[0] the children of isolated vertices.
+        _offsets.assign(std::size_t(numFaces) + 2, 0);
+        _order.resize(std::size_t(numChildren));
+        for (int c = 0; c < numChildren; ++c) {
+            ++_offsets[std::size_t(refinement.GetChildVertexHome(c).face + 2)];
         }
-    }
-}
-
-// The rules, for any point type T and weight type REAL (the one implementation).
-template <class REAL, class T>
-void RefineLevel(const std::array<const LagrangeCurve<REAL>*, 2>& curves,
-                 const QuadRefinement& refinement, const T* src, T* dst) {
-    const QuadTopology& parent = refinement.GetParent();
-    const int numFaces = parent.GetNumFaces();
-    const int numChildren = refinement.GetNumChildVertices();
-
-    // Child vertices grouped by the face they are evaluated in, so that each face's grid
-    // neighbourhood is gathered once.
-    std::vector<int> offsets(numFaces + 2, 0), order(numChildren);
-    for (int c = 0; c < numChildren; ++c) {
-        ++offsets[refinement.GetChildVertexHome(c).face + 2];
-    }
-    for (int f = 0; f <= numFaces; ++f) {
-        offsets[f + 1] += offsets[f];
-    }
-    for (int c = 0; c < numChildren; ++c) {
-        order[offsets[refinement.GetChildVertexHome(c).face + 1]++] = c;
-    }
-    // Now offsets[f] .. offsets[f + 1] hold face f's children, and 0 .. offsets[0] the
-    // children of isolated vertices, which are copied.
-    for (int k = 0; k < offsets[0]; ++k) {
-        dst[order[k]].Clear();
-        dst[order[k]].AddWithWeight(src[order[k]], REAL(1));
+        for (int f = 0; f <= numFaces; ++f) {
+            _offsets[std::size_t(f) + 1] += _offsets[std::size_t(f)];
+        }
+        for (int c = 0; c < numChildren; ++c) {
+            _order[std::size_t(
+                _offsets[std::size_t(refinement.GetChildVertexHome(c).face + 1)]++)] = c;
+        }
+        _phases = {{numFaces + 1, false}};
     }
 
-    const int reach[2] = {2 * curves[0]->GetNumAuxiliary() - 1,
-                          2 * curves[1]->GetNumAuxiliary() - 1};
-    // Faces are independent (each child is written once), so they run in parallel; an
-    // error is carried out of the parallel region and rethrown.
-    std::exception_ptr error;
-#pragma omp parallel
-    {
-        GridPatch patch(reach[0], reach[1]);
-        std::vector<REAL> scratch;
-        std::vector<std::pair<int, REAL>> wu, wv;
-#pragma omp for schedule(dynamic, 256)
-        for (int f = 0; f < numFaces; ++f) {
-            if (offsets[f] == offsets[f + 1]) {
-                continue;
+    const std::vector<MaskPhase>& GetPhases() const override { return _phases; }
+    std::unique_ptr<MaskScratch> CreateScratch() const override {
+        return std::make_unique<GridScratch>(_reach[0], _reach[1]);
+    }
+
+    void Compute(MaskEvaluation, int, int f, double weight, MaskScratch* scratch,
+                 MaskRows& out) const override {
+        const QuadTopology& parent = _refinement.GetParent();
+        if (f == parent.GetNumFaces()) {
+            for (int k = 0; k < _offsets[0]; ++k) {
+                out.BeginChild(_order[std::size_t(k)]);
+                out.GetTerms().emplace_back(_order[std::size_t(k)], weight);
             }
-            try {
-                RefineFace(*curves[0], *curves[1], refinement, f, order.data() + offsets[f],
-                           offsets[f + 1] - offsets[f], patch, scratch, wu, wv, src, dst);
-            } catch (...) {
-#pragma omp critical
-                if (!error) {
-                    error = std::current_exception();
+            return;
+        }
+        const int begin = _offsets[std::size_t(f)], end = _offsets[std::size_t(f) + 1];
+        if (begin == end) {
+            return;
+        }
+        GridScratch& s = static_cast<GridScratch&>(*scratch);
+        s.patch.Build(parent, f);
+        const bool rotated = parent.GetEdgeDirection(parent.GetFaceEdges(f)[0]) != 0;
+        const int na = _refinement.GetFaceArityA(f);
+        for (int k = begin; k < end; ++k) {
+            const int c = _order[std::size_t(k)];
+            const QuadRefinement::Home home = _refinement.GetChildVertexHome(c);
+            // Local grid point (a, b) in the face's frame (x along class 0, y along class 1).
+            const int x = rotated ? home.b : home.a;
+            const int y = rotated ? na - home.a : home.b;
+            Resolve(*_curves[0], x, s.patch, 0, f, s.scratch, s.wu);
+            Resolve(*_curves[1], y, s.patch, 1, f, s.scratch, s.wv);
+            // Each child is sum_mu sum_nu w_mu w'_nu over the grid around f.
+            out.BeginChild(c);
+            for (const auto& v : s.wv) {
+                for (const auto& u : s.wu) {
+                    const int vertex = s.patch.At(u.first, v.first);
+                    if (vertex < 0) {
+                        throw std::invalid_argument("face " + std::to_string(f) +
+                                                    ": the mesh around it is not a grid");
+                    }
+                    out.GetTerms().emplace_back(vertex, u.second * v.second * weight);
                 }
             }
         }
     }
-    if (error) {
-        std::rethrow_exception(error);
-    }
-}
+
+private:
+    const LagrangeCurve<double>* _curves[2];
+    const QuadRefinement& _refinement;
+    int _reach[2];
+    std::vector<int> _offsets, _order;
+    std::vector<MaskPhase> _phases;
+};
 
 } // namespace
 
@@ -405,20 +406,12 @@ double LagrangeSurface::GetFactorizedStencilSize(int level) const {
     return _rules->sizesU.Get(level) * _rules->sizesV.Get(level);
 }
 
-void LagrangeSurface::Refine(const topology::QuadRefinement& refinement, const Point3d* src,
-                             Point3d* dst) const {
+std::unique_ptr<LevelMasks>
+LagrangeSurface::CreateLevelMasks(const topology::QuadRefinement& refinement) const {
     if (_rules->general && !IsPlainGrid(refinement.GetParent())) {
-        return _rules->general->Refine(refinement, src, dst);
+        return _rules->general->CreateLevelMasks(refinement);
     }
-    RefineLevel<double>({&_rules->curveU, &_rules->curveV}, refinement, src, dst);
-}
-
-void LagrangeSurface::Refine(const topology::QuadRefinement& refinement,
-                             const SparseStencil<double>* src, SparseStencil<double>* dst) const {
-    if (_rules->general && !IsPlainGrid(refinement.GetParent())) {
-        return _rules->general->Refine(refinement, src, dst);
-    }
-    RefineLevel<double>({&_rules->curveU, &_rules->curveV}, refinement, src, dst);
+    return std::make_unique<GridMasks>(_rules->curveU, _rules->curveV, refinement);
 }
 
 } // namespace stencils

@@ -58,10 +58,8 @@ public:
     double GetFactorizedReach(int directionClass) const;
     double GetFactorizedStencilSize(int level) const override;
 
-    void Refine(const topology::QuadRefinement& refinement, const Point3d* src,
-                Point3d* dst) const override;
-    void Refine(const topology::QuadRefinement& refinement, const SparseStencil<double>* src,
-                SparseStencil<double>* dst) const override;
+    std::unique_ptr<LevelMasks>
+    CreateLevelMasks(const topology::QuadRefinement& refinement) const override;
     /// The curve schemes' exact derivative masks along both grid lines (mask/
     /// derivativeMask.h) where the lines reach far enough, one-ring differences near the
     /// sides of an open grid.

@@ -1,5 +1,6 @@
 #include "isubd/stencils/limitTangents.h"
 
+#include "isubd/stencils/refineLevel.h"
 #include "isubd/stencils/scheme.h"
 #include "isubd/stencils/starPatch.h"
 
@@ -48,7 +49,7 @@ LocalMatrix BuildLocalMatrix(const Scheme& scheme, int wedges, bool closed, int 
         src[std::size_t(i)] = SparseStencil<double>::Control(i);
     }
     std::vector<SparseStencil<double>> dst(std::size_t(refinement.GetNumChildVertices()));
-    scheme.Refine(refinement, src.data(), dst.data());
+    RefineLevel(scheme, refinement, src.data(), dst.data());
 
     LocalMatrix m;
     const StarPatch labels(wedges, rings, closed);

@@ -3,6 +3,7 @@
 
 #include "isubd/far/refiner.h"
 #include "isubd/stencils/point.h"
+#include "isubd/stencils/refineLevel.h"
 #include "isubd/stencils/sparseStencil.h"
 
 #include <memory>
@@ -58,7 +59,7 @@ template <class T>
 void PrimvarRefiner::Interpolate(int level, const T* src, T* dst) const {
     if constexpr (std::is_same<T, stencils::Point3d>::value ||
                   std::is_same<T, stencils::SparseStencil<double>>::value) {
-        _refiner.GetScheme().Refine(_refiner.GetRefinement(level), src, dst);
+        stencils::RefineLevel(_refiner.GetScheme(), _refiner.GetRefinement(level), src, dst);
     } else {
         const LevelStencils& s = GetLevelStencils(level);
         const int numChildren = static_cast<int>(s.offsets.size()) - 1;

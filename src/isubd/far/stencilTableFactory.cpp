@@ -2,6 +2,7 @@
 
 #include "isubd/far/levelCounts.h"
 
+#include "isubd/stencils/refineLevel.h"
 #include "isubd/stencils/sparseStencil.h"
 
 #include <omp.h>
@@ -78,7 +79,8 @@ Rows LevelRows(const Refiner& refiner, int level) {
     for (int i = 0; i < numParents; ++i) {
         parents[i] = Stencil::Control(i);
     }
-    refiner.GetScheme().Refine(refiner.GetRefinement(level), parents.data(), children.data());
+    stencils::RefineLevel(refiner.GetScheme(), refiner.GetRefinement(level), parents.data(),
+                          children.data());
     parents = std::vector<Stencil>();
     Rows rows;
     const int numChildren = static_cast<int>(children.size());
