@@ -13,12 +13,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <sstream>
 #include <string>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 using isubd::test::Asset;
+using isubd::test::Contains;
 using isubd::test::CountLines;
 using isubd::test::ExitCode;
 using isubd::test::Slurp;
@@ -174,11 +178,53 @@ TEST(Cli, VersionNamesOpenSubdiv) {
     EXPECT_NE(r.out.find("isubd 0.1.0 (OpenSubdiv 3."), std::string::npos) << r.out;
 }
 
+// Every command's --help: exit 0 and its own usage, which names its own options (and not
+// another command's). isubd-viewer --help: ViewerCli.HelpExitsZero (tests/viewerTest.cpp,
+// which knows where the viewer is).
 TEST(Cli, HelpExitsZero) {
-    for (const char* args : {"--help", "mask --help", "curve --help"}) {
+    struct Case {
+        std::string command;
+        std::vector<std::string> names, notNames;
+    };
+    const Case cases[] = {
+        {"", {"mask", "curve", "refine", "stencils", "apply", "analyze", "--version"}, {}},
+        {"mask",
+         {"--arity", "--points", "--tension", "--vertex-parameter", "--format"},
+         {"--levels", "--scheme"}},
+        {"curve",
+         {"IN", "--arity", "--tension", "--ends", "--levels", "--output"},
+         {"--scheme", "--format"}},
+        {"refine",
+         {"IN", "--scheme", "--arity", "--tension-v", "--omega", "--levels", "--memory-limit",
+          "--split", "--fvar-linear", "--evaluator", "--normals", "--output"},
+         {"--per-level", "--first-frame"}},
+        {"stencils",
+         {"IN", "--scheme", "--omega", "--levels", "--per-level", "--precision", "--format",
+          "--output"},
+         {"--evaluator", "--normals"}},
+        {"apply", {"TABLE", "CONTROL", "--output", "--first-frame"}, {"--scheme", "--levels"}},
+        {"analyze",
+         {"--scheme", "--arity", "--omega", "--vertex-parameter", "--scan-tension", "--order",
+          "--max-steps", "--valence", "--format"},
+         {"--levels", "--output"}},
+    };
+    for (const Case& c : cases) {
+        const std::string args = c.command.empty() ? "--help" : c.command + " --help";
         Result r = RunIsubd(args);
         EXPECT_EQ(r.exitCode, 0) << args;
-        EXPECT_NE(r.out.find("Usage"), std::string::npos) << args;
+        EXPECT_EQ(r.err, "") << args;
+        const std::string usage =
+            c.command.empty() ? " [OPTIONS] SUBCOMMAND\n" : " " + c.command + " [OPTIONS]";
+        EXPECT_NE(r.out.find("Usage: "), std::string::npos) << args << "\n" << r.out;
+        EXPECT_NE(r.out.find(usage), std::string::npos) << args << "\n" << r.out;
+        for (const std::string& name : c.names) {
+            // "  --levels INT=1", "  -o,--output TEXT", "  IN TEXT", "  refine  Refine ..."
+            EXPECT_TRUE(Contains(r.out, " " + name + " ") || Contains(r.out, "," + name + " "))
+                << args << ": " << name;
+        }
+        for (const std::string& name : c.notNames) {
+            EXPECT_EQ(r.out.find(name), std::string::npos) << args << ": " << name;
+        }
     }
 }
 
@@ -580,6 +626,160 @@ TEST(Cli, RefineKobbeltRefusesBadMeshes) {
                        "--scheme kobbelt: Kobbelt's omega = -9 is not usable (need a finite "
                        "omega > -8)",
                        out);
+}
+
+// Issue 26: a scheme option given to a scheme that does not use it (`refine mesh --omega 3`:
+// the default scheme is lagrange) used to be dropped silently. Every command that takes the
+// scheme options refuses it as a usage error (exit 2, as an unknown option), even at its
+// default value, in one line naming the option and the scheme that uses it, before the mesh
+// is read (a missing one is not reached) or anything is written.
+TEST(Cli, SchemeOptionsTheSchemeDoesNotUseAreRefused) {
+    const std::string out = Temp("never.obj");
+    const std::string lagrangeOption =
+        " is the Lagrange schemes' parameter; the kobbelt scheme does not use it (";
+    const std::string omega = "--omega is Kobbelt's parameter; the lagrange scheme does not use "
+                              "it (";
+    const std::pair<std::string, std::string> cases[] = {
+        {"--omega 3", omega + "add --scheme kobbelt)"},
+        {"--omega 1", omega + "add --scheme kobbelt)"}, // the default value, given
+        {"--scheme lagrange --omega 1/2", omega + "use --scheme kobbelt, or leave --omega out)"},
+        {"--scheme kobbelt --arity 3",
+         "--arity" + lagrangeOption + "use --scheme lagrange, or leave --arity out)"},
+        {"--scheme kobbelt --arity 2",
+         "--arity" + lagrangeOption + "use --scheme lagrange, or leave --arity out)"},
+        {"--scheme kobbelt --points 4",
+         "--points" + lagrangeOption + "use --scheme lagrange, or leave --points out)"},
+        {"--scheme kobbelt --tension -1/16",
+         "--tension" + lagrangeOption + "use --scheme lagrange, or leave --tension out)"},
+        {"--scheme kobbelt --tension=-1/16 --tension=-1/16",
+         "--tension" + lagrangeOption + "use --scheme lagrange, or leave --tension out)"},
+        {"--scheme kobbelt --tension-v -1/16",
+         "--tension-v" + lagrangeOption + "use --scheme lagrange, or leave --tension-v out)"},
+        {"--scheme kobbelt --ends paper",
+         "--ends" + lagrangeOption + "use --scheme lagrange, or leave --ends out)"},
+        {"--scheme kobbelt --ends polynomial",
+         "--ends" + lagrangeOption + "use --scheme lagrange, or leave --ends out)"},
+        {"--scheme kobbelt --omega 2 --ends polynomial --points 6 --arity 3",
+         "--arity, --points and --ends are the Lagrange schemes' parameters; the kobbelt scheme "
+         "does not use them (use --scheme lagrange, or leave them out)"},
+    };
+    for (const std::string command : {"refine", "stencils", "analyze"}) {
+        const bool meshIn = command != "analyze";
+        for (const auto& c : cases) {
+            for (const std::string& mesh : {Asset("cube.obj"), Temp("missing.obj")}) {
+                const std::string args = command + " " + (meshIn ? mesh + " " : "") + c.first +
+                                         (meshIn ? " -o " + out : "");
+                std::remove(out.c_str());
+                Result r = RunIsubd(args);
+                EXPECT_EQ(r.exitCode, 2) << args;
+                EXPECT_EQ(r.err, "isubd " + command + ": error: " + c.second + "\n") << args;
+                EXPECT_EQ(r.out, "") << args;
+                EXPECT_FALSE(Exists(out)) << args;
+            }
+        }
+    }
+    for (const auto& entry : std::filesystem::directory_iterator(Dir())) {
+        EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+    }
+}
+
+// ... and the scheme that uses an option takes it: each changes the surface by its rule.
+TEST(Cli, SchemeOptionsTheSchemeUsesAreTaken) {
+    // torus:8x6 is regular; its first ring is the octagon P_k = 1.4 (cos 45k, sin 45k, 0),
+    // its tube the hexagon Q_k = (1 + 0.4 cos 60k, 0, 0.4 sin 60k). A new point is the rule
+    // of its shift on the four nearest points of its ring.
+    const auto ring = [](double radius, double step, double x, int axis, int k) {
+        const double a = k * step * std::acos(-1.0) / 180;
+        std::array<double, 3> p{{x + radius * std::cos(a), 0, 0}};
+        p[axis] = radius * std::sin(a);
+        return p;
+    };
+    const auto octagon = [&](int k) { return ring(1.4, 45, 0, 1, k); };
+    const auto hexagon = [&](int k) { return ring(0.4, 60, 1, 2, k); };
+    const auto rule = [](const std::function<std::array<double, 3>(int)>& points,
+                         const std::array<double, 4>& weights) {
+        std::array<double, 3> p{};
+        for (int i = 0; i < 4; ++i) {
+            for (int c = 0; c < 3; ++c) {
+                p[c] += weights[i] * points(i - 1)[c];
+            }
+        }
+        return p;
+    };
+    const auto has = [](const ObjNumbers& obj, const std::array<double, 3>& p) {
+        return std::any_of(obj.v.begin(), obj.v.end(), [&](const std::array<double, 3>& q) {
+            return std::fabs(q[0] - p[0]) + std::fabs(q[1] - p[1]) + std::fabs(q[2] - p[2]) < 1e-12;
+        });
+    };
+    const auto refine = [](const std::string& options) {
+        const std::string out = Temp("taken.obj");
+        Result r = RunIsubd("refine torus:8x6 " + options + " -o " + out);
+        EXPECT_EQ(r.exitCode, 0) << options << "\n" << r.err;
+        return ReadObjNumbers(out);
+    };
+
+    // Kobbelt's omega: the edge point (-w, 8 + w, 8 + w, -w)/16 of P_-1 .. P_2.
+    const ObjNumbers omega3 = refine("--scheme kobbelt --omega 3");
+    const ObjNumbers omega1 = refine("--scheme kobbelt");
+    ASSERT_EQ(omega3.v.size(), 192u);
+    EXPECT_TRUE(has(omega3, rule(octagon, {{-3. / 16, 11. / 16, 11. / 16, -3. / 16}})));
+    EXPECT_FALSE(has(omega1, rule(octagon, {{-3. / 16, 11. / 16, 11. / 16, -3. / 16}})));
+    EXPECT_TRUE(has(omega1, rule(octagon, {{-1. / 16, 9. / 16, 9. / 16, -1. / 16}})));
+    // The same rule as lagrange's binary 4-point rule with A_1 = -3/16.
+    EXPECT_LT(CornerDifference(omega3, refine("--scheme lagrange --tension -3/16")), 1e-12);
+
+    // Lagrange's ternary tensions, per direction: shift 1 is (A_1, 4/5, 2/5, A_2) for the
+    // tensions -1/9, -4/45 (isubd mask --arity 3 --tension -1/9 --tension -4/45), and
+    // (-1/18, 13/18, 7/18, -1/18) for -1/18, -1/18.
+    const std::array<double, 4> given = {{-1. / 9, 4. / 5, 2. / 5, -4. / 45}},
+                                second = {{-1. / 18, 13. / 18, 7. / 18, -1. / 18}};
+    const ObjNumbers both = refine("--scheme lagrange --arity 3 --tension -1/9 --tension -4/45");
+    ASSERT_EQ(both.v.size(), 432u);
+    EXPECT_TRUE(has(both, rule(octagon, given)));
+    EXPECT_TRUE(has(both, rule(hexagon, given)));
+    const ObjNumbers apart = refine("--scheme lagrange --arity 3 --tension -1/9 --tension -4/45 "
+                                    "--tension-v -1/18 --tension-v -1/18");
+    EXPECT_TRUE(has(apart, rule(octagon, given)));
+    EXPECT_FALSE(has(apart, rule(hexagon, given)));
+    EXPECT_TRUE(has(apart, rule(hexagon, second)));
+    EXPECT_FALSE(has(refine("--arity 3"), rule(octagon, given)));
+
+    // --points and --ends on an open grid: 6 points, and the end rules change the surface.
+    const std::string paper = Temp("paper.obj"), polynomial = Temp("polynomial.obj");
+    ASSERT_EQ(RunIsubd("refine " + Asset("grid-open.obj") + " --scheme lagrange --points 6 " +
+                       "--ends paper -o " + paper)
+                  .exitCode,
+              0);
+    ASSERT_EQ(RunIsubd("refine " + Asset("grid-open.obj") + " --points 6 --ends polynomial -o " +
+                       polynomial)
+                  .exitCode,
+              0);
+    const double ends = CornerDifference(ReadObjNumbers(paper), ReadObjNumbers(polynomial));
+    EXPECT_GT(ends, 1e-3);
+    EXPECT_LT(ends, HUGE_VAL); // the same faces
+
+    // stencils and analyze take them as refine does.
+    const std::string table = Temp("omega.json");
+    Result r = RunIsubd("stencils torus:8x6 --scheme kobbelt --omega 3 --format json -o " + table);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(Slurp(table));
+    EXPECT_EQ(j["metadata"]["parameters"]["omega"], "3");
+    // The edge point of P_0 P_1: 11/16 on control vertices 0 and 1, -3/16 on 7 and 2.
+    const nlohmann::json edge = {{"sources", {0, 1, 2, 7}},
+                                 {"weights", {0.6875, 0.6875, -0.1875, -0.1875}}};
+    EXPECT_NE(std::find(j["stencils"].begin(), j["stencils"].end(), edge), j["stencils"].end());
+    // Valence 3 fails the necessary C^1 condition for omega > 1.665 (docs/kobbelt.md).
+    for (const char* w : {"1", "3"}) {
+        r = RunIsubd(std::string("analyze --scheme kobbelt --omega ") + w +
+                     " --valence 3 --format json");
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const nlohmann::json report = nlohmann::json::parse(r.out);
+        EXPECT_EQ(report["omega"], w);
+        EXPECT_EQ(report["c1_condition_all"], std::string(w) == "1") << w;
+    }
+    r = RunIsubd("analyze --arity 3 --tension -1/9 --tension -4/45 --format json");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["tensions"], nlohmann::json({"-1/9", "-4/45"}));
 }
 
 TEST(Cli, StencilsExportAndApplyMatchRefine) {

@@ -443,6 +443,71 @@ TEST(ViewerCli, BadInputGivesOneLineAndNoFile) {
     }
 }
 
+// As every isubd command's (Cli.HelpExitsZero): exit 0 and the usage, naming the viewer's
+// own options and the scheme options it shares with isubd refine.
+TEST(ViewerCli, HelpExitsZero) {
+    ScratchDir dir;
+    const std::string out = dir / "stdout.txt";
+    const std::string command = "'" + std::string(ISUBD_VIEWER) + "' --help >'" + out + "'";
+    EXPECT_EQ(test::ExitCode(std::system(command.c_str())), 0);
+    const std::string help = test::Slurp(out);
+    EXPECT_NE(help.find("Usage: "), std::string::npos) << help;
+    EXPECT_NE(help.find(" [OPTIONS] IN"), std::string::npos) << help;
+    for (const char* option :
+         {" IN ", " --scheme ", " --arity ", " --tension-v ", " --omega ", " --levels ",
+          " --evaluator ", " --tension-scale ", " --offscreen ", " --gl ", " --size ", " --camera ",
+          " --shading ", " --normals ", " --cage ", " --frames ", " --screenshot "}) {
+        EXPECT_NE(help.find(option), std::string::npos) << option;
+    }
+}
+
+// Issue 26, as for isubd refine (Cli.SchemeOptionsTheSchemeDoesNotUseAreRefused): the viewer
+// parses the scheme options with the same code and refuses, as a usage error (exit 2), an
+// option its scheme does not use. Its default scheme is kobbelt: a Lagrange option alone is
+// refused, before any window or image.
+TEST(ViewerCli, SchemeOptionsTheSchemeDoesNotUseAreRefused) {
+    ScratchDir dir;
+    const std::string out = dir / "out.png";
+    const std::string lagrange =
+        " is the Lagrange schemes' parameter; the kobbelt scheme does not use it (";
+    const std::pair<std::string, std::string> cases[] = {
+        {"--arity 3", "--arity" + lagrange + "add --scheme lagrange)"},
+        {"--points 4", "--points" + lagrange + "add --scheme lagrange)"},
+        {"--tension -1/16", "--tension" + lagrange + "add --scheme lagrange)"},
+        {"--tension-v -1/16", "--tension-v" + lagrange + "add --scheme lagrange)"},
+        {"--ends paper", "--ends" + lagrange + "add --scheme lagrange)"},
+        {"--scheme kobbelt --ends polynomial",
+         "--ends" + lagrange + "use --scheme lagrange, or leave --ends out)"},
+        {"--scheme lagrange --omega 1",
+         "--omega is Kobbelt's parameter; the lagrange scheme does not use it (use --scheme "
+         "kobbelt, or leave --omega out)"},
+    };
+    for (const auto& c : cases) {
+        for (const std::string& where : {" --offscreen '" + out + "'", std::string()}) {
+            const std::string args = "assets/cube.obj " + c.first + where;
+            const ViewerRun r = RunViewer(dir, "", args);
+            EXPECT_EQ(r.exitCode, 2) << args;
+            EXPECT_EQ(r.err, "isubd-viewer: error: " + c.second + "\n") << args;
+            EXPECT_FALSE(fs::exists(out)) << args;
+        }
+    }
+    // The scheme that uses them takes them: omega changes the picture.
+    const std::string omega1 = dir / "omega1.png", omega3 = dir / "omega3.png";
+    for (const auto& run : {std::make_pair(omega1, ""), std::make_pair(omega3, " --omega 3")}) {
+        const ViewerRun r = RunViewer(dir, "",
+                                      std::string("assets/cube.obj --levels 2 --size 96x72") +
+                                          run.second + " --offscreen '" + run.first + "'");
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+    }
+    EXPECT_GT(
+        viewer::CompareImages(viewer::ReadPng(omega1), viewer::ReadPng(omega3), 10).numDifferent,
+        96 * 72 / 10); // the shape and its framing change
+    const ViewerRun r =
+        RunViewer(dir, "", "assets/cube.obj --scheme lagrange --arity 3 --offscreen '" + out + "'");
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_TRUE(fs::exists(out));
+}
+
 TEST(ViewerModel, LimitNormalsByDefaultCloseToTheFacesButNotEqual) {
     EXPECT_EQ(viewer::ParseNormalSource("limit"), viewer::NormalSource::Limit);
     EXPECT_EQ(viewer::ParseNormalSource("faces"), viewer::NormalSource::Faces);

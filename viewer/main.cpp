@@ -192,10 +192,12 @@ int RunViewer(int argc, char** argv) {
         return 2;
     }
     try {
+        o.settings.job.scheme.CheckGiven(app);
         return Run(o);
     } catch (const std::exception& e) {
         std::cerr << "isubd-viewer: error: " << e.what() << "\n";
-        return 1;
+        // A usage error exits as a parse error does.
+        return dynamic_cast<const tools::UsageError*>(&e) ? 2 : 1;
     }
 }
 

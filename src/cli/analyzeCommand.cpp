@@ -40,6 +40,7 @@ Command AddAnalyzeCommand(CLI::App& app) {
                 "directions (NxM); --ends does not change the analysis (it concerns open "
                 "boundaries, the analysis the regular interior).");
     return {sub, [options, sub]() {
+                options->scheme.CheckGiven(*sub);
                 options->schemeGiven = sub->count("--scheme") > 0;
                 return tools::WriteAnalysis(*options, std::cout);
             }};

@@ -46,7 +46,8 @@ int Run(int argc, char** argv) {
                 return command.run();
             } catch (const std::exception& e) {
                 std::cerr << "isubd " << command.app->get_name() << ": error: " << e.what() << "\n";
-                return 1;
+                // A usage error exits as a parse error does.
+                return dynamic_cast<const isubd::tools::UsageError*>(&e) ? 2 : 1;
             }
         }
     }

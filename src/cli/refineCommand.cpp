@@ -130,7 +130,10 @@ Command AddRefineCommand(CLI::App& app) {
                   "scheme's limit tangents: docs/limit.md); with --evaluator through a limit "
                   "stencil table");
     sub->add_option("-o,--output", options->output, "output mesh (.obj, .ply, .off)")->required();
-    return {sub, [options]() { return RunRefine(*options); }};
+    return {sub, [options, sub]() {
+                options->job.scheme.CheckGiven(*sub);
+                return RunRefine(*options);
+            }};
 }
 
 } // namespace cli

@@ -295,7 +295,10 @@ Command AddStencilsCommand(CLI::App& app) {
         ->check(CLI::IsMember({"binary", "json"}))
         ->capture_default_str();
     sub->add_option("-o,--output", options->output, "output table")->required();
-    return {sub, [options]() { return RunStencils(*options); }};
+    return {sub, [options, sub]() {
+                options->job.scheme.CheckGiven(*sub);
+                return RunStencils(*options);
+            }};
 }
 
 Command AddApplyCommand(CLI::App& app) {

@@ -72,6 +72,7 @@ int RunMain(const char* program, int (*run)(int, char**), int argc, char** argv)
     return 1;
 }
 
+// An option that one scheme reads and the others do not goes into kSchemeFlags as well.
 void SchemeCliOptions::AddTo(CLI::App& app) {
     std::string help;
     for (const stencils::SchemeInfo& info : stencils::GetSchemes()) {
@@ -98,6 +99,57 @@ void SchemeCliOptions::AddTo(CLI::App& app) {
                    "kobbelt: tension omega of the 4-point rule (-omega, 8+omega, 8+omega, "
                    "-omega)/16; C^1 for 0 < omega < 2(sqrt5-1)")
         ->capture_default_str();
+}
+
+namespace {
+
+// The scheme options that one scheme reads and the others do not: the flag, that scheme,
+// and whose parameter it is (for the message).
+struct SchemeFlag {
+    const char* flag;
+    const char* scheme;
+    const char* owner;
+};
+
+const SchemeFlag kSchemeFlags[] = {
+    {"--arity", "lagrange", "the Lagrange schemes'"},
+    {"--points", "lagrange", "the Lagrange schemes'"},
+    {"--tension", "lagrange", "the Lagrange schemes'"},
+    {"--tension-v", "lagrange", "the Lagrange schemes'"},
+    {"--ends", "lagrange", "the Lagrange schemes'"},
+    {"--omega", "kobbelt", "Kobbelt's"},
+};
+
+} // namespace
+
+void SchemeCliOptions::CheckGiven(const CLI::App& app) const {
+    // The given options of the first other scheme that has any, in the order of AddTo.
+    std::vector<const SchemeFlag*> unused;
+    for (const SchemeFlag& f : kSchemeFlags) {
+        if (scheme != f.scheme && app.count(f.flag) > 0 &&
+            (unused.empty() || unused[0]->scheme == std::string(f.scheme))) {
+            unused.push_back(&f);
+        }
+    }
+    if (unused.empty()) {
+        return;
+    }
+    const bool one = unused.size() == 1;
+    std::string flags;
+    for (std::size_t i = 0; i < unused.size(); ++i) {
+        if (i > 0) {
+            flags += i + 1 == unused.size() ? " and " : ", ";
+        }
+        flags += unused[i]->flag;
+    }
+    const std::string other = unused[0]->scheme;
+    const std::string hint =
+        app.count("--scheme") > 0
+            ? "use --scheme " + other + ", or leave " + (one ? flags : std::string("them")) + " out"
+            : "add --scheme " + other;
+    throw UsageError(flags + (one ? " is " : " are ") + unused[0]->owner +
+                     (one ? " parameter" : " parameters") + "; the " + scheme +
+                     " scheme does not use " + (one ? "it" : "them") + " (" + hint + ")");
 }
 
 std::uint64_t GetDefaultMemoryLimit() {

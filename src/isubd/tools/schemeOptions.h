@@ -18,11 +18,18 @@
 
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace isubd {
 namespace tools {
+
+/// A command line the front ends refuse as they refuse an unknown option (exit code 2), after
+/// parsing: e.g. a parameter the chosen scheme does not use.
+struct UsageError : std::invalid_argument {
+    using std::invalid_argument::invalid_argument;
+};
 
 /// The options that choose a surface scheme: --scheme, --arity NxM, --points PxQ,
 /// --tension, --tension-v, --ends, --omega.
@@ -35,6 +42,11 @@ struct SchemeCliOptions {
     std::string omega = "1";
 
     void AddTo(CLI::App& app);
+    /// After `app` (where AddTo added the options) parsed: throws UsageError if an option was
+    /// given (even with its default value) that the chosen scheme does not use, in one line
+    /// naming it and the scheme that does: "--omega is Kobbelt's parameter; the lagrange
+    /// scheme does not use it (add --scheme kobbelt)". Never a parameter dropped silently.
+    void CheckGiven(const CLI::App& app) const;
     /// The typed parameters. Throws std::invalid_argument with a one-line reason naming
     /// the option.
     stencils::SchemeOptions Get() const;
