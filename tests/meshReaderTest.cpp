@@ -353,7 +353,7 @@ TEST(MeshReader, EveryFuzzerRegressionIsRefusedNamingItsLine) {
 // The checks guard against OpenMesh 9's own behaviour: read by OpenMesh directly, without
 // them, the refused files come out wrong, and the accepted double / uint16 file comes out
 // right. (The face-count bombs are not fed to it: each asks for 16 GB.) If an OpenMesh
-// update changes this, the model in meshHeader.cpp and docs/reliability.md must follow.
+// update changes this, the model in plyCheck.cpp and docs/reliability.md must follow.
 TEST(MeshReader, OpenMeshReadsTheRefusedFilesWrongAndTheAcceptedOnesRight) {
     using OmMesh = OpenMesh::PolyMesh_ArrayKernelT<>;
     auto readByOpenMesh = [](const std::string& bytes, OmMesh& om) {

@@ -1,8 +1,9 @@
 #include "isubd/io/meshIO.h"
 
 #include "isubd/io/atomicFile.h"
-#include "isubd/io/meshHeader.h"
 #include "isubd/io/objReader.h"
+#include "isubd/io/offCheck.h"
+#include "isubd/io/plyCheck.h"
 #include "isubd/io/shapes.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -111,7 +112,13 @@ void TakeVertexTexcoords(const OmMesh& om, const std::string& path, PolygonMesh&
 }
 
 PolygonMesh ReadWithOpenMesh(std::istream& in, const std::string& format, const std::string& path) {
-    internal::CheckMeshHeader(in, format, path);
+    // OpenMesh trusts the counts in a file: PLY and OFF files are checked against what it
+    // will read first.
+    if (format == "ply") {
+        internal::CheckPlyFile(in, path);
+    } else if (format == "off") {
+        internal::CheckOffFile(in, path);
+    }
     OmMesh om;
     om.request_vertex_texcoords2D();
     OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexTexCoord;
