@@ -20,7 +20,6 @@
 #include <limits>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 
 #include <omp.h>
@@ -302,118 +301,6 @@ void WriteObj(std::ostream& out, const PolygonMesh& mesh, Precision precision) {
 
 } // namespace
 
-void ParseTags(const std::vector<std::string>& tags, const std::vector<int>& lines,
-               const std::string& path, topology::MeshTopology& mesh,
-               std::vector<std::string>* warnings) {
-    topology::MeshTags& out = mesh.tags;
-    auto warn = [&](int line, const std::string& text) {
-        if (warnings) {
-            warnings->push_back(path + ":" + std::to_string(line) + ": " + text);
-        }
-    };
-    for (std::size_t t = 0; t < tags.size(); ++t) {
-        const int line = lines[t];
-        auto fail = [&](const std::string& why) {
-            throw std::runtime_error(path + ":" + std::to_string(line) + ": " + why);
-        };
-        std::istringstream words(tags[t]);
-        std::string name, counts;
-        words >> name >> counts;
-        const bool isHole = name == "hole", isMethod = name == "creasemethod";
-        if (name != "crease" && name != "corner" && !isHole && !isMethod) {
-            warn(line, "tag '" + name +
-                           "' is ignored (isubd models crease, corner, hole and creasemethod)");
-            continue;
-        }
-        int numInts = -1, numFloats = -1, numStrings = -1;
-        char s1 = 0, s2 = 0, tail = 0;
-        const int wantStrings = isMethod ? 1 : 0;
-        if (std::sscanf(counts.c_str(), "%d%c%d%c%d%c", &numInts, &s1, &numFloats, &s2, &numStrings,
-                        &tail) != 5 ||
-            s1 != '/' || s2 != '/' || numInts < 0 || numFloats < 0 || numStrings != wantStrings) {
-            fail("tag '" + name + "' needs counts of the form ints/floats/" +
-                 std::to_string(wantStrings) + ", got '" + counts + "'");
-        }
-        const int perItem = name == "crease" ? 2 : 1;
-        const int numItems = numInts / perItem;
-        if (isMethod ? numInts != 0 || numFloats != 0
-                     : numInts % perItem != 0 || numInts == 0 ||
-                           (isHole ? numFloats != 0 : numFloats != 1 && numFloats != numItems)) {
-            fail("tag '" + name + " " + counts + "': expected " +
-                 (isMethod       ? "0/0/1 (chaikin or normal)"
-                  : isHole       ? "k/0/0 (k face indices)"
-                  : perItem == 2 ? "2k/1/0 or 2k/k/0 (k edges as vertex pairs)"
-                                 : "k/1/0 or k/k/0"));
-        }
-        // The counts are checked against the words present before anything is sized by
-        // them: a tag line of a few bytes may claim two billion values.
-        std::vector<std::string> tokens;
-        for (std::string token; words >> token;) {
-            tokens.push_back(token);
-        }
-        if (tokens.size() < static_cast<std::size_t>(numInts) +
-                                static_cast<std::size_t>(numFloats) +
-                                static_cast<std::size_t>(numStrings)) {
-            fail("tag '" + name + " " + counts + "' has " + std::to_string(tokens.size()) +
-                 " values, fewer than its counts say");
-        }
-        if (isMethod) {
-            if (tokens[0] != "chaikin" && tokens[0] != "normal") {
-                fail("tag 'creasemethod' takes chaikin or normal, not '" + tokens[0] + "'");
-            }
-            out.chaikin = tokens[0] == "chaikin";
-            continue;
-        }
-        // Vertex indices, or face indices for a hole; 0-based as OpenSubdiv's shapes.
-        const std::string element = isHole ? "face" : "vertex";
-        const long limit = isHole ? mesh.GetNumFaces() : mesh.numVertices;
-        std::size_t next = 0;
-        std::vector<long> ints(numInts);
-        for (long& v : ints) {
-            const std::string& token = tokens[next++];
-            char* end = nullptr;
-            v = std::strtol(token.c_str(), &end, 10);
-            if (*end != '\0') {
-                fail("tag '" + name + "': bad " + element + " index '" + token + "'");
-            }
-            if (v < 0 || v >= limit) {
-                fail("tag '" + name + "' names " + element + " " + std::to_string(v) +
-                     ", out of range (" + std::to_string(limit) +
-                     (isHole ? " faces" : " vertices") + "; tags are 0-based)");
-            }
-        }
-        if (isHole) {
-            mesh.holes.insert(mesh.holes.end(), ints.begin(), ints.end());
-            continue;
-        }
-        std::vector<double> sharpness(numFloats);
-        for (double& x : sharpness) {
-            const std::string& token = tokens[next++];
-            char* end = nullptr;
-            x = std::strtod(token.c_str(), &end);
-            if (*end != '\0') {
-                fail("tag '" + name + "': bad sharpness '" + token + "'");
-            }
-            if (std::isnan(x)) {
-                fail("tag '" + name + "': sharpness is NaN");
-            }
-            if (x < 0) {
-                warn(line, "negative sharpness " + token + " counts as 0");
-                x = 0;
-            }
-        }
-        for (int i = 0; i < numItems; ++i) {
-            const double s = sharpness[numFloats == 1 ? 0 : i];
-            if (perItem == 2) {
-                out.creases.push_back(
-                    topology::CreaseTag{int(ints[2 * i]), int(ints[2 * i + 1]), s, line});
-            } else {
-                out.corners.push_back(topology::CornerTag{int(ints[i]), s, line});
-            }
-        }
-    }
-}
-
 PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>* warnings) {
     PolygonMesh mesh;
     try {
@@ -432,25 +319,8 @@ PolygonMesh ReadMesh(const std::string& path, std::vector<std::string>* warnings
 
 PolygonMesh ReadMesh(std::istream& in, const std::string& format, const std::string& name,
                      std::vector<std::string>* warnings) {
-    PolygonMesh mesh;
-    if (format == "obj") {
-        ObjData obj = ReadObj(in, name);
-        mesh.points = std::move(obj.vertices);
-        topology::MeshTopology& t = mesh.topology;
-        t.numVertices = static_cast<int>(mesh.points.size());
-        t.faceSizes = std::move(obj.faceSizes);
-        t.faceVertices = std::move(obj.faceVertices);
-        if (!obj.faceTexcoords.empty()) {
-            mesh.uvs = std::move(obj.texcoords);
-            topology::FVarChannel uv;
-            uv.numValues = static_cast<int>(mesh.uvs.size());
-            uv.valueIndices = std::move(obj.faceTexcoords);
-            t.fvarChannels.push_back(std::move(uv));
-        }
-        ParseTags(obj.tags, obj.tagLines, name, t, warnings);
-    } else {
-        mesh = ReadWithOpenMesh(in, format, name);
-    }
+    PolygonMesh mesh =
+        format == "obj" ? ReadObjMesh(in, name, warnings) : ReadWithOpenMesh(in, format, name);
     if (mesh.topology.faceSizes.empty()) {
         throw std::runtime_error(name + ": the mesh has no faces");
     }

@@ -1,7 +1,10 @@
 #include "isubd/io/objReader.h"
 
+#include "isubd/io/meshIO.h"
+
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -212,6 +215,171 @@ void ParseLine(const std::string& path, int line, const char* begin, const char*
     }
 }
 
+// --- `t` lines ----------------------------------------------------------------------------
+
+void Warn(std::vector<std::string>* warnings, const std::string& path, int line,
+          const std::string& text) {
+    if (warnings) {
+        warnings->push_back(path + ":" + std::to_string(line) + ": " + text);
+    }
+}
+
+// One `t` line's text while it is parsed: "NAME INTS/FLOATS/STRINGS VALUE...".
+struct TagLine {
+    const std::string& path;
+    int line;
+    std::string name, counts;
+    int numInts = -1, numFloats = -1, numStrings = -1;
+    std::vector<std::string> values;
+
+    TagLine(const std::string& file, int number)
+        : path(file)
+        , line(number) {}
+
+    bool IsHole() const { return name == "hole"; }
+    bool IsMethod() const { return name == "creasemethod"; }
+    bool IsModelled() const {
+        return name == "crease" || name == "corner" || IsHole() || IsMethod();
+    }
+    // The indices of one item: a crease's two vertices, a corner's vertex, a hole's face.
+    int PerItem() const { return name == "crease" ? 2 : 1; }
+    int NumItems() const { return numInts / PerItem(); }
+    [[noreturn]] void Fail(const std::string& why) const { io::Fail(path, line, why); }
+};
+
+// The counts "INTS/FLOATS/STRINGS", and that they are the tag's.
+void ParseTagCounts(TagLine& tag) {
+    char s1 = 0, s2 = 0, tail = 0;
+    const int wantStrings = tag.IsMethod() ? 1 : 0;
+    if (std::sscanf(tag.counts.c_str(), "%d%c%d%c%d%c", &tag.numInts, &s1, &tag.numFloats, &s2,
+                    &tag.numStrings, &tail) != 5 ||
+        s1 != '/' || s2 != '/' || tag.numInts < 0 || tag.numFloats < 0 ||
+        tag.numStrings != wantStrings) {
+        tag.Fail("tag '" + tag.name + "' needs counts of the form ints/floats/" +
+                 std::to_string(wantStrings) + ", got '" + tag.counts + "'");
+    }
+    const bool isHole = tag.IsHole(), isMethod = tag.IsMethod();
+    const int perItem = tag.PerItem(), numInts = tag.numInts, numFloats = tag.numFloats;
+    if (isMethod ? numInts != 0 || numFloats != 0
+                 : numInts % perItem != 0 || numInts == 0 ||
+                       (isHole ? numFloats != 0 : numFloats != 1 && numFloats != tag.NumItems())) {
+        tag.Fail("tag '" + tag.name + " " + tag.counts + "': expected " +
+                 (isMethod       ? "0/0/1 (chaikin or normal)"
+                  : isHole       ? "k/0/0 (k face indices)"
+                  : perItem == 2 ? "2k/1/0 or 2k/k/0 (k edges as vertex pairs)"
+                                 : "k/1/0 or k/k/0"));
+    }
+}
+
+// The values after the counts, checked against them before anything is sized by them: a
+// tag line of a few bytes may claim two billion values.
+void ReadTagValues(std::istream& words, TagLine& tag) {
+    for (std::string token; words >> token;) {
+        tag.values.push_back(token);
+    }
+    if (tag.values.size() < static_cast<std::size_t>(tag.numInts) +
+                                static_cast<std::size_t>(tag.numFloats) +
+                                static_cast<std::size_t>(tag.numStrings)) {
+        tag.Fail("tag '" + tag.name + " " + tag.counts + "' has " +
+                 std::to_string(tag.values.size()) + " values, fewer than its counts say");
+    }
+}
+
+// `creasemethod chaikin` or `normal`.
+void ParseCreaseMethod(const TagLine& tag, topology::MeshTags& out) {
+    if (tag.values[0] != "chaikin" && tag.values[0] != "normal") {
+        tag.Fail("tag 'creasemethod' takes chaikin or normal, not '" + tag.values[0] + "'");
+    }
+    out.chaikin = tag.values[0] == "chaikin";
+}
+
+// The first numInts values: vertex indices, or face indices for a hole, below `limit`;
+// 0-based as OpenSubdiv's shapes.
+std::vector<long> ParseTagIndices(const TagLine& tag, long limit) {
+    const bool isHole = tag.IsHole();
+    const std::string element = isHole ? "face" : "vertex";
+    std::vector<long> ints(tag.numInts);
+    for (std::size_t k = 0; k < ints.size(); ++k) {
+        const std::string& token = tag.values[k];
+        char* end = nullptr;
+        long& v = ints[k];
+        v = std::strtol(token.c_str(), &end, 10);
+        if (*end != '\0') {
+            tag.Fail("tag '" + tag.name + "': bad " + element + " index '" + token + "'");
+        }
+        if (v < 0 || v >= limit) {
+            tag.Fail("tag '" + tag.name + "' names " + element + " " + std::to_string(v) +
+                     ", out of range (" + std::to_string(limit) +
+                     (isHole ? " faces" : " vertices") + "; tags are 0-based)");
+        }
+    }
+    return ints;
+}
+
+// The numFloats values after the indices: sharpness, a negative one counted as 0 with a
+// warning.
+std::vector<double> ParseSharpness(const TagLine& tag, std::vector<std::string>* warnings) {
+    std::vector<double> sharpness(tag.numFloats);
+    for (std::size_t k = 0; k < sharpness.size(); ++k) {
+        const std::string& token = tag.values[static_cast<std::size_t>(tag.numInts) + k];
+        char* end = nullptr;
+        double& x = sharpness[k];
+        x = std::strtod(token.c_str(), &end);
+        if (*end != '\0') {
+            tag.Fail("tag '" + tag.name + "': bad sharpness '" + token + "'");
+        }
+        if (std::isnan(x)) {
+            tag.Fail("tag '" + tag.name + "': sharpness is NaN");
+        }
+        if (x < 0) {
+            Warn(warnings, tag.path, tag.line, "negative sharpness " + token + " counts as 0");
+            x = 0;
+        }
+    }
+    return sharpness;
+}
+
+// A crease's edges or a corner's vertices, with one sharpness for all or one each.
+void AddSharpTags(const TagLine& tag, const std::vector<long>& ints,
+                  const std::vector<double>& sharpness, topology::MeshTags& out) {
+    for (int i = 0; i < tag.NumItems(); ++i) {
+        const double s = sharpness[tag.numFloats == 1 ? 0 : i];
+        if (tag.PerItem() == 2) {
+            out.creases.push_back(
+                topology::CreaseTag{int(ints[2 * i]), int(ints[2 * i + 1]), s, tag.line});
+        } else {
+            out.corners.push_back(topology::CornerTag{int(ints[i]), s, tag.line});
+        }
+    }
+}
+
+// One `t` line (the text after "t ") into `mesh`.
+void ParseTag(const std::string& text, const std::string& path, int line,
+              topology::MeshTopology& mesh, std::vector<std::string>* warnings) {
+    std::istringstream words(text);
+    TagLine tag(path, line);
+    words >> tag.name >> tag.counts;
+    if (!tag.IsModelled()) {
+        Warn(warnings, path, line,
+             "tag '" + tag.name +
+                 "' is ignored (isubd models crease, corner, hole and creasemethod)");
+        return;
+    }
+    ParseTagCounts(tag);
+    ReadTagValues(words, tag);
+    if (tag.IsMethod()) {
+        ParseCreaseMethod(tag, mesh.tags);
+        return;
+    }
+    const std::vector<long> ints =
+        ParseTagIndices(tag, tag.IsHole() ? mesh.GetNumFaces() : mesh.numVertices);
+    if (tag.IsHole()) {
+        mesh.holes.insert(mesh.holes.end(), ints.begin(), ints.end());
+        return;
+    }
+    AddSharpTags(tag, ints, ParseSharpness(tag, warnings), mesh.tags);
+}
+
 } // namespace
 
 ObjData ReadObj(const std::string& path) {
@@ -244,6 +412,34 @@ ObjData ReadObj(std::istream& in, const std::string& path) {
         at = newline ? newline + 1 : end;
     }
     return data;
+}
+
+void ParseTags(const std::vector<std::string>& tags, const std::vector<int>& lines,
+               const std::string& path, topology::MeshTopology& mesh,
+               std::vector<std::string>* warnings) {
+    for (std::size_t t = 0; t < tags.size(); ++t) {
+        ParseTag(tags[t], path, lines[t], mesh, warnings);
+    }
+}
+
+PolygonMesh ReadObjMesh(std::istream& in, const std::string& name,
+                        std::vector<std::string>* warnings) {
+    ObjData obj = ReadObj(in, name);
+    PolygonMesh mesh;
+    mesh.points = std::move(obj.vertices);
+    topology::MeshTopology& t = mesh.topology;
+    t.numVertices = static_cast<int>(mesh.points.size());
+    t.faceSizes = std::move(obj.faceSizes);
+    t.faceVertices = std::move(obj.faceVertices);
+    if (!obj.faceTexcoords.empty()) {
+        mesh.uvs = std::move(obj.texcoords);
+        topology::FVarChannel uv;
+        uv.numValues = static_cast<int>(mesh.uvs.size());
+        uv.valueIndices = std::move(obj.faceTexcoords);
+        t.fvarChannels.push_back(std::move(uv));
+    }
+    ParseTags(obj.tags, obj.tagLines, name, t, warnings);
+    return mesh;
 }
 
 } // namespace io

@@ -1,6 +1,7 @@
 #ifndef ISUBD_IO_OBJ_READER_H
 #define ISUBD_IO_OBJ_READER_H
 
+#include "isubd/io/polygonMesh.h"
 #include "isubd/stencils/point.h"
 
 #include <array>
@@ -38,6 +39,12 @@ ObjData ReadObj(const std::string& path);
 
 /// The same from a stream; `name` stands for the file in messages.
 ObjData ReadObj(std::istream& in, const std::string& name);
+
+/// ReadMesh() of an OBJ stream: ReadObj()'s vertices, faces and texture coordinates (as
+/// face-varying channel 0) in a PolygonMesh, and its `t` lines parsed by ParseTags()
+/// (meshIO.h) into the topology's tags and holes, warnings appended to `warnings` if given.
+PolygonMesh ReadObjMesh(std::istream& in, const std::string& name,
+                        std::vector<std::string>* warnings);
 
 } // namespace io
 } // namespace isubd
