@@ -10,6 +10,7 @@ set(ISUBD_RENDERER_HEADERS
     stencils/refineLevel.h
     stencils/lagrangeQuad.h
     stencils/kobbelt.h
+    stencils/bilinear.h
     stencils/lagrangeSurface.h
     far/refiner.h
     far/primvarRefiner.h
@@ -39,6 +40,7 @@ set(ISUBD_PUBLIC_HEADERS
     stencils/lagrangeSurface.h
     stencils/lagrangeQuad.h
     stencils/kobbelt.h
+    stencils/bilinear.h
     stencils/schemeRegistry.h
     far/refiner.h
     far/primvarRefiner.h

@@ -11,6 +11,7 @@
 #include "isubd/io/shapes.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/osd/evaluator.h"
+#include "isubd/stencils/bilinear.h"
 #include "isubd/stencils/lagrangeSurface.h"
 
 #include "schemeChecks.h"
@@ -18,9 +19,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 using isubd::far::Refiner;
@@ -365,4 +368,58 @@ TEST(KobbeltSpectrum, SubdominantEigenvaluesAtValences3To12) {
     // docs/kobbelt.md: at valence 3 the condition fails for omega > 1.665.
     EXPECT_FALSE(isubd::analysis::ComputeLocalSpectrum(Kobbelt(1.8), 3).SatisfiesC1Condition());
     EXPECT_TRUE(isubd::analysis::ComputeLocalSpectrum(Kobbelt(1.6), 3).SatisfiesC1Condition());
+}
+
+// The smallest scheme (stencils/bilinear.h, the example of docs/architecture.md) through the
+// one driver: level 1 of the unit cube is its corners, its edges' midpoints and its faces'
+// centroids, computed here from the cube alone; level 2 equals Kobbelt's rules at omega = 0
+// exactly (dyadic coordinates: no rounding on either side), directly and through a table.
+TEST(Bilinear, MidpointsCentroidsAndKobbeltAtOmegaZero) {
+    const PolygonMesh cube = isubd::test::Cube();
+    const isubd::stencils::Bilinear bilinear;
+    auto refiner = Refiner::Create(bilinear, cube.topology);
+    refiner->RefineUniform(2);
+    std::vector<std::array<double, 3>> expected, got;
+    for (const Point3d& p : cube.points) {
+        expected.push_back(p.coords);
+    }
+    const auto& fv = cube.topology.faceVertices;
+    std::set<std::pair<int, int>> edges;
+    for (int f = 0; f < 6; ++f) {
+        std::array<double, 3> centroid{};
+        for (int k = 0; k < 4; ++k) {
+            const int a = fv[std::size_t(4 * f + k)], b = fv[std::size_t(4 * f + (k + 1) % 4)];
+            for (int i = 0; i < 3; ++i) {
+                centroid[std::size_t(i)] += cube.points[std::size_t(a)][i] / 4;
+            }
+            if (edges.insert({std::min(a, b), std::max(a, b)}).second) {
+                std::array<double, 3> mid{};
+                for (int i = 0; i < 3; ++i) {
+                    mid[std::size_t(i)] =
+                        (cube.points[std::size_t(a)][i] + cube.points[std::size_t(b)][i]) / 2;
+                }
+                expected.push_back(mid);
+            }
+        }
+        expected.push_back(centroid);
+    }
+    for (const Point3d& p : RefineDirect(*refiner, cube.points, 1)) {
+        got.push_back(p.coords);
+    }
+    std::sort(expected.begin(), expected.end());
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, expected); // 8 + 12 + 6 points
+
+    auto kobbelt = Refiner::Create(Kobbelt(0.0), cube.topology);
+    kobbelt->RefineUniform(2);
+    const std::vector<Point3d> direct = RefineDirect(*refiner, cube.points, 2);
+    const std::vector<Point3d> reference = RefineDirect(*kobbelt, cube.points, 2);
+    const std::vector<Point3d> tabled =
+        Apply(*BuildTables(*refiner, LastLevel(2)).tableDouble, cube.points);
+    ASSERT_EQ(direct.size(), reference.size());
+    ASSERT_EQ(tabled.size(), reference.size());
+    for (std::size_t i = 0; i < direct.size(); ++i) {
+        EXPECT_EQ(direct[i].coords, reference[i].coords) << i;
+        EXPECT_EQ(tabled[i].coords, reference[i].coords) << i;
+    }
 }
