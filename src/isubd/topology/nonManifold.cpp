@@ -148,7 +148,8 @@ namespace {
 struct Fans {
     std::vector<int> faceOffsets, next, parent;
     std::vector<int> cutUses, cutOffsets{0};
-    int firstCut = -1; // the first edge reported: the cut edge of the lowest corner
+    std::vector<int> boundaryUses; // the corner that starts each boundary edge
+    int firstCut = -1;             // the first edge reported: the cut edge of the lowest corner
     std::string firstCutText;
 };
 
@@ -173,10 +174,12 @@ Fans FindFans(const MeshTopology& mesh) {
     internal::ForEachEdge(
         fv, fans.next, numCorners, mesh.numVertices, [&](const int* uses, int count) {
             const bool sameWay = count == 2 && fv[uses[0]] == fv[uses[1]];
-            if (count == 1 || (count == 2 && !sameWay)) {
-                if (count == 2) {
-                    internal::JoinAcross(fans.next, uses, fans.parent);
-                }
+            if (count == 1) {
+                fans.boundaryUses.push_back(uses[0]);
+                return;
+            }
+            if (count == 2 && !sameWay) {
+                internal::JoinAcross(fans.next, uses, fans.parent);
                 return;
             }
             fans.cutUses.insert(fans.cutUses.end(), uses, uses + count);
@@ -201,6 +204,97 @@ Fans FindFans(const MeshTopology& mesh) {
                                 (sameWay ? " traverse it the same way" : " share it");
         });
     return fans;
+}
+
+// The split vertices on an interior non-manifold crease (docs/kobbelt.md section 7, after
+// OpenSubdiv's far/topologyRefinerFactory.cpp): exactly two cut edges, no boundary edge,
+// three or more fans (more faces than edges), and every fan a run of faces from one of the
+// two edges to the other. Then each fan's copy of the vertex is a boundary vertex whose two
+// boundary edges are copies of the seam's, and every fan's curve rule reads the seam's
+// vertices alone. Ours on top, so that every fan sees the vertex alike, the vertex a corner
+// of all its fans or of none (docs/schemes.md): a fan of a single face (its copy would end
+// the curve as a boundary vertex with one face), or another edge at the vertex tagged
+// sharp (a junction in the fans that hold it), make it a corner.
+std::vector<char> CreaseVertices(const MeshTopology& mesh, Fans& fans,
+                                 const std::vector<char>& split) {
+    const std::vector<int>& fv = mesh.faceVertices;
+    const int numCorners = static_cast<int>(fv.size());
+    const int numCuts = static_cast<int>(fans.cutOffsets.size()) - 1;
+    // Per vertex: its first two cut edges and their count, whether a boundary edge ends there.
+    std::vector<std::array<int, 2>> cuts(mesh.numVertices, {{-1, -1}});
+    std::vector<int> numCutsAt(mesh.numVertices, 0);
+    std::vector<char> boundary(mesh.numVertices, 0);
+    for (int u : fans.boundaryUses) {
+        boundary[fv[u]] = boundary[fv[fans.next[u]]] = 1;
+    }
+    // Per fan (its root corner): the cut edges that end it (a run of faces has two ends, a
+    // closed fan none) and its faces.
+    std::vector<std::array<int, 2>> ends(numCorners, {{-1, -1}});
+    std::vector<int> numEnds(numCorners, 0), numFaces(numCorners, 0), numFans(mesh.numVertices, 0);
+    auto addEnd = [&](int corner, int cutEdge) {
+        const int root = internal::FindFan(fans.parent, corner);
+        if (numEnds[root] < 2) {
+            ends[root][numEnds[root]] = cutEdge;
+        }
+        ++numEnds[root];
+    };
+    for (int c = 0; c < numCuts; ++c) {
+        const int first = fans.cutUses[fans.cutOffsets[c]];
+        for (int v : {fv[first], fv[fans.next[first]]}) {
+            if (numCutsAt[v] < 2) {
+                cuts[v][numCutsAt[v]] = c;
+            }
+            ++numCutsAt[v];
+        }
+        for (int i = fans.cutOffsets[c]; i < fans.cutOffsets[c + 1]; ++i) {
+            addEnd(fans.cutUses[i], c);
+            addEnd(fans.next[fans.cutUses[i]], c);
+        }
+    }
+    for (int i = 0; i < numCorners; ++i) {
+        const int root = internal::FindFan(fans.parent, i);
+        ++numFaces[root];
+        numFans[fv[i]] += root == i;
+    }
+    std::vector<char> crease(mesh.numVertices, 0);
+    for (int v = 0; v < mesh.numVertices; ++v) {
+        crease[v] = split[v] && numCutsAt[v] == 2 && !boundary[v] && numFans[v] >= 3;
+    }
+    for (int i = 0; i < numCorners; ++i) {
+        const int v = fv[i];
+        if (!crease[v] || internal::FindFan(fans.parent, i) != i) {
+            continue;
+        }
+        const std::array<int, 2>& e = ends[i];
+        const bool bothSeamEdges = (e[0] == cuts[v][0] && e[1] == cuts[v][1]) ||
+                                   (e[0] == cuts[v][1] && e[1] == cuts[v][0]);
+        if (numEnds[i] != 2 || !bothSeamEdges || numFaces[i] < 2) {
+            crease[v] = 0;
+        }
+    }
+    // The other end of a vertex's seam edges, for the tags.
+    auto onSeam = [&](int v, int w) {
+        for (int c : cuts[v]) {
+            const int first = fans.cutUses[fans.cutOffsets[c]];
+            if (fv[first] == w || fv[fans.next[first]] == w) {
+                return true;
+            }
+        }
+        return false;
+    };
+    for (const CreaseTag& t : mesh.tags.creases) {
+        const bool inRange =
+            t.a >= 0 && t.b >= 0 && t.a < mesh.numVertices && t.b < mesh.numVertices;
+        if (!inRange || !(t.sharpness > 0)) {
+            continue;
+        }
+        for (const auto& ab : {std::array<int, 2>{{t.a, t.b}}, std::array<int, 2>{{t.b, t.a}}}) {
+            if (crease[ab[0]] && !onSeam(ab[0], ab[1])) {
+                crease[ab[0]] = 0;
+            }
+        }
+    }
+    return crease;
 }
 
 // Crease tags over the copies: a tag on an edge at a split vertex names every copy of it.
@@ -305,10 +399,16 @@ ManifoldCut CutNonManifold(const MeshTopology& mesh) {
         }
     }
     cut.mesh.tags.creases = CutCreases(mesh, cut, split);
+    const std::vector<char> crease = CreaseVertices(mesh, fans, split);
+    cut.corner.resize(cut.origin.size());
+    for (std::size_t v = 0; v < cut.origin.size(); ++v) {
+        cut.corner[v] = split[cut.origin[v]] && !crease[cut.origin[v]];
+    }
     cut.numNonManifoldEdges = static_cast<int>(fans.cutOffsets.size()) - 1;
     int firstSplit = -1;
     for (int v = 0; v < mesh.numVertices; ++v) {
         cut.numNonManifoldVertices += split[v];
+        cut.numCreaseVertices += crease[v];
         firstSplit = firstSplit < 0 && split[v] ? v : firstSplit;
     }
     cut.warning = "non-manifold input, refined cut open with a corner per fan: " +
@@ -318,20 +418,29 @@ ManifoldCut CutNonManifold(const MeshTopology& mesh) {
                   " vertex(es) with more than one fan (the first: vertex " +
                   std::to_string(firstSplit) + ", " + std::to_string(numFans[firstSplit]) +
                   " fans)";
+    if (cut.numCreaseVertices > 0) {
+        cut.warning += "; " + std::to_string(cut.numCreaseVertices) +
+                       " of those vertices are on interior non-manifold creases, refined as "
+                       "crease vertices (no corners unless tagged)";
+    }
     return cut;
 }
 
 void MarkCut(const ManifoldCut& cut, QuadTopology& level0) {
     const int numInput = cut.numInputVertices;
-    std::vector<char> corner(cut.origin.size(), 0);
+    const int numVertices = static_cast<int>(cut.origin.size());
+    std::vector<char> copied(numVertices, 0);
     std::vector<std::array<int, 2>> vertexTwins, edgeTwins;
-    for (int v = numInput; v < static_cast<int>(cut.origin.size()); ++v) {
-        corner[v] = corner[cut.origin[v]] = 1;
+    for (int v = numInput; v < numVertices; ++v) {
+        copied[v] = copied[cut.origin[v]] = 1;
         vertexTwins.push_back({v, cut.origin[v]});
     }
-    for (int v = 0; v < static_cast<int>(corner.size()); ++v) {
-        if (corner[v]) {
+    for (int v = 0; v < numVertices; ++v) {
+        if (cut.corner[v]) {
             level0.SetVertexCorner(v, true);
+        } else if (v >= numInput) {
+            // On a crease: the copy is as sharp as the vertex (a `t corner` tag names it).
+            level0.SetVertexSharpness(v, level0.GetVertexSharpness(cut.origin[v]));
         }
     }
     for (const auto& e : cut.sharpEdges) {
@@ -342,17 +451,29 @@ void MarkCut(const ManifoldCut& cut, QuadTopology& level0) {
         level0.SetEdgeSharp(edge, true);
     }
     // The copies of a cut edge join copies of its ends; the first edge found is the original.
-    std::unordered_map<std::uint64_t, int> firstEdge;
+    // Its faces, over all copies, say what its children are (QuadTopology::SetTwins).
+    struct Copies {
+        int first, faces;
+    };
+    std::unordered_map<std::uint64_t, Copies> copies;
+    std::vector<std::uint64_t> twinKeys;
     for (int e = 0; e < level0.GetNumEdges(); ++e) {
         const auto ev = level0.GetEdgeVertices(e);
-        if (corner[ev[0]] && corner[ev[1]]) {
-            auto inserted = firstEdge.emplace(EdgeKey(cut.origin[ev[0]], cut.origin[ev[1]]), e);
+        if (copied[ev[0]] && copied[ev[1]]) {
+            const std::uint64_t key = EdgeKey(cut.origin[ev[0]], cut.origin[ev[1]]);
+            auto inserted = copies.emplace(key, Copies{e, 0});
+            inserted.first->second.faces += level0.IsEdgeBoundary(e) ? 1 : 2;
             if (!inserted.second) {
-                edgeTwins.push_back({e, inserted.first->second});
+                edgeTwins.push_back({e, inserted.first->second.first});
+                twinKeys.push_back(key);
             }
         }
     }
-    level0.SetTwins(std::move(vertexTwins), std::move(edgeTwins));
+    std::vector<unsigned char> onCrease(edgeTwins.size());
+    for (std::size_t i = 0; i < edgeTwins.size(); ++i) {
+        onCrease[i] = copies[twinKeys[i]].faces >= 3;
+    }
+    level0.SetTwins(std::move(vertexTwins), std::move(edgeTwins), std::move(onCrease));
 }
 
 } // namespace topology

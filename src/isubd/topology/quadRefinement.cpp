@@ -423,8 +423,12 @@ void QuadRefinement::PropagateTags(const std::vector<int>& childFaceOffsets) {
 }
 
 // Vertex twins stay; the children of twin edges are twins, matched along the edges'
-// directions (a twin may run the other way). Every child of a cut edge is a corner of each
-// of its fans (docs/kobbelt.md section 7), so its children's curves end there too.
+// directions (a twin may run the other way). A child of a cut edge is a vertex of two
+// non-manifold edges (its halves) with a fan per face of the edge: with three faces or
+// more, more faces than edges, so it is on an interior non-manifold crease and a crease
+// vertex of each fan, as its halves are; otherwise (two faces that traverse the edge the
+// same way) a corner of each fan (docs/kobbelt.md section 7), its children's curves ending
+// there too.
 void QuadRefinement::PropagateTwins() {
     const QuadTopology& parent = *_parent;
     std::unordered_map<int, int> original;
@@ -436,8 +440,11 @@ void QuadRefinement::PropagateTwins() {
         return it == original.end() ? v : it->second;
     };
     std::vector<std::array<int, 2>> vertexTwins = parent.GetVertexTwins(), edgeTwins;
-    for (const auto& t : parent.GetEdgeTwins()) {
-        const int e = t[0], o = t[1];
+    std::vector<unsigned char> onCrease;
+    const std::vector<std::array<int, 2>>& parentTwins = parent.GetEdgeTwins();
+    for (std::size_t i = 0; i < parentTwins.size(); ++i) {
+        const int e = parentTwins[i][0], o = parentTwins[i][1];
+        const bool crease = parent.IsEdgeTwinOnCrease(i);
         const int k = EdgeArity(e);
         if (k != EdgeArity(o)) {
             throw std::invalid_argument("the copies of a cut edge have different arities");
@@ -448,15 +455,18 @@ void QuadRefinement::PropagateTwins() {
             const int twin = EdgeChildVertexOffset(e) + p - 1;
             const int of = EdgeChildVertexOffset(o) + (same ? p : k - p) - 1;
             vertexTwins.push_back({twin, of});
-            _child.SetVertexCorner(twin, true);
-            _child.SetVertexCorner(of, true);
+            if (!crease) {
+                _child.SetVertexCorner(twin, true);
+                _child.SetVertexCorner(of, true);
+            }
         }
         for (int s = 0; s < k; ++s) {
             edgeTwins.push_back(
                 {EdgeChildEdgeOffset(e) + s, EdgeChildEdgeOffset(o) + (same ? s : k - 1 - s)});
+            onCrease.push_back(crease ? 1 : 0);
         }
     }
-    _child.SetTwins(std::move(vertexTwins), std::move(edgeTwins));
+    _child.SetTwins(std::move(vertexTwins), std::move(edgeTwins), std::move(onCrease));
 }
 
 } // namespace topology

@@ -130,7 +130,7 @@ private:
     std::vector<int> GetChildFaceOffsets() const;
     // The child's sharp edges, corners and holes, from the parent's.
     void PropagateTags(const std::vector<int>& childFaceOffsets);
-    // The child's twins, from the parent's: they and their originals are corners.
+    // The child's twins, from the parent's: corners but on interior non-manifold creases.
     void PropagateTwins();
 
     // Inline: every child face and rule asks for them. With equal arities (the usual case)

@@ -292,9 +292,14 @@ void QuadTopology::SetFaceHole(int face, bool hole) {
 }
 
 void QuadTopology::SetTwins(std::vector<std::array<int, 2>> vertexTwins,
-                            std::vector<std::array<int, 2>> edgeTwins) {
+                            std::vector<std::array<int, 2>> edgeTwins,
+                            std::vector<unsigned char> onCrease) {
+    if (!onCrease.empty() && onCrease.size() != edgeTwins.size()) {
+        throw std::logic_error("SetTwins: one crease flag per edge twin");
+    }
     _vertexTwins = std::move(vertexTwins);
     _edgeTwins = std::move(edgeTwins);
+    _edgeTwinOnCrease = std::move(onCrease);
 }
 
 std::vector<int> QuadTopology::GetEmittedFaceVertices() const {

@@ -148,11 +148,20 @@ public:
     bool HasHoles() const { return !_faceHole.empty(); }
     /// Twins: vertices and edges that copy another one, (twin, original) pairs with
     /// original < twin, made where non-manifold input is cut open (topology/nonManifold.h).
-    /// Refinement passes them on; a refined mesh emits a vertex and its twins once.
+    /// Refinement passes them on; a refined mesh emits a vertex and its twins once. The
+    /// children of a twin edge and of its original are twins too, and corners, unless
+    /// `onCrease` (one entry per edge twin; empty: none) says that the edge has three or
+    /// more faces: its children are then on an interior non-manifold crease
+    /// (docs/kobbelt.md section 7), crease vertices in each fan, and so are theirs.
     void SetTwins(std::vector<std::array<int, 2>> vertexTwins,
-                  std::vector<std::array<int, 2>> edgeTwins);
+                  std::vector<std::array<int, 2>> edgeTwins,
+                  std::vector<unsigned char> onCrease = {});
     const std::vector<std::array<int, 2>>& GetVertexTwins() const { return _vertexTwins; }
     const std::vector<std::array<int, 2>>& GetEdgeTwins() const { return _edgeTwins; }
+    /// Whether edge twin i (of GetEdgeTwins()) is on an interior non-manifold crease.
+    bool IsEdgeTwinOnCrease(std::size_t i) const {
+        return i < _edgeTwinOnCrease.size() && _edgeTwinOnCrease[i] != 0;
+    }
     bool HasTwins() const { return !_vertexTwins.empty(); }
 
     /// Four vertices per face that is not a hole, twins replaced by their originals: the
@@ -214,6 +223,7 @@ private:
     bool _chaikin = false;
     std::vector<unsigned char> _faceHole; // empty: none
     std::vector<std::array<int, 2>> _vertexTwins, _edgeTwins;
+    std::vector<unsigned char> _edgeTwinOnCrease; // per edge twin; empty: none
 };
 
 } // namespace topology
