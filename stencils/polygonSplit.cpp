@@ -598,8 +598,8 @@ std::unordered_map<std::uint64_t, double> GetEdgeSharpness(const topology::MeshT
 }
 
 // The tags on the half-edges of the cut mesh: the input's, and docs/kobbelt.md section 7's
-// for the cut (every copy of a fan-split vertex a corner, the uses of a non-manifold edge
-// that stay joined infinitely sharp).
+// for the cut (the copies of a fan-split vertex corners, except along an interior
+// non-manifold crease; the uses of a non-manifold edge that stay joined infinitely sharp).
 void SetTags(const topology::MeshTopology& mesh, const topology::ManifoldCut& cut,
              const std::unordered_map<std::uint64_t, double>& edgeSharpness, HalfEdgeMesh& m) {
     auto origin = [&](int v) { return cut.IsIdentity() ? v : cut.origin[v]; };
@@ -619,8 +619,10 @@ void SetTags(const topology::MeshTopology& mesh, const topology::ManifoldCut& cu
     if (cut.IsIdentity()) {
         return;
     }
-    for (int v = cut.numInputVertices; v < m.numVertices; ++v) {
-        m.vertexSharpness[v] = m.vertexSharpness[cut.origin[v]] = kInfinite;
+    for (int v = 0; v < m.numVertices; ++v) {
+        if (cut.corner[std::size_t(v)]) {
+            m.vertexSharpness[v] = kInfinite;
+        }
     }
     std::unordered_map<std::uint64_t, char> sharp;
     for (const auto& e : cut.sharpEdges) {

@@ -631,8 +631,9 @@ TEST(NonManifold, AFanOfOneFaceOrASharpEdgeAtASeamVertexEndsTheSeamInEveryFan) {
 
 TEST(NonManifold, ANonQuadFinIsSplitFirstThenItsFootIsACrease) {
     // fin.obj with its corner face 0 (away from the fin) as two triangles: every face is
-    // split first, whose rules take the foot's vertices as corners (stencils/polygonSplit);
-    // the split mesh is cut again, and there they are on an interior non-manifold crease.
+    // split first (stencils/polygonSplit), by rules that see the foot as an interior
+    // non-manifold crease too; the split mesh is cut again, and its foot is a crease there:
+    // the seam is the 4-point curve of its vertices from the split on.
     PolygonMesh mesh = isubd::io::ReadMesh(Asset("fin.obj"));
     std::vector<int>& fv = mesh.topology.faceVertices;
     const std::vector<int> quad(fv.begin(), fv.begin() + 4);
@@ -647,6 +648,12 @@ TEST(NonManifold, ANonQuadFinIsSplitFirstThenItsFootIsACrease) {
         EXPECT_EQ(refiner->GetLevel(0).IsVertexCorner(seam[k]), k == 0 || k == 3) << k;
     }
     ExpectTwinsCoincide(mesh, 3, "split_fin");
+    for (int levels : {1, 3}) {
+        const Refined r = RefineOneShot(mesh, levels);
+        // The split is a level of its own: levels + 1 steps of the curve.
+        EXPECT_LT(SeamDeviation(r, {FourPointCurve(At(mesh, seam), false, levels + 1)}), 1e-12)
+            << levels;
+    }
 }
 
 TEST(NonManifold, WarnsOnceWithCountsAndTheFirstOfEachNamed) {
