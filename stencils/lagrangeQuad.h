@@ -72,7 +72,8 @@ public:
     bool HasSameRules() const;
 
     /// The curve rules, the virtual-point weights and the derived tangent masks
-    /// (lagrangeQuad.cpp).
+    /// (lagrangeQuadRules.h; made in lagrangeQuad.cpp, the fan cache in
+    /// lagrangeQuadTangents.cpp).
     struct Rules;
 
 private:

@@ -46,106 +46,50 @@ private:
     bool _merge;
 };
 
+// One refinement step of one scheme's masks on points of type T.
 template <class T>
-void Drive(const Scheme& scheme, const topology::QuadRefinement& refinement, const T* src, T* dst) {
-    const std::unique_ptr<LevelMasks> masks = scheme.CreateLevelMasks(refinement);
-    const std::vector<MaskPhase>& phases = masks->GetPhases();
-    const Applier<T> applier(masks->RepeatsPoints());
-    const int numChildren = refinement.GetNumChildVertices();
-    // A blended child of a phase that reads parents keeps both evaluations, for the
-    // children of later phases that read it in their own evaluation.
-    std::vector<T> smoothValues, sharpValues;
-    std::vector<char> kept;
-    auto fromSrc = [&](int i) -> const T& { return src[i]; };
-    auto fromDst = [&](int i) -> const T& { return dst[i]; };
-    std::exception_ptr error;
-    for (std::size_t p = 0; p < phases.size(); ++p) {
-        const MaskPhase& phase = phases[p];
-        const int phaseIndex = static_cast<int>(p);
+class Driver {
+public:
+    Driver(const LevelMasks& masks, int numChildren, const T* src, T* dst)
+        : _masks(masks)
+        , _applier(masks.RepeatsPoints())
+        , _numChildren(numChildren)
+        , _src(src)
+        , _dst(dst) {}
+
+    void Run() {
+        const std::vector<MaskPhase>& phases = _masks.GetPhases();
+        for (std::size_t p = 0; p < phases.size(); ++p) {
+            RunPhase(static_cast<int>(p), phases[p]);
+        }
+    }
+
+private:
+    // The groups of one phase in parallel; the first exception is rethrown after them.
+    void RunPhase(int phase, const MaskPhase& info) {
         bool blends = false;
-        for (int g = 0; g < phase.numGroups && !blends; ++g) {
-            blends = masks->GetBlend(phaseIndex, g) > 0.0f;
+        for (int g = 0; g < info.numGroups && !blends; ++g) {
+            blends = _masks.GetBlend(phase, g) > 0.0f;
         }
-        if (blends && !phase.readsChildren && kept.empty()) {
-            smoothValues.resize(std::size_t(numChildren));
-            sharpValues.resize(std::size_t(numChildren));
-            kept.assign(std::size_t(numChildren), 0);
+        if (blends && !info.readsChildren && _kept.empty()) {
+            _smoothValues.resize(std::size_t(_numChildren));
+            _sharpValues.resize(std::size_t(_numChildren));
+            _kept.assign(std::size_t(_numChildren), 0);
         }
+        std::exception_ptr error;
 #pragma omp parallel
         {
-            const std::unique_ptr<MaskScratch> scratch = masks->CreateScratch();
-            MaskRows rows, sharpRows;
-            Terms terms, other;
+            Scratch scratch{_masks.CreateScratch(), {}, {}, {}, {}};
 #pragma omp for schedule(dynamic, 256)
-            for (int g = 0; g < phase.numGroups; ++g) {
+            for (int g = 0; g < info.numGroups; ++g) {
                 try {
-                    const double s = blends ? masks->GetBlend(phaseIndex, g) : 0.0f;
-                    rows.Clear();
+                    const double s = blends ? _masks.GetBlend(phase, g) : 0.0f;
                     if (s == 0.0) {
-                        masks->Compute(MaskEvaluation::Smooth, phaseIndex, g, 1.0, scratch.get(),
-                                       rows);
-                        for (int r = 0; r < rows.GetNumRows(); ++r) {
-                            T& out = dst[rows.GetChild(r)];
-                            out.Clear();
-                            applier.Take(rows, r, terms);
-                            if (phase.readsChildren) {
-                                applier.Accumulate(terms, fromDst, out);
-                            } else {
-                                applier.Accumulate(terms, fromSrc, out);
-                            }
-                        }
-                        continue;
-                    }
-                    sharpRows.Clear();
-                    if (!phase.readsChildren) {
-                        // Both evaluations, kept, then (1 - s) smooth + s sharp.
-                        masks->Compute(MaskEvaluation::Smooth, phaseIndex, g, 1.0, scratch.get(),
-                                       rows);
-                        masks->Compute(MaskEvaluation::Sharp, phaseIndex, g, 1.0, scratch.get(),
-                                       sharpRows);
-                        for (int r = 0; r < rows.GetNumRows(); ++r) {
-                            const int c = rows.GetChild(r);
-                            terms.clear();
-                            for (const MaskRows* evaluation : {&rows, &sharpRows}) {
-                                applier.Take(*evaluation, r, other);
-                                const bool smooth = evaluation == &rows;
-                                T& value = smooth ? smoothValues[std::size_t(c)]
-                                                  : sharpValues[std::size_t(c)];
-                                value.Clear();
-                                applier.Accumulate(other, fromSrc, value);
-                                const double part = smooth ? 1 - s : s;
-                                for (const auto& t : other) {
-                                    terms.emplace_back(t.first, t.second * part);
-                                }
-                            }
-                            kept[std::size_t(c)] = 1;
-                            applier.Prepare(terms);
-                            dst[c].Clear();
-                            applier.Accumulate(terms, fromSrc, dst[c]);
-                        }
-                        continue;
-                    }
-                    // Each evaluation from the children of the same evaluation.
-                    masks->Compute(MaskEvaluation::Smooth, phaseIndex, g, 1 - s, scratch.get(),
-                                   rows);
-                    masks->Compute(MaskEvaluation::Sharp, phaseIndex, g, s, scratch.get(),
-                                   sharpRows);
-                    for (int r = 0; r < rows.GetNumRows(); ++r) {
-                        T& out = dst[rows.GetChild(r)];
-                        out.Clear();
-                        for (const MaskRows* evaluation : {&rows, &sharpRows}) {
-                            const std::vector<T>& values =
-                                evaluation == &rows ? smoothValues : sharpValues;
-                            applier.Take(*evaluation, r, terms);
-                            applier.Accumulate(
-                                terms,
-                                [&](int i) -> const T& {
-                                    return !kept.empty() && kept[std::size_t(i)]
-                                               ? values[std::size_t(i)]
-                                               : dst[i];
-                                },
-                                out);
-                        }
+                        Evaluate(phase, g, info.readsChildren, scratch);
+                    } else if (!info.readsChildren) {
+                        EvaluateAndKeep(phase, g, s, scratch);
+                    } else {
+                        EvaluateFromKept(phase, g, s, scratch);
                     }
                 } catch (...) {
 #pragma omp critical
@@ -159,6 +103,95 @@ void Drive(const Scheme& scheme, const topology::QuadRefinement& refinement, con
             std::rethrow_exception(error);
         }
     }
+
+    struct Scratch {
+        std::unique_ptr<MaskScratch> masks;
+        MaskRows rows, sharpRows;
+        Terms terms, other;
+    };
+
+    // The smooth evaluation alone.
+    void Evaluate(int phase, int g, bool readsChildren, Scratch& w) {
+        w.rows.Clear();
+        _masks.Compute(MaskEvaluation::Smooth, phase, g, 1.0, w.masks.get(), w.rows);
+        for (int r = 0; r < w.rows.GetNumRows(); ++r) {
+            T& out = _dst[w.rows.GetChild(r)];
+            out.Clear();
+            _applier.Take(w.rows, r, w.terms);
+            if (readsChildren) {
+                _applier.Accumulate(
+                    w.terms, [&](int i) -> const T& { return _dst[i]; }, out);
+            } else {
+                _applier.Accumulate(
+                    w.terms, [&](int i) -> const T& { return _src[i]; }, out);
+            }
+        }
+    }
+
+    // Both evaluations from the parents, kept, then (1 - s) smooth + s sharp.
+    void EvaluateAndKeep(int phase, int g, double s, Scratch& w) {
+        w.rows.Clear();
+        w.sharpRows.Clear();
+        _masks.Compute(MaskEvaluation::Smooth, phase, g, 1.0, w.masks.get(), w.rows);
+        _masks.Compute(MaskEvaluation::Sharp, phase, g, 1.0, w.masks.get(), w.sharpRows);
+        auto fromSrc = [&](int i) -> const T& { return _src[i]; };
+        for (int r = 0; r < w.rows.GetNumRows(); ++r) {
+            const int c = w.rows.GetChild(r);
+            w.terms.clear();
+            for (const MaskRows* evaluation : {&w.rows, &w.sharpRows}) {
+                _applier.Take(*evaluation, r, w.other);
+                const bool smooth = evaluation == &w.rows;
+                T& value = smooth ? _smoothValues[std::size_t(c)] : _sharpValues[std::size_t(c)];
+                value.Clear();
+                _applier.Accumulate(w.other, fromSrc, value);
+                const double part = smooth ? 1 - s : s;
+                for (const auto& t : w.other) {
+                    w.terms.emplace_back(t.first, t.second * part);
+                }
+            }
+            _kept[std::size_t(c)] = 1;
+            _applier.Prepare(w.terms);
+            _dst[c].Clear();
+            _applier.Accumulate(w.terms, fromSrc, _dst[c]);
+        }
+    }
+
+    // Each evaluation, weighted 1 - s and s, from the children of the same evaluation.
+    void EvaluateFromKept(int phase, int g, double s, Scratch& w) {
+        w.rows.Clear();
+        w.sharpRows.Clear();
+        _masks.Compute(MaskEvaluation::Smooth, phase, g, 1 - s, w.masks.get(), w.rows);
+        _masks.Compute(MaskEvaluation::Sharp, phase, g, s, w.masks.get(), w.sharpRows);
+        for (int r = 0; r < w.rows.GetNumRows(); ++r) {
+            T& out = _dst[w.rows.GetChild(r)];
+            out.Clear();
+            for (const MaskRows* evaluation : {&w.rows, &w.sharpRows}) {
+                const std::vector<T>& values = evaluation == &w.rows ? _smoothValues : _sharpValues;
+                _applier.Take(*evaluation, r, w.terms);
+                _applier.Accumulate(
+                    w.terms,
+                    [&](int i) -> const T& {
+                        return !_kept.empty() && _kept[std::size_t(i)] ? values[std::size_t(i)]
+                                                                       : _dst[i];
+                    },
+                    out);
+            }
+        }
+    }
+
+    const LevelMasks& _masks;
+    const Applier<T> _applier;
+    const int _numChildren;
+    const T* _src;
+    T* _dst;
+    std::vector<T> _smoothValues, _sharpValues; // of the children kept, by child
+    std::vector<char> _kept;
+};
+
+template <class T>
+void Drive(const Scheme& scheme, const topology::QuadRefinement& refinement, const T* src, T* dst) {
+    const std::unique_ptr<LevelMasks> masks = scheme.CreateLevelMasks(refinement);
+    Driver<T>(*masks, refinement.GetNumChildVertices(), src, dst).Run();
 }
 
 } // namespace
