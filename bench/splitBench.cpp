@@ -40,12 +40,12 @@ const PolygonMesh& SplitScan() {
             isubd::stencils::SplitPolygons(Scan().topology, 1.0);
         PolygonMesh m;
         m.topology = split.mesh;
-        m.points.resize(split.offsets.size() - 1);
-        for (std::size_t v = 0; v + 1 < split.offsets.size(); ++v) {
+        m.points.resize(split.rows.offsets.size() - 1);
+        for (std::size_t v = 0; v + 1 < split.rows.offsets.size(); ++v) {
             m.points[v].Clear();
-            for (int k = split.offsets[v]; k < split.offsets[v + 1]; ++k) {
-                m.points[v].AddWithWeight(Scan().points[split.controlIndices[k]],
-                                          split.controlWeights[k]);
+            for (int k = split.rows.offsets[v]; k < split.rows.offsets[v + 1]; ++k) {
+                m.points[v].AddWithWeight(Scan().points[split.rows.indices[k]],
+                                          split.rows.weights[k]);
             }
         }
         return m;

@@ -3,6 +3,7 @@
 # needs are in ISUBD_RENDERER_HEADERS too: tests/rendererHeadersTest.cmake checks that they
 # pull in neither GMP nor OpenMesh.
 set(ISUBD_RENDERER_HEADERS
+    topology/compressedRows.h
     topology/meshTopology.h
     stencils/point.h
     stencils/limitTangents.h
@@ -28,6 +29,7 @@ set(ISUBD_PUBLIC_HEADERS
     mask/derivativeMask.h
     topology/quadTopology.h
     topology/quadRefinement.h
+    topology/compressedRows.h
     topology/meshTopology.h
     topology/faceVarying.h
     stencils/point.h

@@ -20,8 +20,8 @@ namespace stencils {
 
 namespace {
 
-using internal::RowTable;
 using internal::Terms;
+using topology::CompressedRows;
 using topology::internal::EdgeKey;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -77,7 +77,7 @@ HalfEdgeMesh BuildHalfEdges(const topology::MeshTopology& mesh, const topology::
         }
     }
     // The corners of each edge, in corner order.
-    const int numPoints = static_cast<int>(split.offsets.size()) - 1;
+    const int numPoints = split.rows.GetNumRows();
     std::vector<int> edgeStart(std::size_t(numPoints) + 1, 0), edgeCorners(numCorners);
     for (int i = 0; i < numCorners; ++i) {
         ++edgeStart[split.mesh.faceVertices[4 * i + 1] + 1];
@@ -175,8 +175,8 @@ public:
         });
     }
 
-    RowTable::Row GetEdgeRow(int i) const {
-        return _edgeRows[_m.EdgeId(i)];
+    CompressedRows::Row GetEdgeRow(int i) const {
+        return _edgeRows.GetRow(_m.EdgeId(i));
     }
     void FacePoint(int f, Terms& out) const;
 
@@ -224,7 +224,7 @@ private:
     // At each corner c starting an interior edge: the point behind fv[c] on the line from
     // the edge's other end (where a Kobbelt-type rule reads it).
     std::vector<Terms> _behind;
-    RowTable _edgeRows; // at each edge's EdgeId
+    CompressedRows _edgeRows; // at each edge's EdgeId
     std::vector<std::vector<double>> _zorin;
 };
 
@@ -532,8 +532,8 @@ void SplitRules::FacePoint(int f, Terms& out) const {
     if (kobbelt) {
         for (int dir = 0; dir < 2; ++dir) {
             const int i0 = begin + dir, i1 = begin + dir + 2;
-            const RowTable::Row e0 = GetEdgeRow(i0);
-            const RowTable::Row e1 = GetEdgeRow(i1);
+            const CompressedRows::Row e0 = GetEdgeRow(i0);
+            const CompressedRows::Row e1 = GetEdgeRow(i1);
             Add(out, e0, 0.5 * _a0);
             Add(out, e1, 0.5 * _a0);
             for (const auto& side : {std::make_pair(i0, i1), std::make_pair(i1, i0)}) {
@@ -645,7 +645,7 @@ void SetRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut, int numVer
     if (anyFractional) {
         sharp = std::make_unique<SplitRules>(m, true, omega);
     }
-    const int numRows = static_cast<int>(split.offsets.size()) - 1;
+    const int numRows = split.rows.GetNumRows();
     const int numFaces = static_cast<int>(m.offsets.size()) - 1;
     // An edge's corners name the same point: the first sets it (non-manifold copies agree,
     // their curve rule reading the seam alone).
@@ -671,7 +671,7 @@ void SetRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut, int numVer
         }
         Merge(out);
     };
-    RowTable rows = internal::BuildRows(numRows, [&](int r, Terms& out) {
+    split.rows = internal::BuildRows(numRows, [&](int r, Terms& out) {
         if (r < numVertices) {
             out.emplace_back(r, 1.0);
         } else if (first[r] >= 0) {
@@ -688,9 +688,6 @@ void SetRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut, int numVer
             blend(out, s, [f](const SplitRules& rules, Terms& o) { rules.FacePoint(f, o); });
         }
     });
-    split.offsets = std::move(rows.offsets);
-    split.controlIndices = std::move(rows.indices);
-    split.controlWeights = std::move(rows.weights);
 }
 
 // The split is a level: its children's sharpness, halves of an edge by the uniform rule or

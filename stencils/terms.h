@@ -2,7 +2,10 @@
 #define ISUBD_STENCILS_TERMS_H
 
 // One new point's rule as weighted parent vertices, shared by the rules of stencils/, and a
-// table of such rows built in parallel. Internal: not part of the API.
+// table of such rows (topology::CompressedRows: a level's hundreds of thousands of rows
+// without an allocation each) built in parallel. Internal: not part of the API.
+
+#include "isubd/topology/compressedRows.h"
 
 #include <algorithm>
 #include <numeric>
@@ -34,27 +37,8 @@ inline void Merge(Terms& terms) {
     terms.resize(out);
 }
 
-/// Rows of terms in one table, row r at [offsets[r], offsets[r + 1]) of indices and weights
-/// (the layout of Far::StencilTable and topology::SplitMesh): a level's hundreds of
-/// thousands of rows without an allocation each.
-struct RowTable {
-    std::vector<int> offsets{0};
-    std::vector<int> indices;
-    std::vector<double> weights;
-
-    struct Row {
-        const int* indices;
-        const double* weights;
-        int size;
-    };
-    Row operator[](int r) const {
-        return {indices.data() + offsets[r], weights.data() + offsets[r],
-                offsets[r + 1] - offsets[r]};
-    }
-};
-
 /// Appends scale * row to out.
-inline void Add(Terms& out, const RowTable::Row& row, double scale) {
+inline void Add(Terms& out, const topology::CompressedRows::Row& row, double scale) {
     for (int k = 0; k < row.size; ++k) {
         out.emplace_back(row.indices[k], scale * row.weights[k]);
     }
@@ -64,11 +48,11 @@ inline void Add(Terms& out, const RowTable::Row& row, double scale) {
 /// `out`; rows are computed in parallel (OpenMP), in chunks each appended to a buffer of its
 /// own, then copied into place.
 template <class Compute>
-RowTable BuildRows(int numRows, const Compute& compute) {
+topology::CompressedRows BuildRows(int numRows, const Compute& compute) {
     constexpr int kChunk = 2048;
     const int numChunks = (numRows + kChunk - 1) / kChunk;
     std::vector<Terms> chunks(static_cast<std::size_t>(numChunks));
-    RowTable table;
+    topology::CompressedRows table;
     table.offsets.assign(static_cast<std::size_t>(numRows) + 1, 0);
 #pragma omp parallel
     {

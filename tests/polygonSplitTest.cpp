@@ -33,10 +33,10 @@ using isubd::topology::SplitMesh;
 constexpr double kPi = 3.14159265358979323846;
 
 static std::vector<Point3d> ApplyRows(const SplitMesh& s, const std::vector<Point3d>& points) {
-    std::vector<Point3d> out(s.offsets.size() - 1);
-    for (std::size_t r = 0; r + 1 < s.offsets.size(); ++r) {
-        for (int k = s.offsets[r]; k < s.offsets[r + 1]; ++k) {
-            out[r].AddWithWeight(points[s.controlIndices[k]], s.controlWeights[k]);
+    std::vector<Point3d> out(s.rows.offsets.size() - 1);
+    for (std::size_t r = 0; r + 1 < s.rows.offsets.size(); ++r) {
+        for (int k = s.rows.offsets[r]; k < s.rows.offsets[r + 1]; ++k) {
+            out[r].AddWithWeight(points[s.rows.indices[k]], s.rows.weights[k]);
         }
     }
     return out;
@@ -44,8 +44,8 @@ static std::vector<Point3d> ApplyRows(const SplitMesh& s, const std::vector<Poin
 
 static std::map<int, double> RowOf(const SplitMesh& s, int r) {
     std::map<int, double> row;
-    for (int k = s.offsets[r]; k < s.offsets[r + 1]; ++k) {
-        row[s.controlIndices[k]] += s.controlWeights[k];
+    for (int k = s.rows.offsets[r]; k < s.rows.offsets[r + 1]; ++k) {
+        row[s.rows.indices[k]] += s.rows.weights[k];
     }
     return row;
 }
@@ -62,7 +62,7 @@ static int FacePointOf(const SplitMesh& s, int corner) {
 // Where each split vertex belongs on the control polygon: the old vertices, the centroid of
 // each face, the midpoint of each edge (x and y; what linear reproduction puts them at).
 static std::vector<Point3d> SplitLocations(const PolygonMesh& mesh, const SplitMesh& s) {
-    std::vector<Point3d> at(s.offsets.size() - 1);
+    std::vector<Point3d> at(s.rows.offsets.size() - 1);
     const std::vector<int>& fv = mesh.topology.faceVertices;
     for (int v = 0; v < mesh.topology.numVertices; ++v) {
         at[v] = mesh.points[v];
@@ -738,9 +738,9 @@ TEST(PolygonSplit, OmegaZeroIsTheLinearSplit) {
     const MeshTopology prism = isubd::io::ReadMesh(isubd::test::Asset("prism-mixed.obj")).topology;
     const SplitMesh smooth = SplitPolygons(prism, 0.0);
     const SplitMesh linear = isubd::topology::SplitLinear(prism);
-    ASSERT_EQ(smooth.offsets.size(), linear.offsets.size());
+    ASSERT_EQ(smooth.rows.offsets.size(), linear.rows.offsets.size());
     EXPECT_EQ(smooth.mesh.faceVertices, linear.mesh.faceVertices);
-    for (std::size_t r = 0; r + 1 < linear.offsets.size(); ++r) {
+    for (std::size_t r = 0; r + 1 < linear.rows.offsets.size(); ++r) {
         const std::map<int, double> a = RowOf(smooth, int(r)), b = RowOf(linear, int(r));
         ASSERT_EQ(a.size(), b.size()) << "row " << r;
         for (const auto& t : b) {

@@ -8,7 +8,7 @@ namespace far {
 PrimvarRefiner::PrimvarRefiner(const Refiner& refiner)
     : _refiner(refiner) {}
 
-const PrimvarRefiner::LevelStencils& PrimvarRefiner::GetLevelStencils(int level) const {
+const topology::CompressedRows& PrimvarRefiner::GetLevelStencils(int level) const {
     if (level < 1 || level > _refiner.GetMaxLevel()) {
         throw std::out_of_range("level " + std::to_string(level) + " is not refined (1 to " +
                                 std::to_string(_refiner.GetMaxLevel()) + ")");
@@ -17,7 +17,7 @@ const PrimvarRefiner::LevelStencils& PrimvarRefiner::GetLevelStencils(int level)
     if (_levels.size() < static_cast<std::size_t>(level)) {
         _levels.resize(level);
     }
-    std::unique_ptr<LevelStencils>& slot = _levels[level - 1];
+    std::unique_ptr<topology::CompressedRows>& slot = _levels[level - 1];
     if (!slot) {
         // The scheme's rules on identity stencils: each child over its parents.
         using Stencil = stencils::SparseStencil<double>;
@@ -28,15 +28,13 @@ const PrimvarRefiner::LevelStencils& PrimvarRefiner::GetLevelStencils(int level)
             parents[i] = Stencil::Control(i);
         }
         Interpolate(level, parents.data(), children.data());
-        auto s = std::make_unique<LevelStencils>();
-        s->offsets.push_back(0);
+        auto s = std::make_unique<topology::CompressedRows>();
         for (Stencil& c : children) {
             c.Finalize();
             for (const auto& e : c.GetEntries()) {
-                s->indices.push_back(e.first);
-                s->weights.push_back(e.second);
+                s->Add(e.first, e.second);
             }
-            s->offsets.push_back(static_cast<int>(s->indices.size()));
+            s->EndRow();
         }
         slot = std::move(s);
     }

@@ -5,6 +5,7 @@
 #include "isubd/stencils/point.h"
 #include "isubd/stencils/refineLevel.h"
 #include "isubd/stencils/sparseStencil.h"
+#include "isubd/topology/compressedRows.h"
 
 #include <memory>
 #include <mutex>
@@ -40,19 +41,14 @@ public:
     template <class T>
     void InterpolateControl(const T* control, T* level0) const;
 
-    /// A level's stencils over the vertices of the level before it, in compressed rows
+    /// A level's stencils over the vertices of the level before it, row c for child c
     /// (built on first use and kept).
-    struct LevelStencils {
-        std::vector<int> offsets; ///< row c: [offsets[c], offsets[c + 1])
-        std::vector<int> indices;
-        std::vector<double> weights;
-    };
-    const LevelStencils& GetLevelStencils(int level) const;
+    const topology::CompressedRows& GetLevelStencils(int level) const;
 
 private:
     const Refiner& _refiner;
     mutable std::mutex _mutex;
-    mutable std::vector<std::unique_ptr<LevelStencils>> _levels;
+    mutable std::vector<std::unique_ptr<topology::CompressedRows>> _levels;
 };
 
 template <class T>
@@ -61,8 +57,8 @@ void PrimvarRefiner::Interpolate(int level, const T* src, T* dst) const {
                   std::is_same<T, stencils::SparseStencil<double>>::value) {
         stencils::RefineLevel(_refiner.GetScheme(), _refiner.GetRefinement(level), src, dst);
     } else {
-        const LevelStencils& s = GetLevelStencils(level);
-        const int numChildren = static_cast<int>(s.offsets.size()) - 1;
+        const topology::CompressedRows& s = GetLevelStencils(level);
+        const int numChildren = s.GetNumRows();
         for (int c = 0; c < numChildren; ++c) {
             dst[c].Clear();
             for (int k = s.offsets[c]; k < s.offsets[c + 1]; ++k) {
@@ -82,8 +78,8 @@ void PrimvarRefiner::InterpolateControl(const T* control, T* level0) const {
             level0[v].AddWithWeight(control[v], 1.0);
             continue;
         }
-        for (int k = map.offsets[v]; k < map.offsets[v + 1]; ++k) {
-            level0[v].AddWithWeight(control[map.indices[k]], map.weights[k]);
+        for (int k = map.rows.offsets[v]; k < map.rows.offsets[v + 1]; ++k) {
+            level0[v].AddWithWeight(control[map.rows.indices[k]], map.rows.weights[k]);
         }
     }
 }

@@ -114,17 +114,6 @@ Refiner::Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, 
 
 namespace {
 
-// A row per vertex, for the vertex itself.
-void IdentityRows(ControlMap& map, int count) {
-    map.offsets.clear();
-    for (int v = 0; v < count; ++v) {
-        map.offsets.push_back(v);
-        map.indices.push_back(v);
-        map.weights.push_back(1.0);
-    }
-    map.offsets.push_back(count);
-}
-
 // Level 0 over the control vertices when it has vertices of its own: the split's rows,
 // and for each copy of the cut the row of the vertex it copies.
 ControlMap MakeControlMap(int numControl, const topology::SplitMesh* split,
@@ -134,20 +123,14 @@ ControlMap MakeControlMap(int numControl, const topology::SplitMesh* split,
         return map;
     }
     map.numControlVertices = numControl;
-    if (split) {
-        map.offsets = split->offsets;
-        map.indices = split->controlIndices;
-        map.weights = split->controlWeights;
-    } else {
-        IdentityRows(map, numControl);
-    }
+    map.rows = split ? split->rows : topology::IdentityRows(numControl);
+    topology::CompressedRows& rows = map.rows;
     for (std::size_t v = cut.numInputVertices; v < cut.origin.size(); ++v) {
         const int o = cut.origin[v];
-        for (int k = map.offsets[o]; k < map.offsets[o + 1]; ++k) {
-            map.indices.push_back(map.indices[k]);
-            map.weights.push_back(map.weights[k]);
+        for (int k = rows.offsets[o]; k < rows.offsets[o + 1]; ++k) {
+            rows.Add(rows.indices[k], rows.weights[k]);
         }
-        map.offsets.push_back(static_cast<int>(map.indices.size()));
+        rows.EndRow();
     }
     return map;
 }
@@ -238,10 +221,10 @@ std::unique_ptr<Refiner> Refiner::CreateFaceVarying(const stencils::Scheme& sche
             const int numValues = mesh.fvarChannels[channel].numValues;
             ControlMap& map = refiner->_map;
             if (map.IsIdentity()) {
-                IdentityRows(map, values.numVertices);
+                map.rows = topology::IdentityRows(values.numVertices);
             }
             map.numControlVertices = numValues;
-            for (int& i : map.indices) {
+            for (int& i : map.rows.indices) {
                 i = i < numValues ? i : copyOf[i - numValues];
             }
         }

@@ -2,6 +2,7 @@
 #define ISUBD_FAR_REFINER_H
 
 #include "isubd/stencils/scheme.h"
+#include "isubd/topology/compressedRows.h"
 #include "isubd/topology/faceVarying.h"
 #include "isubd/topology/meshTopology.h"
 #include "isubd/topology/quadRefinement.h"
@@ -24,14 +25,13 @@ namespace isubd {
 namespace far {
 
 /// Level-0 vertices as combinations of the control vertices, when they differ (e.g. the
-/// split that turns non-quad input into quads). Row v: indices/weights
-/// [offsets[v], offsets[v+1]). Empty offsets: level 0 is the control mesh itself.
+/// split that turns non-quad input into quads): row v of `rows` is level-0 vertex v. No
+/// rows: level 0 is the control mesh itself.
 struct ControlMap {
     int numControlVertices = 0;
-    std::vector<int> offsets, indices;
-    std::vector<double> weights;
+    topology::CompressedRows rows;
 
-    bool IsIdentity() const { return offsets.empty(); }
+    bool IsIdentity() const { return rows.GetNumRows() == 0; }
 };
 
 /// How a mesh with faces other than quads becomes quads (docs/schemes.md, "Triangles and

@@ -26,6 +26,7 @@ using internal::CountChild;
 using internal::CountLevel0;
 using internal::Counts;
 using internal::TopologyBytes;
+using topology::CompressedRows;
 
 using Stencil = stencils::SparseStencil<double>;
 
@@ -60,20 +61,9 @@ void ResizeLarge(std::vector<T>& v, std::size_t n) {
     v.resize(n);
 }
 
-// Stencils in compressed rows: row r is indices/weights[offsets[r] .. offsets[r+1]).
-struct Rows {
-    std::vector<int> offsets{0};
-    std::vector<int> indices;
-    std::vector<double> weights;
-
-    int GetNumRows() const { return static_cast<int>(offsets.size()) - 1; }
-    std::size_t GetNumEntries() const { return indices.size(); }
-    void EndRow() { offsets.push_back(static_cast<int>(indices.size())); }
-};
-
 // The level's own stencils, over the previous level's vertices: the scheme's rules run on
 // identity stencils (the point facade).
-Rows LevelRows(const Refiner& refiner, int level) {
+CompressedRows LevelRows(const Refiner& refiner, int level) {
     const int numParents = refiner.GetLevel(level - 1).GetNumVertices();
     std::vector<Stencil> parents(numParents), children(refiner.GetLevel(level).GetNumVertices());
     for (int i = 0; i < numParents; ++i) {
@@ -82,7 +72,7 @@ Rows LevelRows(const Refiner& refiner, int level) {
     stencils::RefineLevel(refiner.GetScheme(), refiner.GetRefinement(level), parents.data(),
                           children.data());
     parents = std::vector<Stencil>();
-    Rows rows;
+    CompressedRows rows;
     const int numChildren = static_cast<int>(children.size());
     rows.offsets.assign(numChildren + 1, 0);
 #pragma omp parallel for schedule(static)
@@ -119,8 +109,8 @@ Rows LevelRows(const Refiner& refiner, int level) {
 // growing or copying it, since first touches of fresh memory dominate here. The result
 // does not depend on the number of threads.
 template <class REAL>
-void Compose(const Rows& level, const Rows& previous, int numControl, std::vector<int>& offsets,
-             std::vector<int>& indices, std::vector<REAL>& weights) {
+void Compose(const CompressedRows& level, const CompressedRows& previous, int numControl,
+             std::vector<int>& offsets, std::vector<int>& indices, std::vector<REAL>& weights) {
     const int numRows = level.GetNumRows();
     offsets.assign(numRows + 1, 0);
 #pragma omp parallel
@@ -180,14 +170,15 @@ void Compose(const Rows& level, const Rows& previous, int numControl, std::vecto
     }
 }
 
-Rows Compose(const Rows& level, const Rows& previous, int numControl) {
-    Rows out;
+CompressedRows Compose(const CompressedRows& level, const CompressedRows& previous,
+                       int numControl) {
+    CompressedRows out;
     Compose(level, previous, numControl, out.offsets, out.indices, out.weights);
     return out;
 }
 
 // Drops weights below the tolerance, adding their sum to the row's largest weight.
-void DropBelow(Rows& rows, double tolerance) {
+void DropBelow(CompressedRows& rows, double tolerance) {
     std::size_t out = 0;
     int begin = 0;
     for (int r = 0; r < rows.GetNumRows(); ++r) {
@@ -227,7 +218,7 @@ struct TableData {
     std::vector<int> sizes, offsets, sources;
     std::vector<double> weights;
 
-    void Append(Rows&& rows, int sourceBase) {
+    void Append(CompressedRows&& rows, int sourceBase) {
         const int numRows = rows.GetNumRows();
         if (sources.empty() && sourceBase == 0) {
             // The usual case, the last level alone: move the arrays instead of copying.
@@ -250,18 +241,10 @@ struct TableData {
             sources.push_back(i + sourceBase);
         }
         weights.insert(weights.end(), rows.weights.begin(), rows.weights.end());
-        rows = Rows();
+        rows = CompressedRows();
     }
 
-    void AppendIdentity(int count) {
-        Rows identity;
-        for (int i = 0; i < count; ++i) {
-            identity.indices.push_back(i);
-            identity.weights.push_back(1.0);
-            identity.EndRow();
-        }
-        Append(std::move(identity), 0);
-    }
+    void AppendIdentity(int count) { Append(topology::IdentityRows(count), 0); }
 };
 
 // Whether Create() composes the last level straight into the float table.
@@ -362,13 +345,13 @@ struct Build {
     const bool cascade;
     StencilLayout layout;
     TableData data;
-    Rows factorized; // the previous level over the control vertices
+    CompressedRows factorized; // the previous level over the control vertices
     bool haveFactorized = false;
     int levelBase = 0; // the previous level's first vertex in a cascading table's buffer
 };
 
 // The level's own rows, after reporting progress.
-Rows NextLevelRows(const Build& b, int level) {
+CompressedRows NextLevelRows(const Build& b, int level) {
     if (b.o.progress) {
         b.o.progress(level, b.o.maxLevel);
     }
@@ -382,10 +365,7 @@ void AddControlMap(Build& b) {
     if (map.IsIdentity()) {
         return;
     }
-    Rows level0;
-    level0.offsets = map.offsets;
-    level0.indices = map.indices;
-    level0.weights = map.weights;
+    CompressedRows level0 = map.rows;
     if (b.cascade) {
         b.layout.firstLevel = 0;
         b.layout.levelBegin.push_back(static_cast<int>(b.data.sizes.size()));
@@ -403,7 +383,7 @@ void AddControlMap(Build& b) {
 // options.maxLevel.
 void ComposeLevels(Build& b, int lastLevel) {
     for (int level = 1; level <= lastLevel; ++level) {
-        Rows rows = NextLevelRows(b, level);
+        CompressedRows rows = NextLevelRows(b, level);
         if (!b.cascade && b.haveFactorized) {
             rows = Compose(rows, b.factorized, b.numControl);
         }
@@ -419,11 +399,11 @@ void ComposeLevels(Build& b, int lastLevel) {
                 return; // the last level: nothing composes from its rows
             } else if (b.o.weightTolerance > 0) {
                 // Later levels compose from the full weights.
-                Rows dropped = rows;
+                CompressedRows dropped = rows;
                 DropBelow(dropped, b.o.weightTolerance);
                 b.data.Append(std::move(dropped), base);
             } else {
-                b.data.Append(Rows(rows), base);
+                b.data.Append(CompressedRows(rows), base);
             }
         }
         b.levelBase += b.refiner.GetLevel(level - 1).GetNumVertices();
@@ -435,12 +415,12 @@ void ComposeLevels(Build& b, int lastLevel) {
 // The direct build's last level (after ComposeLevels up to the level before it): composed
 // straight into the float table's arrays, with float weights (half the memory touched).
 StencilTableFactory::Result CreateDirect(Build& b) {
-    Rows rows = NextLevelRows(b, b.o.maxLevel);
+    CompressedRows rows = NextLevelRows(b, b.o.maxLevel);
     std::vector<int> offsets, sources, sizes(rows.GetNumRows());
     std::vector<float> weights;
     Compose(rows, b.factorized, b.numControl, offsets, sources, weights);
-    rows = Rows();
-    b.factorized = Rows();
+    rows = CompressedRows();
+    b.factorized = CompressedRows();
     for (std::size_t r = 0; r < sizes.size(); ++r) {
         sizes[r] = offsets[r + 1] - offsets[r];
     }
@@ -457,7 +437,7 @@ StencilTableFactory::Result CreateDirect(Build& b) {
 // asked.
 StencilTableFactory::Result CreateTables(Build& b) {
     b.layout.levelBegin.push_back(static_cast<int>(b.data.sizes.size()));
-    b.factorized = Rows();
+    b.factorized = CompressedRows();
     TableData& data = b.data;
     StencilTableFactory::Result result;
     std::vector<float> weightsFloat;

@@ -181,16 +181,15 @@ SplitMesh SplitLinear(const MeshTopology& mesh) {
     auto addRow = [&](const int* sources, int count) {
         const double w = 1.0 / static_cast<double>(count);
         for (int k = 0; k < count; ++k) {
-            split.controlIndices.push_back(sources[k]);
-            split.controlWeights.push_back(w);
+            split.rows.Add(sources[k], w);
         }
-        split.offsets.push_back(static_cast<int>(split.controlIndices.size()));
+        split.rows.EndRow();
         return out.numVertices++;
     };
     const std::size_t numEdgesEstimate = mesh.faceVertices.size() / 2 + 1;
-    split.offsets.reserve(std::size_t(numVertices + numFaces) + numEdgesEstimate + 1);
-    split.controlIndices.reserve(std::size_t(numVertices) + 2 * mesh.faceVertices.size() + 2);
-    split.controlWeights.reserve(split.controlIndices.capacity());
+    split.rows.offsets.reserve(std::size_t(numVertices + numFaces) + numEdgesEstimate + 1);
+    split.rows.indices.reserve(std::size_t(numVertices) + 2 * mesh.faceVertices.size() + 2);
+    split.rows.weights.reserve(split.rows.indices.capacity());
     for (int v = 0; v < numVertices; ++v) {
         addRow(&v, 1);
     }

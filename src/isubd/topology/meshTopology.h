@@ -1,6 +1,7 @@
 #ifndef ISUBD_TOPOLOGY_MESH_TOPOLOGY_H
 #define ISUBD_TOPOLOGY_MESH_TOPOLOGY_H
 
+#include "isubd/topology/compressedRows.h"
 #include "isubd/topology/quadTopology.h"
 
 #include <string>
@@ -75,15 +76,12 @@ std::vector<std::string> ValidateTopology(const MeshTopology& mesh,
 /// Linear split of every face (quads included, so that no edge is left with a hanging
 /// midpoint): a k-gon becomes k quads through its centroid and its edge midpoints, in Far's
 /// order (original vertices, then one centroid per face, then one midpoint per edge in the
-/// order edges first appear). The result's `controlWeights` express each of its vertices
-/// over the original ones; crease tags carry over to both halves of an edge with their
-/// sharpness (the split is not a level: nothing is decremented), and the quads
-/// of a hole are holes.
+/// order edges first appear). The result's `rows` express each of its vertices over the
+/// original ones; crease tags carry over to both halves of an edge with their sharpness
+/// (the split is not a level: nothing is decremented), and the quads of a hole are holes.
 struct SplitMesh {
     MeshTopology mesh;
-    std::vector<int> offsets{0}; ///< row v: controlIndices/Weights[offsets[v] .. offsets[v+1])
-    std::vector<int> controlIndices;
-    std::vector<double> controlWeights;
+    CompressedRows rows; ///< row v: vertex v of `mesh` over the original vertices
 };
 SplitMesh SplitLinear(const MeshTopology& mesh);
 
