@@ -11,12 +11,12 @@
 // can get the same with mallopt and GLIBC_TUNABLES=glibc.malloc.hugetlb=1). Sanitizers
 // bring their own allocator, which must stay in place.
 
+#include "isubd/far/heapAdvice.h"
+
 #include <malloc.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <atomic>
-#include <cstdint>
 #include <cstdlib>
 #include <new>
 
@@ -34,15 +34,9 @@
 
 namespace {
 
-constexpr std::uintptr_t kHugePage = std::uintptr_t(1) << 21;
-
-// The huge-page boundary at or below (above) p, by pointer arithmetic on p.
-char* AlignDown(char* p) {
-    return p - reinterpret_cast<std::uintptr_t>(p) % kHugePage;
-}
-char* AlignUp(char* p) {
-    return p + (kHugePage - reinterpret_cast<std::uintptr_t>(p) % kHugePage) % kHugePage;
-}
+using isubd::far::internal::AdviseHugePages;
+using isubd::far::internal::AlignDown;
+using isubd::far::internal::AlignUp;
 
 // The end of the part of the heap already advised (null until configured).
 std::atomic<char*> gAdvisedEnd{nullptr};
@@ -69,7 +63,7 @@ void AdviseHeapGrowth() {
     }
     char* const end = AlignDown(static_cast<char*>(sbrk(0)));
     if (end > from && gAdvisedEnd.compare_exchange_strong(from, end)) {
-        madvise(from, static_cast<std::size_t>(end - from), MADV_HUGEPAGE);
+        AdviseHugePages(from, end);
     }
 }
 

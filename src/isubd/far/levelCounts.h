@@ -51,6 +51,13 @@ inline double TopologyBytes(const Counts& k) {
            k.vertices * sizeof(int) * 8;
 }
 
+// Whether StencilTableFactory::Create() composes the last level straight into the float
+// table (which changes what the estimate counts).
+inline bool IsDirect(const StencilTableFactory::Options& o) {
+    return !o.generateIntermediateLevels && !o.generateDoubleTable && !o.generateControlVerts &&
+           o.weightTolerance <= 0 && o.maxLevel >= 2;
+}
+
 /// Saturating conversion of a byte estimate (a double past 2^64 cast to an integer is
 /// undefined).
 inline std::uint64_t SaturateBytes(double bytes) {
