@@ -1,5 +1,9 @@
+// StencilTableFactory::Create: each level's own stencils, composed level by level into the
+// tables. (The memory estimate is stencilTableEstimate.cpp's.)
+
 #include "isubd/far/stencilTableFactory.h"
 
+#include "isubd/far/heapAdvice.h"
 #include "isubd/far/levelCounts.h"
 
 #include "isubd/stencils/refineLevel.h"
@@ -9,71 +13,22 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <cstdio>
 #include <stdexcept>
-
-#ifdef __linux__
-#include <sys/mman.h>
-#endif
 
 namespace isubd {
 namespace far {
 
 namespace {
 
-using internal::CountChild;
-using internal::CountLevel0;
-using internal::Counts;
-using internal::TopologyBytes;
+using internal::IsDirect;
+using internal::ResizeLarge;
+using topology::CompressedRows;
 
 using Stencil = stencils::SparseStencil<double>;
 
-// Sizes a large array that is about to be written in full. On Linux, asks for transparent
-// huge pages first: page faults are most of the cost of first touching hundreds of
-// megabytes (measured: a third of a level-4 build), and huge pages make them 512 times
-// fewer. Elsewhere, and when the kernel says no, it is a plain resize.
-template <class T>
-void ReserveLarge(std::vector<T>& v, std::size_t n) {
-    v.reserve(n);
-#ifdef __linux__
-    const std::size_t bytes = v.capacity() * sizeof(T);
-    const std::uintptr_t huge = std::uintptr_t(2) << 20;
-    if (bytes >= 4 * huge) {
-        const std::uintptr_t begin =
-            (reinterpret_cast<std::uintptr_t>(v.data()) + huge - 1) & ~(huge - 1);
-        const std::uintptr_t end =
-            (reinterpret_cast<std::uintptr_t>(v.data()) + bytes) & ~(huge - 1);
-        if (end > begin) {
-            // An address rounded to a page boundary: the integer round trip is the point.
-            // NOLINTNEXTLINE(performance-no-int-to-ptr)
-            madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-        }
-    }
-#endif
-}
-
-template <class T>
-void ResizeLarge(std::vector<T>& v, std::size_t n) {
-    v.clear();
-    ReserveLarge(v, n);
-    v.resize(n);
-}
-
-// Stencils in compressed rows: row r is indices/weights[offsets[r] .. offsets[r+1]).
-struct Rows {
-    std::vector<int> offsets{0};
-    std::vector<int> indices;
-    std::vector<double> weights;
-
-    int GetNumRows() const { return static_cast<int>(offsets.size()) - 1; }
-    std::size_t GetNumEntries() const { return indices.size(); }
-    void EndRow() { offsets.push_back(static_cast<int>(indices.size())); }
-};
-
 // The level's own stencils, over the previous level's vertices: the scheme's rules run on
 // identity stencils (the point facade).
-Rows LevelRows(const Refiner& refiner, int level) {
+CompressedRows LevelRows(const Refiner& refiner, int level) {
     const int numParents = refiner.GetLevel(level - 1).GetNumVertices();
     std::vector<Stencil> parents(numParents), children(refiner.GetLevel(level).GetNumVertices());
     for (int i = 0; i < numParents; ++i) {
@@ -82,7 +37,7 @@ Rows LevelRows(const Refiner& refiner, int level) {
     stencils::RefineLevel(refiner.GetScheme(), refiner.GetRefinement(level), parents.data(),
                           children.data());
     parents = std::vector<Stencil>();
-    Rows rows;
+    CompressedRows rows;
     const int numChildren = static_cast<int>(children.size());
     rows.offsets.assign(numChildren + 1, 0);
 #pragma omp parallel for schedule(static)
@@ -119,8 +74,8 @@ Rows LevelRows(const Refiner& refiner, int level) {
 // growing or copying it, since first touches of fresh memory dominate here. The result
 // does not depend on the number of threads.
 template <class REAL>
-void Compose(const Rows& level, const Rows& previous, int numControl, std::vector<int>& offsets,
-             std::vector<int>& indices, std::vector<REAL>& weights) {
+void Compose(const CompressedRows& level, const CompressedRows& previous, int numControl,
+             std::vector<int>& offsets, std::vector<int>& indices, std::vector<REAL>& weights) {
     const int numRows = level.GetNumRows();
     offsets.assign(numRows + 1, 0);
 #pragma omp parallel
@@ -180,14 +135,15 @@ void Compose(const Rows& level, const Rows& previous, int numControl, std::vecto
     }
 }
 
-Rows Compose(const Rows& level, const Rows& previous, int numControl) {
-    Rows out;
+CompressedRows Compose(const CompressedRows& level, const CompressedRows& previous,
+                       int numControl) {
+    CompressedRows out;
     Compose(level, previous, numControl, out.offsets, out.indices, out.weights);
     return out;
 }
 
 // Drops weights below the tolerance, adding their sum to the row's largest weight.
-void DropBelow(Rows& rows, double tolerance) {
+void DropBelow(CompressedRows& rows, double tolerance) {
     std::size_t out = 0;
     int begin = 0;
     for (int r = 0; r < rows.GetNumRows(); ++r) {
@@ -227,7 +183,7 @@ struct TableData {
     std::vector<int> sizes, offsets, sources;
     std::vector<double> weights;
 
-    void Append(Rows&& rows, int sourceBase) {
+    void Append(CompressedRows&& rows, int sourceBase) {
         const int numRows = rows.GetNumRows();
         if (sources.empty() && sourceBase == 0) {
             // The usual case, the last level alone: move the arrays instead of copying.
@@ -250,97 +206,11 @@ struct TableData {
             sources.push_back(i + sourceBase);
         }
         weights.insert(weights.end(), rows.weights.begin(), rows.weights.end());
-        rows = Rows();
+        rows = CompressedRows();
     }
 
-    void AppendIdentity(int count) {
-        Rows identity;
-        for (int i = 0; i < count; ++i) {
-            identity.indices.push_back(i);
-            identity.weights.push_back(1.0);
-            identity.EndRow();
-        }
-        Append(std::move(identity), 0);
-    }
+    void AppendIdentity(int count) { Append(topology::IdentityRows(count), 0); }
 };
-
-// Whether Create() composes the last level straight into the float table.
-bool IsDirect(const StencilTableFactory::Options& o) {
-    return !o.generateIntermediateLevels && !o.generateDoubleTable && !o.generateControlVerts &&
-           o.weightTolerance <= 0 && o.maxLevel >= 2;
-}
-
-// --- EstimateMemory -----------------------------------------------------------------------
-
-// Bytes per stored entry: an index and a double weight in rows; index and float in the
-// float table; a sparse stencil entry while a level's own rules run (with the slack of its
-// vector), and per sparse stencil its vector and heap block.
-constexpr double kRowBytes = sizeof(int) + sizeof(double);
-constexpr double kFloatBytes = sizeof(int) + sizeof(float);
-constexpr double kStencilBytes = 1.25 * sizeof(std::pair<int, double>);
-constexpr double kPerStencil = sizeof(std::vector<std::pair<int, double>>) + 16;
-
-// What the levels of a build need: their topology, the peak of composing them, and the
-// entries and stencils they leave in the table.
-struct LevelsEstimate {
-    double topologyBytes, tableEntries, stencils, peak;
-};
-
-// Level by level: the child topology, running the rules, and composing.
-LevelsEstimate EstimateLevels(const stencils::Scheme& scheme, const topology::QuadTopology& level0,
-                              const StencilTableFactory::Options& o) {
-    const double n = scheme.GetArity(0), m = scheme.GetArity(1);
-    Counts c = CountLevel0(level0);
-    const bool cascade = o.generateIntermediateLevels && !o.factorizeIntermediateLevels;
-    // A level's own stencils (over the level before it) have the shape of level 1's
-    // factorized stencils.
-    const double levelSize = scheme.GetFactorizedStencilSize(1);
-    // Topology: level 0's, which the refiner holds throughout, and every child level's.
-    LevelsEstimate estimate{TopologyBytes(c), 0, 0, 0};
-    double previous = 0;
-    for (int level = 1; level <= o.maxLevel; ++level) {
-        const Counts next = CountChild(c, n, m);
-        estimate.topologyBytes += TopologyBytes(next);
-        const double own = next.vertices * levelSize;
-        const double entries =
-            cascade || level == 1 ? own : next.vertices * scheme.GetFactorizedStencilSize(level);
-        // Held through the level: the table's earlier levels and the previous level's rows.
-        const double held = estimate.tableEntries * kRowBytes + previous * kRowBytes;
-        // Running the rules: parent identity stencils, child sparse stencils, then their
-        // rows, all at once.
-        const double rules = c.vertices * (kPerStencil + kStencilBytes) +
-                             next.vertices * kPerStencil + own * (kStencilBytes + kRowBytes);
-        // Composing: this level's own rows and its rows over the control vertices (straight
-        // in float for the last level of a direct build).
-        const double outBytes = (IsDirect(o) && level == o.maxLevel) ? kFloatBytes : kRowBytes;
-        const double compose = level == 1 && !cascade ? 0 : own * kRowBytes + entries * outBytes;
-        estimate.peak = std::max(estimate.peak, held + std::max(rules, compose));
-        if (level == o.maxLevel || o.generateIntermediateLevels) {
-            estimate.tableEntries += entries;
-            estimate.stencils += next.vertices;
-        }
-        previous = entries;
-        c = next;
-    }
-    return estimate;
-}
-
-// At the end: the assembled rows (kept as the double table, if asked) and the float table;
-// a direct build holds only the float table.
-double EstimateTables(const LevelsEstimate& levels, const topology::QuadTopology& level0,
-                      const StencilTableFactory::Options& o) {
-    double tableEntries = levels.tableEntries, stencils = levels.stencils;
-    if (o.generateControlVerts) {
-        tableEntries += level0.GetNumVertices();
-        stencils += level0.GetNumVertices();
-    }
-    // The double table copies the indices, sizes and offsets.
-    return tableEntries * (IsDirect(o) ? kFloatBytes : kRowBytes + kFloatBytes) +
-           stencils * 4 * sizeof(int) +
-           (o.generateDoubleTable ? (tableEntries + 2 * stencils) * sizeof(int) : 0);
-}
-
-// --- Create -------------------------------------------------------------------------------
 
 // A table being built, level by level.
 struct Build {
@@ -362,13 +232,13 @@ struct Build {
     const bool cascade;
     StencilLayout layout;
     TableData data;
-    Rows factorized; // the previous level over the control vertices
+    CompressedRows factorized; // the previous level over the control vertices
     bool haveFactorized = false;
     int levelBase = 0; // the previous level's first vertex in a cascading table's buffer
 };
 
 // The level's own rows, after reporting progress.
-Rows NextLevelRows(const Build& b, int level) {
+CompressedRows NextLevelRows(const Build& b, int level) {
     if (b.o.progress) {
         b.o.progress(level, b.o.maxLevel);
     }
@@ -382,10 +252,7 @@ void AddControlMap(Build& b) {
     if (map.IsIdentity()) {
         return;
     }
-    Rows level0;
-    level0.offsets = map.offsets;
-    level0.indices = map.indices;
-    level0.weights = map.weights;
+    CompressedRows level0 = map.rows;
     if (b.cascade) {
         b.layout.firstLevel = 0;
         b.layout.levelBegin.push_back(static_cast<int>(b.data.sizes.size()));
@@ -403,7 +270,7 @@ void AddControlMap(Build& b) {
 // options.maxLevel.
 void ComposeLevels(Build& b, int lastLevel) {
     for (int level = 1; level <= lastLevel; ++level) {
-        Rows rows = NextLevelRows(b, level);
+        CompressedRows rows = NextLevelRows(b, level);
         if (!b.cascade && b.haveFactorized) {
             rows = Compose(rows, b.factorized, b.numControl);
         }
@@ -419,11 +286,11 @@ void ComposeLevels(Build& b, int lastLevel) {
                 return; // the last level: nothing composes from its rows
             } else if (b.o.weightTolerance > 0) {
                 // Later levels compose from the full weights.
-                Rows dropped = rows;
+                CompressedRows dropped = rows;
                 DropBelow(dropped, b.o.weightTolerance);
                 b.data.Append(std::move(dropped), base);
             } else {
-                b.data.Append(Rows(rows), base);
+                b.data.Append(CompressedRows(rows), base);
             }
         }
         b.levelBase += b.refiner.GetLevel(level - 1).GetNumVertices();
@@ -435,12 +302,12 @@ void ComposeLevels(Build& b, int lastLevel) {
 // The direct build's last level (after ComposeLevels up to the level before it): composed
 // straight into the float table's arrays, with float weights (half the memory touched).
 StencilTableFactory::Result CreateDirect(Build& b) {
-    Rows rows = NextLevelRows(b, b.o.maxLevel);
+    CompressedRows rows = NextLevelRows(b, b.o.maxLevel);
     std::vector<int> offsets, sources, sizes(rows.GetNumRows());
     std::vector<float> weights;
     Compose(rows, b.factorized, b.numControl, offsets, sources, weights);
-    rows = Rows();
-    b.factorized = Rows();
+    rows = CompressedRows();
+    b.factorized = CompressedRows();
     for (std::size_t r = 0; r < sizes.size(); ++r) {
         sizes[r] = offsets[r + 1] - offsets[r];
     }
@@ -457,7 +324,7 @@ StencilTableFactory::Result CreateDirect(Build& b) {
 // asked.
 StencilTableFactory::Result CreateTables(Build& b) {
     b.layout.levelBegin.push_back(static_cast<int>(b.data.sizes.size()));
-    b.factorized = Rows();
+    b.factorized = CompressedRows();
     TableData& data = b.data;
     StencilTableFactory::Result result;
     std::vector<float> weightsFloat;
@@ -477,36 +344,6 @@ StencilTableFactory::Result CreateTables(Build& b) {
 }
 
 } // namespace
-
-std::string FormatBytes(std::uint64_t bytes) {
-    const char* units[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB"};
-    double value = static_cast<double>(bytes);
-    int unit = 0;
-    while (value >= 1024 && unit < 5) {
-        value /= 1024;
-        ++unit;
-    }
-    char text[32];
-    std::snprintf(text, sizeof text, unit == 0 ? "%.0f %s" : "%.1f %s", value, units[unit]);
-    return text;
-}
-
-std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme,
-                                                  const topology::QuadTopology& level0,
-                                                  const Options& o) {
-    const LevelsEstimate levels = EstimateLevels(scheme, level0, o);
-    const double tables = EstimateTables(levels, level0, o);
-    // Saturates: deep levels overflow every count (a double reaches infinity, and a cast of
-    // a double past 2^64 to an integer is undefined).
-    return internal::SaturateBytes(levels.topologyBytes + std::max(levels.peak, tables));
-}
-
-void StencilTableFactory::CheckMemory(const stencils::Scheme& scheme,
-                                      const topology::QuadTopology& level0, const Options& o) {
-    internal::CheckLevelLimit(scheme, o.maxLevel);
-    internal::CheckEstimate(scheme, level0, o.maxLevel, EstimateMemory(scheme, level0, o),
-                            o.memoryLimit);
-}
 
 StencilTableFactory::Result StencilTableFactory::Create(const Refiner& refiner,
                                                         const Options& options) {
