@@ -201,14 +201,14 @@ public:
         _offsets.assign(std::size_t(numFaces) + 2, 0);
         _order.resize(std::size_t(numChildren));
         for (int c = 0; c < numChildren; ++c) {
-            ++_offsets[std::size_t(refinement.GetChildVertexHome(c).face + 2)];
+            ++_offsets[std::size_t(refinement.GetChildVertexHome(c).face) + 2];
         }
         for (int f = 0; f <= numFaces; ++f) {
             _offsets[std::size_t(f) + 1] += _offsets[std::size_t(f)];
         }
         for (int c = 0; c < numChildren; ++c) {
             _order[std::size_t(
-                _offsets[std::size_t(refinement.GetChildVertexHome(c).face + 1)]++)] = c;
+                _offsets[std::size_t(refinement.GetChildVertexHome(c).face) + 1]++)] = c;
         }
         _phases = {{numFaces + 1, false}};
     }

@@ -388,7 +388,8 @@ TEST(Bilinear, MidpointsCentroidsAndKobbeltAtOmegaZero) {
     for (int f = 0; f < 6; ++f) {
         std::array<double, 3> centroid{};
         for (int k = 0; k < 4; ++k) {
-            const int a = fv[std::size_t(4 * f + k)], b = fv[std::size_t(4 * f + (k + 1) % 4)];
+            const std::size_t at = 4 * std::size_t(f);
+            const int a = fv[at + std::size_t(k)], b = fv[at + std::size_t((k + 1) % 4)];
             for (int i = 0; i < 3; ++i) {
                 centroid[std::size_t(i)] += cube.points[std::size_t(a)][i] / 4;
             }

@@ -269,6 +269,7 @@ double SeamDeviation(const Refined& r, const std::vector<std::vector<Point3d>>& 
 // The positions of vertices.
 std::vector<Point3d> At(const PolygonMesh& mesh, const std::vector<int>& vertices) {
     std::vector<Point3d> p;
+    p.reserve(vertices.size());
     for (int v : vertices) {
         p.push_back(mesh.points[v]);
     }
@@ -482,13 +483,16 @@ TEST(NonManifold, APinchOnTheSeamEndsItThere) {
     std::vector<std::vector<int>> pieces;
     std::vector<int> seam;
     PolygonMesh mesh = TubeWithFlange(8, &pieces, &seam);
+    ASSERT_FALSE(seam.empty());
+    // cppcheck-suppress containerOutOfBounds ; it does not see TubeWithFlange fill seam
+    const int pinchVertex = seam.front();
     PolygonMesh cube = isubd::test::Cube();
-    const Point3d& pinch = mesh.points[seam[0]];
+    const Point3d& pinch = mesh.points[pinchVertex];
     std::vector<int> index(8);
     for (int i = 0; i < 8; ++i) {
         // Cube vertex 0 on the pinch, the cube standing outwards (+x) from it.
         if (i == 0) {
-            index[i] = seam[0];
+            index[i] = pinchVertex;
             continue;
         }
         index[i] = mesh.topology.numVertices++;
@@ -503,10 +507,10 @@ TEST(NonManifold, APinchOnTheSeamEndsItThere) {
         }
     }
     for (int levels : {1, 3}) {
-        ExpectEqualsPieces(mesh, pieces, {seam[0]}, levels);
+        ExpectEqualsPieces(mesh, pieces, {pinchVertex}, levels);
     }
     std::vector<int> open = seam;
-    open.push_back(seam[0]);
+    open.push_back(pinchVertex);
     for (int levels : {1, 2, 3}) {
         const Refined r = RefineOneShot(mesh, levels);
         EXPECT_LT(SeamDeviation(r, {FourPointCurve(At(mesh, open), false, levels)}), 1e-12);

@@ -111,7 +111,8 @@ Far::TopologyDescriptor Describe() {
 
 //------------------------------------------------------------------------------
 // 2. isubd's tables, all of the last level only, over the control vertices (or values).
-const isubd::stencils::Kobbelt kKobbelt(1.0); // omega = 1: `isubd refine --scheme kobbelt --omega 1`
+// omega = 1: `isubd refine --scheme kobbelt --omega 1`.
+const isubd::stencils::Kobbelt kKobbelt(1.0);
 
 // The limit table first: its factory refines the refiner itself, with the last level's
 // topology complete (its tangent masks walk the level's rings). Its stencil i is emitted
