@@ -6,6 +6,7 @@
 #include "isubd/stencils/lagrangeQuadBehind.h"
 #include "isubd/stencils/lagrangeQuadBlend.h"
 #include "isubd/stencils/lagrangeQuadRules.h"
+#include "isubd/stencils/rulesCache.h"
 #include "isubd/stencils/terms.h"
 
 #include <cstddef>
@@ -56,7 +57,9 @@ LagrangeQuad::LagrangeQuad(const mask::LagrangeMask& maskU, const mask::Lagrange
                                         "meshes other than regular grids it must interpolate");
         }
     }
-    _rules = std::make_shared<Rules>(maskU, maskV, ends);
+    _rules = internal::GetCachedRules<Rules>(internal::GetRulesKey(maskU, maskV, ends), [&] {
+        return std::make_shared<Rules>(maskU, maskV, ends);
+    });
 }
 
 LagrangeQuad::LagrangeQuad(int arityU, int arityV, EndMode ends)

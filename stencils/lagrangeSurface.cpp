@@ -3,6 +3,7 @@
 #include "isubd/mask/derivativeMask.h"
 #include "isubd/stencils/lagrangeCurve.h"
 #include "isubd/stencils/lagrangeQuad.h"
+#include "isubd/stencils/rulesCache.h"
 
 #include <array>
 
@@ -322,7 +323,9 @@ bool LagrangeSurface::ModelsTags() const {
 
 LagrangeSurface::LagrangeSurface(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
                                  EndMode ends)
-    : _rules(std::make_shared<Rules>(maskU, maskV, ends))
+    : _rules(internal::GetCachedRules<Rules>(
+          internal::GetRulesKey(maskU, maskV, ends),
+          [&] { return std::make_shared<Rules>(maskU, maskV, ends); }))
     , _arity{maskU.GetArity(), maskV.GetArity()} {}
 
 LagrangeSurface::LagrangeSurface(int arityU, int arityV, int pointsU, int pointsV, EndMode ends)
