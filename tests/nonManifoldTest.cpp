@@ -487,7 +487,7 @@ TEST(NonManifold, APinchOnTheSeamEndsItThere) {
     // cppcheck-suppress containerOutOfBounds ; it does not see TubeWithFlange fill seam
     const int pinchVertex = seam.front();
     PolygonMesh cube = isubd::test::Cube();
-    const Point3d& pinch = mesh.points[pinchVertex];
+    const Point3d pinch = mesh.points[pinchVertex]; // a copy: mesh.points grows below
     std::vector<int> index(8);
     for (int i = 0; i < 8; ++i) {
         // Cube vertex 0 on the pinch, the cube standing outwards (+x) from it.
