@@ -1,5 +1,7 @@
 #include "isubd/far/primvarRefiner.h"
 
+#include "isubd/far/levelRows.h"
+
 #include <stdexcept>
 
 namespace isubd {
@@ -19,24 +21,8 @@ const topology::CompressedRows& PrimvarRefiner::GetLevelStencils(int level) cons
     }
     std::unique_ptr<topology::CompressedRows>& slot = _levels[level - 1];
     if (!slot) {
-        // The scheme's rules on identity stencils: each child over its parents.
-        using Stencil = stencils::SparseStencil<double>;
-        const int numParents = _refiner.GetLevel(level - 1).GetNumVertices();
-        std::vector<Stencil> parents(numParents);
-        std::vector<Stencil> children(_refiner.GetLevel(level).GetNumVertices());
-        for (int i = 0; i < numParents; ++i) {
-            parents[i] = Stencil::Control(i);
-        }
-        Interpolate(level, parents.data(), children.data());
-        auto s = std::make_unique<topology::CompressedRows>();
-        for (Stencil& c : children) {
-            c.Finalize();
-            for (const auto& e : c.GetEntries()) {
-                s->Add(e.first, e.second);
-            }
-            s->EndRow();
-        }
-        slot = std::move(s);
+        slot =
+            std::make_unique<topology::CompressedRows>(internal::BuildLevelRows(_refiner, level));
     }
     return *slot;
 }

@@ -5,6 +5,7 @@
 
 #include "isubd/far/heapAdvice.h"
 #include "isubd/far/levelCounts.h"
+#include "isubd/far/levelRows.h"
 
 #include "isubd/stencils/refineLevel.h"
 #include "isubd/stencils/sparseStencil.h"
@@ -18,17 +19,14 @@
 namespace isubd {
 namespace far {
 
-namespace {
+namespace internal {
 
-using internal::IsDirect;
-using internal::ResizeLarge;
 using topology::CompressedRows;
-
 using Stencil = stencils::SparseStencil<double>;
 
 // The level's own stencils, over the previous level's vertices: the scheme's rules run on
 // identity stencils (the point facade).
-CompressedRows LevelRows(const Refiner& refiner, int level) {
+CompressedRows BuildLevelRows(const Refiner& refiner, int level) {
     const int numParents = refiner.GetLevel(level - 1).GetNumVertices();
     std::vector<Stencil> parents(numParents), children(refiner.GetLevel(level).GetNumVertices());
     for (int i = 0; i < numParents; ++i) {
@@ -66,6 +64,16 @@ CompressedRows LevelRows(const Refiner& refiner, int level) {
     }
     return rows;
 }
+
+} // namespace internal
+
+namespace {
+
+using internal::IsDirect;
+using internal::ResizeLarge;
+using topology::CompressedRows;
+
+using Stencil = stencils::SparseStencil<double>;
 
 // level * previous: the stencils of `level` over whatever `previous` is over (the control
 // vertices), with weights of type REAL. Rows are merged through a dense accumulator indexed
@@ -242,7 +250,7 @@ CompressedRows NextLevelRows(const Build& b, int level) {
     if (b.o.progress) {
         b.o.progress(level, b.o.maxLevel);
     }
-    return LevelRows(b.refiner, level);
+    return internal::BuildLevelRows(b.refiner, level);
 }
 
 // Level 0 when it is not the control mesh (non-quad input, split): a level of its own, in
