@@ -9,10 +9,10 @@ set(ISUBD_RENDERER_HEADERS
     stencils/limitTangents.h
     stencils/scheme.h
     stencils/refineLevel.h
-    stencils/lagrangeQuad.h
+    stencils/lagrangeFourPoint.h
     stencils/kobbelt.h
     stencils/bilinear.h
-    stencils/lagrangeSurface.h
+    stencils/lagrangeGrid.h
     far/refiner.h
     far/primvarRefiner.h
     far/stencilTable.h
@@ -39,8 +39,8 @@ set(ISUBD_PUBLIC_HEADERS
     stencils/scheme.h
     stencils/refineLevel.h
     stencils/lagrangeCurve.h
-    stencils/lagrangeSurface.h
-    stencils/lagrangeQuad.h
+    stencils/lagrangeGrid.h
+    stencils/lagrangeFourPoint.h
     stencils/kobbelt.h
     stencils/bilinear.h
     stencils/schemeRegistry.h

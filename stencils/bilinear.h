@@ -21,7 +21,7 @@ public:
     std::string GetName() const override { return "bilinear"; }
     void Prepare(topology::QuadTopology&) const override {} // any quad mesh
     int GetArity(int) const override { return 2; }
-    int GetMaxLevelStencilSize() const override { return 4; }
+    int GetLevelStencilSizeBound() const override { return 4; }
     /// A point of a level lies in one control face: at most its four corners.
     double GetFactorizedStencilSize(int level) const override { return level == 0 ? 1 : 4; }
     std::unique_ptr<LevelMasks>

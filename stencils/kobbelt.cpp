@@ -51,7 +51,7 @@ int FindSmoothValenceThree(const topology::QuadTopology& mesh) {
 } // namespace
 
 Kobbelt::Kobbelt(double omega)
-    : LagrangeQuad(FourPoint(omega), FourPoint(omega))
+    : LagrangeFourPoint(FourPoint(omega), FourPoint(omega))
     , _omega(omega) {}
 
 std::vector<std::string> Kobbelt::GetWarnings(const topology::QuadTopology& mesh) const {

@@ -1,7 +1,7 @@
 #ifndef ISUBD_STENCILS_KOBBELT_H
 #define ISUBD_STENCILS_KOBBELT_H
 
-#include "isubd/stencils/lagrangeQuad.h"
+#include "isubd/stencils/lagrangeFourPoint.h"
 
 #include <memory>
 
@@ -13,7 +13,7 @@ namespace stencils {
 /// L. Kobbelt, "Interpolatory Subdivision on Open Quadrilateral Nets with Arbitrary
 /// Topology", Computer Graphics Forum 15(3), 1996, as docs/kobbelt.md specifies it (the
 /// project's specification; details the sources leave open are fixed there by derivation).
-/// It is LagrangeQuad with n = 2 and the binary 4-point rule of tension -omega/16 (the
+/// It is LagrangeFourPoint with n = 2 and the binary 4-point rule of tension -omega/16 (the
 /// rules are written once, there). One step splits every quad into four:
 ///  - vertex points are the old vertices;
 ///  - edge points are the 4-point rule a0 (p + q) + a1 (P + Q), a0 = (8 + omega)/16,
@@ -34,7 +34,7 @@ namespace stencils {
 /// Smoothness (C^1) is proven for 0 < omega < 2(sqrt5 - 1) on regular meshes; GetWarnings() reports
 /// parameters outside that range, and omega > 1.66 on meshes with an interior vertex of valence 3
 /// (docs/kobbelt.md).
-class Kobbelt : public LagrangeQuad {
+class Kobbelt : public LagrangeFourPoint {
 public:
     /// \pre omega is finite and omega > -8 (else the edge rule's weights change sign).
     /// \throw std::invalid_argument naming omega and its value otherwise.

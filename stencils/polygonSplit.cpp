@@ -121,7 +121,7 @@ HalfEdgeMesh BuildHalfEdges(const topology::MeshTopology& mesh, const topology::
     return m;
 }
 
-// How one evaluation of the level's rules sees the tags (as in lagrangeQuadBehind.h): sharp at
+// How one evaluation of the level's rules sees the tags (as in lagrangeFourPointBehind.h): sharp at
 // s >= 1, and at any s > 0 in the sharp evaluation of a level with fractional tags.
 struct TagView {
     const HalfEdgeMesh& m;

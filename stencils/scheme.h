@@ -130,7 +130,7 @@ public:
     virtual int GetArity(int directionClass) const = 0;
 
     /// Upper bound on the entries of a per-level stencil (for memory estimates).
-    virtual int GetMaxLevelStencilSize() const = 0;
+    virtual int GetLevelStencilSizeBound() const = 0;
     /// The average number of entries of a factorized stencil after `level` levels, on a
     /// regular region (for memory estimates).
     virtual double GetFactorizedStencilSize(int level) const = 0;

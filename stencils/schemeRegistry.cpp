@@ -4,7 +4,7 @@
 
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/kobbelt.h"
-#include "isubd/stencils/lagrangeSurface.h"
+#include "isubd/stencils/lagrangeGrid.h"
 
 #include <stdexcept>
 
@@ -21,7 +21,7 @@ std::unique_ptr<Scheme> CreateLagrange(const SchemeOptions& o) {
         o.tensions[1].empty() && sameShape ? o.tensions[0] : o.tensions[1];
     mask::LagrangeMask u(o.arity[0], o.points[0], o.tensions[0]);
     mask::LagrangeMask v(o.arity[1], o.points[1], tensionsV);
-    return std::make_unique<LagrangeSurface>(u, v, o.ends);
+    return std::make_unique<LagrangeGrid>(u, v, o.ends);
 }
 
 std::unique_ptr<Scheme> CreateKobbelt(const SchemeOptions& o) {

@@ -2,7 +2,7 @@
 #define ISUBD_STENCILS_VIRTUAL_POINT_H
 
 // Kobbelt's points behind a vertex (docs/kobbelt.md sections 2 and 3), over any ring
-// accessors: written once for the quad levels (lagrangeQuadBehind.cpp) and the split of other
+// accessors: written once for the quad levels (lagrangeFourPointBehind.cpp) and the split of other
 // polygons (polygonSplit.cpp). Internal: not part of the API.
 
 #include "isubd/stencils/terms.h"

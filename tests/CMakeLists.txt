@@ -9,7 +9,7 @@ add_executable(isubd_tests
     errataTest.cpp
     curveTest.cpp
     topologyTest.cpp
-    lagrangeSurfaceTest.cpp
+    lagrangeGridTest.cpp
     kobbeltTest.cpp
     stencilFileTest.cpp
     stencilEvaluatorTest.cpp
@@ -20,7 +20,7 @@ add_executable(isubd_tests
     semiSharpTest.cpp
     faceVaryingTest.cpp
     limitTest.cpp
-    lagrangeQuadTest.cpp
+    lagrangeFourPointTest.cpp
     polygonSplitTest.cpp)
 # OpenMesh directly too: meshReaderTest checks the OpenMesh behaviour the reader guards against.
 # (The same GCC 12 warning about OpenMesh's PropertyT::push_back as for src/isubd/io/meshIO.cpp.)

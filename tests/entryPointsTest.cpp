@@ -9,7 +9,7 @@
 #include "isubd/io/shapes.h"
 #include "isubd/io/stencilFile.h"
 #include "isubd/stencils/kobbelt.h"
-#include "isubd/stencils/lagrangeSurface.h"
+#include "isubd/stencils/lagrangeGrid.h"
 
 #include "testHelpers.h"
 
@@ -191,7 +191,7 @@ TEST(TopologyDescriptor, BadDescriptorsAreRefusedNamingTheElement) {
 TEST(PrimvarRefiner, InterpolatesAnyPointTypeAsTheRulesDo) {
     // Non-quad input (a split), an irregular closed mesh: lagrange on a grid and kobbelt.
     const isubd::io::PolygonMesh grid = isubd::io::CreateGrid(5, 4);
-    const isubd::stencils::LagrangeSurface ternary(3, 3, 4, 4);
+    const isubd::stencils::LagrangeGrid ternary(3, 3, 4, 4);
     const Kobbelt kobbelt(1.0);
     const isubd::io::PolygonMesh prism = isubd::io::ReadMesh(isubd::test::Asset("prism-mixed.obj"));
     const std::pair<const isubd::stencils::Scheme*, const isubd::io::PolygonMesh*> cases[] = {
@@ -248,9 +248,9 @@ TEST(Defects, DeepLevelsAreRefusedAtOnceAndTheEstimateSaturates) {
                  std::length_error);
     EXPECT_THROW(refiner->RefineUniform(25), std::length_error);
     EXPECT_EQ(refiner->GetMaxLevel(), 0); // refused before any work
-    EXPECT_EQ(refiner->GetMaxLevelLimit(), 15);
-    EXPECT_EQ(isubd::far::GetMaxLevelLimit(3, 3), 9);  // 9^9 < 2^31 < 9^10
-    EXPECT_EQ(isubd::far::GetMaxLevelLimit(2, 3), 11); // 6^11 < 2^31 < 6^12
+    EXPECT_EQ(refiner->GetDeepestLevelAllowed(), 15);
+    EXPECT_EQ(isubd::far::GetDeepestLevelAllowed(3, 3), 9);  // 9^9 < 2^31 < 9^10
+    EXPECT_EQ(isubd::far::GetDeepestLevelAllowed(2, 3), 11); // 6^11 < 2^31 < 6^12
 }
 
 TEST(Defects, KobbeltRefusesNonFiniteOmegaBeforeUsingIt) {

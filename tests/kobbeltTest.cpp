@@ -12,7 +12,7 @@
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/osd/evaluator.h"
 #include "isubd/stencils/bilinear.h"
-#include "isubd/stencils/lagrangeSurface.h"
+#include "isubd/stencils/lagrangeGrid.h"
 
 #include "schemeChecks.h"
 
@@ -103,8 +103,7 @@ TEST(Kobbelt, EqualsTheTensorProductFourPointSchemeOnRegularGrids) {
     for (double omega : {1.0, 0.5, 2.0}) {
         const Kobbelt kobbelt(omega);
         isubd::mask::LagrangeMask mask(2, 4, {isubd::mask::Rational(-omega / 16)});
-        const isubd::stencils::LagrangeSurface lagrange(mask, mask,
-                                                        isubd::stencils::EndMode::Paper);
+        const isubd::stencils::LagrangeGrid lagrange(mask, mask, isubd::stencils::EndMode::Paper);
         for (const PolygonMesh& mesh :
              {isubd::io::CreateTorus(7, 5), isubd::io::CreateGrid(5, 4)}) {
             auto k = Refiner::Create(kobbelt, mesh.topology);

@@ -13,7 +13,7 @@
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/osd/evaluator.h"
 #include "isubd/stencils/kobbelt.h"
-#include "isubd/stencils/lagrangeQuad.h"
+#include "isubd/stencils/lagrangeFourPoint.h"
 #include "isubd/stencils/limitTangents.h"
 #include "isubd/stencils/starPatch.h"
 
@@ -38,12 +38,12 @@ using isubd::test::RefineDirect;
 namespace {
 
 // The schemes whose rules reach irregular vertices: Kobbelt's, and the ternary and
-// quaternary 4-point rules (LagrangeQuad).
+// quaternary 4-point rules (LagrangeFourPoint).
 std::vector<std::shared_ptr<const isubd::stencils::Scheme>> AnyTopologySchemes() {
-    using isubd::stencils::LagrangeQuad;
+    using isubd::stencils::LagrangeFourPoint;
     return {std::make_shared<Kobbelt>(1.0),
-            std::make_shared<LagrangeQuad>(LagrangeMask(3, 4), LagrangeMask(3, 4)),
-            std::make_shared<LagrangeQuad>(LagrangeMask(4, 4), LagrangeMask(4, 4))};
+            std::make_shared<LagrangeFourPoint>(LagrangeMask(3, 4), LagrangeMask(3, 4)),
+            std::make_shared<LagrangeFourPoint>(LagrangeMask(4, 4), LagrangeMask(4, 4))};
 }
 
 double Dot(const Point3d& a, const Point3d& b) {
@@ -208,7 +208,7 @@ TEST(FanMasks, ValenceFourOfTheNaryRulesIsTheCurveDerivativeAlongBothLines) {
     // (mask/derivativeMask, derived independently from the curve's own subdivision matrix).
     for (int n : {3, 4}) {
         const LagrangeMask mask(n, 4);
-        const isubd::stencils::LagrangeQuad scheme(mask, mask);
+        const isubd::stencils::LagrangeFourPoint scheme(mask, mask);
         const auto fan = isubd::stencils::ComputeFanMasks(scheme, 4, true);
         EXPECT_TRUE(fan.converged);
         EXPECT_NEAR(fan.lambda, 1.0 / n, 1e-12);

@@ -9,8 +9,8 @@
 #include "isubd/io/shapes.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/kobbelt.h"
-#include "isubd/stencils/lagrangeQuad.h"
-#include "isubd/stencils/lagrangeSurface.h"
+#include "isubd/stencils/lagrangeFourPoint.h"
+#include "isubd/stencils/lagrangeGrid.h"
 
 #include "testHelpers.h"
 
@@ -44,15 +44,15 @@ struct Case {
 
 std::vector<Case> Cases() {
     using isubd::stencils::EndMode;
-    using isubd::stencils::LagrangeSurface;
+    using isubd::stencils::LagrangeGrid;
     const isubd::mask::LagrangeMask six(2, 6), ternary(3, 4);
     return {
-        {"binary 4-point, open grid", std::make_shared<LagrangeSurface>(2, 2, 4, 4),
+        {"binary 4-point, open grid", std::make_shared<LagrangeGrid>(2, 2, 4, 4),
          isubd::io::CreateGrid(6, 5), 3},
-        {"ternary 4-point, open grid", std::make_shared<LagrangeSurface>(3, 3, 4, 4),
+        {"ternary 4-point, open grid", std::make_shared<LagrangeGrid>(3, 3, 4, 4),
          isubd::io::ReadMesh(Asset("grid-open.obj")), 2},
         {"2 x 3, 6 x 4 points, torus, polynomial ends",
-         std::make_shared<LagrangeSurface>(six, ternary, EndMode::Polynomial),
+         std::make_shared<LagrangeGrid>(six, ternary, EndMode::Polynomial),
          isubd::io::CreateTorus(8, 6), 2},
         {"kobbelt, irregular closed mesh", std::make_shared<isubd::stencils::Kobbelt>(1.0),
          isubd::io::ReadMesh(Asset("closed-valences.obj")), 3},
@@ -69,11 +69,12 @@ std::vector<Case> Cases() {
         {"kobbelt, semi-sharp creases", std::make_shared<isubd::stencils::Kobbelt>(1.0),
          isubd::io::ReadMesh(Asset("semisharp-cubes.obj")), 2},
         {"ternary 4-point, irregular closed mesh",
-         std::make_shared<isubd::stencils::LagrangeQuad>(ternary, ternary),
+         std::make_shared<isubd::stencils::LagrangeFourPoint>(ternary, ternary),
          isubd::io::ReadMesh(Asset("closed-valences.obj")), 2},
         // Unequal arities keep the refinement's offsets in arrays (equal ones compute them).
         {"2 x 3 4-point, torus off the tensor path",
-         std::make_shared<isubd::stencils::LagrangeQuad>(isubd::mask::LagrangeMask(2, 4), ternary),
+         std::make_shared<isubd::stencils::LagrangeFourPoint>(isubd::mask::LagrangeMask(2, 4),
+                                                              ternary),
          isubd::io::CreateTorus(6, 4), 2},
     };
 }

@@ -1,7 +1,7 @@
 #ifndef ISUBD_TESTS_SCHEME_CHECKS_H
 #define ISUBD_TESTS_SCHEME_CHECKS_H
 
-// GoogleTest checks shared by the scheme tests (kobbeltTest, lagrangeQuadTest): stencil
+// GoogleTest checks shared by the scheme tests (kobbeltTest, lagrangeFourPointTest): stencil
 // tables equal row by row, and refinement independent of face vertex order and mirror.
 
 #include "testHelpers.h"

@@ -66,9 +66,9 @@ inline std::uint64_t SaturateBytes(double bytes) {
 }
 
 /// The refusals of the table factory and of one-shot refinement, worded once: throws
-/// std::length_error if maxLevel is more than any mesh can hold (GetMaxLevelLimit)...
+/// std::length_error if maxLevel is more than any mesh can hold (GetDeepestLevelAllowed)...
 inline void CheckLevelLimit(const stencils::Scheme& scheme, int maxLevel) {
-    const int limit = GetMaxLevelLimit(scheme.GetArity(0), scheme.GetArity(1));
+    const int limit = GetDeepestLevelAllowed(scheme.GetArity(0), scheme.GetArity(1));
     if (maxLevel > limit) {
         throw std::length_error(std::to_string(maxLevel) + " levels of " + scheme.GetName() +
                                 " are more than any mesh can hold (at most " +

@@ -29,7 +29,7 @@ std::uint64_t EstimateOneShotMemory(const stencils::Scheme& scheme,
                                     const topology::QuadTopology& level0, int maxLevel);
 
 /// \throw std::length_error if maxLevel is more than any mesh can hold
-/// (GetMaxLevelLimit) or the estimate exceeds options.memoryLimit.
+/// (GetDeepestLevelAllowed) or the estimate exceeds options.memoryLimit.
 void CheckOneShotMemory(const stencils::Scheme& scheme, const topology::QuadTopology& level0,
                         const OneShotOptions& options);
 

@@ -93,12 +93,12 @@ void Append(std::vector<std::string>& to, const std::vector<std::string>& from) 
 
 } // namespace
 
-int GetMaxLevelLimit(int arity0, int arity1) {
+int GetDeepestLevelAllowed(int arity0, int arity1) {
     // Faces of one quad after L levels: (n m)^L; it must fit an int.
     const long long perLevel = static_cast<long long>(arity0) * arity1;
     long long faces = 1;
     int level = 0;
-    while (level < Refiner::kMaxLevel && faces * perLevel <= INT_MAX) {
+    while (level < Refiner::kDeepestBinaryLevel && faces * perLevel <= INT_MAX) {
         faces *= perLevel;
         ++level;
     }
@@ -249,8 +249,8 @@ Refiner::CreateFaceVarying(const stencils::Scheme& scheme,
     return CreateFaceVarying(scheme, FromDescriptor(descriptor), channel, mode, rule);
 }
 
-int Refiner::GetMaxLevelLimit() const {
-    return far::GetMaxLevelLimit(_scheme->GetArity(0), _scheme->GetArity(1));
+int Refiner::GetDeepestLevelAllowed() const {
+    return far::GetDeepestLevelAllowed(_scheme->GetArity(0), _scheme->GetArity(1));
 }
 
 void Refiner::ReleaseLevel(int level) {

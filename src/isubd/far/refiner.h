@@ -48,7 +48,7 @@ class Refiner {
 public:
     /// The deepest level RefineUniform() accepts: a single binary quad refined this often
     /// has 4^15 = 2^30 faces, the most that int indices hold (Far's limit is lower).
-    static constexpr int kMaxLevel = 15;
+    static constexpr int kDeepestBinaryLevel = 15;
 
     /// Keeps a copy of the scheme and prepares level 0 for it (Scheme::Prepare).
     /// \throw std::invalid_argument naming the offending vertex or face if the scheme
@@ -99,7 +99,7 @@ public:
 
     /// Refines to maxLevel (adds the missing levels). As in Far, the last level gets only
     /// its faces unless fullTopologyInLastLevel; refining further completes it.
-    /// \throw std::length_error, before any work, if maxLevel > GetMaxLevelLimit().
+    /// \throw std::length_error, before any work, if maxLevel > GetDeepestLevelAllowed().
     void RefineUniform(int maxLevel, bool fullTopologyInLastLevel = false);
 
     /// For one-shot refinement: refines to maxLevel with the last level's faces deferred
@@ -124,9 +124,9 @@ public:
     /// \pre GetMaxLevel() >= GetFirstRefinedLevel().
     topology::QuadTopology::EmittedMesh TakeLastLevelMesh();
 
-    /// The deepest level this scheme may refine to: kMaxLevel for binary schemes, fewer
+    /// The deepest level this scheme may refine to: kDeepestBinaryLevel for binary schemes, fewer
     /// for higher arities, so that one face's children still fit int indices.
-    int GetMaxLevelLimit() const;
+    int GetDeepestLevelAllowed() const;
 
     const stencils::Scheme& GetScheme() const { return *_scheme; }
     int GetMaxLevel() const { return static_cast<int>(_refinements.size()); }
@@ -161,8 +161,8 @@ private:
     std::vector<std::unique_ptr<topology::QuadRefinement>> _refinements;
 };
 
-/// The deepest level a scheme of these arities may refine to (see Refiner::kMaxLevel).
-int GetMaxLevelLimit(int arity0, int arity1);
+/// The deepest level a scheme of these arities may refine to (see Refiner::kDeepestBinaryLevel).
+int GetDeepestLevelAllowed(int arity0, int arity1);
 
 } // namespace far
 } // namespace isubd

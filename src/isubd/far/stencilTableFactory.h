@@ -59,7 +59,7 @@ public:
     /// of every level, composition, and both tables; it saturates at UINT64_MAX.
     /// CheckMemory() throws std::length_error with the estimate and the limit in the
     /// message when it exceeds the limit, or when options.maxLevel is more levels than any
-    /// mesh can hold (far::GetMaxLevelLimit).
+    /// mesh can hold (far::GetDeepestLevelAllowed).
     static std::uint64_t EstimateMemory(const stencils::Scheme& scheme,
                                         const topology::QuadTopology& level0,
                                         const Options& options);

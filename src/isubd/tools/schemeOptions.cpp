@@ -1,7 +1,7 @@
 #include "isubd/tools/schemeOptions.h"
 
 #include "isubd/analysis/subdivisionMatrix.h"
-#include "isubd/stencils/lagrangeSurface.h"
+#include "isubd/stencils/lagrangeGrid.h"
 
 #include "isubd/io/meshIO.h"
 #include "isubd/mask/lagrangeMask.h"
@@ -208,7 +208,8 @@ TableJob StartTableJob(const TableJobOptions& o) {
     job.split = ParseSplitRule(o.split);
     job.options.memoryLimit = ParseMemoryLimit(o.memoryLimitGiB);
     job.scheme = o.scheme.CreateScheme();
-    const int maxLevels = far::GetMaxLevelLimit(job.scheme->GetArity(0), job.scheme->GetArity(1));
+    const int maxLevels =
+        far::GetDeepestLevelAllowed(job.scheme->GetArity(0), job.scheme->GetArity(1));
     if (o.levels > maxLevels) {
         throw std::invalid_argument("--levels " + std::to_string(o.levels) + ": " +
                                     job.scheme->GetName() + " refines at most " +

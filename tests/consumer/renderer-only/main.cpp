@@ -5,7 +5,7 @@
 #include <isubd/far/refiner.h>
 #include <isubd/far/stencilTableFactory.h>
 #include <isubd/stencils/kobbelt.h>
-#include <isubd/stencils/lagrangeQuad.h>
+#include <isubd/stencils/lagrangeFourPoint.h>
 
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/osd/cpuEvaluator.h>
@@ -69,5 +69,5 @@ int Check(const isubd::stencils::Scheme& scheme, int levels, int faces) {
 int main() {
     // Kobbelt: 4 faces per face per level; the ternary rules: 9.
     return Check(isubd::stencils::Kobbelt(1.0), 2, 6 * 16) |
-           Check(isubd::stencils::LagrangeQuad(3, 3), 1, 6 * 9);
+           Check(isubd::stencils::LagrangeFourPoint(3, 3), 1, 6 * 9);
 }

@@ -1,7 +1,7 @@
-#include "isubd/stencils/lagrangeQuad.h"
+#include "isubd/stencils/lagrangeFourPoint.h"
 
-#include "isubd/stencils/lagrangeQuadBehind.h"
-#include "isubd/stencils/lagrangeQuadRules.h"
+#include "isubd/stencils/lagrangeFourPointBehind.h"
+#include "isubd/stencils/lagrangeFourPointRules.h"
 #include "isubd/stencils/limitTangents.h"
 
 #include <cmath>
@@ -13,7 +13,8 @@
 namespace isubd {
 namespace stencils {
 
-const FanMasks& LagrangeQuad::Rules::GetFan(const LagrangeQuad& scheme, int wedges, bool closed) {
+const FanMasks& LagrangeFourPoint::Rules::GetFan(const LagrangeFourPoint& scheme, int wedges,
+                                                 bool closed) {
     const std::pair<int, bool> key(wedges, closed);
     {
         const std::shared_lock<std::shared_mutex> read(fansMutex);
@@ -37,8 +38,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 // The across tangent of one side of a curve at v: the sector of `wedges` faces from ring
 // edge `first` on, pointing into it.
-void AddAcross(const LagrangeQuad& scheme, LagrangeQuad::Rules& rules, const QuadTopology& mesh,
-               int v, int first, int wedges, double scale, LimitTangents& t) {
+void AddAcross(const LagrangeFourPoint& scheme, LagrangeFourPoint::Rules& rules,
+               const QuadTopology& mesh, int v, int first, int wedges, double scale,
+               LimitTangents& t) {
     if (wedges >= 2 && scheme.GetArity(0) == scheme.GetArity(1)) {
         const FanMasks& fan = rules.GetFan(scheme, wedges, false);
         if (AddFanMasks(mesh, v, first, fan, scale, t)) {
@@ -88,7 +90,7 @@ bool ReadsModelNeighbourhood(const TagView& tags, int v, const LimitTangents& t)
 
 } // namespace
 
-LimitTangents LagrangeQuad::GetLimitTangents(const QuadTopology& mesh, int v) const {
+LimitTangents LagrangeFourPoint::GetLimitTangents(const QuadTopology& mesh, int v) const {
     const TagView tags{mesh, false};
     const int faces = mesh.GetNumVertexFaces(v);
     const bool boundary = mesh.IsVertexBoundary(v);

@@ -1,10 +1,10 @@
-#ifndef ISUBD_STENCILS_LAGRANGE_QUAD_BEHIND_H
-#define ISUBD_STENCILS_LAGRANGE_QUAD_BEHIND_H
+#ifndef ISUBD_STENCILS_LAGRANGE_FOUR_POINT_BEHIND_H
+#define ISUBD_STENCILS_LAGRANGE_FOUR_POINT_BEHIND_H
 
-// How LagrangeQuad's rules see the tags (which edges carry the curve rule, where curves
+// How LagrangeFourPoint's rules see the tags (which edges carry the curve rule, where curves
 // end) and the points behind a vertex that its edge points read: shared by its masks
-// (lagrangeQuad.cpp) and its limit tangents (lagrangeQuadTangents.cpp). Internal: not part
-// of the API.
+// (lagrangeFourPoint.cpp) and its limit tangents (lagrangeFourPointTangents.cpp). Internal: not
+// part of the API.
 
 #include "isubd/stencils/terms.h"
 #include "isubd/topology/quadTopology.h"
@@ -67,4 +67,4 @@ void AddBehind(const TagView& tags, int p, int edge, double c, double scale, Ter
 } // namespace stencils
 } // namespace isubd
 
-#endif // ISUBD_STENCILS_LAGRANGE_QUAD_BEHIND_H
+#endif // ISUBD_STENCILS_LAGRANGE_FOUR_POINT_BEHIND_H

@@ -1,11 +1,11 @@
-// The n-ary 4-point Lagrange schemes on quad meshes of arbitrary topology (LagrangeQuad,
+// The n-ary 4-point Lagrange schemes on quad meshes of arbitrary topology (LagrangeFourPoint,
 // docs/schemes.md "n-ary schemes on any topology") against independent facts: the tensor
 // product on plain grids, Kobbelt's scheme for n = 2, interpolation, row sums, tables =
 // direct refinement, invariance under face rotation and mirror, the agreement of the two
 // face directions where the virtual point's weight was derived from it, and the spectra
 // derived independently (the Fourier blocks of docs/schemes.md, in exact arithmetic).
 
-#include "isubd/stencils/lagrangeQuad.h"
+#include "isubd/stencils/lagrangeFourPoint.h"
 #include "isubd/analysis/subdivisionMatrix.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
@@ -14,7 +14,7 @@
 #include "isubd/io/shapes.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/kobbelt.h"
-#include "isubd/stencils/lagrangeSurface.h"
+#include "isubd/stencils/lagrangeGrid.h"
 
 #include "schemeChecks.h"
 
@@ -35,8 +35,8 @@ using isubd::mask::LagrangeMask;
 using isubd::mask::Rational;
 using isubd::stencils::EndMode;
 using isubd::stencils::Kobbelt;
-using isubd::stencils::LagrangeQuad;
-using isubd::stencils::LagrangeSurface;
+using isubd::stencils::LagrangeFourPoint;
+using isubd::stencils::LagrangeGrid;
 using isubd::stencils::Point3d;
 using isubd::test::Apply;
 using isubd::test::Asset;
@@ -70,8 +70,8 @@ const char* const kAssets[] = {"closed-valences.obj",
 
 } // namespace
 
-TEST(LagrangeQuad, EqualsTheTensorProductOnPlainGrids) {
-    // The general rules against LagrangeSurface's tensor product, stencil by stencil, on an
+TEST(LagrangeFourPoint, EqualsTheTensorProductOnPlainGrids) {
+    // The general rules against LagrangeGrid's tensor product, stencil by stencil, on an
     // open and a closed grid, n = 2..5, mixed arities and non-default tensions.
     struct Case {
         LagrangeMask u, v;
@@ -86,8 +86,8 @@ TEST(LagrangeQuad, EqualsTheTensorProductOnPlainGrids) {
         {LagrangeMask(3, 4, {Q(-1, 20), Q(-1, 30)}), LagrangeMask(3, 4, {Q(-1, 20), Q(-1, 30)}), 2},
     };
     for (const Case& c : cases) {
-        const LagrangeQuad general(c.u, c.v);
-        const LagrangeSurface tensor(c.u, c.v, EndMode::Paper);
+        const LagrangeFourPoint general(c.u, c.v);
+        const LagrangeGrid tensor(c.u, c.v, EndMode::Paper);
         for (const PolygonMesh& mesh :
              {isubd::io::CreateGrid(5, 4), isubd::io::CreateTorus(7, 6)}) {
             auto g = Refiner::Create(general, mesh.topology);
@@ -99,13 +99,13 @@ TEST(LagrangeQuad, EqualsTheTensorProductOnPlainGrids) {
     }
 }
 
-TEST(LagrangeQuad, BinaryEqualsKobbeltOnEveryAsset) {
+TEST(LagrangeFourPoint, BinaryEqualsKobbeltOnEveryAsset) {
     // lagrange with n = 2 and tension w is Kobbelt's scheme with omega = -16 w, tags and
     // non-manifold parts included; on meshes that are not plain grids through the same
     // rules, so bit for bit; every bundled surface.
     for (double w : {-1.0 / 16, -1.0 / 32}) {
         const LagrangeMask mask(2, 4, {Rational(w)});
-        const LagrangeSurface lagrange(mask, mask, EndMode::Paper);
+        const LagrangeGrid lagrange(mask, mask, EndMode::Paper);
         const Kobbelt kobbelt(-16 * w);
         int compared = 0;
         for (const auto& entry : std::filesystem::directory_iterator(ISUBD_ASSETS)) {
@@ -146,9 +146,9 @@ TEST(LagrangeQuad, BinaryEqualsKobbeltOnEveryAsset) {
     }
 }
 
-TEST(LagrangeQuad, TablesMatchDirectRefinementInterpolateAndSumToOne) {
+TEST(LagrangeFourPoint, TablesMatchDirectRefinementInterpolateAndSumToOne) {
     for (int n : {3, 4}) {
-        const LagrangeQuad scheme(LagrangeMask(n, 4), LagrangeMask(n, 4));
+        const LagrangeFourPoint scheme(LagrangeMask(n, 4), LagrangeMask(n, 4));
         for (const char* name : kAssets) {
             const PolygonMesh mesh = Perturbed(isubd::io::ReadMesh(Asset(name)));
             auto refiner = Refiner::Create(scheme, mesh.topology);
@@ -182,9 +182,9 @@ TEST(LagrangeQuad, TablesMatchDirectRefinementInterpolateAndSumToOne) {
     }
 }
 
-TEST(LagrangeQuad, IndependentOfFaceVertexOrderAndMirror) {
+TEST(LagrangeFourPoint, IndependentOfFaceVertexOrderAndMirror) {
     for (int n : {3, 4}) {
-        const LagrangeQuad scheme(LagrangeMask(n, 4), LagrangeMask(n, 4));
+        const LagrangeFourPoint scheme(LagrangeMask(n, 4), LagrangeMask(n, 4));
         for (const char* name : {"closed-valences.obj", "open-star5.obj", "creased-grid.obj"}) {
             isubd::test::ExpectIndependentOfFaceOrderAndMirror(
                 scheme, Perturbed(isubd::io::ReadMesh(Asset(name))), 2,
@@ -193,11 +193,11 @@ TEST(LagrangeQuad, IndependentOfFaceVertexOrderAndMirror) {
     }
 }
 
-TEST(LagrangeQuad, VirtualWeightsAreTheDerivedOnes) {
+TEST(LagrangeFourPoint, VirtualWeightsAreTheDerivedOnes) {
     // c_s = -A_s / w_0(s) with w_0(s) = 1 - s/n - 2 A_s + A_{n-s}; for the default tensions
     // A_s = -s(n-s)(2n-s)/(6n^3) that is s/(3(n+s)), worked by hand (docs/schemes.md).
     for (int n = 2; n <= 5; ++n) {
-        const LagrangeQuad scheme(LagrangeMask(n, 4), LagrangeMask(n, 4));
+        const LagrangeFourPoint scheme(LagrangeMask(n, 4), LagrangeMask(n, 4));
         for (int s = 1; s < n; ++s) {
             EXPECT_NEAR(scheme.GetVirtualWeight(0, s), double(s) / (3 * (n + s)), 1e-16)
                 << n << " " << s;
@@ -209,13 +209,13 @@ TEST(LagrangeQuad, VirtualWeightsAreTheDerivedOnes) {
     }
     // Tensions given: n = 3, A_1 = -1/20, A_2 = -1/30: w_0(1) = 1 - 1/3 + 1/10 - 1/30 = 11/15,
     // c_1 = (1/20) / (11/15) = 3/44; w_0(2) = 1 - 2/3 + 1/15 - 1/20 = 7/20, c_2 = 2/21.
-    const LagrangeQuad given(LagrangeMask(3, 4, {Q(-1, 20), Q(-1, 30)}),
-                             LagrangeMask(3, 4, {Q(-1, 20), Q(-1, 30)}));
+    const LagrangeFourPoint given(LagrangeMask(3, 4, {Q(-1, 20), Q(-1, 30)}),
+                                  LagrangeMask(3, 4, {Q(-1, 20), Q(-1, 30)}));
     EXPECT_NEAR(given.GetVirtualWeight(0, 1), 3.0 / 44, 1e-16);
     EXPECT_NEAR(given.GetVirtualWeight(0, 2), 2.0 / 21, 1e-16);
 }
 
-TEST(LagrangeQuad, DiagonalFacePointsAgreeInBothDirectionsAroundIrregularVertices) {
+TEST(LagrangeFourPoint, DiagonalFacePointsAgreeInBothDirectionsAroundIrregularVertices) {
     // The criterion that fixes c_s: recompute the two directions of the face points on the
     // diagonal from an irregular vertex (equal distances s = t along both edges of the
     // face) from the new edge points; with c_s they agree (and the scheme takes their mean).
@@ -231,7 +231,7 @@ TEST(LagrangeQuad, DiagonalFacePointsAgreeInBothDirectionsAroundIrregularVertice
                              Case{LagrangeMask(3, 4, {Q(-7, 120), Q(-1, 40)}), true}}) {
         const LagrangeMask& mask = test.mask;
         const int n = mask.GetArity();
-        const LagrangeQuad scheme(mask, mask);
+        const LagrangeFourPoint scheme(mask, mask);
         auto refiner = Refiner::Create(scheme, mesh.topology);
         refiner->RefineUniform(1);
         const auto& t = refiner->GetLevel(0);
@@ -312,7 +312,7 @@ TEST(LagrangeQuad, DiagonalFacePointsAgreeInBothDirectionsAroundIrregularVertice
     }
 }
 
-TEST(LagrangeQuadSpectrum, ReifsConditionAtValences3To12AndTheDerivedEigenvalues) {
+TEST(LagrangeFourPointSpectrum, ReifsConditionAtValences3To12AndTheDerivedEigenvalues) {
     // lambda and |lambda_3| from the 6 x 6 Fourier blocks of the local subdivision matrix,
     // derived in exact arithmetic outside the library (docs/schemes.md), default tensions.
     struct Row {
@@ -334,7 +334,7 @@ TEST(LagrangeQuadSpectrum, ReifsConditionAtValences3To12AndTheDerivedEigenvalues
         {5, 12, 0.278673, 0.246381},
     };
     for (const Row& row : rows) {
-        const LagrangeSurface scheme(row.n, row.n, 4, 4);
+        const LagrangeGrid scheme(row.n, row.n, 4, 4);
         const auto spectrum = isubd::analysis::ComputeLocalSpectrum(scheme, row.valence);
         EXPECT_NEAR(spectrum.eigenvalues[1].real(), row.lambda, 5e-7)
             << "n " << row.n << " valence " << row.valence;
@@ -344,7 +344,7 @@ TEST(LagrangeQuadSpectrum, ReifsConditionAtValences3To12AndTheDerivedEigenvalues
     // Reif's necessary condition everywhere with the default tensions; at valence 4 the
     // tensor product's lambda = 1/n and |lambda_3| = (n^2 + 2)/(3 n^3).
     for (int n = 2; n <= 5; ++n) {
-        const LagrangeSurface scheme(n, n, 4, 4);
+        const LagrangeGrid scheme(n, n, 4, 4);
         for (int valence = 3; valence <= 12; ++valence) {
             const auto spectrum = isubd::analysis::ComputeLocalSpectrum(scheme, valence);
             std::string why;
@@ -365,7 +365,7 @@ TEST(LagrangeQuadSpectrum, ReifsConditionAtValences3To12AndTheDerivedEigenvalues
             x *= factor;
         }
         const LagrangeMask mask(n, 4, a);
-        return LagrangeSurface(mask, mask, EndMode::Paper);
+        return LagrangeGrid(mask, mask, EndMode::Paper);
     };
     for (int n = 3; n <= 5; ++n) {
         EXPECT_FALSE(
@@ -377,8 +377,8 @@ TEST(LagrangeQuadSpectrum, ReifsConditionAtValences3To12AndTheDerivedEigenvalues
     }
 }
 
-TEST(LagrangeQuad, MixedAritiesNeedQuadStripsThatCanBeTwoColoured) {
-    const LagrangeQuad scheme(LagrangeMask(2, 4), LagrangeMask(3, 4));
+TEST(LagrangeFourPoint, MixedAritiesNeedQuadStripsThatCanBeTwoColoured) {
+    const LagrangeFourPoint scheme(LagrangeMask(2, 4), LagrangeMask(3, 4));
     // A torus and an open grid: 6 faces per face.
     for (const PolygonMesh& mesh : {isubd::io::CreateTorus(6, 5), isubd::io::CreateGrid(4, 3)}) {
         auto refiner = Refiner::Create(scheme, mesh.topology);
@@ -396,8 +396,8 @@ TEST(LagrangeQuad, MixedAritiesNeedQuadStripsThatCanBeTwoColoured) {
     }
 }
 
-TEST(LagrangeQuad, SixPointsOffPlainGridsAreRefusedNamingTheVertex) {
-    const LagrangeSurface scheme(3, 3, 6, 6);
+TEST(LagrangeFourPoint, SixPointsOffPlainGridsAreRefusedNamingTheVertex) {
+    const LagrangeGrid scheme(3, 3, 6, 6);
     try {
         Refiner::Create(scheme, isubd::test::Cube().topology);
         ADD_FAILURE() << "cube accepted";
@@ -408,17 +408,17 @@ TEST(LagrangeQuad, SixPointsOffPlainGridsAreRefusedNamingTheVertex) {
         EXPECT_NE(what.find("elsewhere the lagrange schemes run with 4 points"), std::string::npos)
             << what;
     }
-    EXPECT_THROW(LagrangeQuad(LagrangeMask(3, 6), LagrangeMask(3, 6)), std::invalid_argument);
+    EXPECT_THROW(LagrangeFourPoint(LagrangeMask(3, 6), LagrangeMask(3, 6)), std::invalid_argument);
 }
 
 // The arity-only constructor (for callers without exact arithmetic) is the Lagrange
 // tension's 4-point rules: c_s = -w_{-1}(s) / w_0(s) from the cubic's weights at s/n.
-TEST(LagrangeQuad, ArityConstructorIsTheLagrangeTension) {
-    const LagrangeQuad byArity(3, 2);
+TEST(LagrangeFourPoint, ArityConstructorIsTheLagrangeTension) {
+    const LagrangeFourPoint byArity(3, 2);
     EXPECT_EQ(byArity.GetName(), "lagrange-3x2ary-4x4pt");
     // The cubic through -1, 0, 1, 2 at x = 1/3: w_{-1} = -5/81, w_0 = 60/81; c_1 = 1/12.
     EXPECT_DOUBLE_EQ(byArity.GetVirtualWeight(0, 1), 1.0 / 12);
     // At x = 1/2: w_{-1} = -1/16, w_0 = 9/16; c_1 = 1/9.
     EXPECT_DOUBLE_EQ(byArity.GetVirtualWeight(1, 1), 1.0 / 9);
-    EXPECT_THROW(LagrangeQuad(1, 3), std::invalid_argument);
+    EXPECT_THROW(LagrangeFourPoint(1, 3), std::invalid_argument);
 }

@@ -1,4 +1,4 @@
-#include "isubd/stencils/lagrangeQuadBlend.h"
+#include "isubd/stencils/lagrangeFourPointBlend.h"
 
 #include "isubd/topology/quadTopology.h"
 

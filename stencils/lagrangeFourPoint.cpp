@@ -1,11 +1,11 @@
-#include "isubd/stencils/lagrangeQuad.h"
+#include "isubd/stencils/lagrangeFourPoint.h"
 
 #include "isubd/mask/derivativeMask.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/lagrangeCurve.h"
-#include "isubd/stencils/lagrangeQuadBehind.h"
-#include "isubd/stencils/lagrangeQuadBlend.h"
-#include "isubd/stencils/lagrangeQuadRules.h"
+#include "isubd/stencils/lagrangeFourPointBehind.h"
+#include "isubd/stencils/lagrangeFourPointBlend.h"
+#include "isubd/stencils/lagrangeFourPointRules.h"
 #include "isubd/stencils/rulesCache.h"
 #include "isubd/stencils/terms.h"
 
@@ -18,8 +18,8 @@
 namespace isubd {
 namespace stencils {
 
-LagrangeQuad::Rules::Rules(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
-                           EndMode ends)
+LagrangeFourPoint::Rules::Rules(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
+                                EndMode ends)
     : masks{maskU, maskV}
     , sameRules(maskU.GetArity() == maskV.GetArity() && maskU.GetTensions() == maskV.GetTensions())
     , curves{LagrangeCurve<double>(maskU, ends), LagrangeCurve<double>(maskV, ends)}
@@ -41,8 +41,8 @@ LagrangeQuad::Rules::Rules(const mask::LagrangeMask& maskU, const mask::Lagrange
     }
 }
 
-LagrangeQuad::LagrangeQuad(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
-                           EndMode ends)
+LagrangeFourPoint::LagrangeFourPoint(const mask::LagrangeMask& maskU,
+                                     const mask::LagrangeMask& maskV, EndMode ends)
     : _arity{maskU.GetArity(), maskV.GetArity()} {
     for (const mask::LagrangeMask* m : {&maskU, &maskV}) {
         if (m->GetNumPoints() != 4) {
@@ -62,8 +62,8 @@ LagrangeQuad::LagrangeQuad(const mask::LagrangeMask& maskU, const mask::Lagrange
     });
 }
 
-LagrangeQuad::LagrangeQuad(int arityU, int arityV, EndMode ends)
-    : LagrangeQuad(mask::LagrangeMask(arityU, 4), mask::LagrangeMask(arityV, 4), ends) {}
+LagrangeFourPoint::LagrangeFourPoint(int arityU, int arityV, EndMode ends)
+    : LagrangeFourPoint(mask::LagrangeMask(arityU, 4), mask::LagrangeMask(arityV, 4), ends) {}
 
 std::string GetSurfaceSchemeName(const mask::LagrangeMask& u, const mask::LagrangeMask& v) {
     if (u.GetArity() == v.GetArity() && u.GetNumPoints() == v.GetNumPoints() &&
@@ -75,26 +75,26 @@ std::string GetSurfaceSchemeName(const mask::LagrangeMask& u, const mask::Lagran
            "pt";
 }
 
-std::string LagrangeQuad::GetName() const {
+std::string LagrangeFourPoint::GetName() const {
     return GetSurfaceSchemeName(_rules->masks[0], _rules->masks[1]);
 }
 
-bool LagrangeQuad::HasSameRules() const {
+bool LagrangeFourPoint::HasSameRules() const {
     return _rules->sameRules;
 }
 
-double LagrangeQuad::GetSplitOmega() const {
+double LagrangeFourPoint::GetSplitOmega() const {
     if (_arity[0] != 2 || _arity[1] != 2 || !HasSameRules()) {
         return 1.0;
     }
     return -16.0 * mask::RoundTo<double>(_rules->masks[0].GetWeight(1, -1));
 }
 
-double LagrangeQuad::GetVirtualWeight(int directionClass, int shift) const {
+double LagrangeFourPoint::GetVirtualWeight(int directionClass, int shift) const {
     return _rules->virtualWeights[directionClass].at(std::size_t(shift));
 }
 
-void LagrangeQuad::Prepare(topology::QuadTopology& level0) const {
+void LagrangeFourPoint::Prepare(topology::QuadTopology& level0) const {
     if (_rules->sameRules) {
         return; // the direction classes do not matter
     }
@@ -109,7 +109,7 @@ void LagrangeQuad::Prepare(topology::QuadTopology& level0) const {
     }
 }
 
-double LagrangeQuad::GetFactorizedStencilSize(int level) const {
+double LagrangeFourPoint::GetFactorizedStencilSize(int level) const {
     return _rules->sizes[0]->Get(level) * _rules->sizes[1]->Get(level);
 }
 
@@ -145,7 +145,8 @@ int GetEdgePoint(const QuadRefinement& refinement, int g, int edge, int t) {
 // face points (group: a face, its interior grid points) over the new edge points.
 class QuadMasks : public LevelMasks {
 public:
-    QuadMasks(const LagrangeQuad::Rules& rules, const int* arity, const QuadRefinement& refinement)
+    QuadMasks(const LagrangeFourPoint::Rules& rules, const int* arity,
+              const QuadRefinement& refinement)
         : _rules(rules)
         , _arity{arity[0], arity[1]}
         , _refinement(refinement)
@@ -253,7 +254,7 @@ private:
         }
     }
 
-    const LagrangeQuad::Rules& _rules;
+    const LagrangeFourPoint::Rules& _rules;
     int _arity[2];
     const QuadRefinement& _refinement;
     const QuadTopology& _mesh;
@@ -264,7 +265,7 @@ private:
 } // namespace
 
 std::unique_ptr<LevelMasks>
-LagrangeQuad::CreateLevelMasks(const topology::QuadRefinement& refinement) const {
+LagrangeFourPoint::CreateLevelMasks(const topology::QuadRefinement& refinement) const {
     return std::make_unique<QuadMasks>(*_rules, _arity, refinement);
 }
 

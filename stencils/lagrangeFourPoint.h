@@ -1,5 +1,5 @@
-#ifndef ISUBD_STENCILS_LAGRANGE_QUAD_H
-#define ISUBD_STENCILS_LAGRANGE_QUAD_H
+#ifndef ISUBD_STENCILS_LAGRANGE_FOUR_POINT_H
+#define ISUBD_STENCILS_LAGRANGE_FOUR_POINT_H
 
 #include "isubd/stencils/endMode.h"
 #include "isubd/stencils/scheme.h"
@@ -29,21 +29,23 @@ namespace stencils {
 ///
 /// With n = 2 and the binary 4-point mask of tension w this is Kobbelt's scheme with
 /// omega = -16 w (Kobbelt derives from it). On a regular grid without tags it equals the
-/// tensor product of the two curve schemes (LagrangeSurface). Different rules per
+/// tensor product of the two curve schemes (LagrangeGrid). Different rules per
 /// direction need a direction class on every edge (the quad strips 2-coloured; Prepare).
-class LagrangeQuad : public Scheme {
+class LagrangeFourPoint : public Scheme {
 public:
     /// \pre both masks have 4 points (N = 0), the points behind an irregular vertex being
     /// derived for those.
     /// \throw std::invalid_argument otherwise.
-    LagrangeQuad(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
-                 EndMode ends = EndMode::Paper);
+    LagrangeFourPoint(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
+                      EndMode ends = EndMode::Paper);
     /// The 4-point rules of arities n (u) and m (v) with their default (Lagrange) tension,
     /// for callers that include no exact arithmetic (the renderer headers).
     /// \throw std::invalid_argument for an arity outside 2 .. mask::LagrangeMask::kMaxArity.
-    LagrangeQuad(int arityU, int arityV, EndMode ends = EndMode::Paper);
+    LagrangeFourPoint(int arityU, int arityV, EndMode ends = EndMode::Paper);
 
-    std::unique_ptr<Scheme> Clone() const override { return std::make_unique<LagrangeQuad>(*this); }
+    std::unique_ptr<Scheme> Clone() const override {
+        return std::make_unique<LagrangeFourPoint>(*this);
+    }
     std::string GetName() const override;
     /// Labels the direction classes when the two directions' rules differ; refuses, naming
     /// an edge of a quad strip that would need both classes, when that is impossible.
@@ -54,7 +56,7 @@ public:
     /// binary with one rule, else 1 (the plain binary 4-point rule).
     double GetSplitOmega() const override;
     int GetArity(int directionClass) const override { return _arity[directionClass]; }
-    int GetMaxLevelStencilSize() const override { return 64; }
+    int GetLevelStencilSizeBound() const override { return 64; }
     double GetFactorizedStencilSize(int level) const override;
 
     std::unique_ptr<LevelMasks>
@@ -72,8 +74,8 @@ public:
     bool HasSameRules() const;
 
     /// The curve rules, the virtual-point weights and the derived tangent masks
-    /// (lagrangeQuadRules.h; made in lagrangeQuad.cpp, the fan cache in
-    /// lagrangeQuadTangents.cpp).
+    /// (lagrangeFourPointRules.h; made in lagrangeFourPoint.cpp, the fan cache in
+    /// lagrangeFourPointTangents.cpp).
     struct Rules;
 
 private:
@@ -89,4 +91,4 @@ std::string GetSurfaceSchemeName(const mask::LagrangeMask& maskU, const mask::La
 } // namespace stencils
 } // namespace isubd
 
-#endif // ISUBD_STENCILS_LAGRANGE_QUAD_H
+#endif // ISUBD_STENCILS_LAGRANGE_FOUR_POINT_H

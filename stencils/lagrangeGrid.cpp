@@ -1,8 +1,8 @@
-#include "isubd/stencils/lagrangeSurface.h"
+#include "isubd/stencils/lagrangeGrid.h"
 
 #include "isubd/mask/derivativeMask.h"
 #include "isubd/stencils/lagrangeCurve.h"
-#include "isubd/stencils/lagrangeQuad.h"
+#include "isubd/stencils/lagrangeFourPoint.h"
 #include "isubd/stencils/rulesCache.h"
 
 #include <array>
@@ -270,7 +270,7 @@ private:
 
 } // namespace
 
-struct LagrangeSurface::Rules {
+struct LagrangeGrid::Rules {
     Rules(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV, EndMode ends)
         : masks{maskU, maskV}
         , sameRules(maskU.GetArity() == maskV.GetArity() &&
@@ -286,14 +286,14 @@ struct LagrangeSurface::Rules {
               mask::GetDerivativeMaskOrDifference(maskV.GetSymbol(), maskV.GetArity()).ToDouble()} {
         if (maskU.GetNumPoints() == 4 && maskV.GetNumPoints() == 4 &&
             maskU.GetVertexParameter() == 0 && maskV.GetVertexParameter() == 0) {
-            general = std::make_shared<LagrangeQuad>(maskU, maskV, ends);
+            general = std::make_shared<LagrangeFourPoint>(maskU, maskV, ends);
         }
     }
 
     mask::LagrangeMask masks[2];
     bool sameRules; // both directions use the same curve scheme
     // The same curve schemes on meshes other than plain grids (4 points only), or null.
-    std::shared_ptr<const LagrangeQuad> general;
+    std::shared_ptr<const LagrangeFourPoint> general;
     LagrangeCurve<double> curveU, curveV;
     // The curves' average factorized stencil sizes per level (memory estimates).
     StencilSizeSeries sizesU, sizesV;
@@ -301,38 +301,38 @@ struct LagrangeSurface::Rules {
     std::vector<double> derivatives[2];
 };
 
-LimitTangents LagrangeSurface::GetLimitTangents(const topology::QuadTopology& level,
-                                                int vertex) const {
+LimitTangents LagrangeGrid::GetLimitTangents(const topology::QuadTopology& level,
+                                             int vertex) const {
     if (_rules->general && !IsPlainGrid(level)) {
         return _rules->general->GetLimitTangents(level, vertex);
     }
     return GetGridTangents(level, vertex, _rules->derivatives);
 }
 
-bool LagrangeSurface::AcceptsAnyPolygons() const {
+bool LagrangeGrid::AcceptsAnyPolygons() const {
     return _rules->general != nullptr;
 }
 
-double LagrangeSurface::GetSplitOmega() const {
+double LagrangeGrid::GetSplitOmega() const {
     return _rules->general ? _rules->general->GetSplitOmega() : 1.0;
 }
 
-bool LagrangeSurface::ModelsTags() const {
+bool LagrangeGrid::ModelsTags() const {
     return _rules->general != nullptr;
 }
 
-LagrangeSurface::LagrangeSurface(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
-                                 EndMode ends)
+LagrangeGrid::LagrangeGrid(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV,
+                           EndMode ends)
     : _rules(internal::GetCachedRules<Rules>(
           internal::GetRulesKey(maskU, maskV, ends),
           [&] { return std::make_shared<Rules>(maskU, maskV, ends); }))
     , _arity{maskU.GetArity(), maskV.GetArity()} {}
 
-LagrangeSurface::LagrangeSurface(int arityU, int arityV, int pointsU, int pointsV, EndMode ends)
-    : LagrangeSurface(mask::LagrangeMask(arityU, pointsU), mask::LagrangeMask(arityV, pointsV),
-                      ends) {}
+LagrangeGrid::LagrangeGrid(int arityU, int arityV, int pointsU, int pointsV, EndMode ends)
+    : LagrangeGrid(mask::LagrangeMask(arityU, pointsU), mask::LagrangeMask(arityV, pointsV), ends) {
+}
 
-std::string LagrangeSurface::GetName() const {
+std::string LagrangeGrid::GetName() const {
     return GetSurfaceSchemeName(_rules->masks[0], _rules->masks[1]);
 }
 
@@ -370,7 +370,7 @@ void CheckRegularGrid(const topology::QuadTopology& mesh, const std::string& why
     }
 }
 
-void LagrangeSurface::Prepare(topology::QuadTopology& level0) const {
+void LagrangeGrid::Prepare(topology::QuadTopology& level0) const {
     if (!IsPlainGrid(level0)) {
         if (!_rules->general) {
             CheckRegularGrid(level0, GetName());
@@ -391,26 +391,26 @@ void LagrangeSurface::Prepare(topology::QuadTopology& level0) const {
     }
 }
 
-int LagrangeSurface::GetMaxLevelStencilSize() const {
+int LagrangeGrid::GetLevelStencilSizeBound() const {
     const int u = _rules->masks[0].GetNumPoints() + _rules->curveU.GetNumAuxiliarySources();
     const int v = _rules->masks[1].GetNumPoints() + _rules->curveV.GetNumAuxiliarySources();
     return u * v;
 }
 
-double LagrangeSurface::GetFactorizedReach(int directionClass) const {
+double LagrangeGrid::GetFactorizedReach(int directionClass) const {
     // Twice the support radius (n(N+2) - 1)/(n - 1) of the basis function, in coarse units.
     const mask::LagrangeMask& m = _rules->masks[directionClass];
     const double n = m.GetArity();
     return 2.0 * (n * (m.GetHalfWidth() + 2) - 1) / (n - 1);
 }
 
-double LagrangeSurface::GetFactorizedStencilSize(int level) const {
+double LagrangeGrid::GetFactorizedStencilSize(int level) const {
     // A tensor-product stencil is the product of the two curve stencils.
     return _rules->sizesU.Get(level) * _rules->sizesV.Get(level);
 }
 
 std::unique_ptr<LevelMasks>
-LagrangeSurface::CreateLevelMasks(const topology::QuadRefinement& refinement) const {
+LagrangeGrid::CreateLevelMasks(const topology::QuadRefinement& refinement) const {
     if (_rules->general && !IsPlainGrid(refinement.GetParent())) {
         return _rules->general->CreateLevelMasks(refinement);
     }

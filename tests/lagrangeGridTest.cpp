@@ -2,7 +2,7 @@
 // across OpenSubdiv's evaluators, and against independent facts (interpolation, affine
 // invariance, polynomial reproduction, the paper's (3.10) and corrected (3.19)).
 
-#include "isubd/stencils/lagrangeSurface.h"
+#include "isubd/stencils/lagrangeGrid.h"
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/polygonMesh.h"
@@ -24,7 +24,7 @@ using isubd::io::PolygonMesh;
 using isubd::mask::LagrangeMask;
 using isubd::osd::EvaluatorKind;
 using isubd::stencils::EndMode;
-using isubd::stencils::LagrangeSurface;
+using isubd::stencils::LagrangeGrid;
 using isubd::stencils::Point3d;
 using isubd::test::Apply;
 using isubd::test::BuildTables;
@@ -47,14 +47,14 @@ double Extent(const std::vector<Point3d>& p) {
 // n, m, 2N+4, 2M+4.
 using Params = std::tuple<int, int, int, int>;
 
-class LagrangeSurfaceAllSchemes : public ::testing::TestWithParam<Params> {};
+class LagrangeGridAllSchemes : public ::testing::TestWithParam<Params> {};
 
 } // namespace
 
-TEST_P(LagrangeSurfaceAllSchemes, TablesMatchDirectRefinementOnEveryEvaluator) {
+TEST_P(LagrangeGridAllSchemes, TablesMatchDirectRefinementOnEveryEvaluator) {
     const auto [n, m, p, q] = GetParam();
     for (EndMode ends : {EndMode::Paper, EndMode::Polynomial}) {
-        LagrangeSurface scheme(LagrangeMask(n, p), LagrangeMask(m, q), ends);
+        LagrangeGrid scheme(LagrangeMask(n, p), LagrangeMask(m, q), ends);
         // Open 4 x 3 grid (enough points for every end mode here) and a closed 5 x 4 torus.
         for (const PolygonMesh& mesh :
              {isubd::io::CreateGrid(4, 3), isubd::io::CreateTorus(5, 4)}) {
@@ -101,7 +101,7 @@ TEST_P(LagrangeSurfaceAllSchemes, TablesMatchDirectRefinementOnEveryEvaluator) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Arities, LagrangeSurfaceAllSchemes,
+INSTANTIATE_TEST_SUITE_P(Arities, LagrangeGridAllSchemes,
                          ::testing::Combine(::testing::Values(2, 3, 4), ::testing::Values(2, 3, 4),
                                             ::testing::Values(4, 6), ::testing::Values(4, 6)),
                          [](const ::testing::TestParamInfo<Params>& info) {
@@ -126,7 +126,7 @@ double Polynomial(double x, double y, int degree) {
 }
 
 void ExpectReproduction(int n, int points, int degree) {
-    LagrangeSurface scheme(LagrangeMask(n, points), LagrangeMask(n, points), EndMode::Paper);
+    LagrangeGrid scheme(LagrangeMask(n, points), LagrangeMask(n, points), EndMode::Paper);
     // Wide enough that a band of points lies farther from the boundary than the support.
     const int size = 2 * static_cast<int>(std::ceil(scheme.GetFactorizedReach(0) / 2)) + 6;
     PolygonMesh mesh = isubd::io::CreateGrid(size, size);
@@ -189,19 +189,19 @@ void ExpectGridNear(const std::vector<std::vector<double>>& a,
 
 } // namespace
 
-TEST(LagrangeSurface, FourPointSchemesReproduceBicubics) {
+TEST(LagrangeGrid, FourPointSchemesReproduceBicubics) {
     ExpectReproduction(2, 4, 3);
     ExpectReproduction(3, 4, 3);
 }
 
-TEST(LagrangeSurface, SixPointSchemesReproduceDegreeFive) {
+TEST(LagrangeGrid, SixPointSchemesReproduceDegreeFive) {
     ExpectReproduction(2, 6, 5);
     ExpectReproduction(3, 6, 5);
 }
 
-TEST(LagrangeSurface, BinaryFourPointOnATorusIsThePapers3_10) {
+TEST(LagrangeGrid, BinaryFourPointOnATorusIsThePapers3_10) {
     const int nu = 6, nv = 5;
-    LagrangeSurface scheme(LagrangeMask(2, 4), LagrangeMask(2, 4), EndMode::Paper);
+    LagrangeGrid scheme(LagrangeMask(2, 4), LagrangeMask(2, 4), EndMode::Paper);
     Refiner refiner(scheme,
                     isubd::topology::ToQuadTopology(isubd::io::CreateTorus(nu, nv).topology, "t"));
     auto tables = BuildTables(refiner, LastLevel(1));
@@ -214,9 +214,9 @@ TEST(LagrangeSurface, BinaryFourPointOnATorusIsThePapers3_10) {
     }
 }
 
-TEST(LagrangeSurface, TernaryFourPointOnATorusIsTheCorrected3_19) {
+TEST(LagrangeGrid, TernaryFourPointOnATorusIsTheCorrected3_19) {
     const int nu = 5, nv = 6;
-    LagrangeSurface scheme(LagrangeMask(3, 4), LagrangeMask(3, 4), EndMode::Paper);
+    LagrangeGrid scheme(LagrangeMask(3, 4), LagrangeMask(3, 4), EndMode::Paper);
     Refiner refiner(scheme,
                     isubd::topology::ToQuadTopology(isubd::io::CreateTorus(nu, nv).topology, "t"));
     auto tables = BuildTables(refiner, LastLevel(1));
@@ -250,8 +250,8 @@ TEST(LagrangeSurface, TernaryFourPointOnATorusIsTheCorrected3_19) {
     }
 }
 
-TEST(LagrangeSurface, PerLevelTablesAndIntermediateLevelsAgree) {
-    LagrangeSurface scheme(LagrangeMask(3, 4), LagrangeMask(2, 6), EndMode::Polynomial);
+TEST(LagrangeGrid, PerLevelTablesAndIntermediateLevelsAgree) {
+    LagrangeGrid scheme(LagrangeMask(3, 4), LagrangeMask(2, 6), EndMode::Polynomial);
     const PolygonMesh mesh = isubd::io::CreateGrid(5, 4);
     Refiner refiner(scheme, isubd::topology::ToQuadTopology(mesh.topology, "test"));
     const int levels = 3;
@@ -295,8 +295,8 @@ TEST(LagrangeSurface, PerLevelTablesAndIntermediateLevelsAgree) {
     }
 }
 
-TEST(LagrangeSurface, DroppedWeightsKeepRowsSummingToOne) {
-    LagrangeSurface scheme(LagrangeMask(2, 6), LagrangeMask(2, 6), EndMode::Paper);
+TEST(LagrangeGrid, DroppedWeightsKeepRowsSummingToOne) {
+    LagrangeGrid scheme(LagrangeMask(2, 6), LagrangeMask(2, 6), EndMode::Paper);
     Refiner refiner(scheme,
                     isubd::topology::ToQuadTopology(isubd::io::CreateGrid(6, 6).topology, "t"));
     StencilTableFactory::Options o = LastLevel(3);
@@ -315,9 +315,9 @@ TEST(LagrangeSurface, DroppedWeightsKeepRowsSummingToOne) {
     }
 }
 
-TEST(LagrangeSurface, RefusesIrregularMeshesAndTooShortAxes) {
-    // 6 points run on regular grids only (4 points on any mesh: LagrangeQuad).
-    LagrangeSurface scheme(LagrangeMask(2, 6), LagrangeMask(2, 6), EndMode::Paper);
+TEST(LagrangeGrid, RefusesIrregularMeshesAndTooShortAxes) {
+    // 6 points run on regular grids only (4 points on any mesh: LagrangeFourPoint).
+    LagrangeGrid scheme(LagrangeMask(2, 6), LagrangeMask(2, 6), EndMode::Paper);
     // A cube: vertex 0 has valence 3 inside.
     try {
         Refiner refiner(scheme, isubd::topology::ToQuadTopology(isubd::test::Cube().topology, "t"));
@@ -334,7 +334,7 @@ TEST(LagrangeSurface, RefusesIrregularMeshesAndTooShortAxes) {
             << what;
     }
     // The 8-point scheme's polynomial ends need 6 points along an open axis; 4 are given.
-    LagrangeSurface wide(LagrangeMask(2, 8), LagrangeMask(2, 8), EndMode::Polynomial);
+    LagrangeGrid wide(LagrangeMask(2, 8), LagrangeMask(2, 8), EndMode::Polynomial);
     Refiner refiner(wide,
                     isubd::topology::ToQuadTopology(isubd::io::CreateGrid(3, 8).topology, "t"));
     try {
@@ -350,8 +350,8 @@ TEST(LagrangeSurface, RefusesIrregularMeshesAndTooShortAxes) {
     }
 }
 
-TEST(LagrangeSurface, MemoryLimitRefusesUpFrontWithTheEstimate) {
-    LagrangeSurface scheme(LagrangeMask(2, 4), LagrangeMask(2, 4), EndMode::Paper);
+TEST(LagrangeGrid, MemoryLimitRefusesUpFrontWithTheEstimate) {
+    LagrangeGrid scheme(LagrangeMask(2, 4), LagrangeMask(2, 4), EndMode::Paper);
     Refiner refiner(scheme,
                     isubd::topology::ToQuadTopology(isubd::io::CreateGrid(64, 64).topology, "t"));
     StencilTableFactory::Options o = LastLevel(9);

@@ -1,5 +1,5 @@
-#ifndef ISUBD_STENCILS_LAGRANGE_SURFACE_H
-#define ISUBD_STENCILS_LAGRANGE_SURFACE_H
+#ifndef ISUBD_STENCILS_LAGRANGE_GRID_H
+#define ISUBD_STENCILS_LAGRANGE_GRID_H
 
 #include "isubd/stencils/endMode.h"
 #include "isubd/stencils/scheme.h"
@@ -22,37 +22,34 @@ namespace stencils {
 /// That is the rule on plain grids, closed or open in each direction (interior vertices
 /// of valence 4, boundary vertices of valence 3, corners of valence 2, no tags). With 4
 /// points (N = 0) every other mesh, of any topology and with tags, is refined by
-/// LagrangeQuad with the same curve schemes, which equals the tensor product on plain
+/// LagrangeFourPoint with the same curve schemes, which equals the tensor product on plain
 /// grids; with more points other meshes are refused. Preconditions, checked by Prepare():
 /// for two different curve schemes, a consistent labelling of the two directions, the first
 /// along edge 0 of face 0. On an open side, the points beyond the boundary are the
 /// auxiliary points of the curve scheme's end mode, taken along each axis, and at a corner
 /// their tensor product (docs/math.md section 5). An open axis needs the curve scheme's
 /// minimum number of points.
-class LagrangeSurface : public Scheme {
+class LagrangeGrid : public Scheme {
 public:
     /// The n x m tensor product of two exact masks (mask/lagrangeMask.h).
-    LagrangeSurface(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV, EndMode ends);
+    LagrangeGrid(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV, EndMode ends);
     /// The same with the default (Lagrange) tensions: n x m arity, 2N+4 x 2M+4 points.
     /// \pre 2 <= n, m and points even and at least 4 (mask::LagrangeMask's limits).
     /// \throw std::invalid_argument naming the parameter otherwise.
-    LagrangeSurface(int arityU, int arityV, int pointsU, int pointsV,
-                    EndMode ends = EndMode::Paper);
+    LagrangeGrid(int arityU, int arityV, int pointsU, int pointsV, EndMode ends = EndMode::Paper);
 
-    std::unique_ptr<Scheme> Clone() const override {
-        return std::make_unique<LagrangeSurface>(*this);
-    }
+    std::unique_ptr<Scheme> Clone() const override { return std::make_unique<LagrangeGrid>(*this); }
     std::string GetName() const override;
     /// Plain grids (regular, without tags): the tensor product. Any other mesh takes
-    /// LagrangeQuad's rules with the same curve schemes (4 points only; refused otherwise,
+    /// LagrangeFourPoint's rules with the same curve schemes (4 points only; refused otherwise,
     /// naming the first irregular vertex).
     void Prepare(topology::QuadTopology& level0) const override;
-    /// With 4 points: any polygons, split first, and tags, as LagrangeQuad.
+    /// With 4 points: any polygons, split first, and tags, as LagrangeFourPoint.
     bool AcceptsAnyPolygons() const override;
     double GetSplitOmega() const override;
     bool ModelsTags() const override;
     int GetArity(int directionClass) const override { return _arity[directionClass]; }
-    int GetMaxLevelStencilSize() const override;
+    int GetLevelStencilSizeBound() const override;
     /// Twice the support radius (n(N+2) - 1)/(n - 1) of the basis functions along a
     /// direction, in coarse edge lengths.
     double GetFactorizedReach(int directionClass) const;
@@ -66,7 +63,7 @@ public:
     LimitTangents GetLimitTangents(const topology::QuadTopology& level, int vertex) const override;
 
 private:
-    // The masks and their curve rules (lagrangeSurface.cpp), shared by copies and held by
+    // The masks and their curve rules (lagrangeGrid.cpp), shared by copies and held by
     // pointer so that this header needs no exact arithmetic (GMP).
     struct Rules;
     std::shared_ptr<Rules> _rules;
@@ -86,4 +83,4 @@ void CheckRegularGrid(const topology::QuadTopology& mesh, const std::string& why
 } // namespace stencils
 } // namespace isubd
 
-#endif // ISUBD_STENCILS_LAGRANGE_SURFACE_H
+#endif // ISUBD_STENCILS_LAGRANGE_GRID_H

@@ -1,4 +1,4 @@
-#include "isubd/stencils/lagrangeQuadBehind.h"
+#include "isubd/stencils/lagrangeFourPointBehind.h"
 
 #include "isubd/stencils/virtualPoint.h"
 

@@ -1,14 +1,14 @@
-#ifndef ISUBD_STENCILS_LAGRANGE_QUAD_RULES_H
-#define ISUBD_STENCILS_LAGRANGE_QUAD_RULES_H
+#ifndef ISUBD_STENCILS_LAGRANGE_FOUR_POINT_RULES_H
+#define ISUBD_STENCILS_LAGRANGE_FOUR_POINT_RULES_H
 
-// What LagrangeQuad's copies share: the curve rules and virtual-point weights its masks read
-// (lagrangeQuad.cpp), the derivatives and fan masks its limit tangents read
-// (lagrangeQuadTangents.cpp). Internal: not part of the API.
+// What LagrangeFourPoint's copies share: the curve rules and virtual-point weights its masks read
+// (lagrangeFourPoint.cpp), the derivatives and fan masks its limit tangents read
+// (lagrangeFourPointTangents.cpp). Internal: not part of the API.
 
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/stencils/endMode.h"
 #include "isubd/stencils/lagrangeCurve.h"
-#include "isubd/stencils/lagrangeQuad.h"
+#include "isubd/stencils/lagrangeFourPoint.h"
 #include "isubd/stencils/limitTangents.h"
 
 #include <map>
@@ -20,12 +20,12 @@
 namespace isubd {
 namespace stencils {
 
-struct LagrangeQuad::Rules {
+struct LagrangeFourPoint::Rules {
     Rules(const mask::LagrangeMask& maskU, const mask::LagrangeMask& maskV, EndMode ends);
 
     // The fan masks of one fan size, derived on first use (shared by the scheme's copies).
     // Asked once per vertex from parallel loops: lookups share the lock.
-    const FanMasks& GetFan(const LagrangeQuad& scheme, int wedges, bool closed);
+    const FanMasks& GetFan(const LagrangeFourPoint& scheme, int wedges, bool closed);
 
     mask::LagrangeMask masks[2];
     bool sameRules;
@@ -43,4 +43,4 @@ struct LagrangeQuad::Rules {
 } // namespace stencils
 } // namespace isubd
 
-#endif // ISUBD_STENCILS_LAGRANGE_QUAD_RULES_H
+#endif // ISUBD_STENCILS_LAGRANGE_FOUR_POINT_RULES_H

@@ -1,8 +1,8 @@
-#ifndef ISUBD_STENCILS_LAGRANGE_QUAD_BLEND_H
-#define ISUBD_STENCILS_LAGRANGE_QUAD_BLEND_H
+#ifndef ISUBD_STENCILS_LAGRANGE_FOUR_POINT_BLEND_H
+#define ISUBD_STENCILS_LAGRANGE_FOUR_POINT_BLEND_H
 
-// What a LagrangeQuad level with fractional sharpness blends, per edge and face (its masks
-// in lagrangeQuad.cpp answer LevelMasks::GetBlend from it). Internal: not part of the API.
+// What a LagrangeFourPoint level with fractional sharpness blends, per edge and face (its masks
+// in lagrangeFourPoint.cpp answer LevelMasks::GetBlend from it). Internal: not part of the API.
 
 #include "isubd/topology/quadRefinement.h"
 
@@ -35,4 +35,4 @@ Blend MakeBlend(const topology::QuadRefinement& refinement);
 } // namespace stencils
 } // namespace isubd
 
-#endif // ISUBD_STENCILS_LAGRANGE_QUAD_BLEND_H
+#endif // ISUBD_STENCILS_LAGRANGE_FOUR_POINT_BLEND_H
