@@ -17,6 +17,7 @@
 
 #include "isubd/far/oneShotRefinement.h"
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/shapes.h"
@@ -88,12 +89,12 @@ void Measure(const Case& c, Report& r, WORK work) {
 }
 
 // One-shot refinement: the positions level by level, two levels at a time.
-void RunOneShot(const Case& c, const isubd::stencils::Scheme& scheme,
-                const isubd::io::PolygonMesh& mesh, isubd::far::Refiner& refiner, Report& r) {
+void RunOneShot(const Case& c, const isubd::io::PolygonMesh& mesh, isubd::far::Refiner& refiner,
+                Report& r) {
     isubd::far::OneShotOptions options; // the CLI's default: 3/4 of the physical memory
     options.maxLevel = c.levels;
     options.memoryLimit = isubd::tools::GetDefaultMemoryLimit();
-    r.estimate = isubd::far::EstimateOneShotMemory(scheme, refiner.GetLevel(0), c.levels);
+    r.estimate = isubd::far::EstimateOneShotMemory(refiner, c.levels);
     if (c.refuse && r.estimate <= options.memoryLimit) {
         options.memoryLimit = r.estimate - 1;
     }
@@ -101,26 +102,25 @@ void RunOneShot(const Case& c, const isubd::stencils::Scheme& scheme,
         const std::vector<isubd::stencils::Point3d> points =
             isubd::far::RefineOneShot(refiner, mesh.points, options);
         const std::vector<int> faces =
-            refiner.TakeLastLevelMesh().faceVertices; // what a writer gets
-        r.stencils = points.size();                   // vertices, in the stencils column
+            isubd::far::internal::RefinerAccess::TakeLastLevelMesh(refiner)
+                .faceVertices;      // what a writer gets
+        r.stencils = points.size(); // vertices, in the stencils column
         return "refined, one shot (" + std::to_string(faces.size() / 4) + " faces)";
     });
 }
 
 // A factorized table of the last level: refinement and the factory, timed (a refusal must
 // come before any work).
-void RunTable(const Case& c, const isubd::stencils::Scheme& scheme, isubd::far::Refiner& refiner,
-              Report& r) {
+void RunTable(const Case& c, isubd::far::Refiner& refiner, Report& r) {
     isubd::far::StencilTableFactory::Options options; // the CLI's: last level, 4 GiB
     options.maxLevel = c.levels;
     options.generateIntermediateLevels = false;
-    r.estimate =
-        isubd::far::StencilTableFactory::EstimateMemory(scheme, refiner.GetLevel(0), options);
+    r.estimate = isubd::far::StencilTableFactory::EstimateMemory(refiner, options);
     if (c.refuse && r.estimate <= options.memoryLimit) {
         options.memoryLimit = r.estimate - 1;
     }
     Measure(c, r, [&] {
-        isubd::far::StencilTableFactory::CheckMemory(scheme, refiner.GetLevel(0), options);
+        isubd::far::StencilTableFactory::CheckMemory(refiner, options);
         refiner.RefineUniform(options.maxLevel);
         const auto result = isubd::far::StencilTableFactory::Create(refiner, options);
         r.stencils = static_cast<std::uint64_t>(result.table->GetNumStencils());
@@ -139,9 +139,9 @@ Report Run(const Case& c) {
     const std::unique_ptr<isubd::far::Refiner> refiner =
         isubd::far::Refiner::Create(*scheme, mesh.topology);
     if (c.oneShot) {
-        RunOneShot(c, *scheme, mesh, *refiner, r);
+        RunOneShot(c, mesh, *refiner, r);
     } else {
-        RunTable(c, *scheme, *refiner, r);
+        RunTable(c, *refiner, r);
     }
     return r;
 }

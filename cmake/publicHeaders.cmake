@@ -4,6 +4,7 @@
 # pull in neither GMP nor OpenMesh.
 set(ISUBD_RENDERER_HEADERS
     topology/compressedRows.h
+    topology/fvarLinear.h
     topology/meshTopology.h
     stencils/point.h
     stencils/limitTangents.h
@@ -13,6 +14,7 @@ set(ISUBD_RENDERER_HEADERS
     stencils/kobbelt.h
     stencils/bilinear.h
     stencils/lagrangeGrid.h
+    far/topologyLevel.h
     far/refiner.h
     far/primvarRefiner.h
     far/stencilTable.h
@@ -30,6 +32,7 @@ set(ISUBD_PUBLIC_HEADERS
     topology/quadTopology.h
     topology/quadRefinement.h
     topology/compressedRows.h
+    topology/fvarLinear.h
     topology/meshTopology.h
     topology/faceVarying.h
     stencils/point.h
@@ -37,6 +40,7 @@ set(ISUBD_PUBLIC_HEADERS
     stencils/limitTangents.h
     stencils/endMode.h
     stencils/scheme.h
+    stencils/levelMasks.h
     stencils/refineLevel.h
     stencils/lagrangeCurve.h
     stencils/lagrangeGrid.h
@@ -44,7 +48,9 @@ set(ISUBD_PUBLIC_HEADERS
     stencils/kobbelt.h
     stencils/bilinear.h
     stencils/schemeRegistry.h
+    far/topologyLevel.h
     far/refiner.h
+    far/refinerAccess.h
     far/primvarRefiner.h
     far/stencilTable.h
     far/stencilTableFactory.h

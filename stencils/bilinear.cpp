@@ -1,4 +1,8 @@
 #include "isubd/stencils/bilinear.h"
+#include "isubd/stencils/levelMasks.h"
+#include "isubd/stencils/limitTangents.h"
+#include "isubd/topology/quadRefinement.h"
+#include "isubd/topology/quadTopology.h"
 
 namespace isubd {
 namespace stencils {

@@ -1,6 +1,7 @@
 #include "isubd/stencils/kobbelt.h"
 
 #include "isubd/mask/lagrangeMask.h"
+#include "isubd/topology/quadTopology.h"
 
 #include <cmath>
 #include <cstdio>

@@ -6,8 +6,11 @@
 #include "isubd/stencils/lagrangeFourPointBehind.h"
 #include "isubd/stencils/lagrangeFourPointBlend.h"
 #include "isubd/stencils/lagrangeFourPointRules.h"
+#include "isubd/stencils/levelMasks.h"
 #include "isubd/stencils/rulesCache.h"
 #include "isubd/stencils/terms.h"
+#include "isubd/topology/quadRefinement.h"
+#include "isubd/topology/quadTopology.h"
 
 #include <cstddef>
 #include <memory>

@@ -1,6 +1,7 @@
 #include "isubd/stencils/lagrangeFourPointBehind.h"
 
 #include "isubd/stencils/virtualPoint.h"
+#include "isubd/topology/quadTopology.h"
 
 #include <algorithm>
 #include <stdexcept>

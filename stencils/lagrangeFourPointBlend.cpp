@@ -1,5 +1,6 @@
 #include "isubd/stencils/lagrangeFourPointBlend.h"
 
+#include "isubd/topology/quadRefinement.h"
 #include "isubd/topology/quadTopology.h"
 
 #include <algorithm>

@@ -4,6 +4,7 @@
 // What a LagrangeFourPoint level with fractional sharpness blends, per edge and face (its masks
 // in lagrangeFourPoint.cpp answer LevelMasks::GetBlend from it). Internal: not part of the API.
 
+#include "isubd/stencils/levelMasks.h"
 #include "isubd/topology/quadRefinement.h"
 
 #include <vector>

@@ -3,6 +3,7 @@
 #include "isubd/stencils/lagrangeFourPointBehind.h"
 #include "isubd/stencils/lagrangeFourPointRules.h"
 #include "isubd/stencils/limitTangents.h"
+#include "isubd/topology/quadTopology.h"
 
 #include <cmath>
 #include <mutex>

@@ -3,7 +3,11 @@
 #include "isubd/mask/derivativeMask.h"
 #include "isubd/stencils/lagrangeCurve.h"
 #include "isubd/stencils/lagrangeFourPoint.h"
+#include "isubd/stencils/levelMasks.h"
+#include "isubd/stencils/limitTangents.h"
 #include "isubd/stencils/rulesCache.h"
+#include "isubd/topology/quadRefinement.h"
+#include "isubd/topology/quadTopology.h"
 
 #include <array>
 

@@ -3,6 +3,8 @@
 #include "isubd/stencils/refineLevel.h"
 #include "isubd/stencils/scheme.h"
 #include "isubd/stencils/starPatch.h"
+#include "isubd/topology/quadRefinement.h"
+#include "isubd/topology/quadTopology.h"
 
 #include <algorithm>
 #include <array>

@@ -4,6 +4,7 @@
 #include "isubd/stencils/virtualPoint.h"
 #include "isubd/topology/halfEdges.h"
 #include "isubd/topology/nonManifold.h"
+#include "isubd/topology/quadTopology.h"
 
 #include <Eigen/Dense>
 

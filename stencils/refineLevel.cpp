@@ -1,6 +1,8 @@
 #include "isubd/stencils/refineLevel.h"
 
+#include "isubd/stencils/levelMasks.h"
 #include "isubd/stencils/terms.h"
+#include "isubd/topology/quadRefinement.h"
 
 #include <exception>
 #include <type_traits>

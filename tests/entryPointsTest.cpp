@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -112,9 +113,10 @@ TEST(TopologyDescriptor, GivesTheSameTablesAsTheSameMeshTopology) {
     auto untagged = Refiner::Create(kobbelt, CubeTopology());
     EXPECT_NE(Rows(*BuildTables(*untagged, LastLevel(2)).table),
               Rows(*BuildTables(*fromArrays, LastLevel(2)).table));
-    EXPECT_TRUE(
-        fromDescriptor->GetLevel(0).IsEdgeSharp(fromDescriptor->GetLevel(0).FindEdge(2, 3)));
-    EXPECT_TRUE(fromDescriptor->GetLevel(0).IsVertexCorner(7));
+    const isubd::far::TopologyLevel level0 = fromDescriptor->GetLevel(0);
+    EXPECT_EQ(level0.GetEdgeSharpness(level0.FindEdge(2, 3)), creaseWeights[0]);
+    EXPECT_EQ(level0.GetEdgeSharpness(level0.FindEdge(0, 1)), 0.0f);
+    EXPECT_EQ(level0.GetVertexSharpness(7), 1.0f);
 }
 
 TEST(TopologyDescriptor, LeftHandedFacesAreReversedAsFarDoesIt) {
@@ -143,13 +145,24 @@ TEST(TopologyDescriptor, HolesAreRefinedButNotEmitted) {
     EXPECT_EQ(Rows(*BuildTables(*holed, LastLevel(levels)).table),
               Rows(*BuildTables(*whole, LastLevel(levels)).table));
     // The 16 children of face 1 are the faces left out; the others are the cube's, in order.
-    const isubd::topology::QuadTopology& last = holed->GetLevel(levels);
+    const isubd::far::TopologyLevel last = holed->GetLevel(levels);
     const std::vector<int> emitted = last.GetEmittedFaceVertices();
     ASSERT_EQ(emitted.size(), 4u * (6 * 16 - 16));
     const std::vector<int>& all = whole->GetLevel(levels).GetFaceVertexIndices();
     std::vector<int> expected(all.begin(), all.begin() + 4 * 16);
     expected.insert(expected.end(), all.begin() + 4 * 32, all.end());
     EXPECT_EQ(emitted, expected);
+    // The level view: the hole's children are flagged, every face's corners are its four
+    // indices, and without non-manifold copies both emitted numberings are the level's.
+    ASSERT_EQ(last.GetNumFaces(), 6 * 16);
+    for (int f = 0; f < last.GetNumFaces(); ++f) {
+        EXPECT_EQ(last.IsFaceHole(f), f >= 16 && f < 32) << f;
+        const std::array<int, 4> corners = last.GetFaceVertices(f);
+        EXPECT_TRUE(std::equal(corners.begin(), corners.end(), all.begin() + 4 * f)) << f;
+    }
+    EXPECT_TRUE(last.GetEmittedVertices().empty());
+    EXPECT_EQ(last.GetEmittedMeshFaceVertices(), emitted);
+    EXPECT_EQ(last.GetNumVertices(), whole->GetLevel(levels).GetNumVertices());
 }
 
 TEST(TopologyDescriptor, BadDescriptorsAreRefusedNamingTheElement) {
@@ -236,16 +249,14 @@ TEST(Defects, DeepLevelsAreRefusedAtOnceAndTheEstimateSaturates) {
     std::uint64_t previous = 0;
     for (int level = 1; level <= 60; ++level) {
         o.maxLevel = level;
-        const std::uint64_t estimate =
-            StencilTableFactory::EstimateMemory(kobbelt, refiner->GetLevel(0), o);
+        const std::uint64_t estimate = StencilTableFactory::EstimateMemory(*refiner, o);
         EXPECT_GE(estimate, previous) << "level " << level;
         previous = estimate;
     }
     EXPECT_EQ(previous, std::numeric_limits<std::uint64_t>::max());
     o.maxLevel = 25;
     o.memoryLimit = std::numeric_limits<std::uint64_t>::max();
-    EXPECT_THROW(StencilTableFactory::CheckMemory(kobbelt, refiner->GetLevel(0), o),
-                 std::length_error);
+    EXPECT_THROW(StencilTableFactory::CheckMemory(*refiner, o), std::length_error);
     EXPECT_THROW(refiner->RefineUniform(25), std::length_error);
     EXPECT_EQ(refiner->GetMaxLevel(), 0); // refused before any work
     EXPECT_EQ(refiner->GetDeepestLevelAllowed(), 15);

@@ -5,6 +5,7 @@
 
 #include "isubd/far/oneShotRefinement.h"
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/stencils/kobbelt.h"
 
@@ -19,6 +20,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+using isubd::far::internal::RefinerAccess;
 
 using isubd::far::Refiner;
 using isubd::io::PolygonMesh;
@@ -242,8 +245,8 @@ TEST(FaceVarying, LinearModesGiveMidpoints) {
     const Refined all = first(FVarLinear::All);
     auto refiner = Refiner::Create(Kobbelt(), mesh.topology);
     refiner->RefineUniform(1);
-    const auto& level0 = refiner->GetLevel(0);
-    const int edgeBase = refiner->GetRefinement(1).GetFirstChildVertexFromEdges();
+    const auto& level0 = RefinerAccess::GetLevel(*refiner, 0);
+    const int edgeBase = RefinerAccess::GetRefinement(*refiner, 1).GetFirstChildVertexFromEdges();
     for (int e = 0; e < level0.GetNumEdges(); ++e) {
         const auto ev = level0.GetEdgeVertices(e);
         for (int d = 0; d < 2; ++d) {
@@ -339,7 +342,7 @@ TEST(FaceVarying, DescriptorChannelsGiveTheSameAsTheMeshTopology) {
     d.numFVarChannels = 1;
     d.fvarChannels = &channel;
     auto fromDescriptor = Refiner::CreateFaceVarying(Kobbelt(), d, 0, FVarLinear::None);
-    EXPECT_EQ(fromDescriptor->GetLevel(0).GetFaceVertexIndices(),
+    EXPECT_EQ(RefinerAccess::GetLevel(*fromDescriptor, 0).GetFaceVertexIndices(),
               mesh.topology.fvarChannels[0].valueIndices);
     const Refined r = Emit(*fromDescriptor, values, 2);
     EXPECT_EQ(r.faces, expected.faces);

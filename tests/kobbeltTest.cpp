@@ -5,6 +5,7 @@
 #include "isubd/stencils/kobbelt.h"
 #include "isubd/analysis/subdivisionMatrix.h"
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/polygonMesh.h"
@@ -25,6 +26,8 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+
+using isubd::far::internal::RefinerAccess;
 
 using isubd::far::Refiner;
 using isubd::far::StencilTableFactory;
@@ -243,9 +246,9 @@ TEST(Kobbelt, FirstRingFacePointsAgreeInBothDirections) {
     }
     auto refiner = Refiner::Create(Kobbelt(omega), mesh.topology);
     refiner->RefineUniform(1);
-    const auto& t = refiner->GetLevel(0);
+    const auto& t = RefinerAccess::GetLevel(*refiner, 0);
     auto level1 = RefineDirect(*refiner, mesh.points, 1);
-    const int firstEdge = refiner->GetRefinement(1).GetFirstChildVertexFromEdges();
+    const int firstEdge = RefinerAccess::GetRefinement(*refiner, 1).GetFirstChildVertexFromEdges();
     std::map<int, int> checkedByValence;
     for (int v = 0; v < t.GetNumVertices(); ++v) {
         const int n = t.GetNumVertexFaces(v);
@@ -269,7 +272,9 @@ TEST(Kobbelt, FirstRingFacePointsAgreeInBothDirections) {
             }
             for (int c = 0; c < 3; ++c) {
                 EXPECT_NEAR(dir[0][c], dir[1][c], 1e-12) << "valence " << n << " face " << f;
-                EXPECT_NEAR(level1[refiner->GetRefinement(1).GetFirstChildVertexFromFaces() + f][c],
+                EXPECT_NEAR(level1[RefinerAccess::GetRefinement(*refiner, 1)
+                                       .GetFirstChildVertexFromFaces() +
+                                   f][c],
                             0.5 * (dir[0][c] + dir[1][c]), 1e-12);
             }
         }
@@ -284,9 +289,10 @@ TEST(Kobbelt, NonQuadInputIsSplitOnceAndStillInterpolated) {
     PolygonMesh mesh = isubd::io::ReadMesh(Asset("prism-mixed.obj"));
     auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology);
     EXPECT_EQ(refiner->GetNumControlVertices(), 20);
-    EXPECT_EQ(refiner->GetLevel(0).GetNumFaces(), 66); // the split is not a level
+    EXPECT_EQ(RefinerAccess::GetLevel(*refiner, 0).GetNumFaces(), 66); // the split is not a level
     auto tables = Tables(*refiner, 2);
-    EXPECT_EQ(tables.table->GetNumStencils(), refiner->GetLevel(2).GetNumVertices());
+    EXPECT_EQ(tables.table->GetNumStencils(),
+              RefinerAccess::GetLevel(*refiner, 2).GetNumVertices());
     auto out = Apply(*tables.tableDouble, mesh.points);
     for (int v = 0; v < 20; ++v) {
         for (int c = 0; c < 3; ++c) {

@@ -8,6 +8,7 @@
 #include "isubd/stencils/lagrangeFourPoint.h"
 #include "isubd/analysis/subdivisionMatrix.h"
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/polygonMesh.h"
@@ -27,6 +28,8 @@
 #include <map>
 #include <stdexcept>
 #include <tuple>
+
+using isubd::far::internal::RefinerAccess;
 
 using isubd::far::Refiner;
 using isubd::far::StencilTableFactory;
@@ -133,7 +136,7 @@ TEST(LagrangeFourPoint, BinaryEqualsKobbeltOnEveryAsset) {
             ASSERT_EQ(pl.size(), pk.size()) << name;
             for (std::size_t i = 0; i < pl.size(); ++i) {
                 for (int c = 0; c < 3; ++c) {
-                    if (isubd::stencils::IsPlainGrid(l->GetLevel(0))) {
+                    if (isubd::stencils::IsPlainGrid(RefinerAccess::GetLevel(*l, 0))) {
                         // The tensor product there: the same surface, other rounding.
                         ASSERT_NEAR(pl[i][c], pk[i][c], 1e-12) << name << " vertex " << i;
                     } else {
@@ -234,8 +237,8 @@ TEST(LagrangeFourPoint, DiagonalFacePointsAgreeInBothDirectionsAroundIrregularVe
         const LagrangeFourPoint scheme(mask, mask);
         auto refiner = Refiner::Create(scheme, mesh.topology);
         refiner->RefineUniform(1);
-        const auto& t = refiner->GetLevel(0);
-        const auto& r = refiner->GetRefinement(1);
+        const auto& t = RefinerAccess::GetLevel(*refiner, 0);
+        const auto& r = RefinerAccess::GetRefinement(*refiner, 1);
         const auto level1 = RefineDirect(*refiner, mesh.points, 1);
         // The edge point at parameter u (from the face's corner k) of local edge k of face g.
         auto edgePoint = [&](int g, int k, int u) {
@@ -383,7 +386,7 @@ TEST(LagrangeFourPoint, MixedAritiesNeedQuadStripsThatCanBeTwoColoured) {
     for (const PolygonMesh& mesh : {isubd::io::CreateTorus(6, 5), isubd::io::CreateGrid(4, 3)}) {
         auto refiner = Refiner::Create(scheme, mesh.topology);
         refiner->RefineUniform(1);
-        EXPECT_EQ(refiner->GetLevel(1).GetNumFaces(), 6 * mesh.GetNumFaces());
+        EXPECT_EQ(RefinerAccess::GetLevel(*refiner, 1).GetNumFaces(), 6 * mesh.GetNumFaces());
     }
     // A cube's three strips meet pairwise: no 2-colouring.
     try {

@@ -370,7 +370,6 @@ TEST(LagrangeGrid, MemoryLimitRefusesUpFrontWithTheEstimate) {
     // The estimate bounds what a real build holds: at level 3 the table is well inside it.
     o = LastLevel(3);
     auto tables = BuildTables(refiner, o);
-    const std::uint64_t estimate =
-        StencilTableFactory::EstimateMemory(scheme, refiner.GetLevel(0), o);
+    const std::uint64_t estimate = StencilTableFactory::EstimateMemory(refiner, o);
     EXPECT_GT(estimate, tables.table->GetNumBytes() + tables.tableDouble->GetNumBytes());
 }

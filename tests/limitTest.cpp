@@ -7,6 +7,7 @@
 #include "isubd/analysis/subdivisionMatrix.h"
 #include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/shapes.h"
 #include "isubd/mask/derivativeMask.h"
@@ -23,6 +24,8 @@
 
 #include <cmath>
 #include <random>
+
+using isubd::far::internal::RefinerAccess;
 
 using isubd::far::LimitStencilTableFactory;
 using isubd::far::Refiner;
@@ -247,8 +250,10 @@ TEST(FanMasks, SatisfyTheEigenEquationOnRefinedStars) {
             const std::vector<Point3d> level1 = RefineDirect(*refiner, control, 1);
             const auto fan = isubd::stencils::ComputeFanMasks(scheme, valence, true);
             isubd::stencils::LimitTangents at0, at1;
-            ASSERT_TRUE(isubd::stencils::AddFanMasks(refiner->GetLevel(0), 0, 0, fan, 1.0, at0));
-            ASSERT_TRUE(isubd::stencils::AddFanMasks(refiner->GetLevel(1), 0, 0, fan, 1.0, at1));
+            ASSERT_TRUE(isubd::stencils::AddFanMasks(RefinerAccess::GetLevel(*refiner, 0), 0, 0,
+                                                     fan, 1.0, at0));
+            ASSERT_TRUE(isubd::stencils::AddFanMasks(RefinerAccess::GetLevel(*refiner, 1), 0, 0,
+                                                     fan, 1.0, at1));
             for (int d = 0; d < 2; ++d) {
                 const isubd::stencils::TangentTerms& t0 = d == 0 ? at0.du : at0.dv;
                 const isubd::stencils::TangentTerms& t1 = d == 0 ? at1.du : at1.dv;
@@ -287,7 +292,7 @@ TEST(LimitTangents, AreTheDerivativesOfReproducedBicubics) {
         const std::vector<Point3d>& points = direct.points;
         const std::vector<Point3d>& du = direct.du;
         const std::vector<Point3d>& dv = direct.dv;
-        const auto& level = refiner->GetLevel(levels);
+        const auto& level = RefinerAccess::GetLevel(*refiner, levels);
         int checked = 0;
         for (int v = 0; v < level.GetNumVertices(); ++v) {
             const Point3d& p = points[v];
@@ -355,7 +360,7 @@ TEST(LimitTangents, NormalsOfPlanarDataAreThePlanesEverywhere) {
             const Point3d plane{
                 {-0.25 / std::sqrt(1.3125), 0.5 / std::sqrt(1.3125), 1 / std::sqrt(1.3125)}};
             for (std::size_t v = 0; v < normals.size(); ++v) {
-                if (refiner->GetLevel(2).GetNumVertexFaces(int(v)) == 0) {
+                if (RefinerAccess::GetLevel(*refiner, 2).GetNumVertexFaces(int(v)) == 0) {
                     continue;
                 }
                 EXPECT_NEAR(Dot(normals[v], plane), 1.0, 1e-9) << asset << " vertex " << v;
@@ -398,9 +403,11 @@ TEST(LimitTangents, ConvergeToFiniteDifferenceNormalsOfFinerLevels) {
         double worst = 0, worstExact = 0, worstOther = 0;
         for (std::size_t v = 0; v < normals.size(); ++v) {
             // Vertex v of level L is vertex v of every finer level.
-            const double a = AngleDegrees(
-                normals[v], FaceNormal(fine->GetLevel(levels + 4), finePoints, int(v)));
-            const auto t = Kobbelt(1.0).GetLimitTangents(coarse->GetLevel(levels), int(v));
+            const double a =
+                AngleDegrees(normals[v], FaceNormal(RefinerAccess::GetLevel(*fine, levels + 4),
+                                                    finePoints, int(v)));
+            const auto t =
+                Kobbelt(1.0).GetLimitTangents(RefinerAccess::GetLevel(*coarse, levels), int(v));
             worst = std::max(worst, a);
             (t.exact ? worstExact : worstOther) = std::max(t.exact ? worstExact : worstOther, a);
         }

@@ -8,6 +8,7 @@
 #include "isubd/topology/nonManifold.h"
 #include "isubd/far/oneShotRefinement.h"
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/stencils/kobbelt.h"
 
@@ -26,6 +27,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+using isubd::far::internal::RefinerAccess;
 
 using isubd::far::Refiner;
 using isubd::io::PolygonMesh;
@@ -283,7 +286,7 @@ void ExpectTwinsCoincide(const PolygonMesh& mesh, int levels, const std::string&
     auto refiner = Refiner::Create(Kobbelt(), mesh.topology);
     refiner->RefineUniform(levels);
     const std::vector<Point3d> direct = RefineDirect(*refiner, mesh.points, levels);
-    const auto& twins = refiner->GetLevel(levels).GetVertexTwins();
+    const auto& twins = RefinerAccess::GetLevel(*refiner, levels).GetVertexTwins();
     ASSERT_FALSE(twins.empty());
     double largest = 0;
     for (const auto& t : twins) {
@@ -457,7 +460,7 @@ TEST(NonManifold, AClosedSeamOfThreeSheetsIsTheClosedFourPointCurve) {
         EXPECT_NE(warnings[0].find("8 of those vertices are on interior non-manifold creases"),
                   std::string::npos)
             << warnings[0];
-        const auto& level0 = refiner->GetLevel(0);
+        const auto& level0 = RefinerAccess::GetLevel(*refiner, 0);
         for (int v = 0; v < level0.GetNumVertices(); ++v) {
             EXPECT_FALSE(level0.IsVertexCorner(v)) << v;
         }
@@ -582,7 +585,7 @@ TEST(NonManifold, TheSeamVerticesAreThoseOpenSubdivLeavesUnsharpened) {
         ASSERT_TRUE(osd);
         const OpenSubdiv::Far::TopologyLevel& base = osd->GetLevel(0);
         auto refiner = Refiner::Create(Kobbelt(), mesh.topology);
-        const auto& level0 = refiner->GetLevel(0);
+        const auto& level0 = RefinerAccess::GetLevel(*refiner, 0);
         for (int u = 0; u < mesh.topology.numVertices; ++u) {
             if (!base.IsVertexNonManifold(u)) {
                 continue;
@@ -649,7 +652,8 @@ TEST(NonManifold, ANonQuadFinIsSplitFirstThenItsFootIsACrease) {
     ASSERT_EQ(refiner->GetNumSplitLevels(), 1);
     const std::vector<int> seam = Seam(mesh);
     for (int k = 0; k < 4; ++k) {
-        EXPECT_EQ(refiner->GetLevel(0).IsVertexCorner(seam[k]), k == 0 || k == 3) << k;
+        EXPECT_EQ(RefinerAccess::GetLevel(*refiner, 0).IsVertexCorner(seam[k]), k == 0 || k == 3)
+            << k;
     }
     ExpectTwinsCoincide(mesh, 3, "split_fin");
     for (int levels : {1, 3}) {
@@ -694,7 +698,7 @@ TEST(NonManifold, TablesEqualDirectRefinementAndTwinsAgree) {
             }
         }
         // A copy and its original are one vertex of the mesh: the rules must agree.
-        const auto& twins = refiner->GetLevel(3).GetVertexTwins();
+        const auto& twins = RefinerAccess::GetLevel(*refiner, 3).GetVertexTwins();
         ASSERT_FALSE(twins.empty());
         for (const auto& t : twins) {
             for (int i = 0; i < 3; ++i) {

@@ -5,6 +5,7 @@
 #include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/far/oneShotRefinement.h"
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/shapes.h"
 #include "isubd/mask/lagrangeMask.h"
@@ -23,6 +24,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+using isubd::far::internal::RefinerAccess;
 
 using isubd::far::OneShotOptions;
 using isubd::far::Refiner;
@@ -108,16 +111,17 @@ TEST(OneShot, EqualsTheFactorizedTableOnEveryScheme) {
         // Composition reorders the sums: differences of rounding only.
         EXPECT_LT(worst, 1e-12) << c.what;
         // The faces the output needs are there, numbered as the table's.
-        EXPECT_EQ(direct->GetLevel(c.levels).GetFaceVertexIndices(),
-                  tabled->GetLevel(c.levels).GetFaceVertexIndices())
+        EXPECT_EQ(RefinerAccess::GetLevel(*direct, c.levels).GetFaceVertexIndices(),
+                  RefinerAccess::GetLevel(*tabled, c.levels).GetFaceVertexIndices())
             << c.what;
         // And the levels below were released.
         for (int level = 0; level < c.levels; ++level) {
-            EXPECT_EQ(direct->GetLevel(level).GetNumFaces(), 0) << c.what << " level " << level;
+            EXPECT_EQ(RefinerAccess::GetLevel(*direct, level).GetNumFaces(), 0)
+                << c.what << " level " << level;
         }
         // The emitted meshes (holes left out, twins once) are the same.
-        const auto directMesh = direct->TakeLastLevelMesh();
-        const auto tabledMesh = tabled->TakeLastLevelMesh();
+        const auto directMesh = RefinerAccess::TakeLastLevelMesh(*direct);
+        const auto tabledMesh = RefinerAccess::TakeLastLevelMesh(*tabled);
         EXPECT_EQ(directMesh.vertices, tabledMesh.vertices) << c.what;
         EXPECT_EQ(directMesh.faceVertices, tabledMesh.faceVertices) << c.what;
     }
@@ -132,18 +136,19 @@ TEST(OneShot, DeferredLastLevelGetsItsFacesWhenFinished) {
     auto expected = Refiner::Create(kobbelt, mesh.topology);
     expected->RefineUniform(2);
     auto refiner = Refiner::Create(kobbelt, mesh.topology);
-    EXPECT_THROW(refiner->FinishLastLevel(), std::out_of_range);
-    refiner->RefineUniformDeferringLastFaces(2);
-    EXPECT_THROW(refiner->RefineUniformDeferringLastFaces(2), std::logic_error);
-    EXPECT_EQ(refiner->GetLevel(2).GetNumVertices(), expected->GetLevel(2).GetNumVertices());
-    EXPECT_EQ(refiner->GetLevel(2).GetNumFaces(), 0);
-    EXPECT_GT(refiner->GetLevel(1).GetNumFaces(), 0);
-    refiner->FinishLastLevel();
-    EXPECT_EQ(refiner->GetLevel(1).GetNumFaces(), 0);
-    EXPECT_EQ(refiner->GetLevel(2).GetFaceVertexIndices(),
-              expected->GetLevel(2).GetFaceVertexIndices());
+    EXPECT_THROW(RefinerAccess::FinishLastLevel(*refiner), std::out_of_range);
+    RefinerAccess::RefineUniformDeferringLastFaces(*refiner, 2);
+    EXPECT_THROW(RefinerAccess::RefineUniformDeferringLastFaces(*refiner, 2), std::logic_error);
+    EXPECT_EQ(RefinerAccess::GetLevel(*refiner, 2).GetNumVertices(),
+              RefinerAccess::GetLevel(*expected, 2).GetNumVertices());
+    EXPECT_EQ(RefinerAccess::GetLevel(*refiner, 2).GetNumFaces(), 0);
+    EXPECT_GT(RefinerAccess::GetLevel(*refiner, 1).GetNumFaces(), 0);
+    RefinerAccess::FinishLastLevel(*refiner);
+    EXPECT_EQ(RefinerAccess::GetLevel(*refiner, 1).GetNumFaces(), 0);
+    EXPECT_EQ(RefinerAccess::GetLevel(*refiner, 2).GetFaceVertexIndices(),
+              RefinerAccess::GetLevel(*expected, 2).GetFaceVertexIndices());
     // 66 quads, four times per level.
-    EXPECT_EQ(refiner->GetLevel(2).GetNumFaces(), 66 * 16);
+    EXPECT_EQ(RefinerAccess::GetLevel(*refiner, 2).GetNumFaces(), 66 * 16);
 }
 
 TEST(OneShot, RefusesBeforeAnyWork) {
@@ -164,11 +169,10 @@ TEST(OneShot, RefusesBeforeAnyWork) {
     // The estimate grows with the levels, and stays below the table's.
     std::uint64_t previous = 0;
     for (int level = 1; level <= 5; ++level) {
-        const std::uint64_t estimate =
-            isubd::far::EstimateOneShotMemory(kobbelt, refiner->GetLevel(0), level);
+        const std::uint64_t estimate = isubd::far::EstimateOneShotMemory(*refiner, level);
         EXPECT_GT(estimate, previous);
-        EXPECT_LT(estimate, isubd::far::StencilTableFactory::EstimateMemory(
-                                kobbelt, refiner->GetLevel(0), LastLevel(level)));
+        EXPECT_LT(estimate,
+                  isubd::far::StencilTableFactory::EstimateMemory(*refiner, LastLevel(level)));
         previous = estimate;
     }
 }

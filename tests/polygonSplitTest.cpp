@@ -6,6 +6,7 @@
 #include "testHelpers.h"
 
 #include "isubd/far/limitStencilTableFactory.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/shapes.h"
 #include "isubd/stencils/kobbelt.h"
@@ -21,6 +22,8 @@
 #include <cmath>
 #include <functional>
 #include <map>
+
+using isubd::far::internal::RefinerAccess;
 
 using isubd::far::Refiner;
 using isubd::io::PolygonMesh;
@@ -698,7 +701,8 @@ TEST(PolygonSplit, LevelsCountFacesAsOpenSubdivDoes) {
         ASSERT_EQ(refiner->GetNumSplitLevels(), 1);
         for (int level = 1; level <= 3; ++level) {
             refiner->RefineUniform(level - 1);
-            EXPECT_EQ(refiner->GetLevel(level - 1).GetNumFaces(), OsdFaces(mesh, level))
+            EXPECT_EQ(RefinerAccess::GetLevel(*refiner, level - 1).GetNumFaces(),
+                      OsdFaces(mesh, level))
                 << mesh.GetNumFaces() << " faces, level " << level;
         }
     }
@@ -729,7 +733,7 @@ TEST(PolygonSplit, LevelOneIsTheSplitInTablesOneShotAndLimitTables) {
     EXPECT_EQ(cube->GetFirstRefinedLevel(), 1);
     EXPECT_THROW(isubd::far::StencilTableFactory::Create(*cube, isubd::test::LastLevel(0)),
                  std::invalid_argument);
-    EXPECT_THROW(cube->TakeLastLevelMesh(), std::out_of_range);
+    EXPECT_THROW(RefinerAccess::TakeLastLevelMesh(*cube), std::out_of_range);
 }
 
 TEST(PolygonSplit, OmegaZeroIsTheLinearSplit) {

@@ -5,6 +5,7 @@
 // and `t creasemethod`, and Far descriptors and the linear split taking the same path.
 
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/polygonMesh.h"
@@ -25,6 +26,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+using isubd::far::internal::RefinerAccess;
 
 using isubd::far::Refiner;
 using isubd::io::PolygonMesh;
@@ -104,8 +107,8 @@ std::vector<Point3d> SharpThenSmooth(const PolygonMesh& mesh, int k, int levels)
     auto sharp = Refiner::Create(kobbelt, WithSharpness(mesh, 10).topology);
     sharp->RefineUniform(k, true);
     const std::vector<Point3d> atK = RefineDirect(*sharp, mesh.points, k);
-    Refiner smooth(kobbelt, Untagged(sharp->GetLevel(k)));
-    EXPECT_FALSE(smooth.GetLevel(0).HasSharpEdges());
+    Refiner smooth(kobbelt, Untagged(RefinerAccess::GetLevel(*sharp, k)));
+    EXPECT_FALSE(RefinerAccess::GetLevel(smooth, 0).HasSharpEdges());
     smooth.RefineUniform(levels - k);
     return RefineDirect(smooth, atK, levels - k);
 }
@@ -172,7 +175,7 @@ TEST(SemiSharp, TenEqualsHugeEqualsInfiniteEqualsSetEdgeSharpAtEveryLevel) {
     // Sharpness 9 is not infinite: the levels count it down.
     auto nine = Refiner::Create(kobbelt, WithSharpness(mesh, 9).topology);
     nine->RefineUniform(2, true);
-    const QuadTopology& level2 = nine->GetLevel(2);
+    const QuadTopology& level2 = RefinerAccess::GetLevel(*nine, 2);
     float largest = 0;
     for (int e = 0; e < level2.GetNumEdges(); ++e) {
         largest = std::max(largest, level2.GetEdgeSharpness(e));
@@ -185,7 +188,7 @@ TEST(SemiSharp, SharpnessIsStoredAsFloatAndDecrementedPerLevel) {
     const Kobbelt kobbelt(1.0);
     auto refiner = Refiner::Create(kobbelt, mesh.topology);
     refiner->RefineUniform(3, true);
-    const QuadTopology& level0 = refiner->GetLevel(0);
+    const QuadTopology& level0 = RefinerAccess::GetLevel(*refiner, 0);
     EXPECT_EQ(level0.GetEdgeSharpness(level0.FindEdge(42, 59)), 2.5f);
     EXPECT_EQ(level0.GetVertexSharpness(93), 0.5f);
     EXPECT_FALSE(level0.IsVertexCorner(93)); // fractional: blended, not sharp
@@ -194,17 +197,18 @@ TEST(SemiSharp, SharpnessIsStoredAsFloatAndDecrementedPerLevel) {
     // segment is the one at vertex 42 in every level (vertex points keep their index).
     const float expected[] = {2.5f, 1.5f, 0.5f, 0.0f};
     for (int level = 0; level <= 3; ++level) {
-        const QuadTopology& l = refiner->GetLevel(level);
+        const QuadTopology& l = RefinerAccess::GetLevel(*refiner, level);
         float at42 = 0;
         for (int i = 0; i < l.GetNumVertexEdges(42); ++i) {
             at42 = std::max(at42, l.GetEdgeSharpness(l.GetVertexEdge(42, i)));
         }
         EXPECT_EQ(at42, expected[level]) << "level " << level;
     }
-    EXPECT_EQ(refiner->GetLevel(1).GetVertexSharpness(93), 0.0f); // 0.5 ends
-    EXPECT_TRUE(refiner->GetLevel(1).HasFractionalSharpness());   // the varying 1.5 -> 0.5
-    EXPECT_TRUE(refiner->GetLevel(2).HasFractionalSharpness());   // 2.5 -> 0.5
-    EXPECT_FALSE(refiner->GetLevel(3).HasFractionalSharpness());  // 10 -> 10, 4 -> 1
+    EXPECT_EQ(RefinerAccess::GetLevel(*refiner, 1).GetVertexSharpness(93), 0.0f); // 0.5 ends
+    EXPECT_TRUE(
+        RefinerAccess::GetLevel(*refiner, 1).HasFractionalSharpness()); // the varying 1.5 -> 0.5
+    EXPECT_TRUE(RefinerAccess::GetLevel(*refiner, 2).HasFractionalSharpness());  // 2.5 -> 0.5
+    EXPECT_FALSE(RefinerAccess::GetLevel(*refiner, 3).HasFractionalSharpness()); // 10 -> 10, 4 -> 1
 }
 
 namespace {
@@ -404,8 +408,9 @@ TEST(SemiSharp, DescriptorWeightsGiveTheSameAsObjTags) {
     EXPECT_EQ(
         MaxDifference(Apply(*a.tableDouble, asset.points), Apply(*b.tableDouble, asset.points)),
         0.0);
-    EXPECT_EQ(fromDescriptor->GetLevel(0).GetEdgeSharpness(
-                  fromDescriptor->GetLevel(0).FindEdge(pairs[0], pairs[1])),
+    EXPECT_EQ(RefinerAccess::GetLevel(*fromDescriptor, 0)
+                  .GetEdgeSharpness(
+                      RefinerAccess::GetLevel(*fromDescriptor, 0).FindEdge(pairs[0], pairs[1])),
               2.5f);
 }
 
@@ -435,13 +440,15 @@ TEST(SemiSharp, SharpnessCarriesThroughTheLinearSplit) {
     auto fromPolygons =
         Refiner::Create(kobbelt, prism.topology, nullptr, isubd::far::SplitRule::Linear);
     auto fromQuads = Refiner::Create(kobbelt, split.topology);
-    ASSERT_EQ(fromPolygons->GetLevel(0).GetFaceVertexIndices(),
-              fromQuads->GetLevel(0).GetFaceVertexIndices());
-    const QuadTopology& level0 = fromPolygons->GetLevel(0);
+    ASSERT_EQ(RefinerAccess::GetLevel(*fromPolygons, 0).GetFaceVertexIndices(),
+              RefinerAccess::GetLevel(*fromQuads, 0).GetFaceVertexIndices());
+    const QuadTopology& level0 = RefinerAccess::GetLevel(*fromPolygons, 0);
     for (int e = 0; e < level0.GetNumEdges(); ++e) {
         const auto ev = level0.GetEdgeVertices(e);
-        EXPECT_EQ(level0.GetEdgeSharpness(e), fromQuads->GetLevel(0).GetEdgeSharpness(
-                                                  fromQuads->GetLevel(0).FindEdge(ev[0], ev[1])))
+        EXPECT_EQ(
+            level0.GetEdgeSharpness(e),
+            RefinerAccess::GetLevel(*fromQuads, 0)
+                .GetEdgeSharpness(RefinerAccess::GetLevel(*fromQuads, 0).FindEdge(ev[0], ev[1])))
             << "edge " << e;
     }
     const int levels = 3;
@@ -466,8 +473,8 @@ TEST(SemiSharp, ObjHoleTagMarksFacesThatAreNotEmitted) {
     const Kobbelt kobbelt(1.0);
     auto refiner = Refiner::Create(kobbelt, mesh.topology);
     refiner->RefineUniform(2);
-    EXPECT_TRUE(refiner->GetLevel(0).IsFaceHole(4));
-    EXPECT_EQ(refiner->GetLevel(2).GetEmittedFaceVertices().size(), 4u * 8 * 16);
+    EXPECT_TRUE(RefinerAccess::GetLevel(*refiner, 0).IsFaceHole(4));
+    EXPECT_EQ(RefinerAccess::GetLevel(*refiner, 2).GetEmittedFaceVertices().size(), 4u * 8 * 16);
     // The hole takes part in its neighbours' rules: the points equal the whole grid's.
     PolygonMesh whole = mesh;
     whole.topology.holes.clear();
@@ -518,7 +525,7 @@ TEST(SemiSharp, ObjCreasemethodTagSelectsChaikin) {
     // Refiner::Create gives level 0 the method.
     PolygonMesh tagged = WithMethod(SemiSharp(), true);
     auto refiner = Refiner::Create(Kobbelt(1.0), tagged.topology);
-    EXPECT_TRUE(refiner->GetLevel(0).IsChaikin());
+    EXPECT_TRUE(RefinerAccess::GetLevel(*refiner, 0).IsChaikin());
     // Other tags are still ignored with a warning.
     warnings.clear();
     std::istringstream other(std::string(kQuad) + "t interpolateboundary 1/0/0 1\n");
@@ -573,8 +580,9 @@ TEST(SemiSharp, MixedFractionalSharpnessTakesTheLargestAmongWhatARuleReads) {
     const Kobbelt kobbelt(1.0);
     auto refiner = Refiner::Create(kobbelt, mesh.topology);
     refiner->RefineUniform(1);
-    const QuadTopology& level0 = refiner->GetLevel(0);
-    const int firstEdgeChild = refiner->GetRefinement(1).GetFirstChildVertexFromEdges();
+    const QuadTopology& level0 = RefinerAccess::GetLevel(*refiner, 0);
+    const int firstEdgeChild =
+        RefinerAccess::GetRefinement(*refiner, 1).GetFirstChildVertexFromEdges();
     std::vector<double> atVertex(level0.GetNumVertices(), 0.0);
     for (const auto& t : mesh.topology.tags.creases) {
         atVertex[t.a] = std::max(atVertex[t.a], t.sharpness);

@@ -3,6 +3,7 @@
 
 #include "isubd/io/stencilFile.h"
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/io/polygonMesh.h"
@@ -19,6 +20,8 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+
+using isubd::far::internal::RefinerAccess;
 
 namespace {
 
@@ -55,8 +58,9 @@ Written Write(bool perLevel, bool controlVerts, bool isDouble, const std::string
     o.factorizeIntermediateLevels = !perLevel;
     o.generateControlVerts = controlVerts;
     o.generateDoubleTable = true;
-    Written w{
-        isubd::test::BuildTables(*refiner, o), refiner->GetLevel(2).GetFaceVertexIndices(), {}};
+    Written w{isubd::test::BuildTables(*refiner, o),
+              RefinerAccess::GetLevel(*refiner, 2).GetFaceVertexIndices(),
+              {}};
     isubd::io::StencilFileContents contents;
     contents.metadataJson = "{\"scheme\": \"" + s->GetName() + "\"}";
     contents.lastLevelFaces = &w.faces;
@@ -98,8 +102,8 @@ WrittenUv WriteUv(bool perLevel, bool isDouble) {
     WrittenUv w;
     w.vertices = isubd::test::BuildTables(*refiner, Layout(perLevel));
     w.uvs = isubd::test::BuildTables(*uvRefiner, Layout(perLevel));
-    w.faces = refiner->GetLevel(2).GetFaceVertexIndices();
-    w.faceValues = uvRefiner->GetLevel(2).GetFaceVertexIndices();
+    w.faces = RefinerAccess::GetLevel(*refiner, 2).GetFaceVertexIndices();
+    w.faceValues = RefinerAccess::GetLevel(*uvRefiner, 2).GetFaceVertexIndices();
     for (const auto& uv : mesh.uvs) {
         w.uvControl.push_back({{uv[0], uv[1], 0.0}});
     }
@@ -381,7 +385,7 @@ TEST(StencilFile, ReadsVersionOneFilesOfTheOldWriter) {
             ASSERT_EQ(f.GetWeight(i), k.isDouble ? w : double(float(w))) << i;
         }
         EXPECT_EQ(std::vector<int>(f.faceVertices.begin(), f.faceVertices.end()),
-                  refiner->GetLevel(1).GetEmittedFaceVertices());
+                  RefinerAccess::GetLevel(*refiner, 1).GetEmittedFaceVertices());
         // A version-1 file has no channels section: bytes after its faces are refused.
         std::vector<unsigned char> longer = Slurp(path);
         longer.insert(longer.end(), 4, 0);

@@ -30,6 +30,7 @@
 #include "isubd/far/oneShotRefinement.h"
 #include "isubd/far/primvarRefiner.h"
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/far/stencilTable.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/polygonMesh.h"
@@ -128,7 +129,7 @@ inline far::StencilTableFactory::Options LastLevel(int levels) {
 /// (StencilTableFactory::CheckMemory), refines to options.maxLevel, then builds.
 inline far::StencilTableFactory::Result BuildTables(far::Refiner& refiner,
                                                     const far::StencilTableFactory::Options& o) {
-    far::StencilTableFactory::CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), o);
+    far::StencilTableFactory::CheckMemory(refiner, o);
     refiner.RefineUniform(o.maxLevel);
     return far::StencilTableFactory::Create(refiner, o);
 }
@@ -163,7 +164,7 @@ inline Emitted RefineAndEmit(far::Refiner& refiner, const std::vector<Point3d>& 
     far::OneShotOptions o;
     o.maxLevel = levels;
     std::vector<Point3d> all = far::RefineOneShot(refiner, control, o);
-    auto emitted = refiner.TakeLastLevelMesh();
+    auto emitted = far::internal::RefinerAccess::TakeLastLevelMesh(refiner);
     Emitted e;
     e.faces = std::move(emitted.faceVertices);
     e.points = emitted.Select(std::move(all));

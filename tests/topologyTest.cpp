@@ -2,6 +2,7 @@
 // OpenSubdiv's own Far::TopologyRefiner (Bilinear, uniform).
 
 #include "isubd/far/farTopology.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/io/polygonMesh.h"
 #include "isubd/io/shapes.h"
 #include "isubd/topology/quadRefinement.h"
@@ -18,6 +19,8 @@
 #include <memory>
 #include <set>
 #include <stdexcept>
+
+using isubd::far::internal::RefinerAccess;
 
 using isubd::io::CreateGrid;
 using isubd::io::CreateTorus;

@@ -3,6 +3,7 @@
 #include "enumNames.h"
 
 #include "isubd/far/limitStencilTableFactory.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/mask/rational.h"
@@ -168,7 +169,9 @@ void ViewerModel::Build(const ViewerSettings& settings) {
         options.memoryLimit = prepared.options.memoryLimit;
         next._limitTable = far::LimitStencilTableFactory::Create(*prepared.refiner, options).table;
         next._faceVertices =
-            prepared.refiner->GetLevel(options.maxLevel).GetEmittedMesh().faceVertices;
+            far::internal::RefinerAccess::GetLevel(*prepared.refiner, options.maxLevel)
+                .GetEmittedMesh()
+                .faceVertices;
         next._faceSizes.assign(next._faceVertices.size() / 4, 4);
         control = std::move(prepared.mesh);
     } else {
@@ -176,7 +179,8 @@ void ViewerModel::Build(const ViewerSettings& settings) {
         far::StencilTableFactory::Result tables = tools::BuildTable(prepared);
         next._table = std::move(tables.table);
         next._evaluation = std::make_unique<osd::StencilTableEvaluation>(*next._table);
-        const topology::QuadTopology& last = prepared.refiner->GetLevel(prepared.options.maxLevel);
+        const topology::QuadTopology& last =
+            far::internal::RefinerAccess::GetLevel(*prepared.refiner, prepared.options.maxLevel);
         next._faceVertices = last.GetEmittedFaceVertices();
         next._faceSizes.assign(next._faceVertices.size() / 4, 4);
         control = std::move(prepared.mesh);

@@ -19,7 +19,7 @@
 //                  faces: uvRefiner->GetLevel(L).GetEmittedFaceVertices()
 //   limit table    row i = emitted vertex i, which is level vertex limit.vertices[i]
 //                  (LimitStencilTableFactory::Result); faces:
-//                  refiner->GetLevel(L).GetEmittedMesh().faceVertices
+//                  refiner->GetLevel(L).GetEmittedMeshFaceVertices()
 //
 // All three face lists leave the holes out and list the same faces in the same order, so
 // corner c of one is corner c of the others. The first and last differ on non-manifold
@@ -240,9 +240,9 @@ struct FaceLists {
 
 FaceLists GetFaceLists(const isubd::far::Refiner& refiner, const isubd::far::Refiner& uvRefiner,
                        int levels) {
-    const isubd::topology::QuadTopology& level = refiner.GetLevel(levels);
-    return {level.GetEmittedFaceVertices(), uvRefiner.GetLevel(levels).GetEmittedFaceVertices(),
-            level.GetEmittedMesh().faceVertices};
+    return {refiner.GetLevel(levels).GetEmittedFaceVertices(),
+            uvRefiner.GetLevel(levels).GetEmittedFaceVertices(),
+            refiner.GetLevel(levels).GetEmittedMeshFaceVertices()};
 }
 
 //------------------------------------------------------------------------------

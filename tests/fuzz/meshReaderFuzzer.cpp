@@ -7,6 +7,7 @@
 // checked-in inputs through this same function in the ordinary builds.
 
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/stencils/scheme.h"
@@ -20,6 +21,8 @@
 #include <memory>
 #include <sstream>
 #include <string>
+
+using isubd::far::internal::RefinerAccess;
 
 namespace {
 
@@ -41,7 +44,7 @@ void TryScheme(const isubd::stencils::SchemeOptions& options, const isubd::io::P
     std::vector<std::string> warnings;
     std::unique_ptr<isubd::far::Refiner> refiner =
         isubd::far::Refiner::Create(*scheme, mesh.topology, &warnings);
-    if (refiner->GetLevel(0).GetNumFaces() > 256) {
+    if (RefinerAccess::GetLevel(*refiner, 0).GetNumFaces() > 256) {
         return;
     }
     isubd::far::StencilTableFactory::Options factory;

@@ -1,6 +1,7 @@
 #include "isubd/analysis/subdivisionMatrix.h"
 
 #include "isubd/far/refiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/stencils/starPatch.h"
 #include "isubd/topology/quadTopology.h"
@@ -110,7 +111,8 @@ LocalSpectrum ComputeLocalSpectrum(const stencils::Scheme& scheme, int valence, 
     }
     // Level-1 vertices: their home (parent face, a, b) gives their sector grid point.
     std::vector<double> matrix(static_cast<std::size_t>(size) * size, 0.0);
-    const topology::QuadRefinement& refinement = refiner->GetRefinement(1);
+    const topology::QuadRefinement& refinement =
+        far::internal::RefinerAccess::GetRefinement(*refiner, 1);
     const int coarseRings = coarse.GetRings();
     for (int v = 0; v < table.GetNumStencils(); ++v) {
         const topology::QuadRefinement::Home home = refinement.GetChildVertexHome(v);

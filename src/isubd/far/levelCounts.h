@@ -6,6 +6,7 @@
 
 #include "isubd/far/refiner.h"
 #include "isubd/far/stencilTableFactory.h"
+#include "isubd/stencils/scheme.h"
 #include "isubd/topology/quadTopology.h"
 
 #include <cstdint>

@@ -1,6 +1,9 @@
 #include "isubd/far/limitStencilTableFactory.h"
 
+#include "isubd/far/refinerAccess.h"
 #include "isubd/far/stencilTableFactory.h"
+#include "isubd/stencils/limitTangents.h"
+#include "isubd/stencils/scheme.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,7 +27,7 @@ struct Masks {
 
 Masks GatherMasks(const Refiner& refiner, const std::vector<int>& rows) {
     const int L = refiner.GetMaxLevel();
-    const topology::QuadTopology& level = refiner.GetLevel(L);
+    const topology::QuadTopology& level = internal::RefinerAccess::GetLevel(refiner, L);
     const stencils::Scheme& scheme = refiner.GetScheme();
     const double scale[2] = {std::pow(double(scheme.GetArity(0)), L),
                              std::pow(double(scheme.GetArity(1)), L)};
@@ -168,13 +171,14 @@ LimitStencilTableFactory::Result LimitStencilTableFactory::Create(Refiner& refin
     // enough for a float limit table.
     vertexOptions.generateDoubleTable = options.generateDoubleTable;
     vertexOptions.memoryLimit = options.memoryLimit;
-    StencilTableFactory::CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), vertexOptions);
+    StencilTableFactory::CheckMemory(refiner, vertexOptions);
     refiner.RefineUniform(options.maxLevel, true);
     const StencilTableFactory::Result vertexTables =
         StencilTableFactory::Create(refiner, vertexOptions);
 
     Result result;
-    const topology::QuadTopology& level = refiner.GetLevel(options.maxLevel);
+    const topology::QuadTopology& level =
+        internal::RefinerAccess::GetLevel(refiner, options.maxLevel);
     result.vertices = level.GetEmittedMesh().vertices;
     if (result.vertices.empty()) {
         result.vertices.resize(std::size_t(level.GetNumVertices()));

@@ -2,7 +2,9 @@
 
 #include "isubd/far/levelCounts.h"
 #include "isubd/far/primvarRefiner.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/far/stencilTableFactory.h"
+#include "isubd/stencils/scheme.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -10,9 +12,10 @@
 namespace isubd {
 namespace far {
 
-std::uint64_t EstimateOneShotMemory(const stencils::Scheme& scheme,
-                                    const topology::QuadTopology& level0, int maxLevel) {
+std::uint64_t EstimateOneShotMemory(const Refiner& refiner, int maxLevel) {
     using internal::Counts;
+    const stencils::Scheme& scheme = refiner.GetScheme();
+    const topology::QuadTopology& level0 = internal::RefinerAccess::GetLevel(refiner, 0);
     const double n = scheme.GetArity(0), m = scheme.GetArity(1);
     const double pointBytes = sizeof(stencils::Point3d);
     Counts c = internal::CountLevel0(level0);
@@ -34,11 +37,10 @@ std::uint64_t EstimateOneShotMemory(const stencils::Scheme& scheme,
     return internal::SaturateBytes(std::max(peak, output));
 }
 
-void CheckOneShotMemory(const stencils::Scheme& scheme, const topology::QuadTopology& level0,
-                        const OneShotOptions& o) {
-    internal::CheckLevelLimit(scheme, o.maxLevel);
-    internal::CheckEstimate(scheme, level0, o.maxLevel,
-                            EstimateOneShotMemory(scheme, level0, o.maxLevel), o.memoryLimit);
+void CheckOneShotMemory(const Refiner& refiner, const OneShotOptions& o) {
+    internal::CheckLevelLimit(refiner.GetScheme(), o.maxLevel);
+    internal::CheckEstimate(refiner.GetScheme(), internal::RefinerAccess::GetLevel(refiner, 0),
+                            o.maxLevel, EstimateOneShotMemory(refiner, o.maxLevel), o.memoryLimit);
 }
 
 std::vector<stencils::Point3d> RefineOneShot(Refiner& refiner,
@@ -52,7 +54,7 @@ std::vector<stencils::Point3d> RefineOneShot(Refiner& refiner,
                                     std::to_string(refiner.GetNumControlVertices()) +
                                     " control vertices");
     }
-    CheckOneShotMemory(refiner.GetScheme(), refiner.GetLevel(0), o);
+    CheckOneShotMemory(refiner, o);
     const PrimvarRefiner primvar(refiner);
     std::vector<stencils::Point3d> points(refiner.GetLevel(0).GetNumVertices());
     primvar.InterpolateControl(control.data(), points.data());
@@ -65,7 +67,7 @@ std::vector<stencils::Point3d> RefineOneShot(Refiner& refiner,
         // need the level before it, which is released.
         const bool deferFaces = level == o.maxLevel && !o.fullTopologyInLastLevel;
         if (deferFaces) {
-            refiner.RefineUniformDeferringLastFaces(level);
+            internal::RefinerAccess::RefineUniformDeferringLastFaces(refiner, level);
         } else {
             refiner.RefineUniform(level, true);
         }
@@ -73,9 +75,9 @@ std::vector<stencils::Point3d> RefineOneShot(Refiner& refiner,
         primvar.Interpolate(level, points.data(), next.data());
         points = std::move(next);
         if (deferFaces) {
-            refiner.FinishLastLevel();
+            internal::RefinerAccess::FinishLastLevel(refiner);
         } else {
-            refiner.ReleaseLevel(level - 1);
+            internal::RefinerAccess::ReleaseLevel(refiner, level - 1);
         }
     }
     return points;

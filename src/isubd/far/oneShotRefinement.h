@@ -25,20 +25,19 @@ struct OneShotOptions {
 
 /// The peak memory RefineOneShot() is estimated to need, in bytes (saturating): two
 /// levels of topology and of positions at a time, the last level's faces.
-std::uint64_t EstimateOneShotMemory(const stencils::Scheme& scheme,
-                                    const topology::QuadTopology& level0, int maxLevel);
+/// It reads the refiner's scheme and level 0 only.
+std::uint64_t EstimateOneShotMemory(const Refiner& refiner, int maxLevel);
 
 /// \throw std::length_error if maxLevel is more than any mesh can hold
 /// (GetDeepestLevelAllowed) or the estimate exceeds options.memoryLimit.
-void CheckOneShotMemory(const stencils::Scheme& scheme, const topology::QuadTopology& level0,
-                        const OneShotOptions& options);
+void CheckOneShotMemory(const Refiner& refiner, const OneShotOptions& options);
 
 /// \brief Refines positions to options.maxLevel with the scheme's rules directly, level by
 /// level (no stencil table), and returns those of the last level.
 ///
 /// For a user who wants the refined mesh and not a table: it keeps two levels at a time,
-/// releasing a level's topology (Refiner::ReleaseLevel) once the next level's positions
-/// exist, and the last level gets only the faces and edges its output needs. Afterwards
+/// releasing a level's topology (internal::RefinerAccess::ReleaseLevel) once the next level's
+/// positions exist, and the last level gets only the faces and edges its output needs. Afterwards
 /// the refiner holds the last level's faces (GetLevel(maxLevel)) and nothing else usable.
 /// The result equals a factorized table of the last level applied to `control`, up to
 /// rounding (tested).

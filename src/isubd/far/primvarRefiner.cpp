@@ -1,6 +1,9 @@
 #include "isubd/far/primvarRefiner.h"
 
 #include "isubd/far/levelRows.h"
+#include "isubd/far/refinerAccess.h"
+#include "isubd/stencils/refineLevel.h"
+#include "isubd/stencils/scheme.h"
 
 #include <stdexcept>
 
@@ -9,6 +12,18 @@ namespace far {
 
 PrimvarRefiner::PrimvarRefiner(const Refiner& refiner)
     : _refiner(refiner) {}
+
+void PrimvarRefiner::InterpolateDirect(int level, const stencils::Point3d* src,
+                                       stencils::Point3d* dst) const {
+    stencils::RefineLevel(_refiner.GetScheme(),
+                          internal::RefinerAccess::GetRefinement(_refiner, level), src, dst);
+}
+
+void PrimvarRefiner::InterpolateDirect(int level, const stencils::SparseStencil<double>* src,
+                                       stencils::SparseStencil<double>* dst) const {
+    stencils::RefineLevel(_refiner.GetScheme(),
+                          internal::RefinerAccess::GetRefinement(_refiner, level), src, dst);
+}
 
 const topology::CompressedRows& PrimvarRefiner::GetLevelStencils(int level) const {
     if (level < 1 || level > _refiner.GetMaxLevel()) {

@@ -3,8 +3,6 @@
 
 #include "isubd/far/refiner.h"
 #include "isubd/stencils/point.h"
-#include "isubd/stencils/refineLevel.h"
-#include "isubd/stencils/sparseStencil.h"
 #include "isubd/topology/compressedRows.h"
 
 #include <memory>
@@ -13,6 +11,10 @@
 #include <vector>
 
 namespace isubd {
+namespace stencils {
+template <class Real>
+class SparseStencil;
+}
 namespace far {
 
 /// \brief Refines vertex data level by level with a Refiner's scheme: the role of
@@ -46,6 +48,11 @@ public:
     const topology::CompressedRows& GetLevelStencils(int level) const;
 
 private:
+    // The scheme's masks applied to the data itself (the driver, stencils/refineLevel.h).
+    void InterpolateDirect(int level, const stencils::Point3d* src, stencils::Point3d* dst) const;
+    void InterpolateDirect(int level, const stencils::SparseStencil<double>* src,
+                           stencils::SparseStencil<double>* dst) const;
+
     const Refiner& _refiner;
     mutable std::mutex _mutex;
     mutable std::vector<std::unique_ptr<topology::CompressedRows>> _levels;
@@ -55,7 +62,7 @@ template <class T>
 void PrimvarRefiner::Interpolate(int level, const T* src, T* dst) const {
     if constexpr (std::is_same<T, stencils::Point3d>::value ||
                   std::is_same<T, stencils::SparseStencil<double>>::value) {
-        stencils::RefineLevel(_refiner.GetScheme(), _refiner.GetRefinement(level), src, dst);
+        InterpolateDirect(level, src, dst);
     } else {
         const topology::CompressedRows& s = GetLevelStencils(level);
         const int numChildren = s.GetNumRows();

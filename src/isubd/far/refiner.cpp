@@ -1,8 +1,12 @@
 #include "isubd/far/refiner.h"
 
 #include "isubd/far/levelCounts.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/stencils/kobbelt.h"
 #include "isubd/stencils/polygonSplit.h"
+#include "isubd/stencils/scheme.h"
+#include "isubd/topology/faceVarying.h"
+#include "isubd/topology/meshTopology.h"
 #include "isubd/topology/nonManifold.h"
 
 #include <opensubdiv/far/topologyDescriptor.h>
@@ -110,6 +114,12 @@ Refiner::Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, 
     , _level0(std::make_unique<topology::QuadTopology>(std::move(level0)))
     , _map(std::move(map)) {
     _scheme->Prepare(*_level0);
+}
+
+Refiner::~Refiner() = default;
+
+int Refiner::GetNumControlVertices() const {
+    return _map.IsIdentity() ? GetQuadLevel(0).GetNumVertices() : _map.numControlVertices;
 }
 
 namespace {
@@ -253,76 +263,84 @@ int Refiner::GetDeepestLevelAllowed() const {
     return far::GetDeepestLevelAllowed(_scheme->GetArity(0), _scheme->GetArity(1));
 }
 
-void Refiner::ReleaseLevel(int level) {
-    if (level < 0 || level + 1 > GetMaxLevel()) {
-        throw std::out_of_range("level " + std::to_string(level) + " cannot be released (" +
-                                std::to_string(GetMaxLevel()) + " levels)");
-    }
-    if (level == 0) {
-        _level0->Release();
-    } else {
-        _refinements[level - 1]->ReleaseChild(); // the level and the rules that made it
-    }
-}
-
-topology::QuadTopology::EmittedMesh Refiner::TakeLastLevelMesh() {
-    if (GetMaxLevel() < GetFirstRefinedLevel() || !_level0) {
-        throw std::out_of_range("the refiner holds no refined level");
-    }
-    if (_refinements.empty()) { // level 0, the smooth split
-        topology::QuadTopology::EmittedMesh mesh = _level0->GetEmittedMesh();
-        _level0.reset();
-        return mesh;
-    }
-    return _refinements.back()->TakeChildMesh();
-}
-
-const topology::QuadTopology& Refiner::GetLevel(int level) const {
+const topology::QuadTopology& Refiner::GetQuadLevel(int level) const {
     return level == 0 ? *_level0 : _refinements.at(level - 1)->GetChild();
 }
 
 void Refiner::RefineUniform(int maxLevel, bool fullTopologyInLastLevel) {
-    using Child = topology::QuadRefinement::ChildTopology;
-    Refine(maxLevel, fullTopologyInLastLevel ? Child::Full : Child::FacesOnly);
+    Refine(maxLevel, fullTopologyInLastLevel ? LastLevel::Full : LastLevel::FacesOnly);
     if (fullTopologyInLastLevel && !_refinements.empty()) {
         _refinements.back()->CompleteChild();
     }
 }
 
-void Refiner::RefineUniformDeferringLastFaces(int maxLevel) {
-    if (GetMaxLevel() >= maxLevel) {
-        throw std::logic_error("the refiner already has level " + std::to_string(maxLevel));
-    }
-    Refine(maxLevel, topology::QuadRefinement::ChildTopology::Deferred);
-}
-
-void Refiner::Refine(int maxLevel, topology::QuadRefinement::ChildTopology last) {
+void Refiner::Refine(int maxLevel, LastLevel last) {
+    using Child = topology::QuadRefinement::ChildTopology;
     internal::CheckLevelLimit(*_scheme, maxLevel);
     while (GetMaxLevel() < maxLevel) {
         if (!_refinements.empty()) {
             _refinements.back()->CompleteChild();
         }
-        const bool isLast = GetMaxLevel() + 1 == maxLevel;
+        Child child = Child::Full;
+        if (GetMaxLevel() + 1 == maxLevel) {
+            child = last == LastLevel::FacesOnly       ? Child::FacesOnly
+                    : last == LastLevel::DeferredFaces ? Child::Deferred
+                                                       : Child::Full;
+        }
         _refinements.push_back(std::make_unique<topology::QuadRefinement>(
-            GetLevel(GetMaxLevel()), _scheme->GetArity(0), _scheme->GetArity(1),
-            isLast ? last : topology::QuadRefinement::ChildTopology::Full));
+            GetQuadLevel(GetMaxLevel()), _scheme->GetArity(0), _scheme->GetArity(1), child));
     }
 }
 
-void Refiner::FinishLastLevel() {
-    const int parent = GetMaxLevel() - 1;
+namespace internal {
+
+void RefinerAccess::RefineUniformDeferringLastFaces(Refiner& refiner, int maxLevel) {
+    if (refiner.GetMaxLevel() >= maxLevel) {
+        throw std::logic_error("the refiner already has level " + std::to_string(maxLevel));
+    }
+    refiner.Refine(maxLevel, Refiner::LastLevel::DeferredFaces);
+}
+
+void RefinerAccess::FinishLastLevel(Refiner& refiner) {
+    const int parent = refiner.GetMaxLevel() - 1;
     if (parent < 0) {
         throw std::out_of_range("the refiner holds no refined level");
     }
     if (parent == 0) {
-        _level0->ReleaseDerived();
+        refiner._level0->ReleaseDerived();
     } else {
-        _refinements[parent - 1]->ReleaseRules();
-        _refinements[parent - 1]->ReleaseChildDerived();
+        refiner._refinements[parent - 1]->ReleaseRules();
+        refiner._refinements[parent - 1]->ReleaseChildDerived();
     }
-    _refinements.back()->BuildDeferredFaces();
-    ReleaseLevel(parent);
+    refiner._refinements.back()->BuildDeferredFaces();
+    ReleaseLevel(refiner, parent);
 }
+
+void RefinerAccess::ReleaseLevel(Refiner& refiner, int level) {
+    if (level < 0 || level + 1 > refiner.GetMaxLevel()) {
+        throw std::out_of_range("level " + std::to_string(level) + " cannot be released (" +
+                                std::to_string(refiner.GetMaxLevel()) + " levels)");
+    }
+    if (level == 0) {
+        refiner._level0->Release();
+    } else {
+        refiner._refinements[level - 1]->ReleaseChild(); // the level and the rules that made it
+    }
+}
+
+topology::QuadTopology::EmittedMesh RefinerAccess::TakeLastLevelMesh(Refiner& refiner) {
+    if (refiner.GetMaxLevel() < refiner.GetFirstRefinedLevel() || !refiner._level0) {
+        throw std::out_of_range("the refiner holds no refined level");
+    }
+    if (refiner._refinements.empty()) { // level 0, the smooth split
+        topology::QuadTopology::EmittedMesh mesh = refiner._level0->GetEmittedMesh();
+        refiner._level0.reset();
+        return mesh;
+    }
+    return refiner._refinements.back()->TakeChildMesh();
+}
+
+} // namespace internal
 
 } // namespace far
 } // namespace isubd

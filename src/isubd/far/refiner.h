@@ -1,11 +1,9 @@
 #ifndef ISUBD_FAR_REFINER_H
 #define ISUBD_FAR_REFINER_H
 
-#include "isubd/stencils/scheme.h"
+#include "isubd/far/topologyLevel.h"
 #include "isubd/topology/compressedRows.h"
-#include "isubd/topology/faceVarying.h"
-#include "isubd/topology/meshTopology.h"
-#include "isubd/topology/quadRefinement.h"
+#include "isubd/topology/fvarLinear.h"
 
 #include <opensubdiv/version.h>
 
@@ -22,7 +20,18 @@ struct TopologyDescriptor;
 } // namespace OpenSubdiv
 
 namespace isubd {
+namespace stencils {
+class Scheme;
+}
+namespace topology {
+class QuadRefinement;
+class QuadTopology;
+struct MeshTopology;
+} // namespace topology
 namespace far {
+namespace internal {
+struct RefinerAccess;
+}
 
 /// Level-0 vertices as combinations of the control vertices, when they differ (e.g. the
 /// split that turns non-quad input into quads): row v of `rows` is level-0 vertex v. No
@@ -54,6 +63,9 @@ public:
     /// \throw std::invalid_argument naming the offending vertex or face if the scheme
     /// cannot refine it.
     Refiner(const stencils::Scheme& scheme, topology::QuadTopology level0, ControlMap map = {});
+    ~Refiner();
+    Refiner(const Refiner&) = delete;
+    Refiner& operator=(const Refiner&) = delete;
 
     /// From a polygon mesh's topology (positions are not needed): takes faces with a
     /// collapsed edge without the repeat, validates it (topology::ValidateTopology), and if
@@ -102,39 +114,14 @@ public:
     /// \throw std::length_error, before any work, if maxLevel > GetDeepestLevelAllowed().
     void RefineUniform(int maxLevel, bool fullTopologyInLastLevel = false);
 
-    /// For one-shot refinement: refines to maxLevel with the last level's faces deferred
-    /// (it has its vertex count, for PrimvarRefiner, and nothing else until
-    /// FinishLastLevel()). \pre GetMaxLevel() < maxLevel.
-    void RefineUniformDeferringLastFaces(int maxLevel);
-    /// Builds the deferred faces of the last level and frees the level before it: its
-    /// rings first, so that the faces reuse their memory. Call it once the last level's
-    /// vertex data exists; GetLevel(GetMaxLevel() - 1) is then empty, as after
-    /// ReleaseLevel().
-    void FinishLastLevel();
-
-    /// Frees the topology of `level` and the rules' data of the refinement that made it, for
-    /// one-shot refinement that keeps two levels at a time: call it once the vertex data
-    /// of level + 1 exists. GetLevel(level) is empty afterwards, and neither tables nor
-    /// PrimvarRefiner may use levels <= level + 1 again.
-    /// \pre level + 1 <= GetMaxLevel().
-    void ReleaseLevel(int level);
-
-    /// The last level's emitted mesh (holes left out, twins emitted once), moved out of the
-    /// refiner, which is then empty: for one-shot output.
-    /// \pre GetMaxLevel() >= GetFirstRefinedLevel().
-    topology::QuadTopology::EmittedMesh TakeLastLevelMesh();
-
     /// The deepest level this scheme may refine to: kDeepestBinaryLevel for binary schemes, fewer
     /// for higher arities, so that one face's children still fit int indices.
     int GetDeepestLevelAllowed() const;
 
     const stencils::Scheme& GetScheme() const { return *_scheme; }
     int GetMaxLevel() const { return static_cast<int>(_refinements.size()); }
-    const topology::QuadTopology& GetLevel(int level) const;
-    /// The refinement from level - 1 to level (level >= 1).
-    const topology::QuadRefinement& GetRefinement(int level) const {
-        return *_refinements.at(level - 1);
-    }
+    /// A view of `level` (0 <= level <= GetMaxLevel()), valid while the refiner keeps it.
+    TopologyLevel GetLevel(int level) const { return TopologyLevel(GetQuadLevel(level)); }
 
     /// 1 when level 0 is the smooth split of non-quad input, which OpenSubdiv counts as
     /// level 1: this refiner's level k is then OpenSubdiv's level k + 1. 0 otherwise (all
@@ -145,14 +132,18 @@ public:
     int GetFirstRefinedLevel() const { return 1 - _numSplitLevels; }
 
     /// The control vertices: those of the input mesh (before any split or cut).
-    int GetNumControlVertices() const {
-        return _map.IsIdentity() ? GetLevel(0).GetNumVertices() : _map.numControlVertices;
-    }
+    int GetNumControlVertices() const;
     const ControlMap& GetControlMap() const { return _map; }
 
 private:
+    // isubd's own layers reach the levels' topology, the refinements and the one-shot
+    // path that frees levels as it goes through internal::RefinerAccess (refinerAccess.h).
+    friend struct internal::RefinerAccess;
+
+    enum class LastLevel { Full, FacesOnly, DeferredFaces };
     // Adds the missing levels, the last one built as `last` says.
-    void Refine(int maxLevel, topology::QuadRefinement::ChildTopology last);
+    void Refine(int maxLevel, LastLevel last);
+    const topology::QuadTopology& GetQuadLevel(int level) const;
 
     std::unique_ptr<stencils::Scheme> _scheme;
     std::unique_ptr<topology::QuadTopology> _level0;

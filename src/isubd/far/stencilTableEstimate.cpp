@@ -4,6 +4,8 @@
 #include "isubd/far/stencilTableFactory.h"
 
 #include "isubd/far/levelCounts.h"
+#include "isubd/far/refinerAccess.h"
+#include "isubd/stencils/scheme.h"
 
 #include <algorithm>
 #include <cstdint>
@@ -106,9 +108,9 @@ std::string FormatBytes(std::uint64_t bytes) {
     return text;
 }
 
-std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme,
-                                                  const topology::QuadTopology& level0,
-                                                  const Options& o) {
+std::uint64_t StencilTableFactory::EstimateMemory(const Refiner& refiner, const Options& o) {
+    const stencils::Scheme& scheme = refiner.GetScheme();
+    const topology::QuadTopology& level0 = internal::RefinerAccess::GetLevel(refiner, 0);
     const LevelsEstimate levels = EstimateLevels(scheme, level0, o);
     const double tables = EstimateTables(levels, level0, o);
     // Saturates: deep levels overflow every count (a double reaches infinity, and a cast of
@@ -116,11 +118,10 @@ std::uint64_t StencilTableFactory::EstimateMemory(const stencils::Scheme& scheme
     return internal::SaturateBytes(levels.topologyBytes + std::max(levels.peak, tables));
 }
 
-void StencilTableFactory::CheckMemory(const stencils::Scheme& scheme,
-                                      const topology::QuadTopology& level0, const Options& o) {
-    internal::CheckLevelLimit(scheme, o.maxLevel);
-    internal::CheckEstimate(scheme, level0, o.maxLevel, EstimateMemory(scheme, level0, o),
-                            o.memoryLimit);
+void StencilTableFactory::CheckMemory(const Refiner& refiner, const Options& o) {
+    internal::CheckLevelLimit(refiner.GetScheme(), o.maxLevel);
+    internal::CheckEstimate(refiner.GetScheme(), internal::RefinerAccess::GetLevel(refiner, 0),
+                            o.maxLevel, EstimateMemory(refiner, o), o.memoryLimit);
 }
 
 } // namespace far

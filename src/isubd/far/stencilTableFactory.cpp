@@ -6,8 +6,10 @@
 #include "isubd/far/heapAdvice.h"
 #include "isubd/far/levelCounts.h"
 #include "isubd/far/levelRows.h"
+#include "isubd/far/refinerAccess.h"
 
 #include "isubd/stencils/refineLevel.h"
+#include "isubd/stencils/scheme.h"
 #include "isubd/stencils/sparseStencil.h"
 
 #include <omp.h>
@@ -32,7 +34,8 @@ CompressedRows BuildLevelRows(const Refiner& refiner, int level) {
     for (int i = 0; i < numParents; ++i) {
         parents[i] = Stencil::Control(i);
     }
-    stencils::RefineLevel(refiner.GetScheme(), refiner.GetRefinement(level), parents.data(),
+    stencils::RefineLevel(refiner.GetScheme(),
+                          internal::RefinerAccess::GetRefinement(refiner, level), parents.data(),
                           children.data());
     parents = std::vector<Stencil>();
     CompressedRows rows;
@@ -361,7 +364,7 @@ StencilTableFactory::Result StencilTableFactory::Create(const Refiner& refiner,
     if (o.maxLevel < refiner.GetFirstRefinedLevel()) {
         throw std::invalid_argument("the refiner holds no refined level (refine it first)");
     }
-    CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), o);
+    CheckMemory(refiner, o);
 
     Build b(refiner, o);
     if (o.generateControlVerts) {

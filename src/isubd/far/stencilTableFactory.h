@@ -60,11 +60,9 @@ public:
     /// CheckMemory() throws std::length_error with the estimate and the limit in the
     /// message when it exceeds the limit, or when options.maxLevel is more levels than any
     /// mesh can hold (far::GetDeepestLevelAllowed).
-    static std::uint64_t EstimateMemory(const stencils::Scheme& scheme,
-                                        const topology::QuadTopology& level0,
-                                        const Options& options);
-    static void CheckMemory(const stencils::Scheme& scheme, const topology::QuadTopology& level0,
-                            const Options& options);
+    /// Both read the refiner's scheme and level 0 only: call them before RefineUniform.
+    static std::uint64_t EstimateMemory(const Refiner& refiner, const Options& options);
+    static void CheckMemory(const Refiner& refiner, const Options& options);
 };
 
 /// Formats a byte count, e.g. "1.5 GiB".

@@ -2,6 +2,7 @@
 
 #include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/far/oneShotRefinement.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/io/stencilFile.h"
 
 #include <nlohmann/json.hpp>
@@ -28,7 +29,8 @@ RefinedUvs RefineUvs(const TableJob& job) {
     options.maxLevel = job.options.maxLevel;
     options.memoryLimit = job.options.memoryLimit;
     std::vector<stencils::Point3d> values = far::RefineOneShot(*refiner, control, options);
-    topology::QuadTopology::EmittedMesh emitted = refiner->TakeLastLevelMesh();
+    topology::QuadTopology::EmittedMesh emitted =
+        far::internal::RefinerAccess::TakeLastLevelMesh(*refiner);
     out.faceValues = std::move(emitted.faceVertices);
     const std::vector<stencils::Point3d> kept = emitted.Select(std::move(values));
     for (const stencils::Point3d& p : kept) {
@@ -40,7 +42,8 @@ RefinedUvs RefineUvs(const TableJob& job) {
 io::PolygonMesh TakeOutput(TableJob& job, std::vector<stencils::Point3d> points, RefinedUvs uvs,
                            std::vector<stencils::Point3d> normals, bool emittedOnly) {
     io::PolygonMesh out;
-    topology::QuadTopology::EmittedMesh emitted = job.refiner->TakeLastLevelMesh();
+    topology::QuadTopology::EmittedMesh emitted =
+        far::internal::RefinerAccess::TakeLastLevelMesh(*job.refiner);
     job.refiner.reset();
     if (emittedOnly) {
         emitted.vertices.clear(); // Select() then moves the data through
@@ -87,7 +90,8 @@ io::PolygonMesh RefineDirectly(TableJob& job, bool normals) {
 ExportedTable ExportTable(far::StencilTableFactory::Result tables, const far::Refiner& refiner,
                           int levels, bool perLevel) {
     ExportedTable out{std::move(tables), {}};
-    topology::QuadTopology::EmittedMesh emitted = refiner.GetLevel(levels).GetEmittedMesh();
+    topology::QuadTopology::EmittedMesh emitted =
+        far::internal::RefinerAccess::GetLevel(refiner, levels).GetEmittedMesh();
     if (!emitted.vertices.empty() && !perLevel) {
         out.tables.table = std::make_unique<far::StencilTable>(
             far::SelectStencils(*out.tables.table, emitted.vertices));

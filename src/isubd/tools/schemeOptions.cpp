@@ -1,6 +1,7 @@
 #include "isubd/tools/schemeOptions.h"
 
 #include "isubd/analysis/subdivisionMatrix.h"
+#include "isubd/far/refinerAccess.h"
 #include "isubd/stencils/lagrangeGrid.h"
 
 #include "isubd/io/meshIO.h"
@@ -224,11 +225,12 @@ void FinishTableJob(const TableJobOptions& o, const std::string& name, TableJob&
                     std::vector<std::string>& warnings) {
     io::CheckPositions(job.mesh, name);
     job.refiner = far::Refiner::Create(*job.scheme, job.mesh.topology, &warnings, job.split);
-    if (o.scheme.scheme == "lagrange" && !stencils::IsPlainGrid(job.refiner->GetLevel(0))) {
+    if (o.scheme.scheme == "lagrange" &&
+        !stencils::IsPlainGrid(far::internal::RefinerAccess::GetLevel(*job.refiner, 0))) {
         // Off plain grids the virtual points' spectra depend on the tensions (Kobbelt's
         // scheme warns for its omega itself).
-        for (const std::string& w :
-             analysis::GetValenceWarnings(*job.scheme, job.refiner->GetLevel(0))) {
+        for (const std::string& w : analysis::GetValenceWarnings(
+                 *job.scheme, far::internal::RefinerAccess::GetLevel(*job.refiner, 0))) {
             warnings.push_back(w + "; isubd analyze --valence shows the spectra");
         }
     }
@@ -264,7 +266,7 @@ far::StencilTableFactory::Result BuildTable(TableJob& job) {
 
 far::StencilTableFactory::Result BuildTable(far::Refiner& refiner,
                                             const far::StencilTableFactory::Options& options) {
-    far::StencilTableFactory::CheckMemory(refiner.GetScheme(), refiner.GetLevel(0), options);
+    far::StencilTableFactory::CheckMemory(refiner, options);
     refiner.RefineUniform(options.maxLevel);
     return far::StencilTableFactory::Create(refiner, options);
 }

@@ -1,20 +1,11 @@
 #ifndef ISUBD_TOPOLOGY_FACE_VARYING_H
 #define ISUBD_TOPOLOGY_FACE_VARYING_H
 
+#include "isubd/topology/fvarLinear.h"
 #include "isubd/topology/meshTopology.h"
 
 namespace isubd {
 namespace topology {
-
-/// How a face-varying channel is refined where it has seams and boundaries: the modes of
-/// OpenSubdiv's Sdc::Options::FVarLinearInterpolation that mean something for an
-/// interpolatory scheme (docs/embedding.md).
-enum class FVarLinear {
-    None,        ///< the scheme everywhere: seams are boundaries of the channel (Far's default)
-    CornersOnly, ///< the same for isubd's schemes: a channel's corners already end its curves
-    Boundaries,  ///< linear along seams and boundaries (each boundary value a corner)
-    All,         ///< linear everywhere (bilinear)
-};
 
 /// The topology a channel is refined on: the mesh's faces over the channel's values. Crease
 /// tags carry over to every value edge of a tagged edge, corner tags to every value of a
