@@ -98,11 +98,19 @@ void QuadTopology::Complete() {
 }
 
 void QuadTopology::BuildDerived() {
-    const int numFaces = GetNumFaces();
-    const int numEdges = GetNumEdges();
+    BuildEdgeFaces();
+    BuildFaceAdjacency();
+    BuildVertexFans();
+    _numIrregular = 0;
+    for (int v = 0; v < _numVertices; ++v) {
+        _numIrregular += !IsVertexRegular(v);
+    }
+}
 
-    // Edge-faces, checking that each edge has at most two faces, traversed oppositely.
-    _edgeFaces.assign(2 * numEdges, -1);
+// Edge-faces, checking that each edge has at most two faces, traversed oppositely.
+void QuadTopology::BuildEdgeFaces() {
+    const int numFaces = GetNumFaces();
+    _edgeFaces.assign(2 * GetNumEdges(), -1);
     for (int f = 0; f < numFaces; ++f) {
         for (int k = 0; k < 4; ++k) {
             const int e = _faceEdges[4 * f + k];
@@ -134,8 +142,11 @@ void QuadTopology::BuildDerived() {
             }
         }
     }
+}
 
-    // Face adjacency across each local edge.
+// Face adjacency across each local edge.
+void QuadTopology::BuildFaceAdjacency() {
+    const int numFaces = GetNumFaces();
     _faceAdjacency.assign(4 * numFaces, -1);
     for (int f = 0; f < numFaces; ++f) {
         for (int k = 0; k < 4; ++k) {
@@ -151,8 +162,10 @@ void QuadTopology::BuildDerived() {
             }
         }
     }
+}
 
-    // Vertex-face incidences, then each vertex's fan ordered counter-clockwise.
+// Vertex-face incidences, then each vertex's fan ordered counter-clockwise.
+void QuadTopology::BuildVertexFans() {
     std::vector<int> count(_numVertices + 1, 0);
     for (int v : _faceVerts) {
         ++count[v + 1];
@@ -168,66 +181,65 @@ void QuadTopology::BuildDerived() {
         }
     }
     _vertFaceOffsets = std::move(count);
-    const std::vector<int>& offsets = _vertFaceOffsets;
     _vertFaces.resize(_faceVerts.size());
     _vertFaceCorners.resize(_faceVerts.size());
     _vertEdgeOffsets.assign(_numVertices + 1, 0);
     // A ring has an edge per face, and one more at each boundary vertex: as many as there
     // are boundary edges (a 512 x 512 grid's 2048 made the vector grow, a copy of 16 MB).
     std::size_t boundaryEdges = 0;
-    for (int e = 0; e < numEdges; ++e) {
+    for (int e = 0; e < GetNumEdges(); ++e) {
         boundaryEdges += _edgeFaces[2 * e + 1] < 0;
     }
     _vertEdges.clear();
     _vertEdges.reserve(_faceVerts.size() + boundaryEdges);
     _vertBoundary.assign(_numVertices, 0);
     for (int v = 0; v < _numVertices; ++v) {
-        const int begin = offsets[v], end = offsets[v + 1];
         _vertEdgeOffsets[v] = static_cast<int>(_vertEdges.size());
-        if (begin == end) {
-            continue; // isolated vertex
-        }
-        // Start where the clockwise neighbour is missing (a boundary), else at the first.
-        int start = incident[begin];
-        for (int i = begin; i < end; ++i) {
-            if (!HasFaceNeighbor(incident[i] >> 2, incident[i] & 3)) {
-                start = incident[i];
-                _vertBoundary[v] = 1;
-                break;
-            }
-        }
-        int walked = 0;
-        int current = start;
-        bool boundaryReached = false;
-        while (true) {
-            const int f = current >> 2, c = current & 3;
-            _vertFaces[begin + walked] = f;
-            _vertFaceCorners[begin + walked] = static_cast<unsigned char>(c);
-            _vertEdges.push_back(_faceEdges[4 * f + c]);
-            ++walked;
-            const int incoming = (c + 3) % 4;
-            if (!HasFaceNeighbor(f, incoming)) {
-                _vertEdges.push_back(_faceEdges[4 * f + incoming]);
-                boundaryReached = true;
-                break;
-            }
-            const int g = GetFaceNeighbor(f, incoming);
-            const int gEdge = GetFaceNeighborEdge(f, incoming);
-            const int next = 4 * g + gEdge; // v is the start of g's shared edge
-            if (next == start || walked > end - begin) {
-                break;
-            }
-            current = next;
-        }
-        if (walked != end - begin || (boundaryReached != (_vertBoundary[v] != 0))) {
-            throw std::invalid_argument("non-manifold vertex " + std::to_string(v) +
-                                        ": its faces form more than one fan");
-        }
+        OrderFan(v, incident);
     }
     _vertEdgeOffsets[_numVertices] = static_cast<int>(_vertEdges.size());
-    _numIrregular = 0;
-    for (int v = 0; v < _numVertices; ++v) {
-        _numIrregular += !IsVertexRegular(v);
+}
+
+void QuadTopology::OrderFan(int v, const std::vector<int>& incident) {
+    const int begin = _vertFaceOffsets[v], end = _vertFaceOffsets[v + 1];
+    if (begin == end) {
+        return; // isolated vertex
+    }
+    // Start where the clockwise neighbour is missing (a boundary), else at the first.
+    int start = incident[begin];
+    for (int i = begin; i < end; ++i) {
+        if (!HasFaceNeighbor(incident[i] >> 2, incident[i] & 3)) {
+            start = incident[i];
+            _vertBoundary[v] = 1;
+            break;
+        }
+    }
+    int walked = 0;
+    int current = start;
+    bool boundaryReached = false;
+    while (true) {
+        const int f = current >> 2, c = current & 3;
+        _vertFaces[begin + walked] = f;
+        _vertFaceCorners[begin + walked] = static_cast<unsigned char>(c);
+        _vertEdges.push_back(_faceEdges[4 * f + c]);
+        ++walked;
+        const int incoming = (c + 3) % 4;
+        if (!HasFaceNeighbor(f, incoming)) {
+            _vertEdges.push_back(_faceEdges[4 * f + incoming]);
+            boundaryReached = true;
+            break;
+        }
+        const int g = GetFaceNeighbor(f, incoming);
+        const int gEdge = GetFaceNeighborEdge(f, incoming);
+        const int next = 4 * g + gEdge; // v is the start of g's shared edge
+        if (next == start || walked > end - begin) {
+            break;
+        }
+        current = next;
+    }
+    if (walked != end - begin || (boundaryReached != (_vertBoundary[v] != 0))) {
+        throw std::invalid_argument("non-manifold vertex " + std::to_string(v) +
+                                    ": its faces form more than one fan");
     }
 }
 

@@ -203,7 +203,15 @@ public:
     bool AssignDirections(int* clashFace = nullptr);
 
 private:
-    void BuildDerived(); // edge-faces, adjacency and one-rings from faces and edges
+    // Edge-faces, adjacency and one-rings from faces and edges, one phase each.
+    void BuildDerived();
+    void BuildEdgeFaces();
+    void BuildFaceAdjacency();
+    void BuildVertexFans();
+    // Orders vertex v's fan counter-clockwise (its corners, 4 face + corner, are
+    // incident[offsets[v] .. offsets[v + 1])) and appends its ring's edges; throws unless
+    // they form one fan.
+    void OrderFan(int v, const std::vector<int>& incident);
 
     int _numVertices = 0;
     bool _complete = false;
