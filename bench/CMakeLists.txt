@@ -5,6 +5,12 @@ target_link_libraries(isubd_bench PRIVATE isubd benchmark::benchmark OpenMP::Ope
 target_compile_definitions(isubd_bench PRIVATE ISUBD_ASSETS="${PROJECT_SOURCE_DIR}/assets")
 isubd_set_warnings(isubd_bench)
 
+# Creating schemes: the first of its parameters (rules derived) and a repeated one (rules
+# shared through stencils/rulesCache.h).
+add_executable(isubd_scheme_bench schemeBench.cpp)
+target_link_libraries(isubd_scheme_bench PRIVATE isubd benchmark::benchmark_main)
+isubd_set_warnings(isubd_scheme_bench)
+
 # The split level of a triangle mesh next to a Kobbelt level, in process, with the isubd
 # executable's heap policy (src/cli/heap.cpp): the allocator the CLI refines with, and no
 # fresh pages per run to blur the figures.
@@ -45,6 +51,9 @@ if(ISUBD_BUILD_TESTS)
                      --benchmark_min_time=0.01)
     add_test(NAME Benchmarks.FVarLimitSmokeRun
              COMMAND isubd_bench --benchmark_filter=valences1k/3$
+                     --benchmark_min_time=0.01)
+    add_test(NAME Benchmarks.SchemeSmokeRun
+             COMMAND isubd_scheme_bench --benchmark_filter=kobbelt/repeat
                      --benchmark_min_time=0.01)
     add_test(NAME Benchmarks.SplitSmokeRun
              COMMAND isubd_split_bench --benchmark_filter=BM_SplitLevel/smooth/2t
