@@ -127,22 +127,6 @@ using internal::quad::Blend;
 using internal::quad::MakeBlend;
 using internal::quad::TagView;
 
-// The child vertex at parameter t of face g's local edge `edge`, t counted from the
-// edge's first corner in the face's own order.
-int GetEdgePoint(const QuadRefinement& refinement, int g, int edge, int t) {
-    const int na = refinement.GetFaceArityA(g), nb = refinement.GetFaceArityB(g);
-    switch (edge & 3) {
-    case 0:
-        return refinement.GetGridVertex(g, t, 0);
-    case 1:
-        return refinement.GetGridVertex(g, na, t);
-    case 2:
-        return refinement.GetGridVertex(g, na - t, nb);
-    default:
-        return refinement.GetGridVertex(g, 0, nb - t);
-    }
-}
-
 // The masks of one level: phase 0 the old vertices (interpolatory), phase 1 the edge
 // points (group: an edge, its shifts 1 .. k-1) over the parent's vertices, phase 2 the
 // face points (group: a face, its interior grid points) over the new edge points.
@@ -155,7 +139,7 @@ public:
         , _refinement(refinement)
         , _mesh(refinement.GetParent())
         , _blend(_mesh.HasFractionalSharpness() ? MakeBlend(refinement) : Blend()) {
-        _phases = {{_mesh.GetNumVertices(), false},
+        _phases = {{_mesh.GetNumVertices(), false, true},
                    {_mesh.GetNumEdges(), false},
                    {_mesh.GetNumFaces(), true}};
     }
@@ -172,10 +156,7 @@ public:
     void Compute(MaskEvaluation evaluation, int phase, int group, double weight, MaskScratch*,
                  MaskRows& out) const override {
         const TagView tags{_mesh, evaluation == MaskEvaluation::Sharp};
-        if (phase == 0) {
-            out.BeginChild(group);
-            out.GetTerms().emplace_back(group, weight); // interpolatory
-        } else if (phase == 1) {
+        if (phase == 1) { // phase 0 keeps the parents: the driver asks no masks
             const int k = _arity[_mesh.GetEdgeDirection(group)];
             for (int s = 1; s < k; ++s) {
                 out.BeginChild(_refinement.GetEdgeChildVertex(group, s));
@@ -215,8 +196,8 @@ private:
         }
         // The neighbour's opposite edge, crossed at the same parameter from its first
         // corner (the strip's two sides run oppositely in the neighbour's order).
-        return GetEdgePoint(_refinement, _mesh.GetFaceNeighbor(f, k),
-                            _mesh.GetFaceNeighborEdge(f, k) + 2, t);
+        return _refinement.GetFaceEdgeVertex(_mesh.GetFaceNeighbor(f, k),
+                                             (_mesh.GetFaceNeighborEdge(f, k) + 2) & 3, t);
     }
 
     // The face point at grid point (a, b) of face f, times weight, as weighted child edge
@@ -232,8 +213,8 @@ private:
             const int kBefore = direction, kAfter = direction + 2;
             const int tBefore = direction == 0 ? a : b;
             const int tAfter = direction == 0 ? na - a : nb - b;
-            const int e0 = GetEdgePoint(_refinement, f, kBefore, tBefore);
-            const int e1 = GetEdgePoint(_refinement, f, kAfter, tAfter);
+            const int e0 = _refinement.GetFaceEdgeVertex(f, kBefore, tBefore);
+            const int e1 = _refinement.GetFaceEdgeVertex(f, kAfter, tAfter);
             const int d = _mesh.GetEdgeDirection(fe[1 - direction]);
             const std::vector<double>& w = _rules.curves[d].GetRule(direction == 0 ? b : na - a);
             const int before = Across(tags, f, kBefore, tBefore);

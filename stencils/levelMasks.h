@@ -21,10 +21,13 @@ enum class MaskEvaluation { Smooth, Sharp };
 /// The children of one refinement step are made in phases, in order; phase p's in groups
 /// (work a scheme shares between a group's children, such as gathering a face's
 /// neighbourhood, it does once per group). A mask reads the parent level's vertices, or,
-/// with readsChildren, the children that earlier phases made.
+/// with readsChildren, the children that earlier phases made. A phase that keepsParents
+/// is interpolation's: child v is parent v for v < numGroups, which the driver copies
+/// without asking for masks (a mask per old vertex was a tenth of a level's work).
 struct MaskPhase {
     int numGroups = 0;
     bool readsChildren = false;
+    bool keepsParents = false;
 };
 
 /// The masks of one group: per child vertex, weighted points (parent or child vertices, as

@@ -31,6 +31,20 @@ public:
                      all.begin() + static_cast<std::ptrdiff_t>(rows.GetEnd(row)));
         Prepare(terms);
     }
+    // out += row `row` of `rows` applied to `point`: straight from the rows where nothing
+    // is merged (positions: the copy into `terms` cost a quarter of the rules' time).
+    template <class Lookup>
+    void Apply(const MaskRows& rows, int row, Terms& terms, const Lookup& point, T& out) const {
+        if (!_merge) {
+            const Terms& all = rows.GetAllTerms();
+            for (std::size_t k = rows.GetBegin(row), end = rows.GetEnd(row); k < end; ++k) {
+                out.AddWithWeight(point(all[k].first), all[k].second);
+            }
+            return;
+        }
+        Take(rows, row, terms);
+        Accumulate(terms, point, out);
+    }
     void Prepare(Terms& terms) const {
         if (_merge) {
             internal::Merge(terms);
@@ -69,6 +83,14 @@ public:
 private:
     // The groups of one phase in parallel; the first exception is rethrown after them.
     void RunPhase(int phase, const MaskPhase& info) {
+        if (info.keepsParents) {
+#pragma omp parallel for schedule(static)
+            for (int v = 0; v < info.numGroups; ++v) {
+                _dst[v].Clear();
+                _dst[v].AddWithWeight(_src[v], 1.0); // what the mask {(v, 1)} gave
+            }
+            return;
+        }
         bool blends = false;
         for (int g = 0; g < info.numGroups && !blends; ++g) {
             blends = _masks.GetBlend(phase, g) > 0.0f;
@@ -119,13 +141,12 @@ private:
         for (int r = 0; r < w.rows.GetNumRows(); ++r) {
             T& out = _dst[w.rows.GetChild(r)];
             out.Clear();
-            _applier.Take(w.rows, r, w.terms);
             if (readsChildren) {
-                _applier.Accumulate(
-                    w.terms, [&](int i) -> const T& { return _dst[i]; }, out);
+                _applier.Apply(
+                    w.rows, r, w.terms, [&](int i) -> const T& { return _dst[i]; }, out);
             } else {
-                _applier.Accumulate(
-                    w.terms, [&](int i) -> const T& { return _src[i]; }, out);
+                _applier.Apply(
+                    w.rows, r, w.terms, [&](int i) -> const T& { return _src[i]; }, out);
             }
         }
     }
@@ -169,9 +190,8 @@ private:
             out.Clear();
             for (const MaskRows* evaluation : {&w.rows, &w.sharpRows}) {
                 const std::vector<T>& values = evaluation == &w.rows ? _smoothValues : _sharpValues;
-                _applier.Take(*evaluation, r, w.terms);
-                _applier.Accumulate(
-                    w.terms,
+                _applier.Apply(
+                    *evaluation, r, w.terms,
                     [&](int i) -> const T& {
                         return !_kept.empty() && _kept[std::size_t(i)] ? values[std::size_t(i)]
                                                                        : _dst[i];

@@ -101,6 +101,14 @@ public:
         }
         return FaceChildVertexOffset(face) + (b - 1) * (na - 1) + (a - 1);
     }
+    /// The child vertex at parameter t of a parent face's local edge k, counted from the
+    /// edge's first corner in the face's order (t = 0 and t = the edge's arity are the
+    /// corners): GetGridVertex along the face's boundary, without its case analysis.
+    int GetFaceEdgeVertex(int face, int k, int t) const {
+        const int n = GetFaceArity(face, k);
+        const int* fv = _parent->GetFaceVertices(face);
+        return t == 0 ? fv[k] : t == n ? fv[(k + 1) & 3] : EdgeChildVertex(face, k, t);
+    }
     /// The child vertex at parameter s (1 .. arity-1) of a parent edge, counted from its
     /// first vertex.
     int GetEdgeChildVertex(int edge, int s) const { return EdgeChildVertexOffset(edge) + s - 1; }
