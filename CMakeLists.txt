@@ -90,7 +90,7 @@ isubd_add_layer(io PUBLIC isubd_far PRIVATE OpenMeshCore)
 isubd_add_layer(analysis PUBLIC isubd_far PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 # The tools layer (option parsing and scheme names shared by the two front ends) is built
 # for them and not installed: its interface is CLI11's.
-isubd_add_layer(tools PUBLIC isubd_far isubd_io isubd_analysis CLI11::CLI11
+isubd_add_layer(tools PUBLIC isubd_far isubd_osd isubd_io isubd_analysis CLI11::CLI11
                 PRIVATE nlohmann_json::nlohmann_json)
 
 # isubd::isubd: every installed layer.

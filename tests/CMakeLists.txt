@@ -59,6 +59,12 @@ add_dependencies(isubd_analysis_tests isubd_cli)
 isubd_set_warnings(isubd_analysis_tests)
 gtest_discover_tests(isubd_analysis_tests DISCOVERY_TIMEOUT 60)
 
+# The tools layer's name tables.
+add_executable(isubd_tools_tests namesTest.cpp)
+target_link_libraries(isubd_tools_tests PRIVATE isubd_tools GTest::gtest_main)
+isubd_set_warnings(isubd_tools_tests)
+gtest_discover_tests(isubd_tools_tests DISCOVERY_TIMEOUT 60)
+
 # A consumer project built against the installed package. Sanitized builds are skipped:
 # the consumer is not built with the sanitizer runtime.
 if(NOT ISUBD_SANITIZE)

@@ -273,7 +273,8 @@ TEST(Cli, MaskRefusesBadParameters) {
     ExpectCleanFailure("mask --arity 3 --tension 1/10", "takes 2 tension");
     ExpectCleanFailure("mask --arity 3 --tension 1/8:1/4 --tension 1/5", "symmetry");
     ExpectCleanFailure("mask --tension abc", "--tension: 'abc' is not a number");
-    ExpectCleanFailure("mask --format xml", "--format");
+    ExpectCleanFailure("mask --format xml",
+                       "--format: unknown value 'xml' (expected text or json)");
     ExpectCleanFailure("", "subcommand");
 }
 
@@ -329,7 +330,8 @@ TEST(Cli, CurveRefusesBadInput) {
     ExpectCleanFailure("curve " + wave + " --arity 3 --tension 1/2 -o " + out, "tension", out);
     ExpectCleanFailure("curve " + wave + " --arity 3 --tension 1/8:1/4 --tension 1/5 -o " + out,
                        "symmetry", out);
-    ExpectCleanFailure("curve " + wave + " --ends spline -o " + out, "--ends", out);
+    ExpectCleanFailure("curve " + wave + " --ends spline -o " + out,
+                       "--ends: unknown value 'spline' (expected paper or polynomial)", out);
     ExpectCleanFailure("curve " + wave + " --levels -1 -o " + out, "negative", out);
     ExpectCleanFailure("curve " + wave + " --levels 40 -o " + out, "limit", out);
     const std::string bad = Write("bad.obj", "v 0 0 0\nv 1 zero 0\nl 1 2\n");
@@ -394,7 +396,9 @@ TEST(Cli, RefineRefusesBadInput) {
     ExpectCleanFailure("refine " + grid + " --arity 2y3 -o " + out, "--arity '2y3'", out);
     ExpectCleanFailure("refine " + grid + " --points 5 -o " + out, "points 5", out);
     ExpectCleanFailure("refine " + grid + " --scheme loop -o " + out, "--scheme", out);
-    ExpectCleanFailure("refine " + grid + " --evaluator gpu -o " + out, "unknown evaluator", out);
+    ExpectCleanFailure("refine " + grid + " --evaluator gpu -o " + out,
+                       "--evaluator: unknown value 'gpu' (expected isubd, osd-cpu, osd-omp or far)",
+                       out);
     ExpectCleanFailure("refine " + grid + " --levels 0 -o " + out, "--levels 0", out);
     ExpectCleanFailure("refine grid:64x64 --levels 6 --memory-limit 1 -o " + out,
                        "over the memory limit of 1.0 GiB", out);
@@ -558,10 +562,10 @@ TEST(Cli, RefineWritesTextureCoordinates) {
         // The island's corner values are kept (interpolation).
         EXPECT_NE(text.find("vt 0.6 0\n"), std::string::npos);
     }
-    ExpectCleanFailure("refine " + in + " --scheme kobbelt --fvar-linear linear -o " +
-                           Temp("never.obj"),
-                       "--fvar-linear 'linear': expected none, corners-only, boundaries or all",
-                       Temp("never.obj"));
+    ExpectCleanFailure(
+        "refine " + in + " --scheme kobbelt --fvar-linear linear -o " + Temp("never.obj"),
+        "--fvar-linear: unknown value 'linear' (expected none, corners-only, boundaries or all)",
+        Temp("never.obj"));
 }
 
 TEST(Cli, RefineCountsTheSmoothSplitAsLevelOne) {
@@ -597,9 +601,9 @@ TEST(Cli, RefineCountsTheSmoothSplitAsLevelOne) {
         RunIsubd("refine " + in + " --scheme kobbelt --levels 1 --split linear -o " + out).exitCode,
         0);
     EXPECT_EQ(faces(out), 4 * corners);
-    ExpectCleanFailure("refine " + in + " --scheme kobbelt --split midpoint -o " +
-                           Temp("never.obj"),
-                       "--split 'midpoint': expected smooth or linear", Temp("never.obj"));
+    ExpectCleanFailure(
+        "refine " + in + " --scheme kobbelt --split midpoint -o " + Temp("never.obj"),
+        "--split: unknown value 'midpoint' (expected smooth or linear)", Temp("never.obj"));
 }
 
 TEST(Cli, RefineKobbeltRefusesBadMeshes) {
@@ -821,7 +825,8 @@ TEST(Cli, ApplyRefusesBadTablesAndControlPoints) {
     const std::string text = Write("text.isst", "not a table at all, but long enough to be read "
                                                 "as a header by a careless reader....\n");
     ExpectCleanFailure("apply " + text + " grid:2x2 -o " + out, "bad magic", out);
-    ExpectCleanFailure("stencils grid:2x2 --precision half -o " + out, "--precision", out);
+    ExpectCleanFailure("stencils grid:2x2 --precision half -o " + out,
+                       "--precision: unknown value 'half' (expected float or double)", out);
 }
 
 // Lines "tag x y z" of an OBJ file as numbers.

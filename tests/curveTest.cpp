@@ -240,7 +240,7 @@ TEST(LagrangeCurve, RefusesTooFewPoints) {
     EXPECT_THROW(poly.CheckNumPoints(5, false), std::invalid_argument);
     EXPECT_NO_THROW(poly.CheckNumPoints(6, false));
     EXPECT_THROW(paper.CheckNumPoints(2, true), std::invalid_argument);
-    // The names the tools parse (tools::ParseEndMode; cliTest checks that --ends refuses
+    // The names the tools parse (tools::GetEndModeNames(); cliTest checks that --ends refuses
     // any other name).
     EXPECT_STREQ(isubd::stencils::GetEndModeName(EndMode::Polynomial), "polynomial");
     EXPECT_STREQ(isubd::stencils::GetEndModeName(EndMode::Paper), "paper");

@@ -4,6 +4,7 @@
 
 #include "camera.h"
 #include "gpuEvaluation.h"
+#include "isubd/tools/names.h"
 #include "isubd/tools/schemeOptions.h"
 #include "offscreen.h"
 #include "renderer.h"
@@ -61,7 +62,7 @@ int Run(ViewerCliOptions& o) {
     viewer::GpuEvaluatorKind gpu = viewer::GpuEvaluatorKind::GLCompute;
     const bool onGpu = viewer::ParseGpuEvaluator(o.evaluator, gpu);
     if (!onGpu) {
-        settings.evaluator = osd::ParseEvaluator(o.evaluator);
+        settings.evaluator = tools::GetEvaluatorNames().Parse("--evaluator", o.evaluator);
     }
     const viewer::HeadlessBackend backend = viewer::ParseHeadlessBackend(o.gl);
     settings.normals = viewer::ParseNormalSource(o.normals);

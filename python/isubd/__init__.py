@@ -51,6 +51,13 @@ def _count(value, name):
     return int(value)
 
 
+def _name(value, name):
+    """A name the library parses (tools/names.h: it refuses one it does not know)."""
+    if not isinstance(value, str):
+        raise ValueError(f"{name} must be a string, not {value!r}")
+    return value
+
+
 def _pair(value, name):
     if isinstance(value, (tuple, list)):
         if len(value) != 2:
@@ -108,8 +115,7 @@ class Lagrange(_Scheme):
         self._points = _pair(points, "points")
         self._tensions = [_rational(t, "tensions") for t in (tensions or [])]
         self._tensions_v = [_rational(t, "tensions_v") for t in (tensions_v or [])]
-        if ends not in ("paper", "polynomial"):
-            raise ValueError(f"ends must be 'paper' or 'polynomial', not {ends!r}")
+        _name(ends, "ends")
         self._check()
 
     def _options(self):
@@ -239,15 +245,10 @@ def _scheme(scheme):
     return scheme._options()
 
 
-_FVAR = ("none", "corners-only", "boundaries", "all")
-
-
 def _job(levels, fvar_linear, split, memory_limit_gib):
     levels = _count(levels, "levels")
-    if fvar_linear not in _FVAR:
-        raise ValueError(f"fvar_linear must be one of {', '.join(_FVAR)}, not {fvar_linear!r}")
-    if split not in ("smooth", "linear"):
-        raise ValueError(f"split must be 'smooth' or 'linear', not {split!r}")
+    _name(fvar_linear, "fvar_linear")
+    _name(split, "split")
     limit = 0.0 if memory_limit_gib is None else float(memory_limit_gib)
     if memory_limit_gib is not None and not (limit > 0 and np.isfinite(limit)):
         raise ValueError(f"memory_limit_gib must be a number > 0, not {memory_limit_gib!r}")

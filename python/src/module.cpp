@@ -11,6 +11,7 @@
 #include "isubd/osd/stencilEvaluator.h"
 #include "isubd/tools/analysisReport.h"
 #include "isubd/tools/maskJson.h"
+#include "isubd/tools/names.h"
 #include "isubd/tools/refineJob.h"
 #include "isubd/tools/schemeOptions.h"
 
@@ -337,10 +338,10 @@ void WriteSet(const StencilSet& s, const std::string& path,
 }
 
 void Save(const StencilSet& s, const std::string& path, const std::string& precision) {
-    Require(precision == "float" || precision == "double",
-            "precision must be 'float' or 'double', not '" + precision + "'");
+    const bool useDouble =
+        tools::GetPrecisionNames().Parse("precision", precision) == io::Precision::Double;
     py::gil_scoped_release release;
-    if (precision == "double") {
+    if (useDouble) {
         Require(s.vertices.tableDouble && (!s.uv || s.uv->tableDouble),
                 "this table holds float weights only (it was loaded from a float file)");
         WriteSet<double>(s, path, *s.vertices.tableDouble,
@@ -571,7 +572,7 @@ PYBIND11_MODULE(_isubd, m) {
               o.order = order;
               o.maxSteps = maxSteps;
               o.valences = valences;
-              o.format = "json";
+              o.format = tools::GetReportFormatNames().GetName(tools::ReportFormat::Json);
               std::ostringstream out;
               {
                   py::gil_scoped_release release;

@@ -5,6 +5,7 @@
 #include "commands.h"
 
 #include "isubd/tools/analysisReport.h"
+#include "isubd/tools/names.h"
 
 #include <iostream>
 #include <memory>
@@ -34,7 +35,7 @@ Command AddAnalyzeCommand(CLI::App& app) {
                     "matrix: kobbelt (default 3..12), or lagrange with --points 4")
         ->delimiter(',');
     sub->add_option("--format", options->format, "text or json")
-        ->check(CLI::IsMember({"text", "json"}))
+        ->check(tools::GetReportFormatNames().GetCheck())
         ->capture_default_str();
     sub->footer("A curve scheme unless --scheme is given or --arity/--points name two "
                 "directions (NxM); --ends does not change the analysis (it concerns open "

@@ -5,6 +5,7 @@
 #include "isubd/io/polylineObj.h"
 #include "isubd/stencils/lagrangeCurve.h"
 #include "isubd/stencils/point.h"
+#include "isubd/tools/names.h"
 
 #include <iostream>
 #include <memory>
@@ -27,7 +28,7 @@ constexpr double kMaxOutputPoints = 5.0e7;
 
 int RunCurve(const CurveCommandOptions& o) {
     mask::LagrangeMask m = o.mask.CreateMask();
-    stencils::LagrangeCurve<double> curve(m, tools::ParseEndMode(o.ends));
+    stencils::LagrangeCurve<double> curve(m, tools::GetEndModeNames().Parse("--ends", o.ends));
     if (o.levels < 0) {
         throw std::invalid_argument("--levels " + std::to_string(o.levels) + " is negative");
     }
@@ -65,7 +66,7 @@ Command AddCurveCommand(CLI::App& app) {
     sub->add_option("IN", options->input, "input OBJ polyline")->required();
     options->mask.AddTo(*sub);
     sub->add_option("--ends", options->ends, "open-polygon end mode: paper or polynomial")
-        ->check(CLI::IsMember({"paper", "polynomial"}))
+        ->check(tools::GetEndModeNames().GetCheck())
         ->capture_default_str();
     sub->add_option("--levels", options->levels, "number of refinement levels")
         ->capture_default_str();

@@ -3,6 +3,7 @@
 #include "commands.h"
 
 #include "isubd/tools/maskJson.h"
+#include "isubd/tools/names.h"
 
 #include <iostream>
 #include <memory>
@@ -60,11 +61,12 @@ Command AddMaskCommand(CLI::App& app) {
         "mask", "Print the exact mask of the (2N+4)-point n-ary interpolatory scheme");
     options->mask.AddTo(*sub);
     sub->add_option("--format", options->format, "text or json")
-        ->check(CLI::IsMember({"text", "json"}))
+        ->check(tools::GetReportFormatNames().GetCheck())
         ->capture_default_str();
     return {sub, [options]() {
                 mask::LagrangeMask m = options->mask.CreateMask();
-                if (options->format == "json") {
+                if (tools::GetReportFormatNames().Parse("--format", options->format) ==
+                    tools::ReportFormat::Json) {
                     std::cout << tools::GetMaskJson(m) << "\n";
                 } else {
                     PrintText(m);

@@ -8,6 +8,7 @@
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/osd/evaluator.h"
+#include "isubd/tools/names.h"
 #include "isubd/tools/refineJob.h"
 
 #include <iostream>
@@ -35,8 +36,7 @@ std::vector<float> ToFloats(const std::vector<stencils::Point3d>& points) {
 }
 
 // Through a factorized stencil table of the last level and an evaluator (float).
-int RefineWithTable(const RefineOptions& o, TableJob& job) {
-    const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
+int RefineWithTable(const RefineOptions& o, TableJob& job, osd::EvaluatorKind evaluator) {
     tools::RefinedUvs uvs = tools::RefineUvs(job);
     const far::StencilTableFactory::Result tables = tools::BuildTable(job);
     const std::vector<float> control = ToFloats(job.mesh.points);
@@ -58,8 +58,7 @@ int RefineWithTable(const RefineOptions& o, TableJob& job) {
 
 // --normals through a table: the limit table gives positions and tangents at once (its
 // stencils are the emitted vertices, in order).
-int RefineWithLimitTable(const RefineOptions& o, TableJob& job) {
-    const osd::EvaluatorKind evaluator = osd::ParseEvaluator(o.evaluator);
+int RefineWithLimitTable(const RefineOptions& o, TableJob& job, osd::EvaluatorKind evaluator) {
     tools::RefinedUvs uvs = tools::RefineUvs(job);
     far::LimitStencilTableFactory::Options options;
     options.maxLevel = job.options.maxLevel;
@@ -103,14 +102,15 @@ int RefineDirectly(const RefineOptions& o, TableJob& job) {
 }
 
 int RunRefine(const RefineOptions& o) {
-    if (!o.evaluator.empty()) {
-        osd::ParseEvaluator(o.evaluator); // refuse a bad name before reading the mesh
-    }
+    // A bad evaluator name is refused before the mesh is read.
+    const osd::EvaluatorKind evaluator =
+        o.evaluator.empty() ? osd::EvaluatorKind::Isubd
+                            : tools::GetEvaluatorNames().Parse("--evaluator", o.evaluator);
     TableJob job = tools::PrepareTableJob(o.job, "refine");
     if (o.evaluator.empty()) {
         return RefineDirectly(o, job);
     }
-    return o.normals ? RefineWithLimitTable(o, job) : RefineWithTable(o, job);
+    return o.normals ? RefineWithLimitTable(o, job, evaluator) : RefineWithTable(o, job, evaluator);
 }
 
 } // namespace

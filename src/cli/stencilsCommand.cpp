@@ -7,6 +7,7 @@
 #include "isubd/io/meshIO.h"
 #include "isubd/io/stencilFile.h"
 #include "isubd/osd/evaluator.h"
+#include "isubd/tools/names.h"
 #include "isubd/tools/refineJob.h"
 
 #include <nlohmann/json.hpp>
@@ -33,8 +34,9 @@ template <class REAL>
 void Write(const StencilsOptions& o, const far::StencilTableReal<REAL>& table,
            const io::StencilFileContents& contents,
            const std::vector<io::StencilFileChannel<REAL>>& channels) {
-    o.format == "json" ? io::WriteStencilJson(o.output, table, contents, channels)
-                       : io::WriteStencilFile(o.output, table, contents, channels);
+    tools::GetTableFormatNames().Parse("--format", o.format) == tools::TableFormat::Json
+        ? io::WriteStencilJson(o.output, table, contents, channels)
+        : io::WriteStencilFile(o.output, table, contents, channels);
 }
 
 int RunStencils(const StencilsOptions& o) {
@@ -42,7 +44,9 @@ int RunStencils(const StencilsOptions& o) {
     far::StencilTableFactory::Options& options = job.options;
     options.generateIntermediateLevels = o.perLevel;
     options.factorizeIntermediateLevels = !o.perLevel;
-    options.generateDoubleTable = o.precision == "double";
+    const bool useDouble =
+        tools::GetPrecisionNames().Parse("--precision", o.precision) == io::Precision::Double;
+    options.generateDoubleTable = useDouble;
     // The texture coordinates first: a channel the scheme cannot refine is refused before
     // the vertex table's work.
     std::unique_ptr<far::Refiner> uvRefiner = tools::CreateUvRefiner(job);
@@ -57,7 +61,7 @@ int RunStencils(const StencilsOptions& o) {
     io::StencilFileContents contents;
     contents.metadataJson = tools::GetTableMetadata(o.job, *job.scheme, job.mesh, o.perLevel);
     contents.lastLevelFaces = &vertices.faces;
-    if (o.precision == "double") {
+    if (useDouble) {
         std::vector<io::StencilFileChannel<double>> channels;
         if (uv) {
             channels.push_back({"uv", uv->tables.tableDouble.get(), &uv->faces});
@@ -289,10 +293,10 @@ Command AddStencilsCommand(CLI::App& app) {
                   "one table per level, each over the previous level (cascading), instead of "
                   "the last level factorized over the control vertices");
     sub->add_option("--precision", options->precision, "weights: float or double")
-        ->check(CLI::IsMember({"float", "double"}))
+        ->check(tools::GetPrecisionNames().GetCheck())
         ->capture_default_str();
     sub->add_option("--format", options->format, "binary (for renderers) or json (to inspect)")
-        ->check(CLI::IsMember({"binary", "json"}))
+        ->check(tools::GetTableFormatNames().GetCheck())
         ->capture_default_str();
     sub->add_option("-o,--output", options->output, "output table")->required();
     return {sub, [options, sub]() {

@@ -108,17 +108,6 @@ const char* GetEvaluatorName(EvaluatorKind kind) {
     return "?";
 }
 
-EvaluatorKind ParseEvaluator(const std::string& name) {
-    for (EvaluatorKind k : {EvaluatorKind::OsdCpu, EvaluatorKind::OsdOmp,
-                            EvaluatorKind::FarUpdateValues, EvaluatorKind::Isubd}) {
-        if (name == GetEvaluatorName(k)) {
-            return k;
-        }
-    }
-    throw std::invalid_argument("unknown evaluator '" + name +
-                                "' (expected isubd, osd-cpu, osd-omp or far)");
-}
-
 struct StencilTableEvaluation::Buffer {
     std::unique_ptr<CpuVertexBuffer> vertices;
 };

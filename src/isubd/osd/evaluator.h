@@ -5,7 +5,6 @@
 #include "isubd/far/stencilTable.h"
 
 #include <memory>
-#include <string>
 #include <vector>
 
 namespace isubd {
@@ -19,9 +18,8 @@ enum class EvaluatorKind {
     Isubd,           ///< isubd's StencilEvaluator, all cores
 };
 
+/// "osd-cpu", "osd-omp", "far" or "isubd" (tools::GetEvaluatorNames() parses them).
 const char* GetEvaluatorName(EvaluatorKind kind);
-/// "osd-cpu", "osd-omp", "far" or "isubd"; throws std::invalid_argument otherwise.
-EvaluatorKind ParseEvaluator(const std::string& name);
 
 /// \brief Applies a table to control points of `dim` floats each, through the chosen
 /// evaluator, and returns the points of every vertex the table holds, in table order

@@ -6,6 +6,7 @@
 
 #include "isubd/analysis/analysis.h"
 #include "isubd/analysis/subdivisionMatrix.h"
+#include "isubd/tools/names.h"
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,10 @@ namespace isubd {
 namespace tools {
 
 namespace {
+
+bool IsJson(const AnalyzeOptions& o) {
+    return GetReportFormatNames().Parse("--format", o.format) == ReportFormat::Json;
+}
 
 using Json = nlohmann::ordered_json;
 
@@ -170,7 +175,7 @@ void PrintCurveText(const mask::LagrangeMask& m, const analysis::CurveAnalysis& 
 int RunCurve(const AnalyzeOptions& o, const stencils::SchemeOptions& s, std::ostream& out) {
     const mask::LagrangeMask m = CurveMask(s, 0, o.vertexParameter);
     const analysis::CurveAnalysis a = analysis::AnalyzeCurveScheme(m, Limits(o));
-    if (o.format == "json") {
+    if (IsJson(o)) {
         out << CurveJson(m, a).dump(2) << "\n";
     } else {
         PrintCurveText(m, a, out);
@@ -190,7 +195,7 @@ int RunTensorProduct(const AnalyzeOptions& o, const stencils::SchemeOptions& s, 
         const analysis::CurveAnalysis a = analysis::AnalyzeCurveScheme(m, limits);
         orders.push_back(a.continuity.order);
         directions.push_back(CurveJson(m, a));
-        if (o.format == "text") {
+        if (!IsJson(o)) {
             out << "direction " << d << ":\n";
             PrintCurveText(m, a, out);
         }
@@ -198,7 +203,7 @@ int RunTensorProduct(const AnalyzeOptions& o, const stencils::SchemeOptions& s, 
     order = std::min(orders[0], orders[1]);
     const std::string lemma = "by Lemma 3.2 (Khan, Batool and Mukhtar 2014) the tensor product "
                               "has the lower continuity of its two curve schemes";
-    if (o.format == "json") {
+    if (IsJson(o)) {
         Json j;
         j["scheme"] = "lagrange";
         j["arity"] = {s.arity[0], s.arity[1]};
@@ -238,7 +243,7 @@ int RunVertexSpectra(const AnalyzeOptions& o, const stencils::SchemeOptions& s, 
     const std::vector<mask::Rational> tensions =
         kobbelt ? std::vector<mask::Rational>() : CurveMask(s, 0, "0").GetTensions();
     Json rows = Json::array();
-    if (o.format == "text") {
+    if (!IsJson(o)) {
         out << scheme->GetName()
             << (kobbelt ? ", omega = " + o.scheme.omega : ", tensions A_s = " + Join(tensions))
             << ": local subdivision matrix around an interior vertex (4 rings), "
@@ -252,7 +257,7 @@ int RunVertexSpectra(const AnalyzeOptions& o, const stencils::SchemeOptions& s, 
         const bool ok = spectrum.SatisfiesC1Condition(&why);
         all = all && ok;
         const auto& e = spectrum.eigenvalues;
-        if (o.format == "text") {
+        if (!IsJson(o)) {
             out << "  " << valence << (valence < 10 ? " " : "") << "     " << Complex(e[1])
                 << "           " << Fixed(std::abs(e[3])) << "    "
                 << (ok ? "holds" : "fails: " + why) << "\n";
@@ -273,7 +278,7 @@ int RunVertexSpectra(const AnalyzeOptions& o, const stencils::SchemeOptions& s, 
         rows.push_back(v);
     }
     const char* const notTested = "the characteristic map's regularity is not tested";
-    if (o.format == "json") {
+    if (IsJson(o)) {
         Json j;
         j["scheme"] = s.name;
         j["name"] = scheme->GetName();
@@ -344,7 +349,7 @@ int RunScan(const AnalyzeOptions& o, const stencils::SchemeOptions& s, std::ostr
     const std::string family = scan.arity == 2 ? "binary 4-point, A_1 = -w"
                                                : "ternary 4-point, A_1 = -1/18 - mu/6, "
                                                  "A_2 = -1/18 + mu/6";
-    if (o.format == "json") {
+    if (IsJson(o)) {
         Json j;
         j["arity"] = scan.arity;
         j["points"] = scan.points;

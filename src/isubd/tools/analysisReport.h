@@ -19,7 +19,7 @@ struct AnalyzeOptions {
     bool scanTension = false;
     int order = 1;
     int maxSteps = 24;
-    std::string format = "text"; ///< or "json"
+    std::string format = "text"; ///< GetReportFormatNames()
     std::vector<int> valences;   ///< local subdivision matrices at these interior valences
     /// --scheme was given: a surface's analysis (both directions) even with one arity.
     bool schemeGiven = false;

@@ -3,13 +3,13 @@
 #include "isubd/analysis/subdivisionMatrix.h"
 #include "isubd/far/refinerAccess.h"
 #include "isubd/stencils/lagrangeGrid.h"
+#include "isubd/tools/names.h"
 
 #include "isubd/io/meshIO.h"
 #include "isubd/mask/lagrangeMask.h"
 
 #include <cmath>
 #include <cstdio>
-#include <initializer_list>
 #include <iostream>
 #include <stdexcept>
 #include <utility>
@@ -28,26 +28,6 @@ bool ParseCount(const std::string& text, int& out) {
     }
     out = std::stoi(text);
     return true;
-}
-
-// The value `name` stands for among `names` (spelled as the option takes them); throws
-// std::invalid_argument naming the option and the accepted names otherwise.
-template <class T>
-T ParseName(const std::string& option, const std::string& name,
-            std::initializer_list<std::pair<const char*, T>> names) {
-    std::string expected;
-    std::size_t i = 0;
-    for (const auto& n : names) {
-        if (name == n.first) {
-            return n.second;
-        }
-        if (i > 0) {
-            expected += i + 1 == names.size() ? " or " : ", ";
-        }
-        expected += n.first;
-        ++i;
-    }
-    throw std::invalid_argument(option + " '" + name + "': expected " + expected);
 }
 
 } // namespace
@@ -80,7 +60,7 @@ void SchemeCliOptions::AddTo(CLI::App& app) {
         help += (help.empty() ? "" : "; ") + info.name + ": " + info.description;
     }
     app.add_option("--scheme", scheme, help)
-        ->check(CLI::IsMember(stencils::GetSchemeNames()))
+        ->check(GetNameCheck(stencils::GetSchemeNames()))
         ->capture_default_str();
     app.add_option("--arity", arity,
                    "lagrange: n or nxm (the first along edge 0 of face 0, the second across)")
@@ -94,7 +74,7 @@ void SchemeCliOptions::AddTo(CLI::App& app) {
     app.add_option("--tension-v", tensionsV, "lagrange: A_s along the second direction")
         ->take_all();
     app.add_option("--ends", ends, "lagrange: open boundaries, paper or polynomial")
-        ->check(CLI::IsMember({"paper", "polynomial"}))
+        ->check(GetEndModeNames().GetCheck())
         ->capture_default_str();
     app.add_option("--omega", omega,
                    "kobbelt: tension omega of the 4-point rule (-omega, 8+omega, 8+omega, "
@@ -200,13 +180,14 @@ namespace {
 
 // The options' checks, before any mesh is read.
 TableJob StartTableJob(const TableJobOptions& o) {
-    const topology::FVarLinear fvarLinear = ParseFVarLinear(o.fvarLinear);
+    const topology::FVarLinear fvarLinear =
+        GetFVarLinearNames().Parse("--fvar-linear", o.fvarLinear);
     if (o.levels < 1) {
         throw std::invalid_argument("--levels " + std::to_string(o.levels) + " (need at least 1)");
     }
     TableJob job;
     job.fvarLinear = fvarLinear;
-    job.split = ParseSplitRule(o.split);
+    job.split = GetSplitRuleNames().Parse("--split", o.split);
     job.options.memoryLimit = ParseMemoryLimit(o.memoryLimitGiB);
     job.scheme = o.scheme.CreateScheme();
     const int maxLevels =
@@ -288,11 +269,6 @@ void WriteOutputMesh(const std::string& command, const std::string& path,
     }
 }
 
-far::SplitRule ParseSplitRule(const std::string& name) {
-    return ParseName<far::SplitRule>(
-        "--split", name, {{"smooth", far::SplitRule::Smooth}, {"linear", far::SplitRule::Linear}});
-}
-
 std::function<void(int, int)> ProgressReporter(const std::string& command) {
     if (!isatty(fileno(stderr))) {
         return {};
@@ -310,7 +286,7 @@ stencils::SchemeOptions SchemeCliOptions::Get() const {
     ParsePair("--points", points, o.points);
     o.tensions[0] = ParseTensions("--tension", o.arity[0], tensions);
     o.tensions[1] = ParseTensions("--tension-v", o.arity[1], tensionsV);
-    o.ends = ParseEndMode(ends);
+    o.ends = GetEndModeNames().Parse("--ends", ends);
     try {
         o.omega = mask::ParseRational(omega);
     } catch (const std::invalid_argument& e) {
@@ -351,21 +327,6 @@ void CheckRefinedPositions(const io::PolygonMesh& refined, const SchemeCliOption
         throw std::runtime_error(std::string(e.what()) + " with " + scheme.Describe() +
                                  ": the parameters make the rules overflow");
     }
-}
-
-stencils::EndMode ParseEndMode(const std::string& name) {
-    return ParseName<stencils::EndMode>(
-        "--ends", name,
-        {{"paper", stencils::EndMode::Paper}, {"polynomial", stencils::EndMode::Polynomial}});
-}
-
-topology::FVarLinear ParseFVarLinear(const std::string& name) {
-    using topology::FVarLinear;
-    return ParseName<FVarLinear>("--fvar-linear", name,
-                                 {{"none", FVarLinear::None},
-                                  {"corners-only", FVarLinear::CornersOnly},
-                                  {"boundaries", FVarLinear::Boundaries},
-                                  {"all", FVarLinear::All}});
 }
 
 std::vector<mask::Rational> ParseTensions(const std::string& option, int arity,

@@ -91,13 +91,6 @@ std::uint64_t ParseMemoryLimit(double gib);
 std::vector<mask::Rational> ParseTensions(const std::string& option, int arity,
                                           const std::vector<std::string>& perShift);
 
-/// "paper" or "polynomial"; throws std::invalid_argument otherwise.
-stencils::EndMode ParseEndMode(const std::string& name);
-
-/// --fvar-linear: "none", "corners-only", "boundaries" or "all" (OpenSubdiv's
-/// FVarLinearInterpolation); throws std::invalid_argument naming the option otherwise.
-topology::FVarLinear ParseFVarLinear(const std::string& name);
-
 struct TableJob {
     std::unique_ptr<stencils::Scheme> scheme;
     io::PolygonMesh mesh;
@@ -106,9 +99,6 @@ struct TableJob {
     topology::FVarLinear fvarLinear = topology::FVarLinear::None;
     far::SplitRule split = far::SplitRule::Smooth;
 };
-
-/// --split: "smooth" or "linear"; throws std::invalid_argument naming the option otherwise.
-far::SplitRule ParseSplitRule(const std::string& name);
 
 /// "3" -> {3, 3}, "2x3" -> {2, 3}: counts of up to 4 digits. Throws std::invalid_argument
 /// naming the option otherwise.
