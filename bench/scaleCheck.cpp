@@ -22,7 +22,7 @@
 #include "isubd/io/meshIO.h"
 #include "isubd/io/shapes.h"
 #include "isubd/stencils/schemeRegistry.h"
-#include "isubd/tools/schemeOptions.h"
+#include "isubd/tools/tableJob.h"
 
 #include <sys/resource.h>
 #include <sys/wait.h>

@@ -4,6 +4,7 @@
 
 #include "camera.h"
 #include "gpuEvaluation.h"
+#include "isubd/tools/commandLine.h"
 #include "isubd/tools/names.h"
 #include "isubd/tools/schemeOptions.h"
 #include "offscreen.h"

@@ -2,6 +2,7 @@
 #define ISUBD_VIEWER_VIEWER_MODEL_H
 
 #include "isubd/tools/schemeOptions.h"
+#include "isubd/tools/tableJob.h"
 
 #include "isubd/far/limitStencilTable.h"
 #include "isubd/far/stencilTable.h"

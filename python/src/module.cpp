@@ -14,6 +14,7 @@
 #include "isubd/tools/names.h"
 #include "isubd/tools/refineJob.h"
 #include "isubd/tools/schemeOptions.h"
+#include "isubd/tools/tableJob.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>

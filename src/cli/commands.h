@@ -3,6 +3,7 @@
 
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/tools/schemeOptions.h"
+#include "isubd/tools/tableJob.h"
 
 #include <CLI/CLI.hpp>
 

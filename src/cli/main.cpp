@@ -3,6 +3,8 @@
 
 #include "commands.h"
 
+#include "isubd/tools/commandLine.h"
+
 #include <opensubdiv/version.h>
 
 #define ISUBD_STRINGIFY2(x) #x

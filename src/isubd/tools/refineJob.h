@@ -6,7 +6,7 @@
 // level, as `isubd stencils` writes it.
 
 #include "isubd/far/stencilTableFactory.h"
-#include "isubd/tools/schemeOptions.h"
+#include "isubd/tools/tableJob.h"
 
 #include <array>
 #include <string>
