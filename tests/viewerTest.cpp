@@ -153,7 +153,7 @@ TEST(ViewerCamera, ParsesTheUpAxisAndRefusesOthers) {
         viewer::ParseUpAxis("x");
         FAIL();
     } catch (const std::invalid_argument& e) {
-        EXPECT_EQ(std::string(e.what()), "--up 'x': expected y or z");
+        EXPECT_EQ(std::string(e.what()), "--up: unknown value 'x' (expected y or z)");
     }
 }
 
@@ -406,9 +406,12 @@ TEST(ViewerCli, BadInputGivesOneLineAndNoFile) {
         {"", "assets/cube.obj --size 640 --offscreen '" + out + "'", "--size '640'", 1},
         {"", "assets/cube.obj --size 99999x10 --offscreen '" + out + "'", "--size", 1},
         {"", "assets/cube.obj --camera 1,2 --offscreen '" + out + "'", "--camera '1,2'", 1},
-        {"", "assets/cube.obj --up x --offscreen '" + out + "'", "--up 'x': expected y or z", 1},
-        {"", "assets/cube.obj --up x", "--up 'x': expected y or z", 1}, // before any window
-        {"", "assets/cube.obj --shading flat --offscreen '" + out + "'", "--shading 'flat'", 1},
+        {"", "assets/cube.obj --up x --offscreen '" + out + "'",
+         "--up: unknown value 'x' (expected y or z)", 1},
+        {"", "assets/cube.obj --up x", "--up: unknown value 'x' (expected y or z)",
+         1}, // before any window
+        {"", "assets/cube.obj --shading flat --offscreen '" + out + "'",
+         "--shading: unknown value 'flat'", 1},
         {"", "assets/cube.obj --levels -1 --offscreen '" + out + "'", "--levels -1", 1},
         {"", "assets/cube.obj --scheme lagrange --points 6 --offscreen '" + out + "'", "vertex 0",
          1},
@@ -418,7 +421,8 @@ TEST(ViewerCli, BadInputGivesOneLineAndNoFile) {
         // No EGL vendor library: glvnd finds no driver.
         {"__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json",
          "assets/cube.obj --gl egl --offscreen '" + out + "'", "no EGL context", 1},
-        {"", "assets/cube.obj --gl vulkan --offscreen '" + out + "'", "--gl 'vulkan'", 1},
+        {"", "assets/cube.obj --gl vulkan --offscreen '" + out + "'",
+         "--gl: unknown value 'vulkan'", 1},
         // Osd's GL evaluators cannot see an OSMesa context: the line names the back end.
         {"", "assets/cube.obj --evaluator osd-glcompute --offscreen '" + out + "'",
          "needs --offscreen OUT.png --gl egl", 1},
@@ -684,9 +688,9 @@ TEST(ViewerOptions, NamesParseAndOtherNamesAreRefusedWithTheChoices) {
     EXPECT_EQ(viewer::ParseShading("isophote"), viewer::Shading::Isophote);
     EXPECT_EQ(viewer::ParseHeadlessBackend("egl"), viewer::HeadlessBackend::Egl);
     EXPECT_EQ(message(viewer::ParseShading, "flat"),
-              "--shading 'flat': expected smooth, isophote or none");
+              "--shading: unknown value 'flat' (expected smooth, isophote or none)");
     EXPECT_EQ(message(viewer::ParseNormalSource, "vertex"),
-              "--normals 'vertex': expected limit or faces");
+              "--normals: unknown value 'vertex' (expected limit or faces)");
     EXPECT_EQ(message(viewer::ParseHeadlessBackend, "vulkan"),
-              "--gl 'vulkan': expected osmesa or egl");
+              "--gl: unknown value 'vulkan' (expected osmesa or egl)");
 }

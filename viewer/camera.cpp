@@ -1,5 +1,7 @@
 #include "camera.h"
 
+#include "isubd/tools/names.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -107,13 +109,8 @@ void ParseCamera(const std::string& text, Camera& camera) {
 }
 
 UpAxis ParseUpAxis(const std::string& text) {
-    if (text == "y") {
-        return UpAxis::Y;
-    }
-    if (text == "z") {
-        return UpAxis::Z;
-    }
-    throw std::invalid_argument("--up '" + text + "': expected y or z");
+    static const tools::NameTable<UpAxis> names({{"y", UpAxis::Y}, {"z", UpAxis::Z}});
+    return names.Parse("--up", text);
 }
 
 } // namespace viewer

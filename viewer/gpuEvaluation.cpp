@@ -2,6 +2,8 @@
 
 #include "gpuEvaluation.h"
 
+#include "isubd/tools/names.h"
+
 #include <opensubdiv/osd/bufferDescriptor.h>
 #include <opensubdiv/osd/glComputeEvaluator.h>
 #include <opensubdiv/osd/glVertexBuffer.h>
@@ -14,18 +16,23 @@ namespace viewer {
 
 namespace Osd = OpenSubdiv::Osd;
 
+namespace {
+
+const tools::NameTable<GpuEvaluatorKind> kGpuEvaluatorNames(
+    {{"osd-glcompute", GpuEvaluatorKind::GLCompute}, {"osd-glxfb", GpuEvaluatorKind::GLXFB}});
+
+} // namespace
+
 bool ParseGpuEvaluator(const std::string& name, GpuEvaluatorKind& kind) {
-    for (GpuEvaluatorKind k : {GpuEvaluatorKind::GLCompute, GpuEvaluatorKind::GLXFB}) {
-        if (name == GetGpuEvaluatorName(k)) {
-            kind = k;
-            return true;
-        }
+    const GpuEvaluatorKind* k = kGpuEvaluatorNames.Find(name);
+    if (k) {
+        kind = *k;
     }
-    return false;
+    return k != nullptr;
 }
 
 const char* GetGpuEvaluatorName(GpuEvaluatorKind kind) {
-    return kind == GpuEvaluatorKind::GLCompute ? "osd-glcompute" : "osd-glxfb";
+    return kGpuEvaluatorNames.GetName(kind);
 }
 
 namespace {

@@ -2,9 +2,9 @@
 
 #include "offscreen.h"
 
-#include "enumNames.h"
-
 #include "renderer.h"
+
+#include "isubd/tools/names.h"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -20,13 +20,19 @@
 namespace isubd {
 namespace viewer {
 
+namespace {
+
+const tools::NameTable<HeadlessBackend> kHeadlessBackendNames({{"osmesa", HeadlessBackend::OSMesa},
+                                                               {"egl", HeadlessBackend::Egl}});
+
+} // namespace
+
 HeadlessBackend ParseHeadlessBackend(const std::string& name) {
-    const HeadlessBackend all[] = {HeadlessBackend::OSMesa, HeadlessBackend::Egl};
-    return ParseEnumName("--gl", name, all, GetHeadlessBackendName);
+    return kHeadlessBackendNames.Parse("--gl", name);
 }
 
 const char* GetHeadlessBackendName(HeadlessBackend backend) {
-    return backend == HeadlessBackend::Egl ? "egl" : "osmesa";
+    return kHeadlessBackendNames.GetName(backend);
 }
 
 namespace {

@@ -2,7 +2,7 @@
 
 #include "renderer.h"
 
-#include "enumNames.h"
+#include "isubd/tools/names.h"
 
 #include <Eigen/Geometry>
 
@@ -292,21 +292,20 @@ void RenderTarget::BlitToScreen() {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
+namespace {
+
+const tools::NameTable<Shading> kShadingNames({{"smooth", Shading::Smooth},
+                                               {"isophote", Shading::Isophote},
+                                               {"none", Shading::None}});
+
+} // namespace
+
 Shading ParseShading(const std::string& name) {
-    const Shading all[] = {Shading::Smooth, Shading::Isophote, Shading::None};
-    return ParseEnumName("--shading", name, all, GetShadingName);
+    return kShadingNames.Parse("--shading", name);
 }
 
 const char* GetShadingName(Shading shading) {
-    switch (shading) {
-    case Shading::Smooth:
-        return "smooth";
-    case Shading::Isophote:
-        return "isophote";
-    case Shading::None:
-        return "none";
-    }
-    return "?";
+    return kShadingNames.GetName(shading);
 }
 
 // The GPU path's face normals: the incidence of the refined quads, as texel buffers.

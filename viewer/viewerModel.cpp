@@ -1,12 +1,11 @@
 #include "viewerModel.h"
 
-#include "enumNames.h"
-
 #include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/far/refinerAccess.h"
 #include "isubd/io/meshIO.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/mask/rational.h"
+#include "isubd/tools/names.h"
 
 #include <algorithm>
 #include <chrono>
@@ -107,13 +106,19 @@ std::vector<unsigned> FanTriangulate(const std::vector<int>& faceSizes,
 
 } // namespace
 
+namespace {
+
+const tools::NameTable<NormalSource> kNormalSourceNames({{"limit", NormalSource::Limit},
+                                                         {"faces", NormalSource::Faces}});
+
+} // namespace
+
 NormalSource ParseNormalSource(const std::string& name) {
-    const NormalSource all[] = {NormalSource::Limit, NormalSource::Faces};
-    return ParseEnumName("--normals", name, all, GetNormalSourceName);
+    return kNormalSourceNames.Parse("--normals", name);
 }
 
 const char* GetNormalSourceName(NormalSource source) {
-    return source == NormalSource::Limit ? "limit" : "faces";
+    return kNormalSourceNames.GetName(source);
 }
 
 tools::SchemeCliOptions GetScaledSchemeOptions(const ViewerSettings& settings) {
