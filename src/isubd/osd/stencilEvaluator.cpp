@@ -82,6 +82,9 @@ void Run(const REAL* src, int srcStride, REAL* dst, int dstStride, int first, in
     case 4:
         Kernel<4, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
         break;
+    case 2: // texture coordinates
+        Kernel<2, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
+        break;
     case 1:
         Kernel<1, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
         break;
