@@ -604,6 +604,13 @@ TEST(Cli, RefineCountsTheSmoothSplitAsLevelOne) {
     ExpectCleanFailure(
         "refine " + in + " --scheme kobbelt --split midpoint -o " + Temp("never.obj"),
         "--split: unknown value 'midpoint' (expected smooth or linear)", Temp("never.obj"));
+    // A bad name is a usage error, refused as the command line is parsed (exit 2).
+    for (const char* option : {"--split midpoint", "--fvar-linear linear", "--evaluator gpu"}) {
+        EXPECT_EQ(RunIsubd("refine " + in + " " + std::string(option) + " -o " + Temp("never.obj"))
+                      .exitCode,
+                  2)
+            << option;
+    }
 }
 
 TEST(Cli, RefineKobbeltRefusesBadMeshes) {

@@ -123,7 +123,8 @@ Command AddRefineCommand(CLI::App& app) {
     sub->add_option("--evaluator", options->evaluator,
                     "build the last level's stencil table and apply it with isubd (isubd's "
                     "evaluator, all cores), osd-cpu, osd-omp or far; without it the rules "
-                    "refine the positions directly, level by level, in double precision");
+                    "refine the positions directly, level by level, in double precision")
+        ->check(tools::GetEvaluatorNames().GetCheck());
     sub->add_flag("--normals", options->normals,
                   "write the limit surface's normals (OBJ vn, PLY nx ny nz, OFF NOFF; one per "
                   "vertex, from the "

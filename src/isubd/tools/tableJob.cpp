@@ -39,13 +39,15 @@ void TableJobOptions::AddTo(CLI::App& app) {
     app.add_option("--split", split,
                    "non-quad faces: smooth (the first level, its new points by interpolatory "
                    "rules; default) or linear (edge midpoints and centroids first, not a level)")
-        ->capture_default_str();
+        ->capture_default_str()
+        ->check(GetSplitRuleNames().GetCheck());
     app.add_option("--fvar-linear", fvarLinear,
                    "texture coordinates (OBJ vt, PLY/OFF per vertex) where their topology has "
                    "seams and boundaries, as OpenSubdiv's FVarLinearInterpolation: none (the "
                    "scheme everywhere, seams are boundaries; default), corners-only (the same for "
                    "isubd's schemes), boundaries (linear along seams and boundaries) or all "
-                   "(bilinear)");
+                   "(bilinear)")
+        ->check(GetFVarLinearNames().GetCheck());
 }
 
 std::uint64_t ParseMemoryLimit(double gib) {
