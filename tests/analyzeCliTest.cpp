@@ -9,6 +9,7 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
 
 using isubd::test::Contains;
 using isubd::test::CountLines;
@@ -131,5 +132,37 @@ TEST(AnalyzeCli, BadInputGivesOneLine) {
         const Output r = Analyze(args, true);
         EXPECT_NE(r.exitCode, 0) << args;
         EXPECT_EQ(CountLines(r.text), 1) << args << "\n" << r.text;
+    }
+}
+
+// An option the chosen analysis does not read is a usage error naming it (exit 2), never
+// dropped: each analysis reads only its own, given even at its default value.
+TEST(AnalyzeCli, OptionsTheAnalysisDoesNotReadAreRefused) {
+    const std::pair<std::string, std::string> refused[] = {
+        {"--scheme kobbelt --scan-tension",
+         "--scan-tension is not read by the spectra at irregular vertices"},
+        {"--scheme kobbelt --vertex-parameter 0",
+         "--vertex-parameter is not read by the spectra at irregular vertices"},
+        {"--arity 3 --valence 5 --max-steps 24",
+         "--max-steps is not read by the spectra at irregular vertices"},
+        {"--scheme kobbelt --order 1", "--order is not read by the spectra at irregular vertices"},
+        {"--arity 3 --order 2", "--order is not read by the analysis of a curve scheme"},
+        {"--arity 2x3 --order 2", "--order is not read by the analysis of a tensor product"},
+        {"--scan-tension --tension -1/16", "--tension is not read by the tension scan"},
+        {"--scan-tension --vertex-parameter 1/16",
+         "--vertex-parameter is not read by the tension scan"},
+    };
+    for (const auto& [args, message] : refused) {
+        const Output out = Analyze(args, true);
+        EXPECT_EQ(out.exitCode, 2) << args;
+        EXPECT_EQ(CountLines(out.text), 1) << args << "\n" << out.text;
+        EXPECT_TRUE(Contains(out.text, message)) << args << "\n" << out.text;
+    }
+    // What each analysis reads is taken.
+    for (const char* args :
+         {"--scan-tension --order 2 --max-steps 8", "--arity 3 --vertex-parameter 0 --max-steps 8",
+          "--arity 2x3 --vertex-parameter 0", "--scheme kobbelt --valence 5",
+          "--arity 3 --valence 5 --tension -5/81 --tension -4/81"}) {
+        EXPECT_EQ(Analyze(args).exitCode, 0) << args;
     }
 }

@@ -462,8 +462,8 @@ def _fractions_in(report):
     return report
 
 
-def analyze(scheme=None, arity=2, points=4, tensions=None, vertex_parameter=0,
-            scan_tension=False, order=1, max_steps=24, valences=None):
+def analyze(scheme=None, arity=None, points=None, tensions=None, vertex_parameter=None,
+            scan_tension=False, order=None, max_steps=None, valences=None):
     """What `isubd analyze --format json` gives, as Python objects (exact values as
     Fractions, floating-point ones as floats; None for no bound):
 
@@ -472,7 +472,24 @@ def analyze(scheme=None, arity=2, points=4, tensions=None, vertex_parameter=0,
       analyze(isubd.Lagrange(arity=(2, 3)))     a tensor product, both directions
       analyze(isubd.Kobbelt(omega=1))           the spectra at valences 3..12 (valences=)
       analyze(arity=2, scan_tension=True)       the tension interval where C^order is proved
+
+    arity (2), points (4) and tensions describe the curve scheme when no scheme is given.
+    An argument the chosen analysis does not read (order= without scan_tension=, say) is
+    refused with a ValueError naming it, as the CLI refuses its option.
     """
+    if scheme is not None and (arity, points, tensions) != (None, None, None):
+        raise ValueError("analyze: arity=, points= and tensions= describe the curve scheme "
+                         "when no scheme is given; give them to the scheme instead "
+                         "(isubd.Lagrange(arity=..., points=..., tensions=...))")
+    read = [key for key, value in (("vertex-parameter", vertex_parameter),
+                                   ("scan-tension", scan_tension or None), ("order", order),
+                                   ("max-steps", max_steps), ("valence", valences),
+                                   ("tension", tensions)) if value is not None]
+    arity = 2 if arity is None else arity
+    points = 4 if points is None else points
+    vertex_parameter = 0 if vertex_parameter is None else vertex_parameter
+    order = 1 if order is None else order
+    max_steps = 24 if max_steps is None else max_steps
     if scheme is None:
         options = Lagrange(arity=arity, points=points, tensions=tensions)._options()
         given = False
@@ -484,5 +501,6 @@ def analyze(scheme=None, arity=2, points=4, tensions=None, vertex_parameter=0,
     v = [_count(k, "valences") for k in (valences or [])]
     text = _call(_isubd.analyze_json, options, given, _rational(vertex_parameter,
                                                                  "vertex_parameter"),
-                 bool(scan_tension), _count(order, "order"), _count(max_steps, "max_steps"), v)
+                 bool(scan_tension), _count(order, "order"), _count(max_steps, "max_steps"), v,
+                 read)
     return _fractions_in(json.loads(text))

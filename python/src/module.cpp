@@ -20,6 +20,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -562,25 +563,32 @@ PYBIND11_MODULE(_isubd, m) {
         // The scheme's parameters as the library takes them: a bad one raises now.
         ToSchemeOptions(scheme).CreateScheme();
     });
-    m.def("analyze_json",
-          [](const py::dict& scheme, bool schemeGiven, const std::string& vertexParameter,
-             bool scanTension, int order, int maxSteps, const std::vector<int>& valences) {
-              tools::AnalyzeOptions o;
-              o.scheme = ToSchemeOptions(scheme);
-              o.schemeGiven = schemeGiven;
-              o.vertexParameter = vertexParameter;
-              o.scanTension = scanTension;
-              o.order = order;
-              o.maxSteps = maxSteps;
-              o.valences = valences;
-              o.format = tools::GetReportFormatNames().GetName(tools::ReportFormat::Json);
-              std::ostringstream out;
-              {
-                  py::gil_scoped_release release;
-                  tools::WriteAnalysis(o, out);
-              }
-              return out.str();
-          });
+    m.def("analyze_json", [](const py::dict& scheme, bool schemeGiven,
+                             const std::string& vertexParameter, bool scanTension, int order,
+                             int maxSteps, const std::vector<int>& valences,
+                             const std::vector<std::string>& given) {
+        tools::AnalyzeOptions o;
+        o.scheme = ToSchemeOptions(scheme);
+        o.schemeGiven = schemeGiven;
+        o.vertexParameter = vertexParameter;
+        o.scanTension = scanTension;
+        o.order = order;
+        o.maxSteps = maxSteps;
+        o.valences = valences;
+        o.format = tools::GetReportFormatNames().GetName(tools::ReportFormat::Json);
+        // The keyword arguments by their Python names: "max-steps" is max_steps=.
+        tools::CheckAnalysisOptions(o, given, [](const std::string& key) {
+            std::string name = key == "valence" ? "valences" : key == "tension" ? "tensions" : key;
+            std::replace(name.begin(), name.end(), '-', '_');
+            return name + "=";
+        });
+        std::ostringstream out;
+        {
+            py::gil_scoped_release release;
+            tools::WriteAnalysis(o, out);
+        }
+        return out.str();
+    });
 
     BindTables(m);
 }

@@ -251,6 +251,16 @@ QUAD = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
     (lambda: isubd.mask(1, 4), ValueError, "arity"),
     (lambda: isubd.analyze(arity=2, points=4, max_steps=0), ValueError, "max_steps 0"),
     (lambda: isubd.analyze(isubd.Kobbelt(), valences=[2]), ValueError, "valences 2"),
+    # Never an argument dropped: what the chosen analysis does not read is refused.
+    (lambda: isubd.analyze(isubd.Kobbelt(), arity=3), ValueError, "give them to the scheme"),
+    (lambda: isubd.analyze(arity=3, order=2), ValueError,
+     "order= is not read by the analysis of a curve scheme"),
+    (lambda: isubd.analyze(isubd.Kobbelt(), scan_tension=True), ValueError,
+     "scan_tension= is not read by the spectra at irregular vertices"),
+    (lambda: isubd.analyze(isubd.Kobbelt(), max_steps=8), ValueError,
+     "max_steps= is not read by the spectra"),
+    (lambda: isubd.analyze(arity=2, scan_tension=True, tensions=["1/20"]), ValueError,
+     "tensions= is not read by the tension scan"),
     (lambda: isubd.mask(2, 5), ValueError, "points"),
 ])
 def test_bad_input_raises_with_one_line(call, error, words):

@@ -43,6 +43,15 @@ Command AddAnalyzeCommand(CLI::App& app) {
     return {sub, [options, sub]() {
                 options->scheme.CheckGiven(*sub);
                 options->schemeGiven = sub->count("--scheme") > 0;
+                std::vector<std::string> given;
+                for (const char* key : {"vertex-parameter", "scan-tension", "order", "max-steps",
+                                        "valence", "tension", "tension-v"}) {
+                    if (sub->count(std::string("--") + key) > 0) {
+                        given.emplace_back(key);
+                    }
+                }
+                tools::CheckAnalysisOptions(*options, given,
+                                            [](const std::string& key) { return "--" + key; });
                 return tools::WriteAnalysis(*options, std::cout);
             }};
 }

@@ -6,6 +6,7 @@
 
 #include "isubd/analysis/analysis.h"
 #include "isubd/analysis/subdivisionMatrix.h"
+#include "isubd/tools/commandLine.h"
 #include "isubd/tools/names.h"
 
 #include <nlohmann/json.hpp>
@@ -371,18 +372,75 @@ int RunScan(const AnalyzeOptions& o, const stencils::SchemeOptions& s, std::ostr
 
 } // namespace
 
-int WriteAnalysis(const AnalyzeOptions& o, std::ostream& out) {
+AnalysisKind GetAnalysisKind(const AnalyzeOptions& o) {
     const stencils::SchemeOptions s = o.scheme.Get();
     if (s.name == "kobbelt" || !o.valences.empty()) {
-        return RunVertexSpectra(o, s, out);
+        return AnalysisKind::VertexSpectra;
     }
     if (o.scanTension) {
-        return RunScan(o, s, out);
+        return AnalysisKind::TensionScan;
     }
     const bool surface = o.schemeGiven || s.arity[0] != s.arity[1] || s.points[0] != s.points[1] ||
                          o.scheme.arity.find('x') != std::string::npos ||
                          o.scheme.points.find('x') != std::string::npos;
-    return surface ? RunTensorProduct(o, s, out) : RunCurve(o, s, out);
+    return surface ? AnalysisKind::TensorProduct : AnalysisKind::Curve;
+}
+
+void CheckAnalysisOptions(const AnalyzeOptions& o, const std::vector<std::string>& given,
+                          const std::function<std::string(const std::string&)>& spell) {
+    using Kind = AnalysisKind;
+    struct Use {
+        const char* key;
+        std::vector<Kind> kinds; // the analyses that read it
+        const char* what;        // what it is for
+    };
+    static const Use uses[] = {
+        {"vertex-parameter",
+         {Kind::Curve, Kind::TensorProduct},
+         "it sets the vertex rule of a curve scheme's analysis"},
+        {"scan-tension",
+         {Kind::TensionScan},
+         "it asks for the tension scan, but Kobbelt's scheme and valences ask for the spectra"},
+        {"order", {Kind::TensionScan}, "it is the C^order the tension scan proves"},
+        {"max-steps",
+         {Kind::Curve, Kind::TensorProduct, Kind::TensionScan},
+         "it bounds Dyn's test in the analyses of curve rules and the scan"},
+        {"valence", {Kind::VertexSpectra}, "it asks for the spectra"},
+        {"tension",
+         {Kind::Curve, Kind::TensorProduct, Kind::VertexSpectra},
+         "it sets a tension, which the scan varies itself"},
+        {"tension-v",
+         {Kind::Curve, Kind::TensorProduct, Kind::VertexSpectra},
+         "it sets a tension, which the scan varies itself"},
+    };
+    static const char* const names[] = {"the spectra at irregular vertices", "the tension scan",
+                                        "the analysis of a tensor product",
+                                        "the analysis of a curve scheme"};
+    const Kind kind = GetAnalysisKind(o);
+    for (const std::string& key : given) {
+        for (const Use& use : uses) {
+            if (key == use.key &&
+                std::find(use.kinds.begin(), use.kinds.end(), kind) == use.kinds.end()) {
+                throw UsageError(spell(key) + " is not read by " + names[static_cast<int>(kind)] +
+                                 " (" + use.what + ")");
+            }
+        }
+    }
+}
+
+int WriteAnalysis(const AnalyzeOptions& o, std::ostream& out) {
+    const stencils::SchemeOptions s = o.scheme.Get();
+    switch (GetAnalysisKind(o)) {
+    case AnalysisKind::VertexSpectra:
+        return RunVertexSpectra(o, s, out);
+    case AnalysisKind::TensionScan:
+        return RunScan(o, s, out);
+    case AnalysisKind::TensorProduct:
+        return RunTensorProduct(o, s, out);
+    case AnalysisKind::Curve:
+        break;
+    }
+    return RunCurve(o, s, out);
 }
 
 } // namespace tools

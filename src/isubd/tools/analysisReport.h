@@ -6,6 +6,7 @@
 
 #include "isubd/tools/schemeOptions.h"
 
+#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -25,10 +26,26 @@ struct AnalyzeOptions {
     bool schemeGiven = false;
 };
 
-/// The analysis the options ask for: the spectra at irregular vertices (kobbelt, or
-/// valences given), a tension scan, a tensor product's directions, or one curve scheme.
-/// Returns the exit code (0); throws std::invalid_argument with a one-line reason naming
-/// the option.
+/// The analysis the options ask for.
+enum class AnalysisKind {
+    VertexSpectra, ///< kobbelt, or valences given: local subdivision matrices
+    TensionScan,   ///< --scan-tension
+    TensorProduct, ///< both directions of a surface scheme
+    Curve,         ///< one curve scheme
+};
+AnalysisKind GetAnalysisKind(const AnalyzeOptions& o);
+
+/// Refuses, as a UsageError, the first option of `given` that the analysis the options ask
+/// for does not read, in one line naming it (spelled by `spell`: the CLI's "--order",
+/// Python's "order=") and what does: never an option dropped silently. Keys:
+/// "vertex-parameter", "scan-tension", "order", "max-steps", "valence", "tension",
+/// "tension-v".
+void CheckAnalysisOptions(const AnalyzeOptions& o, const std::vector<std::string>& given,
+                          const std::function<std::string(const std::string&)>& spell);
+
+/// The analysis GetAnalysisKind() names: the spectra at irregular vertices, a tension scan,
+/// a tensor product's directions, or one curve scheme. Returns the exit code (0); throws
+/// std::invalid_argument with a one-line reason naming the option.
 int WriteAnalysis(const AnalyzeOptions& o, std::ostream& out);
 
 } // namespace tools
