@@ -4,6 +4,7 @@
 #include "isubd/stencils/virtualPoint.h"
 #include "isubd/topology/halfEdges.h"
 #include "isubd/topology/nonManifold.h"
+#include "isubd/topology/parallel.h"
 #include "isubd/topology/quadTopology.h"
 
 #include <Eigen/Dense>
@@ -165,7 +166,7 @@ public:
         // Each vertex's points behind it, a sector at a time (a vertex writes its own
         // corners only); then the edge points, which read them.
         _behind.resize(m.fv.size());
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (m.numVertices >= topology::kMinParallelItems)
         for (int v = 0; v < m.numVertices; ++v) {
             SetBehind(v);
         }

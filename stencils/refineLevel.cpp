@@ -2,6 +2,7 @@
 
 #include "isubd/stencils/levelMasks.h"
 #include "isubd/stencils/terms.h"
+#include "isubd/topology/parallel.h"
 #include "isubd/topology/quadRefinement.h"
 
 #include <exception>
@@ -83,8 +84,9 @@ public:
 private:
     // The groups of one phase in parallel; the first exception is rethrown after them.
     void RunPhase(int phase, const MaskPhase& info) {
+        const bool parallel = info.numGroups >= topology::kMinParallelItems;
         if (info.keepsParents) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (parallel)
             for (int v = 0; v < info.numGroups; ++v) {
                 _dst[v].Clear();
                 _dst[v].AddWithWeight(_src[v], 1.0); // what the mask {(v, 1)} gave
@@ -101,7 +103,7 @@ private:
             _kept.assign(std::size_t(_numChildren), 0);
         }
         std::exception_ptr error;
-#pragma omp parallel
+#pragma omp parallel if (parallel)
         {
             Scratch scratch{_masks.CreateScratch(), {}, {}, {}, {}};
 #pragma omp for schedule(dynamic, 256)

@@ -54,7 +54,7 @@ topology::CompressedRows BuildRows(int numRows, const Compute& compute) {
     std::vector<Terms> chunks(static_cast<std::size_t>(numChunks));
     topology::CompressedRows table;
     table.offsets.assign(static_cast<std::size_t>(numRows) + 1, 0);
-#pragma omp parallel
+#pragma omp parallel if (numChunks > 1)
     {
         Terms row;
 #pragma omp for schedule(dynamic, 1)
@@ -70,7 +70,7 @@ topology::CompressedRows BuildRows(int numRows, const Compute& compute) {
     std::partial_sum(table.offsets.begin(), table.offsets.end(), table.offsets.begin());
     table.indices.resize(static_cast<std::size_t>(table.offsets.back()));
     table.weights.resize(static_cast<std::size_t>(table.offsets.back()));
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (numChunks > 1)
     for (int c = 0; c < numChunks; ++c) {
         int k = table.offsets[c * kChunk];
         for (const auto& t : chunks[c]) {

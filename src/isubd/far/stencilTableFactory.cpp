@@ -11,6 +11,7 @@
 #include "isubd/stencils/refineLevel.h"
 #include "isubd/stencils/scheme.h"
 #include "isubd/stencils/sparseStencil.h"
+#include "isubd/topology/parallel.h"
 
 #include <omp.h>
 
@@ -41,7 +42,7 @@ CompressedRows BuildLevelRows(const Refiner& refiner, int level) {
     CompressedRows rows;
     const int numChildren = static_cast<int>(children.size());
     rows.offsets.assign(numChildren + 1, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (numChildren >= topology::kMinParallelItems)
     for (int c = 0; c < numChildren; ++c) {
         children[c].Finalize();
         rows.offsets[c + 1] = static_cast<int>(children[c].GetEntries().size());
@@ -49,14 +50,14 @@ CompressedRows BuildLevelRows(const Refiner& refiner, int level) {
     for (int c = 0; c < numChildren; ++c) {
         rows.offsets[c + 1] += rows.offsets[c];
     }
-#pragma omp parallel sections
+#pragma omp parallel sections if (numChildren >= topology::kMinParallelItems)
     {
 #pragma omp section
         ResizeLarge(rows.indices, rows.offsets.back());
 #pragma omp section
         ResizeLarge(rows.weights, rows.offsets.back());
     }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (numChildren >= topology::kMinParallelItems)
     for (int c = 0; c < numChildren; ++c) {
         int k = rows.offsets[c];
         for (const auto& e : children[c].GetEntries()) {
@@ -89,7 +90,7 @@ void Compose(const CompressedRows& level, const CompressedRows& previous, int nu
              std::vector<int>& offsets, std::vector<int>& indices, std::vector<REAL>& weights) {
     const int numRows = level.GetNumRows();
     offsets.assign(numRows + 1, 0);
-#pragma omp parallel
+#pragma omp parallel if (numRows >= topology::kMinParallelItems)
     {
         std::vector<double> accumulator(numControl, 0.0);
         std::vector<int> stamp(numControl, -1), touched;

@@ -202,7 +202,7 @@ void WriteBlocks(std::ostream& out, long long numLines, std::size_t maxLineBytes
     std::vector<std::size_t> sizes(buffers.size());
     for (long long first = 0; first < numBlocks; first += perBatch) {
         const long long count = std::min(perBatch, numBlocks - first);
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (count > 1)
         for (long long b = 0; b < count; ++b) {
             std::unique_ptr<char[]>& buffer = buffers[static_cast<std::size_t>(b)];
             if (!buffer) {

@@ -1,4 +1,5 @@
 #include "isubd/topology/quadRefinement.h"
+#include "isubd/topology/parallel.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -236,7 +237,7 @@ void QuadRefinement::PopulateChildEdgesFromFaces(std::vector<int>& edgeVerts,
                                                  std::vector<unsigned char>& edgeDirs) const {
     const QuadTopology& parent = *_parent;
     const int numFaces = parent.GetNumFaces();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (numFaces >= kMinParallelItems)
     for (int f = 0; f < numFaces; ++f) {
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
         const int* fe = parent.GetFaceEdges(f);
@@ -299,7 +300,7 @@ void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets
     std::vector<int>& faceEdges = faceEdgesOrNull ? *faceEdgesOrNull : noEdges;
     faceEdges.assign(faceEdgesOrNull ? 4 * static_cast<std::size_t>(numChildFaces) : 0, 0);
     const bool withEdges = faceEdgesOrNull != nullptr;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (numFaces >= kMinParallelItems)
     for (int f = 0; f < numFaces; ++f) {
         const int na = GetFaceArityA(f), nb = GetFaceArityB(f);
         auto horizontal = [&](int a, int b) { // segment (a, b) - (a + 1, b)
