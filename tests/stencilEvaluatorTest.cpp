@@ -20,6 +20,8 @@
 
 #include <cmath>
 #include <memory>
+#include <tuple>
+#include <vector>
 
 namespace Far = OpenSubdiv::Far;
 using OpenSubdiv::Osd::BufferDescriptor;
@@ -59,7 +61,7 @@ TEST(StencilEvaluator, MatchesOsdCpuEvaluator) {
          {IsubdTable("lagrange", 3), IsubdTable("kobbelt", 2), CatmarkTable(3)}) {
         const int numControl = table->GetNumControlVertices();
         const int numStencils = table->GetNumStencils();
-        for (int length : {1, 3, 4, 5}) {
+        for (int length : {1, 2, 3, 4, 5}) {
             for (int pad : {0, 2}) {
                 const int stride = length + pad, offset = pad;
                 std::vector<float> src(static_cast<std::size_t>(numControl) * stride + offset);
@@ -107,6 +109,39 @@ TEST(StencilEvaluator, MatchesOsdCpuEvaluator) {
                     }
                 }
             }
+        }
+    }
+}
+
+// Texture coordinates (2 floats) are summed in entry order, as the generic path sums any
+// length: the first two of 5-float data give the same floats, bit for bit.
+TEST(StencilEvaluator, TwoFloatsKeepTheGenericPathsValues) {
+    const auto table = IsubdTable("kobbelt", 2);
+    const int numControl = table->GetNumControlVertices();
+    const int numStencils = table->GetNumStencils();
+    std::vector<float> uv(static_cast<std::size_t>(numControl) * 2),
+        wide(static_cast<std::size_t>(numControl) * 5);
+    for (int v = 0; v < numControl; ++v) {
+        for (int c = 0; c < 5; ++c) {
+            const float x = static_cast<float>(std::sin(0.37 * v + c) * 3);
+            wide[std::size_t(v) * 5 + c] = x;
+            if (c < 2) {
+                uv[std::size_t(v) * 2 + c] = x;
+            }
+        }
+    }
+    std::vector<float> uvOut(static_cast<std::size_t>(numStencils) * 2),
+        wideOut(static_cast<std::size_t>(numStencils) * 5);
+    for (auto [src, dst, length] :
+         {std::make_tuple(&uv, &uvOut, 2), std::make_tuple(&wide, &wideOut, 5)}) {
+        ASSERT_TRUE(isubd::osd::StencilEvaluator::EvalStencils(
+            src->data(), BufferDescriptor(0, length, length), dst->data(),
+            BufferDescriptor(0, length, length), &table->GetSizes()[0], &table->GetOffsets()[0],
+            &table->GetControlIndices()[0], &table->GetWeights()[0], 0, numStencils, 1));
+    }
+    for (int s = 0; s < numStencils; ++s) {
+        for (int c = 0; c < 2; ++c) {
+            ASSERT_EQ(uvOut[std::size_t(s) * 2 + c], wideOut[std::size_t(s) * 5 + c]) << s;
         }
     }
 }

@@ -53,6 +53,30 @@ void Kernel(const REAL* __restrict src, int srcStride, REAL* __restrict dst, int
     }
 }
 
+// DIM floats, summed in entry order as KernelAny does (the same values, bit for bit), with
+// the accumulators in registers.
+template <int DIM, class REAL>
+void KernelInOrder(const REAL* __restrict src, int srcStride, REAL* __restrict dst, int dstStride,
+                   int first, const int* __restrict sizes, const int* __restrict indices,
+                   const REAL* __restrict weights, int begin, int end) {
+    for (int s = begin; s < end; ++s) {
+        const int n = sizes[s];
+        REAL a[DIM] = {};
+        for (int k = 0; k < n; ++k) {
+            const REAL* p = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
+            for (int i = 0; i < DIM; ++i) {
+                a[i] += weights[k] * p[i];
+            }
+        }
+        REAL* out = dst + static_cast<std::ptrdiff_t>(s - first) * dstStride;
+        for (int i = 0; i < DIM; ++i) {
+            out[i] = a[i];
+        }
+        indices += n;
+        weights += n;
+    }
+}
+
 // Any length: one accumulator array per stencil.
 template <class REAL>
 void KernelAny(int length, const REAL* src, int srcStride, REAL* dst, int dstStride, int first,
@@ -82,8 +106,9 @@ void Run(const REAL* src, int srcStride, REAL* dst, int dstStride, int first, in
     case 4:
         Kernel<4, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
         break;
-    case 2: // texture coordinates
-        Kernel<2, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
+    case 2: // texture coordinates: in order, so that they keep the generic path's values
+        KernelInOrder<2, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights,
+                               begin, end);
         break;
     case 1:
         Kernel<1, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
