@@ -415,7 +415,10 @@ TEST(ViewerCli, BadInputGivesOneLineAndNoFile) {
         {"", "assets/cube.obj --levels -1 --offscreen '" + out + "'", "--levels -1", 1},
         {"", "assets/cube.obj --scheme lagrange --points 6 --offscreen '" + out + "'", "vertex 0",
          1},
-        {"", "assets/cube.obj --evaluator gpu --offscreen '" + out + "'", "gpu", 1},
+        {"", "assets/cube.obj --evaluator gpu --offscreen '" + out + "'",
+         "--evaluator: unknown value 'gpu' (expected isubd, osd-cpu, osd-omp, far, osd-glcompute "
+         "or osd-glxfb)",
+         1},
         {"GALLIUM_DRIVER=bogus", "assets/cube.obj --offscreen '" + out + "'", "no OSMesa context",
          1},
         // No EGL vendor library: glvnd finds no driver.

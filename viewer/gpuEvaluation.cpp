@@ -35,6 +35,10 @@ const char* GetGpuEvaluatorName(GpuEvaluatorKind kind) {
     return kGpuEvaluatorNames.GetName(kind);
 }
 
+std::vector<std::string> GetGpuEvaluatorNames() {
+    return kGpuEvaluatorNames.GetNames();
+}
+
 namespace {
 
 std::vector<float> ReadBuffer(Osd::GLVertexBuffer* buffer) {

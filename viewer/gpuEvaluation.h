@@ -19,6 +19,8 @@ enum class GpuEvaluatorKind {
 /// True for "osd-glcompute" and "osd-glxfb" (setting kind), false for any other name.
 bool ParseGpuEvaluator(const std::string& name, GpuEvaluatorKind& kind);
 const char* GetGpuEvaluatorName(GpuEvaluatorKind kind);
+/// "osd-glcompute", "osd-glxfb": for messages that list every --evaluator.
+std::vector<std::string> GetGpuEvaluatorNames();
 
 /// \brief A stencil table evaluated by Osd on the GPU, into Osd::GLVertexBuffers that the
 /// renderer draws from without reading them back.

@@ -19,6 +19,7 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -63,7 +64,16 @@ int Run(ViewerCliOptions& o) {
     viewer::GpuEvaluatorKind gpu = viewer::GpuEvaluatorKind::GLCompute;
     const bool onGpu = viewer::ParseGpuEvaluator(o.evaluator, gpu);
     if (!onGpu) {
-        settings.evaluator = tools::GetEvaluatorNames().Parse("--evaluator", o.evaluator);
+        const osd::EvaluatorKind* cpu = tools::GetEvaluatorNames().Find(o.evaluator);
+        if (!cpu) { // the message lists both tables' names
+            std::vector<std::string> names = tools::GetEvaluatorNames().GetNames();
+            for (const std::string& name : viewer::GetGpuEvaluatorNames()) {
+                names.push_back(name);
+            }
+            throw std::invalid_argument("--evaluator: " +
+                                        tools::GetUnknownNameMessage(o.evaluator, names));
+        }
+        settings.evaluator = *cpu;
     }
     const viewer::HeadlessBackend backend = viewer::ParseHeadlessBackend(o.gl);
     settings.normals = viewer::ParseNormalSource(o.normals);
