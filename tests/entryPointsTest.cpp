@@ -160,8 +160,9 @@ TEST(TopologyDescriptor, HolesAreRefinedButNotEmitted) {
         const std::array<int, 4> corners = last.GetFaceVertices(f);
         EXPECT_TRUE(std::equal(corners.begin(), corners.end(), all.begin() + 4 * f)) << f;
     }
-    EXPECT_TRUE(last.GetEmittedVertices().empty());
-    EXPECT_EQ(last.GetEmittedMeshFaceVertices(), emitted);
+    const isubd::far::TopologyLevel::EmittedMesh mesh = last.GetEmittedMesh();
+    EXPECT_TRUE(mesh.vertices.empty());
+    EXPECT_EQ(mesh.faceVertices, emitted);
     EXPECT_EQ(last.GetNumVertices(), whole->GetLevel(levels).GetNumVertices());
 }
 

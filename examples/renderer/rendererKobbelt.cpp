@@ -19,7 +19,7 @@
 //                  faces: uvRefiner->GetLevel(L).GetEmittedFaceVertices()
 //   limit table    row i = emitted vertex i, which is level vertex limit.vertices[i]
 //                  (LimitStencilTableFactory::Result); faces:
-//                  refiner->GetLevel(L).GetEmittedMeshFaceVertices()
+//                  refiner->GetLevel(L).GetEmittedMesh().faceVertices
 //
 // All three face lists leave the holes out and list the same faces in the same order, so
 // corner c of one is corner c of the others. The first and last differ on non-manifold
@@ -242,7 +242,7 @@ FaceLists GetFaceLists(const isubd::far::Refiner& refiner, const isubd::far::Ref
                        int levels) {
     return {refiner.GetLevel(levels).GetEmittedFaceVertices(),
             uvRefiner.GetLevel(levels).GetEmittedFaceVertices(),
-            refiner.GetLevel(levels).GetEmittedMeshFaceVertices()};
+            refiner.GetLevel(levels).GetEmittedMesh().faceVertices};
 }
 
 //------------------------------------------------------------------------------

@@ -2,6 +2,8 @@
 
 #include "isubd/topology/quadTopology.h"
 
+#include <utility>
+
 namespace isubd {
 namespace far {
 
@@ -42,12 +44,9 @@ std::vector<int> TopologyLevel::GetEmittedFaceVertices() const {
     return _level->GetEmittedFaceVertices();
 }
 
-std::vector<int> TopologyLevel::GetEmittedMeshFaceVertices() const {
-    return _level->GetEmittedMesh().faceVertices;
-}
-
-std::vector<int> TopologyLevel::GetEmittedVertices() const {
-    return _level->GetEmittedMesh().vertices;
+TopologyLevel::EmittedMesh TopologyLevel::GetEmittedMesh() const {
+    topology::QuadTopology::EmittedMesh mesh = _level->GetEmittedMesh();
+    return {std::move(mesh.vertices), std::move(mesh.faceVertices)};
 }
 
 } // namespace far

@@ -40,14 +40,15 @@ public:
     /// cut into replaced by their originals: the faces a refined mesh emits, over this
     /// level's vertices (a stencil table's rows).
     std::vector<int> GetEmittedFaceVertices() const;
-    /// The same faces over the emitted vertices alone (the copies left out, the rest
-    /// numbered in order): the numbering of a limit table's rows
-    /// (LimitStencilTableFactory::Result::vertices maps them to this level's) and of
+    /// The mesh a refined level emits: its vertices but the copies that non-manifold input
+    /// was cut into, and the faces that are not holes over them. Its numbering is a limit
+    /// table's rows (LimitStencilTableFactory::Result::vertices is `vertices`) and
     /// `isubd refine`'s output.
-    std::vector<int> GetEmittedMeshFaceVertices() const;
-    /// Emitted vertex i is this level's vertex GetEmittedVertices()[i]; empty when every
-    /// vertex is emitted (no copies).
-    std::vector<int> GetEmittedVertices() const;
+    struct EmittedMesh {
+        std::vector<int> vertices;     ///< emitted vertex i is level vertex vertices[i]; empty: all
+        std::vector<int> faceVertices; ///< four per face, over the emitted vertices
+    };
+    EmittedMesh GetEmittedMesh() const;
 
 private:
     friend class Refiner;

@@ -372,8 +372,9 @@ int RunScan(const AnalyzeOptions& o, const stencils::SchemeOptions& s, std::ostr
 
 } // namespace
 
-AnalysisKind GetAnalysisKind(const AnalyzeOptions& o) {
-    const stencils::SchemeOptions s = o.scheme.Get();
+namespace {
+
+AnalysisKind GetKind(const AnalyzeOptions& o, const stencils::SchemeOptions& s) {
     if (s.name == "kobbelt" || !o.valences.empty()) {
         return AnalysisKind::VertexSpectra;
     }
@@ -384,6 +385,12 @@ AnalysisKind GetAnalysisKind(const AnalyzeOptions& o) {
                          o.scheme.arity.find('x') != std::string::npos ||
                          o.scheme.points.find('x') != std::string::npos;
     return surface ? AnalysisKind::TensorProduct : AnalysisKind::Curve;
+}
+
+} // namespace
+
+AnalysisKind GetAnalysisKind(const AnalyzeOptions& o) {
+    return GetKind(o, o.scheme.Get());
 }
 
 void CheckAnalysisOptions(const AnalyzeOptions& o, const std::vector<std::string>& given,
@@ -430,7 +437,7 @@ void CheckAnalysisOptions(const AnalyzeOptions& o, const std::vector<std::string
 
 int WriteAnalysis(const AnalyzeOptions& o, std::ostream& out) {
     const stencils::SchemeOptions s = o.scheme.Get();
-    switch (GetAnalysisKind(o)) {
+    switch (GetKind(o, s)) {
     case AnalysisKind::VertexSpectra:
         return RunVertexSpectra(o, s, out);
     case AnalysisKind::TensionScan:
