@@ -25,13 +25,24 @@ using LimitStencilTableBase =
 template <class REAL>
 class LimitStencilTableReal : public internal::LimitStencilTableBase<REAL> {
 public:
-    /// One size and offset per stencil, then per entry its source and three weights.
-    LimitStencilTableReal(int numControlVerts, const std::vector<int>& sizes,
-                          const std::vector<int>& offsets, const std::vector<int>& sources,
-                          const std::vector<REAL>& weights, const std::vector<REAL>& duWeights,
-                          const std::vector<REAL>& dvWeights)
-        : internal::LimitStencilTableBase<REAL>(numControlVerts, offsets, sizes, sources, weights,
-                                                duWeights, dvWeights, {}, {}, {}, false, 0) {}
+    /// One size and offset per stencil, then per entry its source and three weights, all
+    /// moved into the Far table without a copy.
+    LimitStencilTableReal(int numControlVerts, std::vector<int> sizes, std::vector<int> offsets,
+                          std::vector<int> sources, std::vector<REAL> weights,
+                          std::vector<REAL> duWeights, std::vector<REAL> dvWeights)
+        : internal::LimitStencilTableBase<REAL>(numControlVerts, {}, {}, {}, {}, {}, {}, {}, {},
+                                                {}, false, 0) {
+        this->_sizes.swap(sizes);
+        this->_offsets.swap(offsets);
+        this->_indices.swap(sources);
+        this->_weights.swap(weights);
+        // Far keeps the derivative weights private and its constructor copies them (a table
+        // of 10^5 stencils is 10^8 bytes); this object is not const, so the references
+        // its getters return may be written through.
+        using Weights = std::vector<REAL>;
+        const_cast<Weights&>(this->GetDuWeights()).swap(duWeights);
+        const_cast<Weights&>(this->GetDvWeights()).swap(dvWeights);
+    }
 };
 
 using LimitStencilTable = LimitStencilTableReal<float>;

@@ -4,6 +4,7 @@
 #include "isubd/far/stencilTableFactory.h"
 #include "isubd/stencils/limitTangents.h"
 #include "isubd/stencils/scheme.h"
+#include "isubd/topology/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,53 +20,56 @@ namespace far {
 
 namespace {
 
-// The masks of the emitted vertices, scaled to the control mesh's parameter.
-struct Masks {
-    std::vector<stencils::LimitTangents> tangents;
-    int numExact = 0;
-};
+// A vertex's tangent masks scaled to the control mesh's parameter.
+class ScaledTangents {
+public:
+    explicit ScaledTangents(const Refiner& refiner)
+        : _level(internal::RefinerAccess::GetLevel(refiner, refiner.GetMaxLevel()))
+        , _scheme(refiner.GetScheme())
+        , _scale{std::pow(double(_scheme.GetArity(0)), refiner.GetMaxLevel()),
+                 std::pow(double(_scheme.GetArity(1)), refiner.GetMaxLevel())} {}
 
-Masks GatherMasks(const Refiner& refiner, const std::vector<int>& rows) {
-    const int L = refiner.GetMaxLevel();
-    const topology::QuadTopology& level = internal::RefinerAccess::GetLevel(refiner, L);
-    const stencils::Scheme& scheme = refiner.GetScheme();
-    const double scale[2] = {std::pow(double(scheme.GetArity(0)), L),
-                             std::pow(double(scheme.GetArity(1)), L)};
-    const int n = rows.empty() ? level.GetNumVertices() : static_cast<int>(rows.size());
-    Masks masks;
-    masks.tangents.resize(std::size_t(n));
-    int exact = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : exact)
-    for (int i = 0; i < n; ++i) {
-        stencils::LimitTangents t = scheme.GetLimitTangents(level, rows.empty() ? i : rows[i]);
+    stencils::LimitTangents operator()(int vertex) const {
+        stencils::LimitTangents t = _scheme.GetLimitTangents(_level, vertex);
         for (auto& term : t.du) {
-            term.second *= scale[t.duClass];
+            term.second *= _scale[t.duClass];
         }
         for (auto& term : t.dv) {
-            term.second *= scale[t.dvClass];
+            term.second *= _scale[t.dvClass];
         }
-        exact += t.exact ? 1 : 0;
-        masks.tangents[std::size_t(i)] = std::move(t);
+        return t;
     }
-    masks.numExact = exact;
-    return masks;
-}
+
+private:
+    const topology::QuadTopology& _level;
+    const stencils::Scheme& _scheme;
+    const double _scale[2];
+};
+
+// The rows of one thread's contiguous block of stencils.
+template <class REAL>
+struct Block {
+    std::vector<int> sizes, sources;
+    std::vector<REAL> w, du, dv;
+};
 
 // The limit stencils of `rows`: the position row and the masks' rows of the vertex table
-// (over the control vertices), merged. Each thread composes one contiguous block of rows
-// into arrays of its own, appended in order at the end (no allocation per stencil).
+// (over the control vertices), merged. Each thread gathers the masks of one contiguous
+// block of rows and composes them into arrays of its own (no allocation per stencil, no
+// masks kept for all rows); the blocks are then copied into place in parallel.
 template <class REAL, class VERTEX_REAL>
 std::unique_ptr<LimitStencilTableReal<REAL>>
-Compose(const StencilTableReal<VERTEX_REAL>& vertexTable, const std::vector<int>& rows,
-        const Masks& masks) {
+Compose(const Refiner& refiner, const StencilTableReal<VERTEX_REAL>& vertexTable,
+        const std::vector<int>& rows, int* numExact) {
+    const ScaledTangents tangents(refiner);
     const int n = static_cast<int>(rows.size());
     const int numControl = vertexTable.GetNumControlVertices();
-    struct Block {
-        std::vector<int> sizes, sources;
-        std::vector<REAL> w, du, dv;
-    };
-    std::vector<Block> blocks;
-#pragma omp parallel
+    std::vector<Block<REAL>> blocks;
+    std::vector<int> sizes, offsets, sources;
+    std::vector<REAL> w, du, dv;
+    std::vector<std::size_t> blockStart;
+    int exact = 0;
+#pragma omp parallel reduction(+ : exact) if (n >= topology::kMinParallelItems)
     {
 #ifdef _OPENMP
         const int thread = omp_get_thread_num(), threads = omp_get_num_threads();
@@ -74,23 +78,33 @@ Compose(const StencilTableReal<VERTEX_REAL>& vertexTable, const std::vector<int>
 #endif
 #pragma omp single
         blocks.resize(std::size_t(threads));
-        Block& block = blocks[std::size_t(thread)];
+        Block<REAL>& block = blocks[std::size_t(thread)];
         // Dense accumulators over the control vertices, cleared through `touched`.
         std::vector<double> acc(std::size_t(numControl) * 3, 0.0);
         std::vector<char> seen(std::size_t(numControl), 0);
         std::vector<int> touched;
+        double* const accumulators = acc.data();
+        char* const marks = seen.data();
+        const int* const tableOffsets = vertexTable.GetOffsets().data();
+        const int* const tableSizes = vertexTable.GetSizes().data();
+        const int* const tableIndices = vertexTable.GetControlIndices().data();
+        const VERTEX_REAL* const tableWeights = vertexTable.GetWeights().data();
+        // Marks the sources first, then sums: the sums' order is the same, and the summing
+        // loop keeps its pointers in registers (push_back may alias them).
         auto add = [&](int vertex, int which, double weight) {
-            const int begin = vertexTable.GetOffsets()[vertex];
-            const int size = vertexTable.GetSizes()[vertex];
-            const int* indices = &vertexTable.GetControlIndices()[begin];
-            const VERTEX_REAL* weights = &vertexTable.GetWeights()[begin];
+            const int* indices = tableIndices + tableOffsets[vertex];
+            const VERTEX_REAL* weights = tableWeights + tableOffsets[vertex];
+            const int size = tableSizes[vertex];
             for (int k = 0; k < size; ++k) {
                 const int c = indices[k];
-                if (!seen[std::size_t(c)]) {
-                    seen[std::size_t(c)] = 1;
+                if (!marks[c]) {
+                    marks[c] = 1;
                     touched.push_back(c);
                 }
-                acc[std::size_t(c) * 3 + which] += weight * double(weights[k]);
+            }
+            double* slot = accumulators + which;
+            for (int k = 0; k < size; ++k) {
+                slot[std::size_t(indices[k]) * 3] += weight * double(weights[k]);
             }
         };
         const int first = static_cast<int>(std::int64_t(n) * thread / threads);
@@ -102,17 +116,19 @@ Compose(const StencilTableReal<VERTEX_REAL>& vertexTable, const std::vector<int>
             estimate += std::size_t(vertexTable.GetSizes()[rows[std::size_t(i)]]) * 3 / 2 + 8;
         }
         block.sizes.reserve(std::size_t(last - first));
+        for (auto* v : {&block.w, &block.du, &block.dv}) {
+            v->reserve(estimate);
+        }
         block.sources.reserve(estimate);
-        block.w.reserve(estimate);
-        block.du.reserve(estimate);
-        block.dv.reserve(estimate);
         for (int i = first; i < last; ++i) {
+            const stencils::LimitTangents t = tangents(rows[std::size_t(i)]);
+            exact += t.exact ? 1 : 0;
             touched.clear();
             add(rows[std::size_t(i)], 0, 1.0);
-            for (const auto& term : masks.tangents[std::size_t(i)].du) {
+            for (const auto& term : t.du) {
                 add(term.first, 1, term.second);
             }
-            for (const auto& term : masks.tangents[std::size_t(i)].dv) {
+            for (const auto& term : t.dv) {
                 add(term.first, 2, term.second);
             }
             std::sort(touched.begin(), touched.end());
@@ -127,34 +143,48 @@ Compose(const StencilTableReal<VERTEX_REAL>& vertexTable, const std::vector<int>
                 seen[std::size_t(c)] = 0;
             }
         }
+#pragma omp barrier
+#pragma omp single
+        {
+            blockStart.push_back(0);
+            for (const Block<REAL>& b : blocks) {
+                blockStart.push_back(blockStart.back() + b.sources.size());
+                sizes.insert(sizes.end(), b.sizes.begin(), b.sizes.end());
+            }
+            offsets.resize(sizes.size());
+            int running = 0;
+            for (std::size_t i = 0; i < sizes.size(); ++i) {
+                offsets[i] = running;
+                running += sizes[i];
+            }
+            sources.resize(blockStart.back());
+            for (auto* v : {&w, &du, &dv}) {
+                v->resize(blockStart.back());
+            }
+        }
+        const std::size_t at = blockStart[std::size_t(thread)];
+        std::copy(block.sources.begin(), block.sources.end(), sources.begin() + at);
+        std::copy(block.w.begin(), block.w.end(), w.begin() + at);
+        std::copy(block.du.begin(), block.du.end(), du.begin() + at);
+        std::copy(block.dv.begin(), block.dv.end(), dv.begin() + at);
+        block = Block<REAL>();
     }
-    std::vector<int> sizes, offsets, sources;
-    std::vector<REAL> w, du, dv;
-    std::size_t total = 0;
-    for (const Block& b : blocks) {
-        total += b.sources.size();
-    }
-    sizes.reserve(std::size_t(n));
-    offsets.reserve(std::size_t(n));
-    for (auto* v : {&w, &du, &dv}) {
-        v->reserve(total);
-    }
-    sources.reserve(total);
-    for (Block& b : blocks) {
-        sizes.insert(sizes.end(), b.sizes.begin(), b.sizes.end());
-        sources.insert(sources.end(), b.sources.begin(), b.sources.end());
-        w.insert(w.end(), b.w.begin(), b.w.end());
-        du.insert(du.end(), b.du.begin(), b.du.end());
-        dv.insert(dv.end(), b.dv.begin(), b.dv.end());
-        b = Block();
-    }
-    int running = 0;
-    for (int size : sizes) {
-        offsets.push_back(running);
-        running += size;
-    }
-    return std::make_unique<LimitStencilTableReal<REAL>>(numControl, sizes, offsets, sources, w, du,
-                                                         dv);
+    *numExact = exact;
+    return std::make_unique<LimitStencilTableReal<REAL>>(numControl, std::move(sizes),
+                                                         std::move(offsets), std::move(sources),
+                                                         std::move(w), std::move(du),
+                                                         std::move(dv));
+}
+
+// The float table of a double one: its weights rounded, as composing into float would.
+std::unique_ptr<LimitStencilTable> ToFloat(const LimitStencilTableDouble& table) {
+    auto round = [](const std::vector<double>& from) {
+        return std::vector<float>(from.begin(), from.end());
+    };
+    return std::make_unique<LimitStencilTable>(
+        table.GetNumControlVertices(), table.GetSizes(), table.GetOffsets(),
+        table.GetControlIndices(), round(table.GetWeights()), round(table.GetDuWeights()),
+        round(table.GetDvWeights()));
 }
 
 } // namespace
@@ -186,13 +216,13 @@ LimitStencilTableFactory::Result LimitStencilTableFactory::Create(Refiner& refin
             result.vertices[std::size_t(v)] = v;
         }
     }
-    const Masks masks = GatherMasks(refiner, result.vertices);
-    result.numExact = masks.numExact;
     if (options.generateDoubleTable) {
-        result.tableDouble = Compose<double>(*vertexTables.tableDouble, result.vertices, masks);
-        result.table = Compose<float>(*vertexTables.tableDouble, result.vertices, masks);
+        result.tableDouble =
+            Compose<double>(refiner, *vertexTables.tableDouble, result.vertices, &result.numExact);
+        result.table = ToFloat(*result.tableDouble);
     } else {
-        result.table = Compose<float>(*vertexTables.table, result.vertices, masks);
+        result.table =
+            Compose<float>(refiner, *vertexTables.table, result.vertices, &result.numExact);
     }
     return result;
 }
@@ -200,13 +230,15 @@ LimitStencilTableFactory::Result LimitStencilTableFactory::Create(Refiner& refin
 void EvaluateLimitTangents(const Refiner& refiner, const std::vector<stencils::Point3d>& points,
                            const std::vector<int>& rows, std::vector<stencils::Point3d>& du,
                            std::vector<stencils::Point3d>& dv) {
-    const Masks masks = GatherMasks(refiner, rows);
-    const int n = static_cast<int>(masks.tangents.size());
+    const ScaledTangents tangents(refiner);
+    const topology::QuadTopology& level =
+        internal::RefinerAccess::GetLevel(refiner, refiner.GetMaxLevel());
+    const int n = rows.empty() ? level.GetNumVertices() : static_cast<int>(rows.size());
     du.assign(std::size_t(n), stencils::Point3d{});
     dv.assign(std::size_t(n), stencils::Point3d{});
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256) if (n >= topology::kMinParallelItems)
     for (int i = 0; i < n; ++i) {
-        const stencils::LimitTangents& t = masks.tangents[std::size_t(i)];
+        const stencils::LimitTangents t = tangents(rows.empty() ? i : rows[std::size_t(i)]);
         for (const auto& term : t.du) {
             for (int d = 0; d < 3; ++d) {
                 du[std::size_t(i)][d] += term.second * points[std::size_t(term.first)][d];
