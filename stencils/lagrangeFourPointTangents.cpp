@@ -75,13 +75,18 @@ bool ReadsModelNeighbourhood(const TagView& tags, int v, const LimitTangents& t)
             if (w == v) {
                 continue;
             }
+            // The same tests as regular-inside || regular-on-curve, each edge counted once.
             const int curves = CountCurveEdges(tags, w);
-            const bool onCurve = curves == 2 && !EndsCurve(tags, w);
-            const bool regularInside =
-                !mesh.IsVertexBoundary(w) && mesh.GetNumVertexFaces(w) == 4 && curves == 0;
-            const bool regularOnCurve =
-                onCurve && mesh.GetNumVertexEdges(w) == (mesh.IsVertexBoundary(w) ? 3 : 4);
-            if (!regularInside && !regularOnCurve) {
+            const bool boundary = mesh.IsVertexBoundary(w);
+            if (curves == 0) {
+                if (boundary || mesh.GetNumVertexFaces(w) != 4) {
+                    return false;
+                }
+                continue;
+            }
+            const bool endsCurve =
+                curves != 2 || tags.IsCorner(w) || (boundary && mesh.GetNumVertexFaces(w) == 1);
+            if (endsCurve || mesh.GetNumVertexEdges(w) != (boundary ? 3 : 4)) {
                 return false;
             }
         }

@@ -281,7 +281,9 @@ bool AddFanMasks(const QuadTopology& mesh, int v, int firstWedge, const FanMasks
         return (static_cast<std::size_t>(s) * side + static_cast<std::size_t>(a)) * side +
                static_cast<std::size_t>(b);
     };
-    std::vector<int> grid(static_cast<std::size_t>(wedges) * side * side, -1);
+    // Reused across calls: a level's worth of vertices each asks for one.
+    thread_local std::vector<int> grid;
+    grid.assign(static_cast<std::size_t>(wedges) * side * side, -1);
     for (int s = 0; s < wedges; ++s) {
         const int i = (firstWedge + s) % faces;
         Cell row{mesh.GetVertexFace(v, i), (mesh.GetVertexFaceCorner(v, i) + 1) % 4};
@@ -319,18 +321,21 @@ bool AddFanMasks(const QuadTopology& mesh, int v, int firstWedge, const FanMasks
         // The last spoke of an open fan: point (0, a) of the wedge before it.
         return w.b == 0 && w.s == wedges ? grid[cellOf(w.s - 1, 0, w.a)] : -1;
     };
-    LimitTangents added;
+    // Appended in place, and taken back if a mask reads a vertex the walk did not reach.
+    const std::size_t duSize = out.du.size(), dvSize = out.dv.size();
+    out.du.reserve(duSize + fan.du.size());
+    out.dv.reserve(dvSize + fan.dv.size());
     for (int d = 0; d < 2; ++d) {
         for (const FanMasks::Weight& w : d == 0 ? fan.du : fan.dv) {
             const int vertex = vertexOf(w);
             if (vertex < 0) {
+                out.du.resize(duSize);
+                out.dv.resize(dvSize);
                 return false;
             }
-            (d == 0 ? added.du : added.dv).emplace_back(vertex, w.weight * scale);
+            (d == 0 ? out.du : out.dv).emplace_back(vertex, w.weight * scale);
         }
     }
-    out.du.insert(out.du.end(), added.du.begin(), added.du.end());
-    out.dv.insert(out.dv.end(), added.dv.begin(), added.dv.end());
     return true;
 }
 
@@ -443,24 +448,26 @@ LimitTangents GetGridTangents(const QuadTopology& mesh, int v,
 void Compact(TangentTerms& terms) {
     std::sort(terms.begin(), terms.end(),
               [](const auto& x, const auto& y) { return x.first < y.first; });
-    TangentTerms merged;
-    for (const auto& term : terms) {
-        if (!merged.empty() && merged.back().first == term.first) {
-            merged.back().second += term.second;
+    // Merged in place: repeats summed in sorted order, then small weights dropped.
+    std::size_t merged = 0;
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+        if (merged > 0 && terms[merged - 1].first == terms[i].first) {
+            terms[merged - 1].second += terms[i].second;
         } else {
-            merged.push_back(term);
+            terms[merged++] = terms[i];
         }
     }
     double largest = 0;
-    for (const auto& term : merged) {
-        largest = std::max(largest, std::abs(term.second));
+    for (std::size_t i = 0; i < merged; ++i) {
+        largest = std::max(largest, std::abs(terms[i].second));
     }
-    terms.clear();
-    for (const auto& term : merged) {
-        if (std::abs(term.second) > 1e-14 * largest) {
-            terms.push_back(term);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < merged; ++i) {
+        if (std::abs(terms[i].second) > 1e-14 * largest) {
+            terms[kept++] = terms[i];
         }
     }
+    terms.resize(kept);
 }
 
 } // namespace stencils

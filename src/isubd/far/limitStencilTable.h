@@ -30,8 +30,8 @@ public:
     LimitStencilTableReal(int numControlVerts, std::vector<int> sizes, std::vector<int> offsets,
                           std::vector<int> sources, std::vector<REAL> weights,
                           std::vector<REAL> duWeights, std::vector<REAL> dvWeights)
-        : internal::LimitStencilTableBase<REAL>(numControlVerts, {}, {}, {}, {}, {}, {}, {}, {},
-                                                {}, false, 0) {
+        : internal::LimitStencilTableBase<REAL>(numControlVerts, {}, {}, {}, {}, {}, {}, {}, {}, {},
+                                                false, 0) {
         this->_sizes.swap(sizes);
         this->_offsets.swap(offsets);
         this->_indices.swap(sources);

@@ -46,28 +46,108 @@ private:
     const double _scale[2];
 };
 
-// The rows of one thread's contiguous block of stencils.
+// Dense accumulators over the control vertices of one thread, cleared through the list of
+// sources a row touched (a buffer rather than a vector, so that the loops keep their
+// pointers in registers; one slot more than sources, since Add writes each entry there
+// before it counts it).
+template <class VERTEX_REAL>
+class Accumulator {
+public:
+    explicit Accumulator(const StencilTableReal<VERTEX_REAL>& table)
+        : _sums(std::size_t(table.GetNumControlVertices()) * 3, 0.0)
+        , _marks(std::size_t(table.GetNumControlVertices()), 0)
+        , _touched(std::size_t(table.GetNumControlVertices()) + 1)
+        , _offsets(table.GetOffsets().data())
+        , _sizes(table.GetSizes().data())
+        , _indices(table.GetControlIndices().data())
+        , _weights(table.GetWeights().data()) {}
+
+    // Adds weight times the vertex's stencil to output `which` (0 position, 1 du, 2 dv).
+    void Add(int vertex, int which, double weight) {
+        const int* indices = _indices + _offsets[vertex];
+        const VERTEX_REAL* weights = _weights + _offsets[vertex];
+        const int size = _sizes[vertex];
+        double* const slot = _sums.data() + which;
+        char* const marks = _marks.data();
+        int* const touched = _touched.data();
+        int count = _numTouched;
+        for (int k = 0; k < size; ++k) {
+            const int c = indices[k];
+            touched[count] = c;
+            count += marks[c] ^ 1;
+            marks[c] = 1;
+            slot[std::size_t(c) * 3] += weight * double(weights[k]);
+        }
+        _numTouched = count;
+    }
+    // The sources touched since the last Clear, sorted.
+    int Sort() {
+        std::sort(_touched.data(), _touched.data() + _numTouched);
+        return _numTouched;
+    }
+    int GetSource(int k) const { return _touched[std::size_t(k)]; }
+    const double* GetSums(int c) const { return &_sums[std::size_t(c) * 3]; }
+    void Clear() {
+        for (int k = 0; k < _numTouched; ++k) {
+            const int c = _touched[std::size_t(k)];
+            _sums[std::size_t(c) * 3] = _sums[std::size_t(c) * 3 + 1] =
+                _sums[std::size_t(c) * 3 + 2] = 0;
+            _marks[std::size_t(c)] = 0;
+        }
+        _numTouched = 0;
+    }
+
+private:
+    std::vector<double> _sums;
+    std::vector<char> _marks;
+    std::vector<int> _touched;
+    int _numTouched = 0;
+    const int *_offsets, *_sizes, *_indices;
+    const VERTEX_REAL* _weights;
+};
+
+// The stencils of a contiguous block of rows.
 template <class REAL>
-struct Block {
+struct Rows {
     std::vector<int> sizes, sources;
     std::vector<REAL> w, du, dv;
+
+    void Reserve(std::size_t rows, std::size_t entries) {
+        sizes.reserve(rows);
+        sources.reserve(entries);
+        for (auto* v : {&w, &du, &dv}) {
+            v->reserve(entries);
+        }
+    }
+    void Append(const Rows& other) {
+        sizes.insert(sizes.end(), other.sizes.begin(), other.sizes.end());
+        sources.insert(sources.end(), other.sources.begin(), other.sources.end());
+        w.insert(w.end(), other.w.begin(), other.w.end());
+        du.insert(du.end(), other.du.begin(), other.du.end());
+        dv.insert(dv.end(), other.dv.begin(), other.dv.end());
+    }
 };
 
 // The limit stencils of `rows`: the position row and the masks' rows of the vertex table
 // (over the control vertices), merged. Each thread gathers the masks of one contiguous
-// block of rows and composes them into arrays of its own (no allocation per stencil, no
-// masks kept for all rows); the blocks are then copied into place in parallel.
+// block of rows as it composes them, so that the vertex table's rows (read at random,
+// the cost here besides fresh memory) are read once. The first thread writes into the
+// table's arrays themselves, reserved for all rows (reserving touches no memory); the
+// others' blocks are appended.
 template <class REAL, class VERTEX_REAL>
 std::unique_ptr<LimitStencilTableReal<REAL>>
 Compose(const Refiner& refiner, const StencilTableReal<VERTEX_REAL>& vertexTable,
         const std::vector<int>& rows, int* numExact) {
     const ScaledTangents tangents(refiner);
     const int n = static_cast<int>(rows.size());
-    const int numControl = vertexTable.GetNumControlVertices();
-    std::vector<Block<REAL>> blocks;
-    std::vector<int> sizes, offsets, sources;
-    std::vector<REAL> w, du, dv;
-    std::vector<std::size_t> blockStart;
+    // About 1.3 times a vertex stencil's entries in a limit stencil's.
+    std::size_t estimate = 0;
+    for (int v : rows) {
+        estimate += std::size_t(vertexTable.GetSizes()[std::size_t(v)]) * 3 / 2 + 8;
+    }
+    Rows<REAL> table;
+    table.Reserve(std::size_t(n), estimate);
+    std::vector<Rows<REAL>> others;
     int exact = 0;
 #pragma omp parallel reduction(+ : exact) if (n >= topology::kMinParallelItems)
     {
@@ -77,103 +157,52 @@ Compose(const Refiner& refiner, const StencilTableReal<VERTEX_REAL>& vertexTable
         const int thread = 0, threads = 1;
 #endif
 #pragma omp single
-        blocks.resize(std::size_t(threads));
-        Block<REAL>& block = blocks[std::size_t(thread)];
-        // Dense accumulators over the control vertices, cleared through `touched`.
-        std::vector<double> acc(std::size_t(numControl) * 3, 0.0);
-        std::vector<char> seen(std::size_t(numControl), 0);
-        std::vector<int> touched;
-        double* const accumulators = acc.data();
-        char* const marks = seen.data();
-        const int* const tableOffsets = vertexTable.GetOffsets().data();
-        const int* const tableSizes = vertexTable.GetSizes().data();
-        const int* const tableIndices = vertexTable.GetControlIndices().data();
-        const VERTEX_REAL* const tableWeights = vertexTable.GetWeights().data();
-        // Marks the sources first, then sums: the sums' order is the same, and the summing
-        // loop keeps its pointers in registers (push_back may alias them).
-        auto add = [&](int vertex, int which, double weight) {
-            const int* indices = tableIndices + tableOffsets[vertex];
-            const VERTEX_REAL* weights = tableWeights + tableOffsets[vertex];
-            const int size = tableSizes[vertex];
-            for (int k = 0; k < size; ++k) {
-                const int c = indices[k];
-                if (!marks[c]) {
-                    marks[c] = 1;
-                    touched.push_back(c);
-                }
-            }
-            double* slot = accumulators + which;
-            for (int k = 0; k < size; ++k) {
-                slot[std::size_t(indices[k]) * 3] += weight * double(weights[k]);
-            }
-        };
+        others.resize(std::size_t(threads - 1));
         const int first = static_cast<int>(std::int64_t(n) * thread / threads);
         const int last = static_cast<int>(std::int64_t(n) * (thread + 1) / threads);
-        // Reserved from the rows' own sizes (a limit stencil has about 1.3 times its vertex
-        // stencil's entries), so that the arrays are not regrown and copied.
-        std::size_t estimate = 0;
-        for (int i = first; i < last; ++i) {
-            estimate += std::size_t(vertexTable.GetSizes()[rows[std::size_t(i)]]) * 3 / 2 + 8;
+        Rows<REAL>& out = thread == 0 ? table : others[std::size_t(thread - 1)];
+        if (thread > 0) {
+            out.Reserve(std::size_t(last - first),
+                        estimate * std::size_t(last - first) / std::size_t(n) + 64);
         }
-        block.sizes.reserve(std::size_t(last - first));
-        for (auto* v : {&block.w, &block.du, &block.dv}) {
-            v->reserve(estimate);
-        }
-        block.sources.reserve(estimate);
+        Accumulator<VERTEX_REAL> acc(vertexTable);
         for (int i = first; i < last; ++i) {
             const stencils::LimitTangents t = tangents(rows[std::size_t(i)]);
             exact += t.exact ? 1 : 0;
-            touched.clear();
-            add(rows[std::size_t(i)], 0, 1.0);
+            acc.Add(rows[std::size_t(i)], 0, 1.0);
             for (const auto& term : t.du) {
-                add(term.first, 1, term.second);
+                acc.Add(term.first, 1, term.second);
             }
             for (const auto& term : t.dv) {
-                add(term.first, 2, term.second);
+                acc.Add(term.first, 2, term.second);
             }
-            std::sort(touched.begin(), touched.end());
-            block.sizes.push_back(static_cast<int>(touched.size()));
-            for (int c : touched) {
-                double* a = &acc[std::size_t(c) * 3];
-                block.sources.push_back(c);
-                block.w.push_back(REAL(a[0]));
-                block.du.push_back(REAL(a[1]));
-                block.dv.push_back(REAL(a[2]));
-                a[0] = a[1] = a[2] = 0;
-                seen[std::size_t(c)] = 0;
+            const int size = acc.Sort();
+            out.sizes.push_back(size);
+            for (int k = 0; k < size; ++k) {
+                const int c = acc.GetSource(k);
+                const double* sums = acc.GetSums(c);
+                out.sources.push_back(c);
+                out.w.push_back(REAL(sums[0]));
+                out.du.push_back(REAL(sums[1]));
+                out.dv.push_back(REAL(sums[2]));
             }
+            acc.Clear();
         }
-#pragma omp barrier
-#pragma omp single
-        {
-            blockStart.push_back(0);
-            for (const Block<REAL>& b : blocks) {
-                blockStart.push_back(blockStart.back() + b.sources.size());
-                sizes.insert(sizes.end(), b.sizes.begin(), b.sizes.end());
-            }
-            offsets.resize(sizes.size());
-            int running = 0;
-            for (std::size_t i = 0; i < sizes.size(); ++i) {
-                offsets[i] = running;
-                running += sizes[i];
-            }
-            sources.resize(blockStart.back());
-            for (auto* v : {&w, &du, &dv}) {
-                v->resize(blockStart.back());
-            }
-        }
-        const std::size_t at = blockStart[std::size_t(thread)];
-        std::copy(block.sources.begin(), block.sources.end(), sources.begin() + at);
-        std::copy(block.w.begin(), block.w.end(), w.begin() + at);
-        std::copy(block.du.begin(), block.du.end(), du.begin() + at);
-        std::copy(block.dv.begin(), block.dv.end(), dv.begin() + at);
-        block = Block<REAL>();
+    }
+    for (Rows<REAL>& block : others) {
+        table.Append(block);
+        block = Rows<REAL>();
     }
     *numExact = exact;
-    return std::make_unique<LimitStencilTableReal<REAL>>(numControl, std::move(sizes),
-                                                         std::move(offsets), std::move(sources),
-                                                         std::move(w), std::move(du),
-                                                         std::move(dv));
+    std::vector<int> offsets(static_cast<std::size_t>(n));
+    int running = 0;
+    for (int i = 0; i < n; ++i) {
+        offsets[std::size_t(i)] = running;
+        running += table.sizes[std::size_t(i)];
+    }
+    return std::make_unique<LimitStencilTableReal<REAL>>(
+        vertexTable.GetNumControlVertices(), std::move(table.sizes), std::move(offsets),
+        std::move(table.sources), std::move(table.w), std::move(table.du), std::move(table.dv));
 }
 
 // The float table of a double one: its weights rounded, as composing into float would.

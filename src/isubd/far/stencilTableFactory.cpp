@@ -92,31 +92,44 @@ void Compose(const CompressedRows& level, const CompressedRows& previous, int nu
     offsets.assign(numRows + 1, 0);
 #pragma omp parallel if (numRows >= topology::kMinParallelItems)
     {
-        std::vector<double> accumulator(numControl, 0.0);
-        std::vector<int> stamp(numControl, -1), touched;
+        // Dense accumulators, zeroed after each row through `touched`. The loop has no
+        // branch (a source's first touch is unpredictable) and keeps its pointers in
+        // registers; the sums are the same, since 0 + x == x for every x != 0 and a zero
+        // sum is dropped either way.
+        std::vector<double> accumulatorBuffer(static_cast<std::size_t>(numControl), 0.0);
+        std::vector<int> stampBuffer(static_cast<std::size_t>(numControl), -1);
+        // One slot more than sources: every entry is written at the end before it counts.
+        std::vector<int> touchedBuffer(static_cast<std::size_t>(numControl) + 1);
+        double* const accumulator = accumulatorBuffer.data();
+        int* const stamp = stampBuffer.data();
+        int* const touched = touchedBuffer.data();
+        int numTouched = 0;
+        const int* const previousOffsets = previous.offsets.data();
+        const int* const previousIndices = previous.indices.data();
+        const double* const previousWeights = previous.weights.data();
         auto gather = [&](int r) {
-            touched.clear();
+            int count = 0;
             for (int k = level.offsets[r]; k < level.offsets[r + 1]; ++k) {
                 const int p = level.indices[k];
                 const double w = level.weights[k];
-                for (int j = previous.offsets[p]; j < previous.offsets[p + 1]; ++j) {
-                    const int c = previous.indices[j];
-                    if (stamp[c] != r) {
-                        stamp[c] = r;
-                        accumulator[c] = w * previous.weights[j];
-                        touched.push_back(c);
-                    } else {
-                        accumulator[c] += w * previous.weights[j];
-                    }
+                const int end = previousOffsets[p + 1];
+                for (int j = previousOffsets[p]; j < end; ++j) {
+                    const int c = previousIndices[j];
+                    touched[count] = c;
+                    count += stamp[c] != r;
+                    stamp[c] = r;
+                    accumulator[c] += w * previousWeights[j];
                 }
             }
+            numTouched = count;
         };
 #pragma omp for schedule(static)
         for (int r = 0; r < numRows; ++r) {
             gather(r);
             int size = 0;
-            for (int c : touched) {
-                size += accumulator[c] != 0.0;
+            for (int k = 0; k < numTouched; ++k) {
+                size += accumulator[touched[k]] != 0.0;
+                accumulator[touched[k]] = 0.0;
             }
             offsets[r + 1] = size;
         }
@@ -132,16 +145,18 @@ void Compose(const CompressedRows& level, const CompressedRows& previous, int nu
 #pragma omp section
             ResizeLarge(weights, offsets.back());
         }
-        std::fill(stamp.begin(), stamp.end(), -1);
+        std::fill(stampBuffer.begin(), stampBuffer.end(), -1);
 #pragma omp for schedule(static)
         for (int r = 0; r < numRows; ++r) {
             gather(r);
             int k = offsets[r];
-            for (int c : touched) {
+            for (int t = 0; t < numTouched; ++t) {
+                const int c = touched[t];
                 if (accumulator[c] != 0.0) {
                     indices[k] = c;
                     weights[k++] = static_cast<REAL>(accumulator[c]);
                 }
+                accumulator[c] = 0.0;
             }
         }
     }
