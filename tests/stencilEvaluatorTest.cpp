@@ -146,6 +146,46 @@ TEST(StencilEvaluator, TwoFloatsKeepTheGenericPathsValues) {
     }
 }
 
+// xyz data is summed in four interleaved sums (entries 0, 1, 2, 3 mod 4; the last n mod 4
+// entries into the first), joined as (a + b) + (c + d): whichever kernel the CPU runs (the
+// AVX2 one or the scalar one), the floats are these, bit for bit, packed or strided.
+TEST(StencilEvaluator, XyzKeepsItsFourSumsOrder) {
+    const auto table = IsubdTable("kobbelt", 2);
+    const int numControl = table->GetNumControlVertices();
+    const int numStencils = table->GetNumStencils();
+    for (int stride : {3, 5}) {
+        std::vector<float> src(static_cast<std::size_t>(numControl) * stride);
+        for (std::size_t i = 0; i < src.size(); ++i) {
+            src[i] = static_cast<float>(std::cos(0.21 * double(i)) * 7);
+        }
+        std::vector<float> out(static_cast<std::size_t>(numStencils) * 3);
+        ASSERT_TRUE(isubd::osd::StencilEvaluator::EvalStencils(
+            src.data(), BufferDescriptor(0, 3, stride), out.data(), BufferDescriptor(0, 3, 3),
+            &table->GetSizes()[0], &table->GetOffsets()[0], &table->GetControlIndices()[0],
+            &table->GetWeights()[0], 0, numStencils, 1));
+        for (int s = 0; s < numStencils; ++s) {
+            const int n = table->GetSizes()[std::size_t(s)];
+            const int offset = table->GetOffsets()[std::size_t(s)];
+            for (int c = 0; c < 3; ++c) {
+                float sums[4] = {0, 0, 0, 0};
+                for (int k = 0; k < n; ++k) {
+                    const int lane = k < n - n % 4 ? k % 4 : 0;
+                    const std::size_t entry = std::size_t(offset) + std::size_t(k);
+                    const float w = table->GetWeights()[entry];
+                    const float p =
+                        src[std::size_t(table->GetControlIndices()[entry]) * std::size_t(stride) +
+                            std::size_t(c)];
+                    const float product = w * p;
+                    sums[lane] = sums[lane] + product;
+                }
+                ASSERT_EQ(out[std::size_t(s) * 3 + std::size_t(c)],
+                          (sums[0] + sums[1]) + (sums[2] + sums[3]))
+                    << "stride " << stride << " stencil " << s << " coordinate " << c;
+            }
+        }
+    }
+}
+
 TEST(StencilEvaluator, RefusesBadDescriptors) {
     auto table = IsubdTable("lagrange", 1);
     std::vector<float> src(3 * table->GetNumControlVertices()), dst(3 * table->GetNumStencils());

@@ -1,7 +1,12 @@
 #include "isubd/osd/stencilEvaluator.h"
 
 #include <algorithm>
+#include <type_traits>
 #include <vector>
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include <omp.h>
 
@@ -53,6 +58,64 @@ void Kernel(const REAL* __restrict src, int srcStride, REAL* __restrict dst, int
     }
 }
 
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define ISUBD_XYZ_AVX2 1
+
+// A vertex's x, y, z as lanes 0-2 (lane 3 zero), without reading past z.
+__attribute__((target("avx2"))) inline __m128 LoadXyz(const float* p) {
+    const __m128 xy = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p)));
+    return _mm_movelh_ps(xy, _mm_load_ss(p + 2));
+}
+
+// Kernel<3, float> with two entries per 256-bit operation: lanes 0-2 hold sum a (entries
+// 0 mod 4) or c (2 mod 4), lanes 4-6 sum b or d. Each lane does the scalar kernel's own
+// multiply and add in the same order (no fused multiply-add: "fma" is not targeted), so
+// the values are Kernel<3, float>'s bit for bit. Run where the CPU has AVX2.
+__attribute__((target("avx2"))) void
+KernelXyzAvx2(const float* __restrict src, int srcStride, float* __restrict dst, int dstStride,
+              int first, const int* __restrict sizes, const int* __restrict indices,
+              const float* __restrict weights, int begin, int end) {
+    const __m256i lo = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
+    const __m256i hi = _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3);
+    for (int s = begin; s < end; ++s) {
+        const int n = sizes[s];
+        __m256 ab = _mm256_setzero_ps(), cd = _mm256_setzero_ps();
+        int k = 0;
+        for (; k + 3 < n; k += 4) {
+            const float* p0 = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
+            const float* p1 = src + static_cast<std::ptrdiff_t>(indices[k + 1]) * srcStride;
+            const float* p2 = src + static_cast<std::ptrdiff_t>(indices[k + 2]) * srcStride;
+            const float* p3 = src + static_cast<std::ptrdiff_t>(indices[k + 3]) * srcStride;
+            const __m256 w = _mm256_castps128_ps256(_mm_loadu_ps(weights + k));
+            const __m256 p01 = _mm256_set_m128(LoadXyz(p1), LoadXyz(p0));
+            const __m256 p23 = _mm256_set_m128(LoadXyz(p3), LoadXyz(p2));
+            ab = _mm256_add_ps(ab, _mm256_mul_ps(_mm256_permutevar8x32_ps(w, lo), p01));
+            cd = _mm256_add_ps(cd, _mm256_mul_ps(_mm256_permutevar8x32_ps(w, hi), p23));
+        }
+        alignas(32) float sumsAB[8], sumsCD[8];
+        _mm256_store_ps(sumsAB, ab);
+        _mm256_store_ps(sumsCD, cd);
+        for (; k < n; ++k) {
+            const float* p = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
+            for (int i = 0; i < 3; ++i) {
+                sumsAB[i] += weights[k] * p[i];
+            }
+        }
+        float* out = dst + static_cast<std::ptrdiff_t>(s - first) * dstStride;
+        for (int i = 0; i < 3; ++i) {
+            out[i] = (sumsAB[i] + sumsAB[4 + i]) + (sumsCD[i] + sumsCD[4 + i]);
+        }
+        indices += n;
+        weights += n;
+    }
+}
+
+bool HasAvx2() {
+    static const bool has = __builtin_cpu_supports("avx2");
+    return has;
+}
+#endif
+
 // DIM floats, summed in entry order as KernelAny does (the same values, bit for bit), with
 // the accumulators in registers.
 template <int DIM, class REAL>
@@ -101,6 +164,14 @@ void Run(const REAL* src, int srcStride, REAL* dst, int dstStride, int first, in
          const int* sizes, const int* indices, const REAL* weights, int begin, int end) {
     switch (length) {
     case 3:
+#ifdef ISUBD_XYZ_AVX2
+        if (std::is_same<REAL, float>::value && HasAvx2()) {
+            KernelXyzAvx2(reinterpret_cast<const float*>(src), srcStride,
+                          reinterpret_cast<float*>(dst), dstStride, first, sizes, indices,
+                          reinterpret_cast<const float*>(weights), begin, end);
+            break;
+        }
+#endif
         Kernel<3, REAL>(src, srcStride, dst, dstStride, first, sizes, indices, weights, begin, end);
         break;
     case 4:
