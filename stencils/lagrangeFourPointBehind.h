@@ -43,6 +43,11 @@ inline bool IsCurveEdge(const TagView& tags, int edge) {
 }
 
 inline int CountCurveEdges(const TagView& tags, int v) {
+    // An interior vertex has no boundary edge: without tags it has no curve edge either,
+    // and its edges need not be read (most of the vertices of a level).
+    if (!tags.mesh.HasSharpEdges() && !tags.mesh.IsVertexBoundary(v)) {
+        return 0;
+    }
     int count = 0;
     for (int i = 0; i < tags.mesh.GetNumVertexEdges(v); ++i) {
         count += IsCurveEdge(tags, tags.mesh.GetVertexEdge(v, i));
