@@ -62,6 +62,20 @@ public:
         , _indices(table.GetControlIndices().data())
         , _weights(table.GetWeights().data()) {}
 
+    // Asks the memory system for a vertex's stencil, which Add reads later: rows are read
+    // at random from a table larger than the caches, and waiting for each is most of
+    // the composition's time.
+    void Prefetch(int vertex) const {
+        const int begin = _offsets[vertex], size = _sizes[vertex];
+        const char* indices = reinterpret_cast<const char*>(_indices + begin);
+        const char* weights = reinterpret_cast<const char*>(_weights + begin);
+        for (int b = 0; b < size * int(sizeof(int)); b += 64) {
+            __builtin_prefetch(indices + b);
+        }
+        for (int b = 0; b < size * int(sizeof(VERTEX_REAL)); b += 64) {
+            __builtin_prefetch(weights + b);
+        }
+    }
     // Adds weight times the vertex's stencil to output `which` (0 position, 1 du, 2 dv).
     void Add(int vertex, int which, double weight) {
         const int* indices = _indices + _offsets[vertex];
@@ -166,8 +180,26 @@ Compose(const Refiner& refiner, const StencilTableReal<VERTEX_REAL>& vertexTable
                         estimate * std::size_t(last - first) / std::size_t(n) + 64);
         }
         Accumulator<VERTEX_REAL> acc(vertexTable);
+        // One row ahead: the next row's masks are found and its stencils prefetched
+        // before this row's are summed.
+        auto prefetch = [&acc](int vertex, const stencils::LimitTangents& t) {
+            acc.Prefetch(vertex);
+            for (const auto* terms : {&t.du, &t.dv}) {
+                for (const auto& term : *terms) {
+                    acc.Prefetch(term.first);
+                }
+            }
+        };
+        stencils::LimitTangents next;
+        if (first < last) {
+            next = tangents(rows[std::size_t(first)]);
+        }
         for (int i = first; i < last; ++i) {
-            const stencils::LimitTangents t = tangents(rows[std::size_t(i)]);
+            const stencils::LimitTangents t = std::move(next);
+            if (i + 1 < last) {
+                next = tangents(rows[std::size_t(i) + 1]);
+                prefetch(rows[std::size_t(i) + 1], next);
+            }
             exact += t.exact ? 1 : 0;
             acc.Add(rows[std::size_t(i)], 0, 1.0);
             for (const auto& term : t.du) {
