@@ -107,7 +107,24 @@ void Compose(const CompressedRows& level, const CompressedRows& previous, int nu
         const int* const previousOffsets = previous.offsets.data();
         const int* const previousIndices = previous.indices.data();
         const double* const previousWeights = previous.weights.data();
+        // The parents' rows are read at random from an array larger than the caches: the
+        // next row's are asked for before this row is summed.
+        auto prefetch = [&](int r) {
+            for (int k = level.offsets[r]; k < level.offsets[r + 1]; ++k) {
+                const int p = level.indices[k];
+                const int begin = previousOffsets[p], end = previousOffsets[p + 1];
+                for (int j = begin; j < end; j += 16) {
+                    __builtin_prefetch(previousIndices + j);
+                }
+                for (int j = begin; j < end; j += 8) {
+                    __builtin_prefetch(previousWeights + j);
+                }
+            }
+        };
         auto gather = [&](int r) {
+            if (r + 1 < numRows) {
+                prefetch(r + 1);
+            }
             int count = 0;
             for (int k = level.offsets[r]; k < level.offsets[r + 1]; ++k) {
                 const int p = level.indices[k];
