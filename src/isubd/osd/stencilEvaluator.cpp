@@ -61,10 +61,10 @@ void Kernel(const REAL* __restrict src, int srcStride, REAL* __restrict dst, int
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define ISUBD_XYZ_AVX2 1
 
-// A vertex's x, y, z as lanes 0-2 (lane 3 zero), without reading past z.
+// A vertex's x, y, z as lanes 0-2 (lane 3 zero) in one masked load, which never reads
+// past z (the last vertex of a buffer may end a page).
 __attribute__((target("avx2"))) inline __m128 LoadXyz(const float* p) {
-    const __m128 xy = _mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(p)));
-    return _mm_movelh_ps(xy, _mm_load_ss(p + 2));
+    return _mm_maskload_ps(p, _mm_setr_epi32(-1, -1, -1, 0));
 }
 
 // Kernel<3, float> with two entries per 256-bit operation: lanes 0-2 hold sum a (entries
