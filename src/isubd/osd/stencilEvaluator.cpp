@@ -71,10 +71,15 @@ __attribute__((target("avx2"))) inline __m128 LoadXyz(const float* p) {
 // 0 mod 4) or c (2 mod 4), lanes 4-6 sum b or d. Each lane does the scalar kernel's own
 // multiply and add in the same order (no fused multiply-add: "fma" is not targeted), so
 // the values are Kernel<3, float>'s bit for bit. Run where the CPU has AVX2.
+// STRIDE is the source stride if known at compile time (else 0): the index arithmetic is
+// then shifts and adds, not multiplies (one multiplier; four multiplies per four entries
+// would bound the loop).
+template <int STRIDE>
 __attribute__((target("avx2"))) void
 KernelXyzAvx2(const float* __restrict src, int srcStride, float* __restrict dst, int dstStride,
               int first, const int* __restrict sizes, const int* __restrict indices,
               const float* __restrict weights, int begin, int end) {
+    const std::ptrdiff_t stride = STRIDE > 0 ? STRIDE : srcStride;
     const __m256i lo = _mm256_setr_epi32(0, 0, 0, 0, 1, 1, 1, 1);
     const __m256i hi = _mm256_setr_epi32(2, 2, 2, 2, 3, 3, 3, 3);
     for (int s = begin; s < end; ++s) {
@@ -82,10 +87,10 @@ KernelXyzAvx2(const float* __restrict src, int srcStride, float* __restrict dst,
         __m256 ab = _mm256_setzero_ps(), cd = _mm256_setzero_ps();
         int k = 0;
         for (; k + 3 < n; k += 4) {
-            const float* p0 = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
-            const float* p1 = src + static_cast<std::ptrdiff_t>(indices[k + 1]) * srcStride;
-            const float* p2 = src + static_cast<std::ptrdiff_t>(indices[k + 2]) * srcStride;
-            const float* p3 = src + static_cast<std::ptrdiff_t>(indices[k + 3]) * srcStride;
+            const float* p0 = src + static_cast<std::ptrdiff_t>(indices[k]) * stride;
+            const float* p1 = src + static_cast<std::ptrdiff_t>(indices[k + 1]) * stride;
+            const float* p2 = src + static_cast<std::ptrdiff_t>(indices[k + 2]) * stride;
+            const float* p3 = src + static_cast<std::ptrdiff_t>(indices[k + 3]) * stride;
             const __m256 w = _mm256_castps128_ps256(_mm_loadu_ps(weights + k));
             const __m256 p01 = _mm256_set_m128(LoadXyz(p1), LoadXyz(p0));
             const __m256 p23 = _mm256_set_m128(LoadXyz(p3), LoadXyz(p2));
@@ -96,7 +101,7 @@ KernelXyzAvx2(const float* __restrict src, int srcStride, float* __restrict dst,
         _mm256_store_ps(sumsAB, ab);
         _mm256_store_ps(sumsCD, cd);
         for (; k < n; ++k) {
-            const float* p = src + static_cast<std::ptrdiff_t>(indices[k]) * srcStride;
+            const float* p = src + static_cast<std::ptrdiff_t>(indices[k]) * stride;
             for (int i = 0; i < 3; ++i) {
                 sumsAB[i] += weights[k] * p[i];
             }
@@ -166,9 +171,12 @@ void Run(const REAL* src, int srcStride, REAL* dst, int dstStride, int first, in
     case 3:
 #ifdef ISUBD_XYZ_AVX2
         if (std::is_same<REAL, float>::value && HasAvx2()) {
-            KernelXyzAvx2(reinterpret_cast<const float*>(src), srcStride,
-                          reinterpret_cast<float*>(dst), dstStride, first, sizes, indices,
-                          reinterpret_cast<const float*>(weights), begin, end);
+            const auto kernel = srcStride == 3   ? KernelXyzAvx2<3>
+                                : srcStride == 4 ? KernelXyzAvx2<4>
+                                                 : KernelXyzAvx2<0>;
+            kernel(reinterpret_cast<const float*>(src), srcStride, reinterpret_cast<float*>(dst),
+                   dstStride, first, sizes, indices, reinterpret_cast<const float*>(weights), begin,
+                   end);
             break;
         }
 #endif
