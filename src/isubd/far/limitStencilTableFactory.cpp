@@ -133,14 +133,17 @@ struct Rows {
             v->reserve(entries);
         }
     }
-    void Append(const Rows& other) {
-        sizes.insert(sizes.end(), other.sizes.begin(), other.sizes.end());
-        sources.insert(sources.end(), other.sources.begin(), other.sources.end());
-        w.insert(w.end(), other.w.begin(), other.w.end());
-        du.insert(du.end(), other.du.begin(), other.du.end());
-        dv.insert(dv.end(), other.dv.begin(), other.dv.end());
-    }
 };
+
+// Appends member `array` of each block to the table's, freeing it.
+template <class T, class REAL>
+void AppendBlocks(std::vector<T> Rows<REAL>::*array, Rows<REAL>& table,
+                  std::vector<Rows<REAL>>& blocks) {
+    for (Rows<REAL>& block : blocks) {
+        (table.*array).insert((table.*array).end(), (block.*array).begin(), (block.*array).end());
+        std::vector<T>().swap(block.*array);
+    }
+}
 
 // The limit stencils of `rows`: the position row and the masks' rows of the vertex table
 // (over the control vertices), merged. Each thread gathers the masks of one contiguous
@@ -220,10 +223,22 @@ Compose(const Refiner& refiner, const StencilTableReal<VERTEX_REAL>& vertexTable
             }
             acc.Clear();
         }
-    }
-    for (Rows<REAL>& block : others) {
-        table.Append(block);
-        block = Rows<REAL>();
+        // The other blocks appended one array per thread: most of it is the first touch
+        // of the table's reserved memory.
+#pragma omp barrier
+#pragma omp sections
+        {
+#pragma omp section
+            AppendBlocks(&Rows<REAL>::sources, table, others);
+#pragma omp section
+            AppendBlocks(&Rows<REAL>::w, table, others);
+#pragma omp section
+            AppendBlocks(&Rows<REAL>::du, table, others);
+#pragma omp section
+            AppendBlocks(&Rows<REAL>::dv, table, others);
+#pragma omp section
+            AppendBlocks(&Rows<REAL>::sizes, table, others);
+        }
     }
     *numExact = exact;
     std::vector<int> offsets(static_cast<std::size_t>(n));
