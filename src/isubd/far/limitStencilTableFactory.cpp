@@ -99,13 +99,17 @@ public:
         std::sort(_touched.data(), _touched.data() + _numTouched);
         return _numTouched;
     }
-    int GetSource(int k) const { return _touched[std::size_t(k)]; }
-    const double* GetSums(int c) const { return &_sums[std::size_t(c) * 3]; }
-    void Clear() {
+    // Writes the (sorted) sources and their three sums, rounded to REAL, and clears them.
+    template <class REAL>
+    void Emit(int* sources, REAL* w, REAL* du, REAL* dv) {
         for (int k = 0; k < _numTouched; ++k) {
             const int c = _touched[std::size_t(k)];
-            _sums[std::size_t(c) * 3] = _sums[std::size_t(c) * 3 + 1] =
-                _sums[std::size_t(c) * 3 + 2] = 0;
+            double* sums = &_sums[std::size_t(c) * 3];
+            sources[k] = c;
+            w[k] = REAL(sums[0]);
+            du[k] = REAL(sums[1]);
+            dv[k] = REAL(sums[2]);
+            sums[0] = sums[1] = sums[2] = 0;
             _marks[std::size_t(c)] = 0;
         }
         _numTouched = 0;
@@ -213,15 +217,12 @@ Compose(const Refiner& refiner, const StencilTableReal<VERTEX_REAL>& vertexTable
             }
             const int size = acc.Sort();
             out.sizes.push_back(size);
-            for (int k = 0; k < size; ++k) {
-                const int c = acc.GetSource(k);
-                const double* sums = acc.GetSums(c);
-                out.sources.push_back(c);
-                out.w.push_back(REAL(sums[0]));
-                out.du.push_back(REAL(sums[1]));
-                out.dv.push_back(REAL(sums[2]));
+            const std::size_t at = out.sources.size();
+            out.sources.resize(at + std::size_t(size));
+            for (auto* v : {&out.w, &out.du, &out.dv}) {
+                v->resize(at + std::size_t(size));
             }
-            acc.Clear();
+            acc.Emit(&out.sources[at], &out.w[at], &out.du[at], &out.dv[at]);
         }
         // The other blocks appended one array per thread: most of it is the first touch
         // of the table's reserved memory.
