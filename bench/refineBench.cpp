@@ -5,7 +5,9 @@
 // binary scheme). The ratios in docs/performance.md are the printed times divided.
 // scan72k is the scan-like triangle mesh of scanMesh.h, written to /tmp for the run: there
 // isubd's level 1 is the smooth split, and `--split linear` at one level less (the old path,
-// the same faces) runs beside it.
+// the same faces) runs beside it. car1k6 is scanMesh.h's quad mesh of the size of
+// OpenSubdiv's catmark_car shape (1,562 quads, 100 k vertices at level 3), written the same
+// way.
 
 #include "scanMesh.h"
 
@@ -112,18 +114,23 @@ std::string ScanPath() {
     return "/tmp/isubd-refine-bench-scan-" + std::to_string(getpid()) + ".obj";
 }
 
+std::string CarPath() {
+    return "/tmp/isubd-refine-bench-car-" + std::to_string(getpid()) + ".obj";
+}
+
 void Register() {
     const std::vector<Mesh> meshes = {
         {"grid512", "grid:512x512"}, // 262,144 quads
         {"valences1k", std::string(ISUBD_ASSETS) + "/closed-valences-1k.obj"},
         {"scan72k", ScanPath()}, // 72,200 triangles
+        {"car1k6", CarPath()},   // 1,562 quads
     };
     struct Level {
         const char* mesh;
         int level;
     };
-    const Level levels[] = {
-        {"grid512", 1}, {"grid512", 2}, {"valences1k", 3}, {"valences1k", 4}, {"scan72k", 3}};
+    const Level levels[] = {{"grid512", 1}, {"grid512", 2}, {"valences1k", 3}, {"valences1k", 4},
+                            {"car1k6", 3},  {"scan72k", 2}, {"scan72k", 3}};
     for (const Level& l : levels) {
         std::string spec;
         for (const Mesh& m : meshes) {
@@ -183,10 +190,12 @@ void Register() {
 
 int main(int argc, char** argv) {
     isubd::io::WriteMesh(ScanPath(), isubd_bench::ScanMesh());
+    isubd::io::WriteMesh(CarPath(), isubd_bench::CarSizedMesh());
     Register();
     benchmark::Initialize(&argc, argv);
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     std::remove(ScanPath().c_str());
+    std::remove(CarPath().c_str());
     return 0;
 }
