@@ -640,8 +640,10 @@ void SetTags(const topology::MeshTopology& mesh, const topology::ManifoldCut& cu
 // The rows of the split's new points over the input's vertices, in SplitLinear's
 // numbering: face f's point is vertex numVertices + f, and quad i of the split (corner i's)
 // holds corner i's edge point as its second vertex.
-void SetRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut, int numVertices, double omega,
-             topology::SplitMesh& split) {
+// Returned as chunks, so that the rules' own rows are freed before the table is assembled.
+internal::RowChunks ComputeSplitRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut,
+                                     int numVertices, double omega,
+                                     const topology::SplitMesh& split) {
     bool anyFractional = false;
     const std::vector<double> fractionalAt = FractionalAt(m, &anyFractional);
     const SplitRules smooth(m, false, omega);
@@ -675,7 +677,7 @@ void SetRows(const HalfEdgeMesh& m, const topology::ManifoldCut& cut, int numVer
         }
         Merge(out);
     };
-    split.rows = internal::BuildRows(numRows, [&](int r, Terms& out) {
+    return internal::ComputeRows(numRows, [&](int r, Terms& out) {
         if (r < numVertices) {
             out.emplace_back(r, 1.0);
         } else if (first[r] >= 0) {
@@ -739,7 +741,9 @@ topology::SplitMesh SplitPolygons(const topology::MeshTopology& mesh,
     HalfEdgeMesh m = BuildHalfEdges(cut.IsIdentity() ? mesh : cut.mesh, split);
     const std::unordered_map<std::uint64_t, double> edgeSharpness = GetEdgeSharpness(mesh);
     SetTags(mesh, cut, edgeSharpness, m);
-    SetRows(m, cut, mesh.numVertices, omega, split);
+    internal::RowChunks rows = ComputeSplitRows(m, cut, mesh.numVertices, omega, split);
+    m = HalfEdgeMesh(); // its memory takes the table
+    split.rows = internal::AssembleRows(std::move(rows));
     SetChildSharpness(mesh, edgeSharpness, split);
     return split;
 }

@@ -44,42 +44,57 @@ inline void Add(Terms& out, const topology::CompressedRows::Row& row, double sca
     }
 }
 
-/// The table of rows 0 .. numRows - 1, compute(r, out) appending row r's terms to an empty
-/// `out`; rows are computed in parallel (OpenMP), in chunks each appended to a buffer of its
-/// own, then copied into place.
+/// The rows of one chunk of ComputeRows.
+constexpr int kRowChunk = 2048;
+
+/// Rows computed in chunks (ComputeRows), not yet in one table (AssembleRows): a caller can
+/// free what the rules read before the table takes the same memory again.
+struct RowChunks {
+    std::vector<int> offsets; ///< the table's, each row's size until assembled
+    std::vector<std::vector<int>> indices;
+    std::vector<std::vector<double>> weights;
+};
+
+/// Rows 0 .. numRows - 1, compute(r, out) appending row r's terms to an empty `out`, in
+/// parallel (OpenMP), in chunks each kept at its exact size (a grown vector holds up to
+/// twice its terms).
 template <class Compute>
-topology::CompressedRows BuildRows(int numRows, const Compute& compute) {
-    constexpr int kChunk = 2048;
-    const int numChunks = (numRows + kChunk - 1) / kChunk;
-    std::vector<Terms> chunks(static_cast<std::size_t>(numChunks));
-    topology::CompressedRows table;
-    table.offsets.assign(static_cast<std::size_t>(numRows) + 1, 0);
+RowChunks ComputeRows(int numRows, const Compute& compute) {
+    const int numChunks = (numRows + kRowChunk - 1) / kRowChunk;
+    RowChunks out;
+    out.indices.resize(static_cast<std::size_t>(numChunks));
+    out.weights.resize(static_cast<std::size_t>(numChunks));
+    out.offsets.assign(static_cast<std::size_t>(numRows) + 1, 0);
 #pragma omp parallel if (numChunks > 1)
     {
-        Terms row;
+        Terms row, chunk;
 #pragma omp for schedule(dynamic, 1)
         for (int c = 0; c < numChunks; ++c) {
-            for (int r = c * kChunk; r < std::min(numRows, (c + 1) * kChunk); ++r) {
+            chunk.clear();
+            for (int r = c * kRowChunk; r < std::min(numRows, (c + 1) * kRowChunk); ++r) {
                 row.clear();
                 compute(r, row);
-                table.offsets[r + 1] = static_cast<int>(row.size());
-                chunks[c].insert(chunks[c].end(), row.begin(), row.end());
+                out.offsets[r + 1] = static_cast<int>(row.size());
+                chunk.insert(chunk.end(), row.begin(), row.end());
+            }
+            out.indices[c].resize(chunk.size());
+            out.weights[c].resize(chunk.size());
+            for (std::size_t k = 0; k < chunk.size(); ++k) {
+                out.indices[c][k] = chunk[k].first;
+                out.weights[c][k] = chunk[k].second;
             }
         }
     }
-    std::partial_sum(table.offsets.begin(), table.offsets.end(), table.offsets.begin());
-    table.indices.resize(static_cast<std::size_t>(table.offsets.back()));
-    table.weights.resize(static_cast<std::size_t>(table.offsets.back()));
-#pragma omp parallel for schedule(dynamic, 1) if (numChunks > 1)
-    for (int c = 0; c < numChunks; ++c) {
-        int k = table.offsets[c * kChunk];
-        for (const auto& t : chunks[c]) {
-            table.indices[k] = t.first;
-            table.weights[k++] = t.second;
-        }
-        Terms().swap(chunks[c]);
-    }
-    return table;
+    return out;
+}
+
+/// The chunks copied into one table, each freed once copied.
+topology::CompressedRows AssembleRows(RowChunks chunks);
+
+/// The table of rows 0 .. numRows - 1 (ComputeRows, then AssembleRows).
+template <class Compute>
+topology::CompressedRows BuildRows(int numRows, const Compute& compute) {
+    return AssembleRows(ComputeRows(numRows, compute));
 }
 
 } // namespace internal
