@@ -58,6 +58,7 @@ std::vector<stencils::Point3d> RefineOneShot(Refiner& refiner,
     const PrimvarRefiner primvar(refiner);
     std::vector<stencils::Point3d> points(refiner.GetLevel(0).GetNumVertices());
     primvar.InterpolateControl(control.data(), points.data());
+    internal::RefinerAccess::ReleaseControlRows(refiner);
     for (int level = 1; level <= o.maxLevel; ++level) {
         if (o.progress) {
             o.progress(level, o.maxLevel);

@@ -124,16 +124,17 @@ int Refiner::GetNumControlVertices() const {
 
 namespace {
 
-// Level 0 over the control vertices when it has vertices of its own: the split's rows,
-// and for each copy of the cut the row of the vertex it copies.
-ControlMap MakeControlMap(int numControl, const topology::SplitMesh* split,
+// Level 0 over the control vertices when it has vertices of its own: the split's rows
+// (moved: a copy would hold them twice), and for each copy of the cut the row of the vertex
+// it copies.
+ControlMap MakeControlMap(int numControl, topology::SplitMesh* split,
                           const topology::ManifoldCut& cut) {
     ControlMap map;
     if (!split && cut.IsIdentity()) {
         return map;
     }
     map.numControlVertices = numControl;
-    map.rows = split ? split->rows : topology::IdentityRows(numControl);
+    map.rows = split ? std::move(split->rows) : topology::IdentityRows(numControl);
     topology::CompressedRows& rows = map.rows;
     for (std::size_t v = cut.numInputVertices; v < cut.origin.size(); ++v) {
         const int o = cut.origin[v];
@@ -314,6 +315,12 @@ void RefinerAccess::FinishLastLevel(Refiner& refiner) {
     }
     refiner._refinements.back()->BuildDeferredFaces();
     ReleaseLevel(refiner, parent);
+}
+
+void RefinerAccess::ReleaseControlRows(Refiner& refiner) {
+    topology::CompressedRows& rows = refiner._map.rows;
+    std::vector<int>().swap(rows.indices);
+    std::vector<double>().swap(rows.weights);
 }
 
 void RefinerAccess::ReleaseLevel(Refiner& refiner, int level) {

@@ -32,6 +32,11 @@ struct RefinerAccess {
     /// rings first, so that the faces reuse their memory. Call it once the last level's
     /// vertex data exists; the level before it is then empty, as after ReleaseLevel().
     static void FinishLastLevel(Refiner& refiner);
+    /// Frees the terms of level 0's rows over the control vertices (the smooth split's, a
+    /// cut's copies), for one-shot refinement once level 0's vertex data exists: the split's
+    /// rows are a level's worth of memory. The row count stays (GetNumControlVertices() is
+    /// unchanged); neither tables nor PrimvarRefiner::InterpolateControl may use them again.
+    static void ReleaseControlRows(Refiner& refiner);
     /// Frees the topology of `level` and the rules' data of the refinement that made it, for
     /// one-shot refinement that keeps two levels at a time: call it once the vertex data
     /// of level + 1 exists. The level is empty afterwards, and neither tables nor
