@@ -290,6 +290,28 @@ void QuadRefinement::PopulateChildEdgesFromEdges(std::vector<int>& edgeVerts,
 }
 
 // Child faces, cell by cell; faces are independent, so they run in parallel.
+void QuadRefinement::FillGrid(int f, int na, int nb, int* grid) const {
+    // GetGridVertex at every (a, b), its cases taken a side at a time.
+    const int row = na + 1;
+    const int* fv = _parent->GetFaceVertices(f);
+    grid[0] = fv[0];
+    grid[na] = fv[1];
+    grid[nb * row + na] = fv[2];
+    grid[nb * row] = fv[3];
+    for (int a = 1; a < na; ++a) {
+        grid[a] = EdgeChildVertex(f, 0, a);
+        grid[nb * row + a] = EdgeChildVertex(f, 2, na - a);
+    }
+    const int first = FaceChildVertexOffset(f);
+    for (int b = 1; b < nb; ++b) {
+        grid[b * row + na] = EdgeChildVertex(f, 1, b);
+        grid[b * row] = EdgeChildVertex(f, 3, nb - b);
+        for (int a = 1; a < na; ++a) {
+            grid[b * row + a] = first + (b - 1) * (na - 1) + (a - 1);
+        }
+    }
+}
+
 void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets,
                                         std::vector<int>& faceVerts,
                                         std::vector<int>* faceEdgesOrNull) const {
@@ -321,14 +343,19 @@ void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets
             }
             return FaceChildEdgeOffset(f) + VerticalInterior(na, nb, a, b);
         };
+        // The face's grid of child vertices, each looked up once (not four times).
+        thread_local std::vector<int> grid;
+        const int row = na + 1;
+        grid.resize(static_cast<std::size_t>(row) * (nb + 1));
+        FillGrid(f, na, nb, grid.data());
         std::size_t out = 4 * static_cast<std::size_t>(childFaceOffsets[f]);
         for (int b = 0; b < nb; ++b) {
             for (int i = 0; i < na; ++i) {
                 const int a = (b % 2 == 0) ? i : na - 1 - i;
-                faceVerts[out] = GetGridVertex(f, a, b);
-                faceVerts[out + 1] = GetGridVertex(f, a + 1, b);
-                faceVerts[out + 2] = GetGridVertex(f, a + 1, b + 1);
-                faceVerts[out + 3] = GetGridVertex(f, a, b + 1);
+                faceVerts[out] = grid[b * row + a];
+                faceVerts[out + 1] = grid[b * row + a + 1];
+                faceVerts[out + 2] = grid[(b + 1) * row + a + 1];
+                faceVerts[out + 3] = grid[(b + 1) * row + a];
                 if (withEdges) {
                     faceEdges[out] = horizontal(a, b);
                     faceEdges[out + 1] = vertical(a + 1, b);

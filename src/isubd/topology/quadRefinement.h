@@ -127,6 +127,8 @@ private:
     // Those of the segments of every parent edge.
     void PopulateChildEdgesFromEdges(std::vector<int>& edgeVerts,
                                      std::vector<unsigned char>& edgeDirs) const;
+    // GetGridVertex(f, a, b) at grid[b (na + 1) + a] for all 0 <= a <= na, 0 <= b <= nb.
+    void FillGrid(int f, int na, int nb, int* grid) const;
     // The child's face vertices and face edges, sized here.
     void PopulateChildFaces(const std::vector<int>& childFaceOffsets, std::vector<int>& faceVerts,
                             std::vector<int>* faceEdgesOrNull) const;
