@@ -154,15 +154,21 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
     const bool anyTopology = scheme.AcceptsAnyPolygons();
     topology::MeshTopology mesh = input;
     std::vector<std::string> notes = topology::CollapseRepeatedVertices(mesh);
-    Append(notes, topology::ValidateTopology(mesh, anyTopology ? topology::NonManifold::Allow
-                                                               : topology::NonManifold::Refuse));
+    // A manifold input needs no cut (CutNonManifold's pass over the edges again).
+    bool manifold = false;
+    Append(notes, topology::ValidateTopology(mesh,
+                                             anyTopology ? topology::NonManifold::Allow
+                                                         : topology::NonManifold::Refuse,
+                                             &manifold));
     std::unique_ptr<topology::SplitMesh> split;
     const topology::MeshTopology* quads = &mesh;
     // The input's own cut: the smooth split's rules read it, and the warning names the
     // input's vertices, which the user knows (the split adds some).
     topology::ManifoldCut inputCut;
     if (!mesh.IsAllQuads() && anyTopology) {
-        inputCut = topology::CutNonManifold(mesh);
+        if (!manifold) {
+            inputCut = topology::CutNonManifold(mesh);
+        }
         split = std::make_unique<topology::SplitMesh>(
             rule == SplitRule::Linear
                 ? topology::SplitLinear(mesh)
@@ -172,7 +178,7 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
     topology::ManifoldCut cut;
     // The split of a manifold mesh is manifold (its new edges lie inside the old faces):
     // only a cut input needs its split cut again.
-    if (anyTopology && (!split || !inputCut.IsIdentity())) {
+    if (anyTopology && !manifold) {
         cut = topology::CutNonManifold(*quads);
         if (!cut.IsIdentity()) {
             notes.push_back(split ? inputCut.warning : cut.warning);

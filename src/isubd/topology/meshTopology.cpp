@@ -87,7 +87,8 @@ void CheckEdges(const MeshTopology& mesh, const std::vector<int>& faceOffsets,
 
 } // namespace
 
-std::vector<std::string> ValidateTopology(const MeshTopology& mesh, NonManifold policy) {
+std::vector<std::string> ValidateTopology(const MeshTopology& mesh, NonManifold policy,
+                                          bool* manifold) {
     const int numVertices = mesh.numVertices;
     if (numVertices < 0) {
         throw std::invalid_argument("the vertex count " + std::to_string(numVertices) +
@@ -147,16 +148,23 @@ std::vector<std::string> ValidateTopology(const MeshTopology& mesh, NonManifold 
     CheckEdges(mesh, faceOffsets, cornerParent, policy);
     std::vector<char> used(numVertices, 0);
     std::vector<int> group(numVertices, -1);
+    bool oneFanEach = true;
     for (std::size_t i = 0; i < numCorners; ++i) {
         const int v = mesh.faceVertices[i];
         used[v] = 1;
         const int root = internal::FindFan(cornerParent, static_cast<int>(i));
         if (group[v] < 0) {
             group[v] = root;
-        } else if (group[v] != root && policy == NonManifold::Refuse) {
-            throw std::invalid_argument("non-manifold vertex " + std::to_string(v) +
-                                        ": its faces form more than one fan");
+        } else if (group[v] != root) {
+            if (policy == NonManifold::Refuse) {
+                throw std::invalid_argument("non-manifold vertex " + std::to_string(v) +
+                                            ": its faces form more than one fan");
+            }
+            oneFanEach = false;
         }
+    }
+    if (manifold) {
+        *manifold = oneFanEach;
     }
     std::vector<std::string> warnings;
     const int numIsolated = static_cast<int>(std::count(used.begin(), used.end(), 0));

@@ -69,9 +69,11 @@ enum class NonManifold { Refuse, Allow };
 /// two faces or traversed the same way by two faces and a vertex whose faces form more than
 /// one fan, a face-varying channel with an index count other than the faces' or a value
 /// index out of range. Returns one warning for the isolated vertices (they are kept and
-/// copied).
+/// copied). `manifold`, if given, is set to whether every vertex's faces form one fan: then
+/// CutNonManifold(mesh) is the identity (the same fans), and need not be asked.
 std::vector<std::string> ValidateTopology(const MeshTopology& mesh,
-                                          NonManifold policy = NonManifold::Refuse);
+                                          NonManifold policy = NonManifold::Refuse,
+                                          bool* manifold = nullptr);
 
 /// Linear split of every face (quads included, so that no edge is left with a hanging
 /// midpoint): a k-gon becomes k quads through its centroid and its edge midpoints, in Far's
