@@ -16,22 +16,17 @@ namespace {
 
 using topology::QuadTopology;
 
-int IndexInRing(const QuadTopology& mesh, int v, int edge) {
-    for (int i = 0; i < mesh.GetNumVertexEdges(v); ++i) {
-        if (mesh.GetVertexEdge(v, i) == edge) {
-            return i;
-        }
-    }
-    throw std::logic_error("edge not at vertex");
-}
-
 // The virtual point behind interior vertex p of valence n != 4, opposite q_k (its ring in
 // the order of p's edges and faces).
 void AddVirtualPoint(const QuadTopology& mesh, int p, int k, double c, double scale, Terms& out) {
     const int n = mesh.GetNumVertexFaces(p);
-    auto q = [&](int i) { return Other(mesh, mesh.GetVertexEdge(p, ((i % n) + n) % n), p); };
+    auto wrap = [n](int i) {
+        const int j = i % n;
+        return j < 0 ? j + n : j;
+    };
+    auto q = [&](int i) { return Other(mesh, mesh.GetVertexEdge(p, wrap(i)), p); };
     auto r = [&](int i) {
-        const int j = ((i % n) + n) % n;
+        const int j = wrap(i);
         return mesh.GetFaceVertices(
             mesh.GetVertexFace(p, j))[(mesh.GetVertexFaceCorner(p, j) + 2) & 3];
     };
@@ -87,8 +82,18 @@ void AddBehind(const TagView& tags, int p, int edge, double c, double scale, Ter
             }
         }
     }
-    const int k = IndexInRing(mesh, p, edge);
-    if (CountCurveEdges(tags, p) > 0) {
+    // Where `edge` is in p's ring and whether any of it is a curve edge, in one pass.
+    int k = -1;
+    bool anyCurve = false;
+    for (int i = 0; i < mesh.GetNumVertexEdges(p); ++i) {
+        const int e = mesh.GetVertexEdge(p, i);
+        k = e == edge && k < 0 ? i : k;
+        anyCurve = anyCurve || IsCurveEdge(tags, e);
+    }
+    if (k < 0) {
+        throw std::logic_error("edge not at vertex");
+    }
+    if (anyCurve) {
         AddSectorReflection(tags, p, k, scale, out);
     } else if (mesh.GetNumVertexEdges(p) == 4) {
         out.emplace_back(Other(mesh, mesh.GetVertexEdge(p, (k + 2) % 4), p), scale);

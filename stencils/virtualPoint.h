@@ -21,15 +21,20 @@ namespace internal {
 template <class Q, class R>
 void AddVirtualPoint(int n, int k, double c, double scale, Q q, R r, Terms& out) {
     const double mean = 4.0 / n;
+    // Sized once and written in place: a growing emplace_back per term cost more than the
+    // terms (2 n + 7 of them, the same order).
+    const std::size_t first = out.size();
+    out.resize(first + 2 * static_cast<std::size_t>(n) + 7);
+    std::pair<int, double>* t = out.data() + first;
     for (int i = 0; i < n; ++i) {
-        out.emplace_back(q(i), scale * mean);
-        out.emplace_back(r(i), -scale * c * mean);
+        *t++ = {q(i), scale * mean};
+        *t++ = {r(i), -scale * c * mean};
     }
     for (int d = -1; d <= 1; ++d) {
-        out.emplace_back(q(k + d), -scale);
+        *t++ = {q(k + d), -scale};
     }
     for (int d = -2; d <= 1; ++d) {
-        out.emplace_back(r(k + d), scale * c);
+        *t++ = {r(k + d), scale * c};
     }
 }
 
