@@ -124,16 +124,17 @@ int Refiner::GetNumControlVertices() const {
 
 namespace {
 
-// Level 0 over the control vertices when it has vertices of its own: the split's rows,
-// and for each copy of the cut the row of the vertex it copies.
-ControlMap MakeControlMap(int numControl, const topology::SplitMesh* split,
+// Level 0 over the control vertices when it has vertices of its own: the split's rows
+// (moved: a copy would hold them twice), and for each copy of the cut the row of the vertex
+// it copies.
+ControlMap MakeControlMap(int numControl, topology::SplitMesh* split,
                           const topology::ManifoldCut& cut) {
     ControlMap map;
     if (!split && cut.IsIdentity()) {
         return map;
     }
     map.numControlVertices = numControl;
-    map.rows = split ? split->rows : topology::IdentityRows(numControl);
+    map.rows = split ? std::move(split->rows) : topology::IdentityRows(numControl);
     topology::CompressedRows& rows = map.rows;
     for (std::size_t v = cut.numInputVertices; v < cut.origin.size(); ++v) {
         const int o = cut.origin[v];
@@ -153,15 +154,21 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
     const bool anyTopology = scheme.AcceptsAnyPolygons();
     topology::MeshTopology mesh = input;
     std::vector<std::string> notes = topology::CollapseRepeatedVertices(mesh);
-    Append(notes, topology::ValidateTopology(mesh, anyTopology ? topology::NonManifold::Allow
-                                                               : topology::NonManifold::Refuse));
+    // A manifold input needs no cut (CutNonManifold's pass over the edges again).
+    bool manifold = false;
+    Append(notes, topology::ValidateTopology(mesh,
+                                             anyTopology ? topology::NonManifold::Allow
+                                                         : topology::NonManifold::Refuse,
+                                             &manifold));
     std::unique_ptr<topology::SplitMesh> split;
     const topology::MeshTopology* quads = &mesh;
     // The input's own cut: the smooth split's rules read it, and the warning names the
     // input's vertices, which the user knows (the split adds some).
     topology::ManifoldCut inputCut;
     if (!mesh.IsAllQuads() && anyTopology) {
-        inputCut = topology::CutNonManifold(mesh);
+        if (!manifold) {
+            inputCut = topology::CutNonManifold(mesh);
+        }
         split = std::make_unique<topology::SplitMesh>(
             rule == SplitRule::Linear
                 ? topology::SplitLinear(mesh)
@@ -171,7 +178,7 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
     topology::ManifoldCut cut;
     // The split of a manifold mesh is manifold (its new edges lie inside the old faces):
     // only a cut input needs its split cut again.
-    if (anyTopology && (!split || !inputCut.IsIdentity())) {
+    if (anyTopology && !manifold) {
         cut = topology::CutNonManifold(*quads);
         if (!cut.IsIdentity()) {
             notes.push_back(split ? inputCut.warning : cut.warning);
@@ -314,6 +321,12 @@ void RefinerAccess::FinishLastLevel(Refiner& refiner) {
     }
     refiner._refinements.back()->BuildDeferredFaces();
     ReleaseLevel(refiner, parent);
+}
+
+void RefinerAccess::ReleaseControlRows(Refiner& refiner) {
+    topology::CompressedRows& rows = refiner._map.rows;
+    std::vector<int>().swap(rows.indices);
+    std::vector<double>().swap(rows.weights);
 }
 
 void RefinerAccess::ReleaseLevel(Refiner& refiner, int level) {
