@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -202,7 +203,7 @@ Compose(const Refiner& refiner, const StencilTableReal<VERTEX_REAL>& vertexTable
             next = tangents(rows[std::size_t(first)]);
         }
         for (int i = first; i < last; ++i) {
-            const stencils::LimitTangents t = std::move(next);
+            const stencils::LimitTangents t = std::exchange(next, stencils::LimitTangents());
             if (i + 1 < last) {
                 next = tangents(rows[std::size_t(i) + 1]);
                 prefetch(rows[std::size_t(i) + 1], next);
