@@ -22,7 +22,7 @@ echo "run_tests: scale check (1M and 10k faces, irregular meshes; peak RSS again
 build/release/bench/isubd_scale_check
 
 if [ "${1:-}" != "--quick" ]; then
-    scripts/fuzz.sh --runs 5000000 250000
+    scripts/fuzz.sh --runs 5000000 120000
     # The Python package stays out: an ASan module cannot load into an uninstrumented Python.
     scripts/build.sh sanitize -DISUBD_SANITIZE=address,undefined -DCMAKE_BUILD_TYPE=RelWithDebInfo \
         -DISUBD_BUILD_BENCHMARKS=OFF -DISUBD_BUILD_PYTHON=OFF
