@@ -82,18 +82,14 @@ void AddBehind(const TagView& tags, int p, int edge, double c, double scale, Ter
             }
         }
     }
-    // Where `edge` is in p's ring and whether any of it is a curve edge, in one pass.
-    int k = -1;
-    bool anyCurve = false;
-    for (int i = 0; i < mesh.GetNumVertexEdges(p); ++i) {
-        const int e = mesh.GetVertexEdge(p, i);
-        k = e == edge && k < 0 ? i : k;
-        anyCurve = anyCurve || IsCurveEdge(tags, e);
+    int k = 0;
+    while (k < mesh.GetNumVertexEdges(p) && mesh.GetVertexEdge(p, k) != edge) {
+        ++k;
     }
-    if (k < 0) {
+    if (k == mesh.GetNumVertexEdges(p)) {
         throw std::logic_error("edge not at vertex");
     }
-    if (anyCurve) {
+    if (CountCurveEdges(tags, p) > 0) {
         AddSectorReflection(tags, p, k, scale, out);
     } else if (mesh.GetNumVertexEdges(p) == 4) {
         out.emplace_back(Other(mesh, mesh.GetVertexEdge(p, (k + 2) % 4), p), scale);

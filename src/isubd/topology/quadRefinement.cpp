@@ -289,29 +289,25 @@ void QuadRefinement::PopulateChildEdgesFromEdges(std::vector<int>& edgeVerts,
     }
 }
 
-// Child faces, cell by cell; faces are independent, so they run in parallel.
 void QuadRefinement::FillGrid(int f, int na, int nb, int* grid) const {
-    // GetGridVertex at every (a, b), its cases taken a side at a time.
+    // GetGridVertex at every (a, b): the four sides as GetFaceEdgeVertex walks them (sides 2
+    // and 3 run against a and b), then the interior.
     const int row = na + 1;
-    const int* fv = _parent->GetFaceVertices(f);
-    grid[0] = fv[0];
-    grid[na] = fv[1];
-    grid[nb * row + na] = fv[2];
-    grid[nb * row] = fv[3];
-    for (int a = 1; a < na; ++a) {
-        grid[a] = EdgeChildVertex(f, 0, a);
-        grid[nb * row + a] = EdgeChildVertex(f, 2, na - a);
+    for (int a = 0; a <= na; ++a) {
+        grid[a] = GetFaceEdgeVertex(f, 0, a);
+        grid[nb * row + a] = GetFaceEdgeVertex(f, 2, na - a);
     }
     const int first = FaceChildVertexOffset(f);
     for (int b = 1; b < nb; ++b) {
-        grid[b * row + na] = EdgeChildVertex(f, 1, b);
-        grid[b * row] = EdgeChildVertex(f, 3, nb - b);
+        grid[b * row + na] = GetFaceEdgeVertex(f, 1, b);
+        grid[b * row] = GetFaceEdgeVertex(f, 3, nb - b);
         for (int a = 1; a < na; ++a) {
             grid[b * row + a] = first + (b - 1) * (na - 1) + (a - 1);
         }
     }
 }
 
+// Child faces, cell by cell; faces are independent, so they run in parallel.
 void QuadRefinement::PopulateChildFaces(const std::vector<int>& childFaceOffsets,
                                         std::vector<int>& faceVerts,
                                         std::vector<int>* faceEdgesOrNull) const {
