@@ -461,13 +461,11 @@ void Compact(TangentTerms& terms) {
     for (std::size_t i = 0; i < merged; ++i) {
         largest = std::max(largest, std::abs(terms[i].second));
     }
-    std::size_t kept = 0;
-    for (std::size_t i = 0; i < merged; ++i) {
-        if (std::abs(terms[i].second) > 1e-14 * largest) {
-            terms[kept++] = terms[i];
-        }
-    }
-    terms.resize(kept);
+    terms.resize(merged);
+    terms.erase(std::remove_if(
+                    terms.begin(), terms.end(),
+                    [largest](const auto& t) { return !(std::abs(t.second) > 1e-14 * largest); }),
+                terms.end());
 }
 
 } // namespace stencils

@@ -153,7 +153,7 @@ TEST(StencilEvaluator, XyzKeepsItsFourSumsOrder) {
     const auto table = IsubdTable("kobbelt", 2);
     const int numControl = table->GetNumControlVertices();
     const int numStencils = table->GetNumStencils();
-    for (int stride : {3, 5}) {
+    for (int stride : {3, 4, 5}) { // the kernels for strides 3 and 4, and any other
         std::vector<float> src(static_cast<std::size_t>(numControl) * stride);
         for (std::size_t i = 0; i < src.size(); ++i) {
             src[i] = static_cast<float>(std::cos(0.21 * double(i)) * 7);

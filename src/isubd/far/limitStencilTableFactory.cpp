@@ -30,6 +30,8 @@ public:
         , _scale{std::pow(double(_scheme.GetArity(0)), refiner.GetMaxLevel()),
                  std::pow(double(_scheme.GetArity(1)), refiner.GetMaxLevel())} {}
 
+    const topology::QuadTopology& GetLevel() const { return _level; }
+
     stencils::LimitTangents operator()(int vertex) const {
         stencils::LimitTangents t = _scheme.GetLimitTangents(_level, vertex);
         for (auto& term : t.du) {
@@ -309,9 +311,8 @@ void EvaluateLimitTangents(const Refiner& refiner, const std::vector<stencils::P
                            const std::vector<int>& rows, std::vector<stencils::Point3d>& du,
                            std::vector<stencils::Point3d>& dv) {
     const ScaledTangents tangents(refiner);
-    const topology::QuadTopology& level =
-        internal::RefinerAccess::GetLevel(refiner, refiner.GetMaxLevel());
-    const int n = rows.empty() ? level.GetNumVertices() : static_cast<int>(rows.size());
+    const int n =
+        rows.empty() ? tangents.GetLevel().GetNumVertices() : static_cast<int>(rows.size());
     du.assign(std::size_t(n), stencils::Point3d{});
     dv.assign(std::size_t(n), stencils::Point3d{});
 #pragma omp parallel for schedule(dynamic, 256) if (n >= topology::kMinParallelItems)
