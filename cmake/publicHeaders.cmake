@@ -28,6 +28,7 @@ set(ISUBD_PUBLIC_HEADERS
     mask/rational.h
     mask/laurentPolynomial.h
     mask/lagrangeMask.h
+    mask/basisFunction.h
     mask/derivativeMask.h
     topology/quadTopology.h
     topology/quadRefinement.h

@@ -93,6 +93,10 @@ double LagrangeFourPoint::GetSplitOmega() const {
     return -16.0 * mask::RoundTo<double>(_rules->masks[0].GetWeight(1, -1));
 }
 
+const mask::LagrangeMask* LagrangeFourPoint::GetRegularCurveMask(int directionClass) const {
+    return &_rules->masks[directionClass];
+}
+
 double LagrangeFourPoint::GetVirtualWeight(int directionClass, int shift) const {
     return _rules->virtualWeights[directionClass].at(std::size_t(shift));
 }

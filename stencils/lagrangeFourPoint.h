@@ -67,6 +67,9 @@ public:
     /// and where the neighbourhood is not a fan's (docs/limit.md).
     LimitTangents GetLimitTangents(const topology::QuadTopology& level, int vertex) const override;
 
+    /// Its curve masks: on a regular region without tags the rules are their tensor product.
+    const mask::LagrangeMask* GetRegularCurveMask(int directionClass) const override;
+
     /// The weight c of the virtual point behind an irregular interior vertex in the rule of
     /// shift s (1 .. arity-1, counted from that vertex) of direction class d.
     double GetVirtualWeight(int directionClass, int shift) const;

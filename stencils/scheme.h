@@ -6,6 +6,9 @@
 #include <vector>
 
 namespace isubd {
+namespace mask {
+class LagrangeMask;
+}
 namespace topology {
 class QuadRefinement;
 class QuadTopology;
@@ -58,6 +61,14 @@ public:
     /// The average number of entries of a factorized stencil after `level` levels, on a
     /// regular region (for memory estimates).
     virtual double GetFactorizedStencilSize(int level) const = 0;
+
+    /// The curve scheme whose tensor product the rules are on a regular region (interior
+    /// vertices of valence 4, no tags), for edges of a direction class; nullptr if the rules
+    /// are no tensor product there. Limit evaluation at any (face, u, v) reads it
+    /// (far::LimitStencilTableFactory, docs/limit.md).
+    virtual const mask::LagrangeMask* GetRegularCurveMask(int /*directionClass*/) const {
+        return nullptr;
+    }
 
     /// The masks of one refinement step (the refinement outlives them).
     virtual std::unique_ptr<LevelMasks>

@@ -20,6 +20,7 @@ add_executable(isubd_tests
     semiSharpTest.cpp
     faceVaryingTest.cpp
     limitTest.cpp
+    limitLocationTest.cpp
     lagrangeFourPointTest.cpp
     polygonSplitTest.cpp)
 # OpenMesh directly too: meshReaderTest checks the OpenMesh behaviour the reader guards against.

@@ -39,6 +39,50 @@ public:
     /// \throw std::invalid_argument if maxLevel < refiner.GetFirstRefinedLevel(); std::length_error
     /// as StencilTableFactory for a table that would not fit.
     static Result Create(Refiner& refiner, const Options& options);
+
+    /// Locations on the limit surface, as Far::LimitStencilTableFactory takes them: a ptex
+    /// face (GetNumPtexFaces) and numLocations (s, t) in [0, 1]^2; (0, 0) is the face's
+    /// first corner, s runs toward its second, t toward its last.
+    template <class REAL>
+    struct LocationArrayReal {
+        int ptexIdx = -1;
+        int numLocations = 0;
+        const REAL* s = nullptr;
+        const REAL* t = nullptr;
+    };
+    using LocationArray = LocationArrayReal<float>;
+    using LocationArrayVec = std::vector<LocationArray>;
+
+    struct LocationOptions {
+        /// The largest position error allowed, in units of the ptex face's size, where the
+        /// interpolant of docs/limit.md stands in for the limit (next to irregular vertices,
+        /// boundaries and tags); it sets the deepest level the descent goes to.
+        double tolerance = 1e-6;
+        bool generateDoubleTable = false; ///< also LocationResult::tableDouble
+    };
+    struct LocationResult {
+        std::unique_ptr<LimitStencilTable> table; ///< stencil i: location i, in order
+        std::unique_ptr<LimitStencilTableDouble> tableDouble;
+        int deepestLevel = 0;    ///< the level the descent stops at, if not before
+        int numRegular = 0;      ///< locations evaluated from the regular basis functions
+        int numInterpolated = 0; ///< the others: the interpolant at deepestLevel
+    };
+    /// Limit stencils (position, du, dv per ptex unit) at arbitrary locations (docs/limit.md,
+    /// "Any (face, u, v)"): each location is found by descending through the refinement of
+    /// its face's neighbourhood alone, never the whole mesh's, for schemes whose rules are
+    /// a tensor product on regular regions (Scheme::GetRegularCurveMask) and the same in
+    /// both directions. The refiner needs only level 0.
+    /// \throw std::invalid_argument naming the location array and location for a ptex face
+    /// out of range or on a hole, or (s, t) outside [0, 1] or not finite; for a scheme it
+    /// cannot evaluate; for a non-manifold mesh.
+    template <class REAL>
+    static LocationResult Create(const Refiner& refiner,
+                                 const std::vector<LocationArrayReal<REAL>>& locations,
+                                 const LocationOptions& options);
+
+    /// The number of ptex faces: one per quad, one per corner of any other face (as
+    /// Far::PtexIndices numbers them, in face order).
+    static int GetNumPtexFaces(const Refiner& refiner);
 };
 
 /// \brief The same tangents applied directly to the points of the last level (one-shot

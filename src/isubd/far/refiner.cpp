@@ -200,6 +200,9 @@ std::unique_ptr<Refiner> Refiner::Create(const stencils::Scheme& scheme,
     auto refiner = std::make_unique<Refiner>(scheme, std::move(level0),
                                              MakeControlMap(input.numVertices, split.get(), cut));
     refiner->_numSplitLevels = split && rule == SplitRule::Smooth ? 1 : 0;
+    if (split) {
+        refiner->_splitFaceSizes = mesh.faceSizes;
+    }
     if (warnings) {
         Append(*warnings, notes);
     }

@@ -130,6 +130,11 @@ public:
     /// The first level that refines the control mesh, the least a table or an output can
     /// be of: 1, or 0 when level 0 is the smooth split.
     int GetFirstRefinedLevel() const { return 1 - _numSplitLevels; }
+    /// The sizes of the input faces when level 0 splits them (smooth or linear split): input
+    /// face f of size k is level-0 quads first..first+k-1, first the sum of the sizes
+    /// before it, quad i from corner i (s toward corner i+1, t toward corner i-1, as a
+    /// Far::PtexIndices sub-face). Empty when level 0 is the input's own quads.
+    const std::vector<int>& GetSplitFaceSizes() const { return _splitFaceSizes; }
 
     /// The control vertices: those of the input mesh (before any split or cut).
     int GetNumControlVertices() const;
@@ -149,6 +154,7 @@ private:
     std::unique_ptr<topology::QuadTopology> _level0;
     ControlMap _map;
     int _numSplitLevels = 0;
+    std::vector<int> _splitFaceSizes;
     std::vector<std::unique_ptr<topology::QuadRefinement>> _refinements;
 };
 

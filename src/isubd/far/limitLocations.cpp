@@ -1,0 +1,737 @@
+// Limit stencils at arbitrary (ptex face, s, t): the descent of docs/limit.md, "Any (face,
+// u, v)". A location is evaluated from the scheme's regular basis functions as soon as the
+// sub-face holding it has a regular neighbourhood; until then the sub-face's neighbourhood
+// alone is refined, one level at a time; at the deepest level the tolerance asks for, a
+// bicubic Hermite interpolant of the sub-face's corners stands in for the limit.
+
+#include "isubd/far/limitStencilTableFactory.h"
+
+#include "isubd/far/refinerAccess.h"
+#include "isubd/mask/basisFunction.h"
+#include "isubd/stencils/limitTangents.h"
+#include "isubd/stencils/refineLevel.h"
+#include "isubd/stencils/scheme.h"
+#include "isubd/stencils/sparseStencil.h"
+#include "isubd/topology/quadRefinement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace isubd {
+namespace far {
+
+namespace {
+
+using topology::QuadTopology;
+using Stencil = stencils::SparseStencil<double>;
+using Entries = std::vector<std::pair<int, double>>;
+
+// Rings of faces a local patch keeps around its face: the rules of the patch's artificial
+// boundary must not reach the child patch cut from its refinement (checked against uniform
+// refinement at grid parameters, tests/limitLocationTest.cpp).
+constexpr int kPatchRings = 4;
+// The regular test's grid: the basis functions read the 6 x 6 vertices -2 .. 3 around the
+// face, the rules that refine them one ring more.
+constexpr int kGridRadius = 3;
+constexpr int kGridSize = 2 * kGridRadius + 2;
+// The basis tables' resolution: 2^14 nodes per unit for binary schemes.
+constexpr long long kBasisNodesPerUnit = 1 << 14;
+// The Hoelder exponent of the derivative that the tolerance's level assumes (docs/limit.md).
+constexpr double kAssumedAlpha = 0.5;
+constexpr double kPi = 3.14159265358979323846;
+
+// One location in a level-0 face: (s, t) in the current sub-face, and the affine map from
+// the ptex face's (s, t) to the level-0 face's (jac[r][c] = d sigma_r / d ptex_c).
+struct Job {
+    int location;
+    int face;
+    double s, t;
+    double jac[2][2];
+};
+
+// Dense sums over the control vertices of one thread.
+class Accumulator {
+public:
+    explicit Accumulator(int numControl)
+        : _sums(std::size_t(numControl) * 3, 0.0)
+        , _marks(std::size_t(numControl), 0) {}
+
+    void Add(int c, double w, double du, double dv) {
+        double* sums = &_sums[std::size_t(c) * 3];
+        sums[0] += w;
+        sums[1] += du;
+        sums[2] += dv;
+        if (!_marks[std::size_t(c)]) {
+            _marks[std::size_t(c)] = 1;
+            _touched.push_back(c);
+        }
+    }
+    // The sorted sources and sums, cleared.
+    void Emit(std::vector<int>& sources, std::vector<double>& sums) {
+        std::sort(_touched.begin(), _touched.end());
+        sources = _touched;
+        sums.resize(_touched.size() * 3);
+        for (std::size_t k = 0; k < _touched.size(); ++k) {
+            double* s = &_sums[std::size_t(_touched[k]) * 3];
+            for (int d = 0; d < 3; ++d) {
+                sums[3 * k + std::size_t(d)] = s[d];
+                s[d] = 0;
+            }
+            _marks[std::size_t(_touched[k])] = 0;
+        }
+        _touched.clear();
+    }
+
+private:
+    std::vector<double> _sums;
+    std::vector<char> _marks;
+    std::vector<int> _touched;
+};
+
+// One output's sums over the control vertices: a vertex's stencil being composed.
+class Composer {
+public:
+    explicit Composer(int numControl)
+        : _sums(std::size_t(numControl), 0.0)
+        , _marks(std::size_t(numControl), 0) {}
+
+    void Add(int c, double w) {
+        _sums[std::size_t(c)] += w;
+        if (!_marks[std::size_t(c)]) {
+            _marks[std::size_t(c)] = 1;
+            _touched.push_back(c);
+        }
+    }
+    void Emit(Entries& out) {
+        std::sort(_touched.begin(), _touched.end());
+        out.clear();
+        out.reserve(_touched.size());
+        for (int c : _touched) {
+            out.emplace_back(c, _sums[std::size_t(c)]);
+            _sums[std::size_t(c)] = 0;
+            _marks[std::size_t(c)] = 0;
+        }
+        _touched.clear();
+    }
+
+private:
+    std::vector<double> _sums;
+    std::vector<char> _marks;
+    std::vector<int> _touched;
+};
+
+// A patch's faces within `rings` vertex rings of a face, as a topology of its own.
+struct Patch {
+    QuadTopology topology;
+    std::vector<int> vertices; // the level's vertex of each patch vertex
+    int face = 0;              // the face's index in the patch
+};
+Patch ExtractPatch(const QuadTopology& m, int face, int rings);
+
+// One level of a descent: level 0, or the refinement of a patch of the level above. Its
+// vertices' stencils over the control vertices are composed when first asked for, from
+// its own rules over the patch's vertices: most vertices of a patch are never read.
+class DescentLevel {
+public:
+    DescentLevel(const QuadTopology& level0, const ControlMap& map)
+        : _topology(&level0)
+        , _map(&map) {}
+    DescentLevel(DescentLevel& parent, int face, const stencils::Scheme& scheme, int arity,
+                 int rings)
+        : _parent(&parent) {
+        Patch patch = ExtractPatch(parent.GetTopology(), face, rings);
+        _patchVertices = std::move(patch.vertices);
+        _patch = std::move(patch.topology);
+        scheme.Prepare(_patch);
+        _refinement = std::make_unique<topology::QuadRefinement>(
+            _patch, arity, arity, topology::QuadRefinement::ChildTopology::Full);
+        std::vector<Stencil> local(_patchVertices.size());
+        for (std::size_t v = 0; v < local.size(); ++v) {
+            local[v] = Stencil::Control(static_cast<int>(v));
+        }
+        _rows.resize(std::size_t(_refinement->GetNumChildVertices()));
+        stencils::RefineLevel(scheme, *_refinement, local.data(), _rows.data());
+        _composed.resize(_rows.size());
+        _done.assign(_rows.size(), 0);
+        _topology = &_refinement->GetChild();
+        _patchFace = patch.face;
+    }
+
+    const QuadTopology& GetTopology() const { return *_topology; }
+    // The first child face of the patch's face (refined levels only).
+    int GetFirstChildFace(int arity) const { return _patchFace * arity * arity; }
+
+    // Composes vertex v's stencil if it is not yet (its parents' first, so that one
+    // composer serves the whole chain).
+    void Ensure(int v, Composer& composer) {
+        if (!_parent || _done[std::size_t(v)]) {
+            return;
+        }
+        const auto& entries = _rows[std::size_t(v)].GetEntries();
+        for (const auto& e : entries) {
+            _parent->Ensure(_patchVertices[std::size_t(e.first)], composer);
+        }
+        for (const auto& e : entries) {
+            _parent->ForEachSource(
+                _patchVertices[std::size_t(e.first)],
+                [&composer, &e](int c, double x) { composer.Add(c, e.second * x); });
+        }
+        composer.Emit(_composed[std::size_t(v)]);
+        _done[std::size_t(v)] = 1;
+    }
+    // add(control vertex, weight) for each entry of v's stencil (Ensure(v) first).
+    template <class ADD>
+    void ForEachSource(int v, const ADD& add) const {
+        if (_parent) {
+            for (const auto& e : _composed[std::size_t(v)]) {
+                add(e.first, e.second);
+            }
+        } else if (_map->IsIdentity()) {
+            add(v, 1.0);
+        } else {
+            const topology::CompressedRows::Row row = _map->rows.GetRow(v);
+            for (int k = 0; k < row.size; ++k) {
+                add(row.indices[k], row.weights[k]);
+            }
+        }
+    }
+
+private:
+    DescentLevel* _parent = nullptr;
+    const QuadTopology* _topology = nullptr;
+    const ControlMap* _map = nullptr;
+    QuadTopology _patch;
+    std::vector<int> _patchVertices;
+    int _patchFace = 0;
+    std::unique_ptr<topology::QuadRefinement> _refinement;
+    std::vector<Stencil> _rows; // child vertex over the patch's vertices
+    std::vector<Entries> _composed;
+    std::vector<char> _done;
+};
+
+struct Row {
+    std::vector<int> sources;
+    std::vector<double> sums; // w, du, dv per source
+};
+
+// What every location of a build shares.
+struct Context {
+    const stencils::Scheme& scheme;
+    int arity;
+    int deepestLevel;
+    mask::BasisFunction basis;
+    std::vector<Row>& rows;
+    std::vector<char>& interpolated; // per location
+};
+
+// Whether vertex v takes the regular rules: inside, valence 4, no tag on it or its edges.
+bool IsRegularVertex(const QuadTopology& m, int v) {
+    if (m.IsVertexBoundary(v) || m.GetNumVertexEdges(v) != 4 || m.GetNumVertexFaces(v) != 4 ||
+        m.GetVertexSharpness(v) > 0.0f) {
+        return false;
+    }
+    for (int i = 0; i < 4; ++i) {
+        if (m.GetEdgeSharpness(m.GetVertexEdge(v, i)) > 0.0f) {
+            return false;
+        }
+    }
+    return true;
+}
+
+// The kGridSize^2 vertices around `face`, grid[i + radius][j + radius] the vertex at grid
+// point (i, j) with the face's corner 0 at (0, 0), corner 1 at (1, 0) and corner 3 at (0,
+// 1); false unless every one is regular. Cells are walked as (face, rot): grid corner c
+// of the cell ((0,0), (1,0), (1,1), (0,1)) is the face's corner (rot + c) & 3, and cell
+// edge e (between grid corners e and e + 1) its local edge (rot + e) & 3.
+bool GatherRegularGrid(const QuadTopology& m, int face, int* grid) {
+    std::fill(grid, grid + kGridSize * kGridSize, -1);
+    static constexpr int kCorner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    auto place = [&](int f, int rot, int ci, int cj) {
+        const int* fv = m.GetFaceVertices(f);
+        for (int c = 0; c < 4; ++c) {
+            const int v = fv[(rot + c) & 3];
+            int& slot = grid[(ci + kCorner[c][0] + kGridRadius) * kGridSize + cj + kCorner[c][1] +
+                             kGridRadius];
+            if (slot >= 0 && slot != v) {
+                return false;
+            }
+            if (slot < 0 && !IsRegularVertex(m, v)) {
+                return false;
+            }
+            slot = v;
+        }
+        return true;
+    };
+    // Steps across cell edge e; false at a boundary.
+    auto step = [&m](int& f, int& rot, int e) {
+        const int local = (rot + e) & 3;
+        if (!m.HasFaceNeighbor(f, local)) {
+            return false;
+        }
+        const int k = m.GetFaceNeighborEdge(f, local);
+        f = m.GetFaceNeighbor(f, local);
+        rot = (k - ((e + 2) & 3)) & 3;
+        return true;
+    };
+    for (int dir : {2, 0}) { // up the column i = 0 from the face, then down from below it
+        int f = face, rot = 0;
+        for (int cj = dir == 2 ? 0 : -1; cj >= -kGridRadius && cj <= kGridRadius;
+             cj += dir == 2 ? 1 : -1) {
+            if (cj != 0 && !step(f, rot, dir)) {
+                return false;
+            }
+            if (!place(f, rot, 0, cj)) {
+                return false;
+            }
+            for (int side : {1, 3}) { // along the row to the right, then to the left
+                int g = f, grot = rot;
+                for (int ci = side == 1 ? 1 : -1; ci >= -kGridRadius && ci <= kGridRadius;
+                     ci += side == 1 ? 1 : -1) {
+                    if (!step(g, grot, side) || !place(g, grot, ci, cj)) {
+                        return false;
+                    }
+                }
+            }
+        }
+    }
+    return true;
+}
+
+// Adds a location's weights to its row: `add(weight, du, dv)` per level vertex, derivatives
+// per unit of the level's sub-face, turned into ptex units.
+struct Output {
+    Accumulator& acc;
+    Composer& composer;
+    DescentLevel& level;
+    const Job& job;
+    double scale; // arity^level: the level's sub-face per level-0 face
+
+    void Add(int v, double w, double ds, double dt) const {
+        const double s0 = ds * scale, t0 = dt * scale;
+        const double du = job.jac[0][0] * s0 + job.jac[1][0] * t0;
+        const double dv = job.jac[0][1] * s0 + job.jac[1][1] * t0;
+        level.Ensure(v, composer);
+        level.ForEachSource(
+            v, [this, w, du, dv](int c, double x) { acc.Add(c, w * x, du * x, dv * x); });
+    }
+};
+
+void EvaluateRegular(const Context& ctx, const int* grid, const Output& out) {
+    double fs[6], ds[6], ft[6], dt[6];
+    for (int i = -2; i <= 3; ++i) {
+        ctx.basis.Evaluate(out.job.s - i, &fs[i + 2], &ds[i + 2]);
+        ctx.basis.Evaluate(out.job.t - i, &ft[i + 2], &dt[i + 2]);
+    }
+    for (int j = 0; j < 6; ++j) {
+        for (int i = 0; i < 6; ++i) {
+            if (fs[i] == 0 && ds[i] == 0) {
+                continue;
+            }
+            const int v = grid[(i + 1) * kGridSize + j + 1];
+            out.Add(v, fs[i] * ft[j], ds[i] * ft[j], fs[i] * dt[j]);
+        }
+    }
+}
+
+// The limit derivative at v along its edge toward w, per edge of the level, added to
+// `terms` times `weight`: the tangent masks turned to the edge's angle in the
+// characteristic map where the vertex is smooth inside or on a smooth boundary; the chord
+// (first order) at corners, creases and other curve vertices.
+void AddEdgeTangent(const stencils::Scheme& scheme, const QuadTopology& m, int v, int w,
+                    double weight, std::vector<std::pair<int, double>>& terms) {
+    const int valence = m.GetNumVertexEdges(v);
+    const int edge = m.FindEdge(v, w);
+    int ring = 0;
+    bool curves = m.GetVertexSharpness(v) >= 1.0f;
+    for (int i = 0; i < valence; ++i) {
+        const int e = m.GetVertexEdge(v, i);
+        ring = e == edge ? i : ring;
+        curves = curves || m.IsEdgeSharp(e);
+    }
+    const bool boundary = m.IsVertexBoundary(v);
+    double angle = 0;
+    if (!curves && !boundary) {
+        angle = 2 * kPi * ring / valence;
+    } else if (!curves && boundary && m.GetNumVertexFaces(v) >= 2) {
+        angle = kPi * ring / (valence - 1);
+    } else {
+        terms.emplace_back(w, weight);
+        terms.emplace_back(v, -weight);
+        return;
+    }
+    const stencils::LimitTangents t = scheme.GetLimitTangents(m, v);
+    const double c = std::cos(angle), s = std::sin(angle);
+    for (const auto& term : t.du) {
+        terms.emplace_back(term.first, weight * c * term.second);
+    }
+    for (const auto& term : t.dv) {
+        terms.emplace_back(term.first, weight * s * term.second);
+    }
+}
+
+// Cubic Hermite basis h0..h3 at x (values, then derivatives).
+void Hermite(double x, double* h, double* d) {
+    const double x2 = x * x, x3 = x2 * x;
+    h[0] = 2 * x3 - 3 * x2 + 1;
+    h[1] = x3 - 2 * x2 + x;
+    h[2] = 3 * x2 - 2 * x3;
+    h[3] = x3 - x2;
+    d[0] = 6 * x2 - 6 * x;
+    d[1] = 3 * x2 - 4 * x + 1;
+    d[2] = 6 * x - 6 * x2;
+    d[3] = 3 * x2 - 2 * x;
+}
+
+// The bicubically blended Coons patch of the cubic Hermite curves along the face's edges,
+// from its corners' limit positions and edge tangents (no twists): corner (a, b) weighs
+// h(2a)(s) h(2b)(t), the tangent along s at it h(2a+1)(s) h(2b)(t), along t h(2a)(s)
+// h(2b+1)(t).
+void EvaluateInterpolant(const Context& ctx, const QuadTopology& m, int face, const Output& out) {
+    double hs[4], dhs[4], ht[4], dht[4];
+    Hermite(out.job.s, hs, dhs);
+    Hermite(out.job.t, ht, dht);
+    const int* fv = m.GetFaceVertices(face);
+    // Corner k of the face is grid corner (a, b); its s-neighbour and t-neighbour, and the
+    // signs of those edges' directions.
+    static constexpr int kA[4] = {0, 1, 1, 0}, kB[4] = {0, 0, 1, 1};
+    std::vector<std::pair<int, double>> ts, tt;
+    for (int k = 0; k < 4; ++k) {
+        const int a = kA[k], b = kB[k];
+        const int sNeighbour = fv[a == 0 ? (k == 0 ? 1 : 2) : (k == 1 ? 0 : 3)];
+        const int tNeighbour = fv[b == 0 ? (k == 0 ? 3 : 2) : (k == 3 ? 0 : 1)];
+        const double sSign = a == 0 ? 1.0 : -1.0, tSign = b == 0 ? 1.0 : -1.0;
+        const double w = hs[2 * a] * ht[2 * b];
+        out.Add(fv[k], w, dhs[2 * a] * ht[2 * b], hs[2 * a] * dht[2 * b]);
+        ts.clear();
+        tt.clear();
+        AddEdgeTangent(ctx.scheme, m, fv[k], sNeighbour, sSign, ts);
+        AddEdgeTangent(ctx.scheme, m, fv[k], tNeighbour, tSign, tt);
+        for (const auto& term : ts) {
+            out.Add(term.first, term.second * hs[2 * a + 1] * ht[2 * b],
+                    term.second * dhs[2 * a + 1] * ht[2 * b],
+                    term.second * hs[2 * a + 1] * dht[2 * b]);
+        }
+        for (const auto& term : tt) {
+            out.Add(term.first, term.second * hs[2 * a] * ht[2 * b + 1],
+                    term.second * dhs[2 * a] * ht[2 * b + 1],
+                    term.second * hs[2 * a] * dht[2 * b + 1]);
+        }
+    }
+}
+
+// The faces within `rings` vertex rings of `face` with the level's tags and holes.
+Patch ExtractPatch(const QuadTopology& m, int face, int rings) {
+    std::vector<int> faces{face};
+    std::vector<int> frontier{face};
+    std::vector<int> visited{face}; // sorted
+    for (int r = 0; r < rings; ++r) {
+        std::vector<int> next;
+        for (int f : frontier) {
+            const int* fv = m.GetFaceVertices(f);
+            for (int c = 0; c < 4; ++c) {
+                const int v = fv[c];
+                for (int i = 0; i < m.GetNumVertexFaces(v); ++i) {
+                    const int g = m.GetVertexFace(v, i);
+                    auto it = std::lower_bound(visited.begin(), visited.end(), g);
+                    if (it == visited.end() || *it != g) {
+                        visited.insert(it, g);
+                        next.push_back(g);
+                    }
+                }
+            }
+        }
+        faces.insert(faces.end(), next.begin(), next.end());
+        frontier.swap(next);
+    }
+    Patch patch;
+    std::vector<int> faceVerts;
+    faceVerts.reserve(faces.size() * 4);
+    std::vector<std::pair<int, int>> ids; // (level vertex, patch vertex), sorted
+    for (int f : faces) {
+        const int* fv = m.GetFaceVertices(f);
+        for (int c = 0; c < 4; ++c) {
+            auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(fv[c], -1));
+            if (it == ids.end() || it->first != fv[c]) {
+                it = ids.insert(it, {fv[c], static_cast<int>(patch.vertices.size())});
+                patch.vertices.push_back(fv[c]);
+            }
+            faceVerts.push_back(it->second);
+        }
+    }
+    patch.topology = QuadTopology::Create(static_cast<int>(patch.vertices.size()), faceVerts);
+    QuadTopology& p = patch.topology;
+    p.SetChaikin(m.IsChaikin());
+    if (m.HasCornerVertices()) {
+        for (int v = 0; v < p.GetNumVertices(); ++v) {
+            const float s = m.GetVertexSharpness(patch.vertices[std::size_t(v)]);
+            if (s > 0.0f) {
+                p.SetVertexSharpness(v, s);
+            }
+        }
+    }
+    if (m.HasSharpEdges()) {
+        for (int e = 0; e < p.GetNumEdges(); ++e) {
+            const auto ev = p.GetEdgeVertices(e);
+            const int levelEdge =
+                m.FindEdge(patch.vertices[std::size_t(ev[0])], patch.vertices[std::size_t(ev[1])]);
+            const float s = m.GetEdgeSharpness(levelEdge);
+            if (s > 0.0f) {
+                p.SetEdgeSharpness(e, s);
+            }
+        }
+    }
+    if (m.HasHoles()) {
+        for (std::size_t i = 0; i < faces.size(); ++i) {
+            if (m.IsFaceHole(faces[i])) {
+                p.SetFaceHole(static_cast<int>(i), true);
+            }
+        }
+    }
+    return patch;
+}
+
+void Descend(const Context& ctx, Accumulator& acc, Composer& composer, DescentLevel& level,
+             int depth, double scale, int face, Job* jobs, int count) {
+    const QuadTopology& m = level.GetTopology();
+    int grid[kGridSize * kGridSize];
+    const bool regular = GatherRegularGrid(m, face, grid);
+    if (regular || depth == ctx.deepestLevel) {
+        for (int k = 0; k < count; ++k) {
+            const Output out{acc, composer, level, jobs[k], scale};
+            if (regular) {
+                EvaluateRegular(ctx, grid, out);
+            } else {
+                EvaluateInterpolant(ctx, m, face, out);
+            }
+            Row& row = ctx.rows[std::size_t(jobs[k].location)];
+            acc.Emit(row.sources, row.sums);
+            ctx.interpolated[std::size_t(jobs[k].location)] = regular ? 0 : 1;
+        }
+        return;
+    }
+    // Refine the face's neighbourhood alone.
+    const int n = ctx.arity;
+    DescentLevel child(level, face, ctx.scheme, n, kPatchRings);
+    // The jobs by child cell (a, b), each cell's (s, t) its own.
+    auto cellOf = [n](const Job& job) {
+        const int a = std::min(static_cast<int>(job.s * n), n - 1);
+        const int b = std::min(static_cast<int>(job.t * n), n - 1);
+        return b * n + a;
+    };
+    std::sort(jobs, jobs + count,
+              [&cellOf](const Job& x, const Job& y) { return cellOf(x) < cellOf(y); });
+    for (int k = 0; k < count;) {
+        const int cell = cellOf(jobs[k]);
+        int end = k;
+        while (end < count && cellOf(jobs[end]) == cell) {
+            ++end;
+        }
+        const int a = cell % n, b = cell / n;
+        for (int j = k; j < end; ++j) {
+            jobs[j].s = jobs[j].s * n - a;
+            jobs[j].t = jobs[j].t * n - b;
+        }
+        const int childFace = child.GetFirstChildFace(n) + b * n + (b % 2 == 0 ? a : n - 1 - a);
+        Descend(ctx, acc, composer, child, depth + 1, scale * n, childFace, jobs + k, end - k);
+        k = end;
+    }
+}
+
+// Where ptex face p lies in level 0: a level-0 face, and whether it is a quad that the split
+// made four level-0 faces of.
+struct PtexFace {
+    int face;
+    bool splitQuad;
+};
+
+std::vector<PtexFace> GetPtexFaces(const Refiner& refiner) {
+    std::vector<PtexFace> ptex;
+    const std::vector<int>& sizes = refiner.GetSplitFaceSizes();
+    if (sizes.empty()) {
+        const int n = refiner.GetLevel(0).GetNumFaces();
+        ptex.reserve(std::size_t(n));
+        for (int f = 0; f < n; ++f) {
+            ptex.push_back({f, false});
+        }
+        return ptex;
+    }
+    int first = 0;
+    for (int size : sizes) {
+        if (size == 4) {
+            ptex.push_back({first, true});
+        } else {
+            for (int c = 0; c < size; ++c) {
+                ptex.push_back({first + c, false});
+            }
+        }
+        first += size;
+    }
+    return ptex;
+}
+
+std::string Where(std::size_t array, int location) {
+    return "location array " + std::to_string(array) + ", location " + std::to_string(location);
+}
+
+template <class REAL>
+std::unique_ptr<LimitStencilTableReal<REAL>> MakeTable(int numControl,
+                                                       const std::vector<Row>& rows) {
+    std::vector<int> sizes, offsets, sources;
+    std::vector<REAL> w, du, dv;
+    sizes.reserve(rows.size());
+    offsets.reserve(rows.size());
+    for (const Row& row : rows) {
+        offsets.push_back(static_cast<int>(sources.size()));
+        sizes.push_back(static_cast<int>(row.sources.size()));
+        sources.insert(sources.end(), row.sources.begin(), row.sources.end());
+        for (std::size_t k = 0; k < row.sources.size(); ++k) {
+            w.push_back(REAL(row.sums[3 * k]));
+            du.push_back(REAL(row.sums[3 * k + 1]));
+            dv.push_back(REAL(row.sums[3 * k + 2]));
+        }
+    }
+    return std::make_unique<LimitStencilTableReal<REAL>>(
+        numControl, std::move(sizes), std::move(offsets), std::move(sources), std::move(w),
+        std::move(du), std::move(dv));
+}
+
+} // namespace
+
+int LimitStencilTableFactory::GetNumPtexFaces(const Refiner& refiner) {
+    return static_cast<int>(GetPtexFaces(refiner).size());
+}
+
+template <class REAL>
+LimitStencilTableFactory::LocationResult
+LimitStencilTableFactory::Create(const Refiner& refiner,
+                                 const std::vector<LocationArrayReal<REAL>>& locations,
+                                 const LocationOptions& options) {
+    const stencils::Scheme& scheme = refiner.GetScheme();
+    const mask::LagrangeMask* curve = scheme.GetRegularCurveMask(0);
+    const mask::LagrangeMask* other = scheme.GetRegularCurveMask(1);
+    if (!curve || !other || !scheme.AcceptsAnyPolygons() || other->GetName() != curve->GetName() ||
+        other->GetTensions() != curve->GetTensions()) {
+        throw std::invalid_argument("limit stencils at locations need a scheme of arbitrary "
+                                    "topology with the same rules in both directions, not " +
+                                    scheme.GetName());
+    }
+    if (!(options.tolerance > 0) || !std::isfinite(options.tolerance)) {
+        throw std::invalid_argument("the tolerance must be positive and finite");
+    }
+    const QuadTopology& level0 = internal::RefinerAccess::GetLevel(refiner, 0);
+    if (level0.HasTwins()) {
+        throw std::invalid_argument("limit stencils at locations do not take non-manifold "
+                                    "meshes yet");
+    }
+    const int n = scheme.GetArity(0);
+    const std::vector<PtexFace> ptex = GetPtexFaces(refiner);
+    std::vector<Job> jobs;
+    int numLocations = 0;
+    for (std::size_t i = 0; i < locations.size(); ++i) {
+        const LocationArrayReal<REAL>& array = locations[i];
+        if (array.ptexIdx < 0 || array.ptexIdx >= static_cast<int>(ptex.size())) {
+            throw std::invalid_argument(Where(i, 0) + ": ptex face " +
+                                        std::to_string(array.ptexIdx) + " is out of range (" +
+                                        std::to_string(ptex.size()) + " ptex faces)");
+        }
+        if (array.numLocations < 0 || (array.numLocations > 0 && (!array.s || !array.t))) {
+            throw std::invalid_argument(Where(i, 0) + ": no (s, t) arrays");
+        }
+        const PtexFace where = ptex[std::size_t(array.ptexIdx)];
+        if (level0.IsFaceHole(where.face)) {
+            throw std::invalid_argument(Where(i, 0) + ": ptex face " +
+                                        std::to_string(array.ptexIdx) + " is a hole");
+        }
+        for (int k = 0; k < array.numLocations; ++k) {
+            const double s = double(array.s[k]), t = double(array.t[k]);
+            if (!(s >= 0 && s <= 1 && t >= 0 && t <= 1)) {
+                throw std::invalid_argument(Where(i, k) + ": (s, t) = (" + std::to_string(s) +
+                                            ", " + std::to_string(t) + ") is not in [0, 1]^2");
+            }
+            Job job{numLocations + k, where.face, s, t, {{1, 0}, {0, 1}}};
+            if (where.splitQuad) {
+                // The quadrant's level-0 quad: quad c starts at corner c, s toward corner
+                // c + 1 (docs/limit.md).
+                const bool right = s >= 0.5, top = t >= 0.5;
+                const int c = right ? (top ? 2 : 1) : (top ? 3 : 0);
+                static constexpr double kJac[4][2][2] = {
+                    {{2, 0}, {0, 2}}, {{0, 2}, {-2, 0}}, {{-2, 0}, {0, -2}}, {{0, -2}, {2, 0}}};
+                static constexpr double kOrigin[4][2] = {{0, 0}, {0, 2}, {2, 2}, {2, 0}};
+                job.face = where.face + c;
+                job.s = kJac[c][0][0] * s + kJac[c][0][1] * t + kOrigin[c][0];
+                job.t = kJac[c][1][0] * s + kJac[c][1][1] * t + kOrigin[c][1];
+                std::copy(&kJac[c][0][0], &kJac[c][0][0] + 4, &job.jac[0][0]);
+            }
+            jobs.push_back(job);
+        }
+        numLocations += array.numLocations;
+    }
+
+    LocationResult result;
+    result.deepestLevel = std::min(
+        refiner.GetDeepestLevelAllowed(),
+        std::max(1, static_cast<int>(std::ceil(std::log(1.0 / options.tolerance) /
+                                               ((1 + kAssumedAlpha) * std::log(double(n)))))));
+    std::vector<Row> rows(static_cast<std::size_t>(numLocations));
+    std::vector<char> interpolated(std::size_t(numLocations), 0);
+    const Context ctx{scheme,
+                      n,
+                      result.deepestLevel,
+                      mask::BasisFunction(*curve, mask::GetBasisDepth(n, kBasisNodesPerUnit)),
+                      rows,
+                      interpolated};
+    std::stable_sort(jobs.begin(), jobs.end(),
+                     [](const Job& a, const Job& b) { return a.face < b.face; });
+    std::vector<int> starts;
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+        if (k == 0 || jobs[k].face != jobs[k - 1].face) {
+            starts.push_back(static_cast<int>(k));
+        }
+    }
+    starts.push_back(static_cast<int>(jobs.size()));
+    const int numGroups = static_cast<int>(starts.size()) - 1;
+    std::exception_ptr error;
+#pragma omp parallel if (numLocations >= 64)
+    {
+        Accumulator acc(refiner.GetNumControlVertices());
+        Composer composer(refiner.GetNumControlVertices());
+        DescentLevel root(level0, refiner.GetControlMap());
+#pragma omp for schedule(dynamic, 1)
+        for (int g = 0; g < numGroups; ++g) {
+            try {
+                Job* first = jobs.data() + starts[std::size_t(g)];
+                Descend(ctx, acc, composer, root, 0, 1.0, first->face, first,
+                        starts[std::size_t(g) + 1] - starts[std::size_t(g)]);
+            } catch (...) {
+#pragma omp critical(isubdLimitLocations)
+                if (!error) {
+                    error = std::current_exception();
+                }
+            }
+        }
+    }
+    if (error) {
+        std::rethrow_exception(error);
+    }
+    result.numInterpolated =
+        static_cast<int>(std::count(interpolated.begin(), interpolated.end(), 1));
+    result.numRegular = numLocations - result.numInterpolated;
+    const int numControl = refiner.GetNumControlVertices();
+    if (options.generateDoubleTable) {
+        result.tableDouble = MakeTable<double>(numControl, rows);
+    }
+    result.table = MakeTable<float>(numControl, rows);
+    return result;
+}
+
+template LimitStencilTableFactory::LocationResult LimitStencilTableFactory::Create<float>(
+    const Refiner&, const std::vector<LocationArrayReal<float>>&, const LocationOptions&);
+template LimitStencilTableFactory::LocationResult LimitStencilTableFactory::Create<double>(
+    const Refiner&, const std::vector<LocationArrayReal<double>>&, const LocationOptions&);
+
+} // namespace far
+} // namespace isubd
