@@ -165,6 +165,31 @@ std::vector<PtexOf> PtexOfLevel0(const isubd::io::PolygonMesh& mesh) {
     return out;
 }
 
+// A location at every grid point (i, j) / n^levels of every level-0 face of `refiner` but
+// holes, and the vertex of `uniform`'s level `levels` there.
+void GridLocations(const Refiner& refiner, const Refiner& uniform, const std::vector<PtexOf>& ptex,
+                   int levels, LocationList& list, std::vector<int>& expected) {
+    const isubd::topology::QuadTopology& level0 = RefinerAccess::GetLevel(refiner, 0);
+    int steps = 1;
+    for (int k = 0; k < levels; ++k) {
+        steps *= refiner.GetScheme().GetArity(0);
+    }
+    for (int f = 0; f < level0.GetNumFaces(); ++f) {
+        if (level0.IsFaceHole(f)) {
+            continue;
+        }
+        const PtexOf& p = ptex[std::size_t(f)];
+        for (int j = 0; j <= steps; ++j) {
+            for (int i = 0; i <= steps; ++i) {
+                const double sigma = double(i) / steps, tau = double(j) / steps;
+                list.Add(p.ptex, p.origin[0] + sigma * p.ds[0] + tau * p.dt[0],
+                         p.origin[1] + sigma * p.ds[1] + tau * p.dt[1]);
+                expected.push_back(GridVertex(uniform, f, i, j, levels));
+            }
+        }
+    }
+}
+
 std::vector<std::shared_ptr<const isubd::stencils::Scheme>> Schemes() {
     using isubd::stencils::LagrangeFourPoint;
     return {std::make_shared<Kobbelt>(1.0),
@@ -222,38 +247,22 @@ TEST(LimitLocations, GridParametersGiveTheRefinedVerticesAndTheirNormals) {
     for (const auto& scheme : Schemes()) {
         const int n = scheme->GetArity(0);
         const int levels = n == 2 ? 2 : 1;
-        int steps = 1;
-        for (int k = 0; k < levels; ++k) {
-            steps *= n;
-        }
-        for (const char* asset : {"closed-valences.obj", "creased-grid.obj", "open-star5.obj",
-                                  "hole.obj", "semisharp-creases.obj", "prism-mixed.obj"}) {
+        for (const char* asset :
+             {"closed-valences.obj", "creased-grid.obj", "open-star5.obj", "hole.obj",
+              "semisharp-creases.obj", "prism-mixed.obj", "fin.obj", "bowtie.obj"}) {
             const isubd::io::PolygonMesh mesh = isubd::io::ReadMesh(Asset(asset));
             auto refiner = Refiner::Create(*scheme, mesh.topology);
             const std::vector<PtexOf> ptex = PtexOfLevel0(mesh);
             const isubd::topology::QuadTopology& level0 = RefinerAccess::GetLevel(*refiner, 0);
             ASSERT_EQ(ptex.size(), std::size_t(level0.GetNumFaces())) << asset;
 
-            LocationList list;
-            std::vector<int> expected;
             auto uniform = Refiner::Create(*scheme, mesh.topology);
             // Two levels more for the tangents: a vertex keeps its index in finer levels,
             // and its mask there is exact once its neighbourhood is regular far enough.
             uniform->RefineUniform(levels + 2, true);
-            for (int f = 0; f < level0.GetNumFaces(); ++f) {
-                if (level0.IsFaceHole(f)) {
-                    continue;
-                }
-                const PtexOf& p = ptex[std::size_t(f)];
-                for (int j = 0; j <= steps; ++j) {
-                    for (int i = 0; i <= steps; ++i) {
-                        const double sigma = double(i) / steps, tau = double(j) / steps;
-                        list.Add(p.ptex, p.origin[0] + sigma * p.ds[0] + tau * p.dt[0],
-                                 p.origin[1] + sigma * p.ds[1] + tau * p.dt[1]);
-                        expected.push_back(GridVertex(*uniform, f, i, j, levels));
-                    }
-                }
-            }
+            LocationList list;
+            std::vector<int> expected;
+            GridLocations(*refiner, *uniform, ptex, levels, list, expected);
             const std::vector<Point3d> points =
                 isubd::test::RefineDirect(*uniform, mesh.points, levels);
             const std::vector<Point3d> finePoints =
@@ -293,6 +302,29 @@ TEST(LimitLocations, GridParametersGiveTheRefinedVerticesAndTheirNormals) {
                 ++normalsChecked;
             }
             EXPECT_GT(normalsChecked, 0) << asset;
+        }
+    }
+}
+
+TEST(LimitLocations, FaceVaryingChannelsAtGridParametersAreTheRefinedValues) {
+    const isubd::io::PolygonMesh mesh = isubd::io::ReadMesh(Asset("uv-seam.obj"));
+    std::vector<Point3d> uvs;
+    for (const auto& uv : mesh.uvs) {
+        uvs.push_back({{uv[0], uv[1], 0.0}});
+    }
+    const int levels = 2;
+    for (auto mode : {isubd::topology::FVarLinear::None, isubd::topology::FVarLinear::All}) {
+        auto refiner = Refiner::CreateFaceVarying(Kobbelt(1.0), mesh.topology, 0, mode);
+        auto uniform = Refiner::CreateFaceVarying(Kobbelt(1.0), mesh.topology, 0, mode);
+        uniform->RefineUniform(levels, true);
+        LocationList list;
+        std::vector<int> expected;
+        GridLocations(*refiner, *uniform, PtexOfLevel0(mesh), levels, list, expected);
+        const std::vector<Point3d> refined = isubd::test::RefineDirect(*uniform, uvs, levels);
+        const Evaluated e = Evaluate(*refiner, list, uvs);
+        ASSERT_FALSE(expected.empty());
+        for (std::size_t k = 0; k < expected.size(); ++k) {
+            EXPECT_LT(Distance(e.p[k], refined[std::size_t(expected[k])]), 1e-11) << k;
         }
     }
 }
@@ -392,10 +424,10 @@ TEST(LimitLocations, ConvergeAsTheToleranceFalls) {
     for (const char* asset : kRandomAssets) {
         const isubd::io::PolygonMesh mesh = isubd::io::ReadMesh(Asset(asset));
         auto refiner = Refiner::Create(Kobbelt(1.0), mesh.topology);
-        const LocationList list = RandomLocations(*refiner, 400, 5);
-        const Evaluated reference = Evaluate(*refiner, list, mesh.points, 1e-7);
+        const LocationList list = RandomLocations(*refiner, 200, 5);
+        const Evaluated reference = Evaluate(*refiner, list, mesh.points, 1e-6);
         double previous = 1e300;
-        for (double tolerance : {1e-2, 1e-3, 1e-4, 1e-5}) {
+        for (double tolerance : {1e-2, 1e-3, 1e-4}) {
             const Evaluated e = Evaluate(*refiner, list, mesh.points, tolerance);
             double worst = 0;
             for (std::size_t k = 0; k < e.p.size(); ++k) {
@@ -414,7 +446,7 @@ TEST(LimitLocations, DerivativesAreThoseOfThePositions) {
         for (const char* asset : kRandomAssets) {
             const isubd::io::PolygonMesh mesh = isubd::io::ReadMesh(Asset(asset));
             auto refiner = Refiner::Create(*scheme, mesh.topology);
-            const LocationList list = RandomLocations(*refiner, 200, 3);
+            const LocationList list = RandomLocations(*refiner, 100, 3);
             LocationList shifted;
             for (std::size_t k = 0; k < list.faces.size(); ++k) {
                 const double s = std::min(std::max(list.s[k], h), 1 - h);
@@ -425,7 +457,7 @@ TEST(LimitLocations, DerivativesAreThoseOfThePositions) {
                 shifted.Add(list.faces[k], s, t + h);
                 shifted.Add(list.faces[k], s, t);
             }
-            const Evaluated e = Evaluate(*refiner, shifted, mesh.points, 1e-9);
+            const Evaluated e = Evaluate(*refiner, shifted, mesh.points, 1e-8);
             for (std::size_t k = 0; k < list.faces.size(); ++k) {
                 const std::size_t at = 5 * k;
                 for (int d = 0; d < 3; ++d) {

@@ -15,6 +15,7 @@
 #include "isubd/topology/quadRefinement.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <exception>
 #include <stdexcept>
@@ -447,6 +448,24 @@ Patch ExtractPatch(const QuadTopology& m, int face, int rings) {
         faces.insert(faces.end(), next.begin(), next.end());
         frontier.swap(next);
     }
+    // The children of a cut edge are corners because the refinement sees its copy
+    // (QuadRefinement::PropagateTwins): a copy's faces join the patch.
+    auto inPatch = [&visited](int f) {
+        return f >= 0 && std::binary_search(visited.begin(), visited.end(), f);
+    };
+    for (const auto& twins : m.GetEdgeTwins()) {
+        for (int side = 0; side < 2; ++side) {
+            const auto e = m.GetEdgeFaces(twins[side]), o = m.GetEdgeFaces(twins[1 - side]);
+            if ((inPatch(e[0]) || inPatch(e[1])) && !inPatch(o[0]) && !inPatch(o[1])) {
+                for (int g : o) {
+                    if (g >= 0) {
+                        visited.insert(std::lower_bound(visited.begin(), visited.end(), g), g);
+                        faces.push_back(g);
+                    }
+                }
+            }
+        }
+    }
     Patch patch;
     std::vector<int> faceVerts;
     faceVerts.reserve(faces.size() * 4);
@@ -490,6 +509,33 @@ Patch ExtractPatch(const QuadTopology& m, int face, int rings) {
                 p.SetFaceHole(static_cast<int>(i), true);
             }
         }
+    }
+    if (m.HasTwins()) {
+        auto local = [&ids](int v) {
+            auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(v, -1));
+            return it != ids.end() && it->first == v ? it->second : -1;
+        };
+        std::vector<std::array<int, 2>> vertexTwins, edgeTwins;
+        std::vector<unsigned char> onCrease;
+        for (const auto& t : m.GetVertexTwins()) {
+            if (local(t[0]) >= 0 && local(t[1]) >= 0) {
+                vertexTwins.push_back({local(t[0]), local(t[1])});
+            }
+        }
+        auto localEdge = [&](int edge) {
+            const auto ev = m.GetEdgeVertices(edge);
+            const int a = local(ev[0]), b = local(ev[1]);
+            return a >= 0 && b >= 0 ? p.FindEdge(a, b) : -1;
+        };
+        const auto& twins = m.GetEdgeTwins();
+        for (std::size_t i = 0; i < twins.size(); ++i) {
+            const int e = localEdge(twins[i][0]), o = localEdge(twins[i][1]);
+            if (e >= 0 && o >= 0) {
+                edgeTwins.push_back({e, o});
+                onCrease.push_back(m.IsEdgeTwinOnCrease(i) ? 1 : 0);
+            }
+        }
+        p.SetTwins(std::move(vertexTwins), std::move(edgeTwins), std::move(onCrease));
     }
     return patch;
 }
@@ -623,10 +669,6 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
         throw std::invalid_argument("the tolerance must be positive and finite");
     }
     const QuadTopology& level0 = internal::RefinerAccess::GetLevel(refiner, 0);
-    if (level0.HasTwins()) {
-        throw std::invalid_argument("limit stencils at locations do not take non-manifold "
-                                    "meshes yet");
-    }
     const int n = scheme.GetArity(0);
     const std::vector<PtexFace> ptex = GetPtexFaces(refiner);
     std::vector<Job> jobs;

@@ -74,7 +74,7 @@ public:
     /// both directions. The refiner needs only level 0.
     /// \throw std::invalid_argument naming the location array and location for a ptex face
     /// out of range or on a hole, or (s, t) outside [0, 1] or not finite; for a scheme it
-    /// cannot evaluate; for a non-manifold mesh.
+    /// cannot evaluate.
     template <class REAL>
     static LocationResult Create(const Refiner& refiner,
                                  const std::vector<LocationArrayReal<REAL>>& locations,
