@@ -425,41 +425,67 @@ void EvaluateInterpolant(const Context& ctx, const QuadTopology& m, int face, co
 }
 
 // The faces within `rings` vertex rings of `face` with the level's tags and holes.
+// Marks over a level's faces or vertices with a value each, cleared in O(1) by a new round
+// (patches are small, the levels they come from are not).
+class Marks {
+public:
+    void NewRound(int size) {
+        if (_round.size() < std::size_t(size)) {
+            _round.resize(std::size_t(size), 0);
+            _value.resize(std::size_t(size), 0);
+        }
+        if (++_current == 0) {
+            std::fill(_round.begin(), _round.end(), 0u);
+            _current = 1;
+        }
+    }
+    bool Has(int i) const { return i >= 0 && _round[std::size_t(i)] == _current; }
+    void Set(int i, int value) {
+        _round[std::size_t(i)] = _current;
+        _value[std::size_t(i)] = value;
+    }
+    int Get(int i) const { return Has(i) ? _value[std::size_t(i)] : -1; }
+
+private:
+    std::vector<unsigned> _round;
+    std::vector<int> _value;
+    unsigned _current = 0;
+};
+
 Patch ExtractPatch(const QuadTopology& m, int face, int rings) {
+    thread_local Marks faceMarks, vertexMarks;
+    faceMarks.NewRound(m.GetNumFaces());
+    vertexMarks.NewRound(m.GetNumVertices());
     std::vector<int> faces{face};
-    std::vector<int> frontier{face};
-    std::vector<int> visited{face}; // sorted
+    faceMarks.Set(face, 0);
+    std::size_t begin = 0;
     for (int r = 0; r < rings; ++r) {
-        std::vector<int> next;
-        for (int f : frontier) {
-            const int* fv = m.GetFaceVertices(f);
+        const std::size_t end = faces.size();
+        for (std::size_t i = begin; i < end; ++i) {
+            const int* fv = m.GetFaceVertices(faces[i]);
             for (int c = 0; c < 4; ++c) {
                 const int v = fv[c];
-                for (int i = 0; i < m.GetNumVertexFaces(v); ++i) {
-                    const int g = m.GetVertexFace(v, i);
-                    auto it = std::lower_bound(visited.begin(), visited.end(), g);
-                    if (it == visited.end() || *it != g) {
-                        visited.insert(it, g);
-                        next.push_back(g);
+                for (int k = 0; k < m.GetNumVertexFaces(v); ++k) {
+                    const int g = m.GetVertexFace(v, k);
+                    if (!faceMarks.Has(g)) {
+                        faceMarks.Set(g, 0);
+                        faces.push_back(g);
                     }
                 }
             }
         }
-        faces.insert(faces.end(), next.begin(), next.end());
-        frontier.swap(next);
+        begin = end;
     }
     // The children of a cut edge are corners because the refinement sees its copy
     // (QuadRefinement::PropagateTwins): a copy's faces join the patch.
-    auto inPatch = [&visited](int f) {
-        return f >= 0 && std::binary_search(visited.begin(), visited.end(), f);
-    };
     for (const auto& twins : m.GetEdgeTwins()) {
         for (int side = 0; side < 2; ++side) {
             const auto e = m.GetEdgeFaces(twins[side]), o = m.GetEdgeFaces(twins[1 - side]);
-            if ((inPatch(e[0]) || inPatch(e[1])) && !inPatch(o[0]) && !inPatch(o[1])) {
+            if ((faceMarks.Has(e[0]) || faceMarks.Has(e[1])) && !faceMarks.Has(o[0]) &&
+                !faceMarks.Has(o[1])) {
                 for (int g : o) {
                     if (g >= 0) {
-                        visited.insert(std::lower_bound(visited.begin(), visited.end(), g), g);
+                        faceMarks.Set(g, 0);
                         faces.push_back(g);
                     }
                 }
@@ -469,16 +495,14 @@ Patch ExtractPatch(const QuadTopology& m, int face, int rings) {
     Patch patch;
     std::vector<int> faceVerts;
     faceVerts.reserve(faces.size() * 4);
-    std::vector<std::pair<int, int>> ids; // (level vertex, patch vertex), sorted
     for (int f : faces) {
         const int* fv = m.GetFaceVertices(f);
         for (int c = 0; c < 4; ++c) {
-            auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(fv[c], -1));
-            if (it == ids.end() || it->first != fv[c]) {
-                it = ids.insert(it, {fv[c], static_cast<int>(patch.vertices.size())});
+            if (!vertexMarks.Has(fv[c])) {
+                vertexMarks.Set(fv[c], static_cast<int>(patch.vertices.size()));
                 patch.vertices.push_back(fv[c]);
             }
-            faceVerts.push_back(it->second);
+            faceVerts.push_back(vertexMarks.Get(fv[c]));
         }
     }
     patch.topology = QuadTopology::Create(static_cast<int>(patch.vertices.size()), faceVerts);
@@ -511,10 +535,7 @@ Patch ExtractPatch(const QuadTopology& m, int face, int rings) {
         }
     }
     if (m.HasTwins()) {
-        auto local = [&ids](int v) {
-            auto it = std::lower_bound(ids.begin(), ids.end(), std::make_pair(v, -1));
-            return it != ids.end() && it->first == v ? it->second : -1;
-        };
+        auto local = [](int v) { return vertexMarks.Get(v); };
         std::vector<std::array<int, 2>> vertexTwins, edgeTwins;
         std::vector<unsigned char> onCrease;
         for (const auto& t : m.GetVertexTwins()) {
@@ -630,6 +651,14 @@ std::unique_ptr<LimitStencilTableReal<REAL>> MakeTable(int numControl,
     std::vector<REAL> w, du, dv;
     sizes.reserve(rows.size());
     offsets.reserve(rows.size());
+    std::size_t entries = 0;
+    for (const Row& row : rows) {
+        entries += row.sources.size();
+    }
+    sources.reserve(entries);
+    for (auto* v : {&w, &du, &dv}) {
+        v->reserve(entries);
+    }
     for (const Row& row : rows) {
         offsets.push_back(static_cast<int>(sources.size()));
         sizes.push_back(static_cast<int>(row.sources.size()));
