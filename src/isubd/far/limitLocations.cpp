@@ -49,9 +49,10 @@ constexpr double kPi = 3.14159265358979323846;
 // the ptex face's (s, t) to the level-0 face's (jac[r][c] = d sigma_r / d ptex_c).
 struct Job {
     int location;
-    int face;
+    int face; // in the current level
     double s, t;
     double jac[2][2];
+    double scale; // arity^level: the level's sub-face per level-0 face
 };
 
 // Dense sums over the control vertices of one thread.
@@ -125,13 +126,13 @@ private:
     std::vector<int> _touched;
 };
 
-// A patch's faces within `rings` vertex rings of a face, as a topology of its own.
+// The faces within `rings` vertex rings of some faces of a level (the seeds, sorted and
+// unique: patch face k is seed k), as a topology of their own.
 struct Patch {
     QuadTopology topology;
     std::vector<int> vertices; // the level's vertex of each patch vertex
-    int face = 0;              // the face's index in the patch
 };
-Patch ExtractPatch(const QuadTopology& m, int face, int rings);
+Patch ExtractPatch(const QuadTopology& m, const std::vector<int>& seeds, int rings);
 
 // One level of a descent: level 0, or the refinement of a patch of the level above. Its
 // vertices' stencils over the control vertices are composed when first asked for, from
@@ -141,10 +142,11 @@ public:
     DescentLevel(const QuadTopology& level0, const ControlMap& map)
         : _topology(&level0)
         , _map(&map) {}
-    DescentLevel(DescentLevel& parent, int face, const stencils::Scheme& scheme, int arity,
-                 int rings)
-        : _parent(&parent) {
-        Patch patch = ExtractPatch(parent.GetTopology(), face, rings);
+    DescentLevel(DescentLevel& parent, std::vector<int> seeds, const stencils::Scheme& scheme,
+                 int arity, int rings)
+        : _parent(&parent)
+        , _seeds(std::move(seeds)) {
+        Patch patch = ExtractPatch(parent.GetTopology(), _seeds, rings);
         _patchVertices = std::move(patch.vertices);
         _patch = std::move(patch.topology);
         scheme.Prepare(_patch);
@@ -159,12 +161,14 @@ public:
         _composed.resize(_rows.size());
         _done.assign(_rows.size(), 0);
         _topology = &_refinement->GetChild();
-        _patchFace = patch.face;
     }
 
     const QuadTopology& GetTopology() const { return *_topology; }
-    // The first child face of the patch's face (refined levels only).
-    int GetFirstChildFace(int arity) const { return _patchFace * arity * arity; }
+    // The first child face of seed face `face` of the parent (refined levels only).
+    int GetFirstChildFace(int face, int arity) const {
+        const auto at = std::lower_bound(_seeds.begin(), _seeds.end(), face) - _seeds.begin();
+        return static_cast<int>(at) * arity * arity;
+    }
 
     // Composes vertex v's stencil if it is not yet (its parents' first, so that one
     // composer serves the whole chain).
@@ -207,7 +211,7 @@ private:
     const ControlMap* _map = nullptr;
     QuadTopology _patch;
     std::vector<int> _patchVertices;
-    int _patchFace = 0;
+    std::vector<int> _seeds;
     std::unique_ptr<topology::QuadRefinement> _refinement;
     std::vector<Stencil> _rows; // child vertex over the patch's vertices
     std::vector<Entries> _composed;
@@ -302,26 +306,34 @@ bool GatherRegularGrid(const QuadTopology& m, int face, int* grid) {
     return true;
 }
 
-// Adds a location's weights to its row: `add(weight, du, dv)` per level vertex, derivatives
-// per unit of the level's sub-face, turned into ptex units.
+// Adds a location's weights to its row: per vertex of the level, its weight and
+// derivatives per unit of the level's sub-face, turned into ptex units.
 struct Output {
     Accumulator& acc;
-    Composer& composer;
-    DescentLevel& level;
+    const DescentLevel& level;
     const Job& job;
-    double scale; // arity^level: the level's sub-face per level-0 face
 
     void Add(int v, double w, double ds, double dt) const {
-        const double s0 = ds * scale, t0 = dt * scale;
+        const double s0 = ds * job.scale, t0 = dt * job.scale;
         const double du = job.jac[0][0] * s0 + job.jac[1][0] * t0;
         const double dv = job.jac[0][1] * s0 + job.jac[1][1] * t0;
-        level.Ensure(v, composer);
         level.ForEachSource(
             v, [this, w, du, dv](int c, double x) { acc.Add(c, w * x, du * x, dv * x); });
     }
 };
 
-void EvaluateRegular(const Context& ctx, const int* grid, const Output& out) {
+// The same evaluation's first pass: composes the stencils it reads, one thread, since a
+// level composes them on demand.
+struct EnsureOutput {
+    Composer& composer;
+    DescentLevel& level;
+    const Job& job;
+
+    void Add(int v, double, double, double) const { level.Ensure(v, composer); }
+};
+
+template <class OUT>
+void EvaluateRegular(const Context& ctx, const int* grid, const OUT& out) {
     double fs[6], ds[6], ft[6], dt[6];
     for (int i = -2; i <= 3; ++i) {
         ctx.basis.Evaluate(out.job.s - i, &fs[i + 2], &ds[i + 2]);
@@ -391,7 +403,8 @@ void Hermite(double x, double* h, double* d) {
 // from its corners' limit positions and edge tangents (no twists): corner (a, b) weighs
 // h(2a)(s) h(2b)(t), the tangent along s at it h(2a+1)(s) h(2b)(t), along t h(2a)(s)
 // h(2b+1)(t).
-void EvaluateInterpolant(const Context& ctx, const QuadTopology& m, int face, const Output& out) {
+template <class OUT>
+void EvaluateInterpolant(const Context& ctx, const QuadTopology& m, int face, const OUT& out) {
     double hs[4], dhs[4], ht[4], dht[4];
     Hermite(out.job.s, hs, dhs);
     Hermite(out.job.t, ht, dht);
@@ -452,12 +465,14 @@ private:
     unsigned _current = 0;
 };
 
-Patch ExtractPatch(const QuadTopology& m, int face, int rings) {
+Patch ExtractPatch(const QuadTopology& m, const std::vector<int>& seeds, int rings) {
     thread_local Marks faceMarks, vertexMarks;
     faceMarks.NewRound(m.GetNumFaces());
     vertexMarks.NewRound(m.GetNumVertices());
-    std::vector<int> faces{face};
-    faceMarks.Set(face, 0);
+    std::vector<int> faces = seeds;
+    for (int f : seeds) {
+        faceMarks.Set(f, 0);
+    }
     std::size_t begin = 0;
     for (int r = 0; r < rings; ++r) {
         const std::size_t end = faces.size();
@@ -475,6 +490,31 @@ Patch ExtractPatch(const QuadTopology& m, int face, int rings) {
             }
         }
         begin = end;
+    }
+    // Rings of several seeds can meet at a vertex only: such a vertex takes all its faces,
+    // so that the patch's faces form one fan there, as a quad topology needs.
+    for (std::size_t i = 0; i < faces.size(); ++i) {
+        const int* fv = m.GetFaceVertices(faces[i]);
+        for (int c = 0; c < 4; ++c) {
+            const int v = fv[c], count = m.GetNumVertexFaces(v);
+            int runs = 0;
+            for (int k = 0; k < count; ++k) {
+                const bool in = faceMarks.Has(m.GetVertexFace(v, k));
+                const bool before =
+                    k > 0 ? faceMarks.Has(m.GetVertexFace(v, k - 1))
+                          : !m.IsVertexBoundary(v) && faceMarks.Has(m.GetVertexFace(v, count - 1));
+                runs += in && !before ? 1 : 0;
+            }
+            if (runs > 1) {
+                for (int k = 0; k < count; ++k) {
+                    const int g = m.GetVertexFace(v, k);
+                    if (!faceMarks.Has(g)) {
+                        faceMarks.Set(g, 0);
+                        faces.push_back(g);
+                    }
+                }
+            }
+        }
     }
     // The children of a cut edge are corners because the refinement sees its copy
     // (QuadRefinement::PropagateTwins): a copy's faces join the patch.
@@ -559,53 +599,6 @@ Patch ExtractPatch(const QuadTopology& m, int face, int rings) {
         p.SetTwins(std::move(vertexTwins), std::move(edgeTwins), std::move(onCrease));
     }
     return patch;
-}
-
-void Descend(const Context& ctx, Accumulator& acc, Composer& composer, DescentLevel& level,
-             int depth, double scale, int face, Job* jobs, int count) {
-    const QuadTopology& m = level.GetTopology();
-    int grid[kGridSize * kGridSize];
-    const bool regular = GatherRegularGrid(m, face, grid);
-    if (regular || depth == ctx.deepestLevel) {
-        for (int k = 0; k < count; ++k) {
-            const Output out{acc, composer, level, jobs[k], scale};
-            if (regular) {
-                EvaluateRegular(ctx, grid, out);
-            } else {
-                EvaluateInterpolant(ctx, m, face, out);
-            }
-            Row& row = ctx.rows[std::size_t(jobs[k].location)];
-            acc.Emit(row.sources, row.sums);
-            ctx.interpolated[std::size_t(jobs[k].location)] = regular ? 0 : 1;
-        }
-        return;
-    }
-    // Refine the face's neighbourhood alone.
-    const int n = ctx.arity;
-    DescentLevel child(level, face, ctx.scheme, n, kPatchRings);
-    // The jobs by child cell (a, b), each cell's (s, t) its own.
-    auto cellOf = [n](const Job& job) {
-        const int a = std::min(static_cast<int>(job.s * n), n - 1);
-        const int b = std::min(static_cast<int>(job.t * n), n - 1);
-        return b * n + a;
-    };
-    std::sort(jobs, jobs + count,
-              [&cellOf](const Job& x, const Job& y) { return cellOf(x) < cellOf(y); });
-    for (int k = 0; k < count;) {
-        const int cell = cellOf(jobs[k]);
-        int end = k;
-        while (end < count && cellOf(jobs[end]) == cell) {
-            ++end;
-        }
-        const int a = cell % n, b = cell / n;
-        for (int j = k; j < end; ++j) {
-            jobs[j].s = jobs[j].s * n - a;
-            jobs[j].t = jobs[j].t * n - b;
-        }
-        const int childFace = child.GetFirstChildFace(n) + b * n + (b % 2 == 0 ? a : n - 1 - a);
-        Descend(ctx, acc, composer, child, depth + 1, scale * n, childFace, jobs + k, end - k);
-        k = end;
-    }
 }
 
 // Where ptex face p lies in level 0: a level-0 face, and whether it is a quad that the split
@@ -723,7 +716,7 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
                 throw std::invalid_argument(Where(i, k) + ": (s, t) = (" + std::to_string(s) +
                                             ", " + std::to_string(t) + ") is not in [0, 1]^2");
             }
-            Job job{numLocations + k, where.face, s, t, {{1, 0}, {0, 1}}};
+            Job job{numLocations + k, where.face, s, t, {{1, 0}, {0, 1}}, 1.0};
             if (where.splitQuad) {
                 // The quadrant's level-0 quad: quad c starts at corner c, s toward corner
                 // c + 1 (docs/limit.md).
@@ -755,38 +748,113 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
                       mask::BasisFunction(*curve, mask::GetBasisDepth(n, kBasisNodesPerUnit)),
                       rows,
                       interpolated};
-    std::stable_sort(jobs.begin(), jobs.end(),
-                     [](const Job& a, const Job& b) { return a.face < b.face; });
-    std::vector<int> starts;
-    for (std::size_t k = 0; k < jobs.size(); ++k) {
-        if (k == 0 || jobs[k].face != jobs[k - 1].face) {
-            starts.push_back(static_cast<int>(k));
+    // Breadth first: at each level, the locations whose sub-face is regular (or at the
+    // deepest level) are evaluated; the others' faces, with 4 rings around them, make one
+    // patch that is refined to the next level.
+    std::vector<std::unique_ptr<DescentLevel>> levels;
+    levels.push_back(std::make_unique<DescentLevel>(level0, refiner.GetControlMap()));
+    Composer composer(refiner.GetNumControlVertices());
+    for (int depth = 0; !jobs.empty(); ++depth) {
+        DescentLevel& level = *levels.back();
+        const QuadTopology& m = level.GetTopology();
+        std::sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) {
+            return a.face < b.face || (a.face == b.face && a.location < b.location);
+        });
+        // Per distinct face: its regular grid, or none.
+        std::vector<int> starts;
+        for (std::size_t k = 0; k < jobs.size(); ++k) {
+            if (k == 0 || jobs[k].face != jobs[k - 1].face) {
+                starts.push_back(static_cast<int>(k));
+            }
         }
-    }
-    starts.push_back(static_cast<int>(jobs.size()));
-    const int numGroups = static_cast<int>(starts.size()) - 1;
-    std::exception_ptr error;
-#pragma omp parallel if (numLocations >= 64)
-    {
-        Accumulator acc(refiner.GetNumControlVertices());
-        Composer composer(refiner.GetNumControlVertices());
-        DescentLevel root(level0, refiner.GetControlMap());
-#pragma omp for schedule(dynamic, 1)
-        for (int g = 0; g < numGroups; ++g) {
-            try {
-                Job* first = jobs.data() + starts[std::size_t(g)];
-                Descend(ctx, acc, composer, root, 0, 1.0, first->face, first,
-                        starts[std::size_t(g) + 1] - starts[std::size_t(g)]);
-            } catch (...) {
-#pragma omp critical(isubdLimitLocations)
-                if (!error) {
-                    error = std::current_exception();
+        const int numFaces = static_cast<int>(starts.size());
+        starts.push_back(static_cast<int>(jobs.size()));
+        std::vector<int> grids(std::size_t(numFaces) * kGridSize * kGridSize);
+        std::vector<char> regular(static_cast<std::size_t>(numFaces));
+#pragma omp parallel for schedule(dynamic, 64) if (numFaces >= 256)
+        for (int g = 0; g < numFaces; ++g) {
+            regular[std::size_t(g)] =
+                GatherRegularGrid(m, jobs[std::size_t(starts[std::size_t(g)])].face,
+                                  &grids[std::size_t(g) * kGridSize * kGridSize])
+                    ? 1
+                    : 0;
+        }
+        const bool last = depth == ctx.deepestLevel;
+        // The stencils the evaluations read, composed first on one thread.
+        for (int g = 0; g < numFaces; ++g) {
+            if (!regular[std::size_t(g)] && !last) {
+                continue;
+            }
+            for (int k = starts[std::size_t(g)]; k < starts[std::size_t(g) + 1]; ++k) {
+                const EnsureOutput out{composer, level, jobs[std::size_t(k)]};
+                if (regular[std::size_t(g)]) {
+                    EvaluateRegular(ctx, &grids[std::size_t(g) * kGridSize * kGridSize], out);
+                } else {
+                    EvaluateInterpolant(ctx, m, jobs[std::size_t(k)].face, out);
                 }
             }
         }
-    }
-    if (error) {
-        std::rethrow_exception(error);
+        std::exception_ptr error;
+#pragma omp parallel if (jobs.size() >= 256)
+        {
+            Accumulator acc(refiner.GetNumControlVertices());
+#pragma omp for schedule(dynamic, 16)
+            for (int g = 0; g < numFaces; ++g) {
+                if (!regular[std::size_t(g)] && !last) {
+                    continue;
+                }
+                try {
+                    for (int k = starts[std::size_t(g)]; k < starts[std::size_t(g) + 1]; ++k) {
+                        const Job& job = jobs[std::size_t(k)];
+                        const Output out{acc, level, job};
+                        if (regular[std::size_t(g)]) {
+                            EvaluateRegular(ctx, &grids[std::size_t(g) * kGridSize * kGridSize],
+                                            out);
+                        } else {
+                            EvaluateInterpolant(ctx, m, job.face, out);
+                        }
+                        Row& row = rows[std::size_t(job.location)];
+                        acc.Emit(row.sources, row.sums);
+                        interpolated[std::size_t(job.location)] = regular[std::size_t(g)] ? 0 : 1;
+                    }
+                } catch (...) {
+#pragma omp critical(isubdLimitLocations)
+                    if (!error) {
+                        error = std::current_exception();
+                    }
+                }
+            }
+        }
+        if (error) {
+            std::rethrow_exception(error);
+        }
+        if (last) {
+            break;
+        }
+        // The rest descend into one patch of their faces.
+        std::vector<int> seeds;
+        std::vector<Job> next;
+        for (int g = 0; g < numFaces; ++g) {
+            if (!regular[std::size_t(g)]) {
+                seeds.push_back(jobs[std::size_t(starts[std::size_t(g)])].face);
+                next.insert(next.end(), jobs.begin() + starts[std::size_t(g)],
+                            jobs.begin() + starts[std::size_t(g) + 1]);
+            }
+        }
+        if (next.empty()) {
+            break;
+        }
+        levels.push_back(std::make_unique<DescentLevel>(level, seeds, scheme, n, kPatchRings));
+        const DescentLevel& child = *levels.back();
+        for (Job& job : next) {
+            const int a = std::min(static_cast<int>(job.s * n), n - 1);
+            const int b = std::min(static_cast<int>(job.t * n), n - 1);
+            job.s = job.s * n - a;
+            job.t = job.t * n - b;
+            job.scale *= n;
+            job.face = child.GetFirstChildFace(job.face, n) + b * n + (b % 2 == 0 ? a : n - 1 - a);
+        }
+        jobs.swap(next);
     }
     result.numInterpolated =
         static_cast<int>(std::count(interpolated.begin(), interpolated.end(), 1));
