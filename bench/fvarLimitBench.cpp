@@ -9,9 +9,14 @@
 //                                              vertex of the level, OpenSubdiv one per point
 //                                              of the same (u,v) grid on every ptex face
 //   BM_LimitEval/<table>-<evaluator>/<mesh>/<level>  one evaluation of xyz, du and dv
+//   BM_LocationBuild/<isubd|osd>/<mesh>        limit stencils at 100k random (face, s, t),
+//                                              the same on both sides (issue 30), refiners
+//                                              included; isubd at tolerance 1e-6
+//   BM_LocationEval/<table>/<mesh>/<evaluator>  one evaluation of their xyz, du and dv
 //
 // <table> is isubd or osd, <evaluator> osdcpu (Osd::CpuEvaluator; limits: one pass with its
-// du/dv outputs) or isubd (osd::StencilEvaluator on one thread; limits: one pass per output).
+// du/dv outputs) or isubd (osd::StencilEvaluator, one pass per output; on one thread, but on
+// OpenMP's default threads in BM_LocationEval, which like BM_LocationBuild is in real time).
 // Meshes: valences1k (assets/closed-valences-1k.obj, Kobbelt; UVs generated per face corner
 // in six cube-map charts, with seams between them) and grid316 (316 x 316 open quads, the
 // binary 4-point tensor product; UVs per vertex, since the grid schemes take no seams).
@@ -42,6 +47,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -361,6 +367,178 @@ void BM_LimitEval(benchmark::State& state, const std::string& pair, const std::s
     state.SetBytesProcessed(static_cast<int64_t>(bytes) * state.iterations());
 }
 
+// --- Limit stencils at locations (issue 30) ---
+
+constexpr int kNumLocations = 100000;
+constexpr double kLocationTolerance = 1e-6; // isubd's, in units of the ptex face's size
+
+// Random locations grouped by face, one location array per face that has any (as a renderer
+// hands them over); the same floats for both sides. The mesh must be all quads, so that a
+// face is one ptex face on both sides.
+struct RandomLocations {
+    std::vector<float> s, t;
+    Far::LimitStencilTableFactory::LocationArrayVec osd;
+    std::vector<isubd::far::LimitStencilTableFactory::LocationArray> isubd;
+};
+
+const RandomLocations& GetLocations(const std::string& mesh) {
+    static std::map<std::string, RandomLocations> cache;
+    auto it = cache.find(mesh);
+    if (it != cache.end()) {
+        return it->second;
+    }
+    const PolygonMesh& m = GetMesh(mesh).mesh;
+    if (!m.topology.IsAllQuads()) {
+        throw std::runtime_error("the location benchmark needs an all-quad mesh");
+    }
+    const int numFaces = m.GetNumFaces();
+    std::mt19937 random(30); // fixed: the same locations in every run
+    std::uniform_int_distribution<int> face(0, numFaces - 1);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::vector<std::vector<std::array<float, 2>>> perFace(static_cast<std::size_t>(numFaces));
+    for (int k = 0; k < kNumLocations; ++k) {
+        const int f = face(random);
+        const float s = unit(random);
+        perFace[std::size_t(f)].push_back({s, unit(random)});
+    }
+    RandomLocations& r = cache[mesh];
+    r.s.reserve(kNumLocations); // no reallocation: the arrays point into them
+    r.t.reserve(kNumLocations);
+    for (int f = 0; f < numFaces; ++f) {
+        const auto& st = perFace[std::size_t(f)];
+        if (st.empty()) {
+            continue;
+        }
+        const std::size_t first = r.s.size();
+        for (const auto& x : st) {
+            r.s.push_back(x[0]);
+            r.t.push_back(x[1]);
+        }
+        Far::LimitStencilTableFactory::LocationArray a;
+        a.ptexIdx = f;
+        a.numLocations = static_cast<int>(st.size());
+        a.s = &r.s[first];
+        a.t = &r.t[first];
+        r.osd.push_back(a);
+        isubd::far::LimitStencilTableFactory::LocationArray b;
+        b.ptexIdx = f;
+        b.numLocations = a.numLocations;
+        b.s = a.s;
+        b.t = a.t;
+        r.isubd.push_back(b);
+    }
+    return r;
+}
+
+struct LocationTable {
+    LimitTablePtr table;
+    int deepestLevel = -1, numInterpolated = -1; // isubd only
+};
+
+LocationTable BuildLocations(const std::string& side, const std::string& mesh) {
+    const BenchMesh& b = GetMesh(mesh);
+    const RandomLocations& locations = GetLocations(mesh);
+    LocationTable out;
+    if (side == "osd") {
+        std::unique_ptr<Far::TopologyRefiner> refiner = CreateCatmark(b.mesh, false);
+        // As OpenSubdiv's glEvalLimit example: infinitely sharp patches, and (chosen by
+        // Create when given no patch table) Gregory basis end caps at irregular vertices.
+        Far::TopologyRefiner::AdaptiveOptions adaptive(kIsolationLevel);
+        adaptive.useInfSharpPatch = true;
+        refiner->RefineAdaptive(adaptive);
+        if (Far::PtexIndices(*refiner).GetNumFaces() != b.mesh.GetNumFaces()) {
+            throw std::runtime_error("OpenSubdiv's ptex faces are not the mesh's faces");
+        }
+        Far::LimitStencilTableFactory::Options options;
+        options.generate1stDerivatives = true;
+        out.table.reset(Far::LimitStencilTableFactory::Create(*refiner, locations.osd, nullptr,
+                                                              nullptr, options));
+        return out;
+    }
+    std::unique_ptr<isubd::stencils::Scheme> scheme = isubd::stencils::CreateScheme(b.scheme);
+    std::unique_ptr<isubd::far::Refiner> refiner =
+        isubd::far::Refiner::Create(*scheme, b.mesh.topology);
+    if (isubd::far::LimitStencilTableFactory::GetNumPtexFaces(*refiner) != b.mesh.GetNumFaces()) {
+        throw std::runtime_error("isubd's ptex faces are not the mesh's faces");
+    }
+    isubd::far::LimitStencilTableFactory::LocationOptions options;
+    options.tolerance = kLocationTolerance;
+    isubd::far::LimitStencilTableFactory::LocationResult r =
+        isubd::far::LimitStencilTableFactory::Create(*refiner, locations.isubd, options);
+    out.table = LimitTablePtr(std::move(r.table));
+    out.deepestLevel = r.deepestLevel;
+    out.numInterpolated = r.numInterpolated;
+    return out;
+}
+
+// Time per location, in ns, from the benchmark's (real) time.
+benchmark::Counter NsPerLocation(int numLocations) {
+    return benchmark::Counter(numLocations * 1e-9, benchmark::Counter::kIsIterationInvariantRate |
+                                                       benchmark::Counter::kInvert);
+}
+
+void BM_LocationBuild(benchmark::State& state, const std::string& side, const std::string& mesh) {
+    GetLocations(mesh); // made outside the timing
+    LocationTable table;
+    for (auto _ : state) {
+        state.PauseTiming();
+        table = LocationTable();
+        malloc_trim(0);
+        state.ResumeTiming();
+        table = BuildLocations(side, mesh);
+        benchmark::DoNotOptimize(table.table.get());
+    }
+    if (table.table->GetNumStencils() != kNumLocations) {
+        state.SkipWithError("not one stencil per location");
+        return;
+    }
+    SetCounters(state, *table.table, 3);
+    state.counters["ns_per_location"] = NsPerLocation(kNumLocations);
+    if (table.deepestLevel >= 0) {
+        state.counters["deepest_level"] = table.deepestLevel;
+        state.counters["interpolated"] = table.numInterpolated;
+    }
+}
+
+void BM_LocationEval(benchmark::State& state, const std::string& side, const std::string& mesh,
+                     const std::string& evaluator) {
+    const BenchMesh& b = GetMesh(mesh);
+    const LimitTablePtr table = Cached<LimitTablePtr>(
+        "location/" + side + "/" + mesh, [&] { return BuildLocations(side, mesh).table; });
+    const int n = table->GetNumStencils();
+    const std::size_t size = 3 * std::size_t(n);
+    std::vector<float> src, p(size), du(size), dv(size);
+    for (const auto& x : b.mesh.points) {
+        src.insert(src.end(), {float(x[0]), float(x[1]), float(x[2])});
+    }
+    const Osd::BufferDescriptor desc(0, 3, 3);
+    const Far::LimitStencilTable& t = *table;
+    const int* sizes = &t.GetSizes()[0];
+    const int* offsets = &t.GetOffsets()[0];
+    const int* indices = &t.GetControlIndices()[0];
+    const float* weights[3] = {&t.GetWeights()[0], &t.GetDuWeights()[0], &t.GetDvWeights()[0]};
+    float* out[3] = {p.data(), du.data(), dv.data()};
+    for (auto _ : state) {
+        if (evaluator == "osdcpu") {
+            Osd::CpuEvaluator::EvalStencils(src.data(), desc, out[0], desc, out[1], desc, out[2],
+                                            desc, sizes, offsets, indices, weights[0], weights[1],
+                                            weights[2], 0, n);
+        } else {
+            // One pass per output on OpenMP's default threads (OMP_NUM_THREADS), as
+            // osd::EvaluateLimitStencils does.
+            for (int k = 0; k < 3; ++k) {
+                isubd::osd::StencilEvaluator::EvalStencils(src.data(), desc, out[k], desc, sizes,
+                                                           offsets, indices, weights[k], 0, n, 0);
+            }
+        }
+        benchmark::DoNotOptimize(out);
+        benchmark::ClobberMemory();
+    }
+    const double bytes = SetCounters(state, t, 3) + n * 36.0;
+    state.SetBytesProcessed(static_cast<int64_t>(bytes) * state.iterations());
+    state.counters["ns_per_location"] = NsPerLocation(n);
+}
+
 } // namespace
 
 namespace isubd_bench {
@@ -390,6 +568,22 @@ void RegisterFVarLimitBenchmarks() {
                                              m, level)
                     ->Unit(benchmark::kMillisecond);
             }
+        }
+    }
+    // Real time: isubd's location build and evaluator use OpenMP's threads.
+    const std::string m = "valences1k";
+    for (const char* side : {"isubd", "osd"}) {
+        const std::string s = side;
+        benchmark::RegisterBenchmark(("BM_LocationBuild/" + s + "/" + m).c_str(), BM_LocationBuild,
+                                     s, m)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+        for (const char* evaluator : {"osdcpu", "isubd"}) {
+            const std::string e = evaluator;
+            benchmark::RegisterBenchmark(("BM_LocationEval/" + s + "/" + m + "/" + e).c_str(),
+                                         BM_LocationEval, s, m, e)
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime();
         }
     }
 }

@@ -3,7 +3,8 @@
 
 namespace isubd_bench {
 
-/// Registers BM_FVarBuild, BM_FVarEval, BM_LimitBuild and BM_LimitEval (fvarLimitBench.cpp).
+/// Registers BM_FVarBuild, BM_FVarEval, BM_LimitBuild, BM_LimitEval, BM_LocationBuild and
+/// BM_LocationEval (fvarLimitBench.cpp).
 void RegisterFVarLimitBenchmarks();
 
 } // namespace isubd_bench
