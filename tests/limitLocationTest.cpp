@@ -239,6 +239,15 @@ TEST(BasisFunction, ReproducesCubicsAnywhere) {
                 EXPECT_NEAR(derivative, p == 0 ? 0.0 : p * std::pow(x, p - 1), 1e-10)
                     << arity << " " << p << " " << x;
             }
+            // The shifted evaluation is the same, its weights found once.
+            double values[10], derivatives[10];
+            phi.EvaluateShifts(x, -4, 10, values, derivatives);
+            for (int i = -4; i <= 5; ++i) {
+                double v = 0, d = 0;
+                phi.Evaluate(x - i, &v, &d);
+                EXPECT_NEAR(values[i + 4], v, 1e-14) << arity << " " << x << " " << i;
+                EXPECT_NEAR(derivatives[i + 4], d, 1e-11) << arity << " " << x << " " << i;
+            }
         }
     }
 }

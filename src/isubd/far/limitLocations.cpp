@@ -18,6 +18,7 @@
 #include <array>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -59,39 +60,28 @@ struct Job {
 class Accumulator {
 public:
     explicit Accumulator(int numControl)
-        : _sums(std::size_t(numControl) * 3, 0.0)
-        , _marks(std::size_t(numControl), 0) {}
+        : _sums(std::size_t(numControl) * 3, 0.0) {}
 
     void Add(int c, double w, double du, double dv) {
         double* sums = &_sums[std::size_t(c) * 3];
         sums[0] += w;
         sums[1] += du;
         sums[2] += dv;
-        if (!_marks[std::size_t(c)]) {
-            _marks[std::size_t(c)] = 1;
-            _touched.push_back(c);
-        }
     }
-    // The sorted sources and sums, cleared.
-    void Emit(std::vector<int>& sources, std::vector<double>& sums) {
-        std::sort(_touched.begin(), _touched.end());
-        sources = _touched;
-        sums.resize(_touched.size() * 3);
-        for (std::size_t k = 0; k < _touched.size(); ++k) {
-            double* s = &_sums[std::size_t(_touched[k]) * 3];
-            for (int d = 0; d < 3; ++d) {
-                sums[3 * k + std::size_t(d)] = s[d];
-                s[d] = 0;
-            }
-            _marks[std::size_t(_touched[k])] = 0;
+    // The sums of `sources` (every source added to since the last Write), cleared.
+    template <class REAL>
+    void Write(const std::vector<int>& sources, REAL* w, REAL* du, REAL* dv) {
+        for (std::size_t k = 0; k < sources.size(); ++k) {
+            double* sums = &_sums[std::size_t(sources[k]) * 3];
+            w[k] = REAL(sums[0]);
+            du[k] = REAL(sums[1]);
+            dv[k] = REAL(sums[2]);
+            sums[0] = sums[1] = sums[2] = 0;
         }
-        _touched.clear();
     }
 
 private:
     std::vector<double> _sums;
-    std::vector<char> _marks;
-    std::vector<int> _touched;
 };
 
 // One output's sums over the control vertices: a vertex's stencil being composed.
@@ -218,9 +208,16 @@ private:
     std::vector<char> _done;
 };
 
-struct Row {
+// The locations that stop in one sub-face: where, how, and the control vertices their
+// stencils read (the same for all of them: every vertex the evaluation names is added,
+// whatever its weight).
+struct Group {
+    const DescentLevel* level;
+    int face;
+    bool regular;
+    int grid[kGridSize * kGridSize];
+    int first, count; // in the stopped jobs
     std::vector<int> sources;
-    std::vector<double> sums; // w, du, dv per source
 };
 
 // What every location of a build shares.
@@ -229,8 +226,6 @@ struct Context {
     int arity;
     int deepestLevel;
     mask::BasisFunction basis;
-    std::vector<Row>& rows;
-    std::vector<char>& interpolated; // per location
 };
 
 // Whether vertex v takes the regular rules: inside, valence 4, no tag on it or its edges.
@@ -309,6 +304,7 @@ bool GatherRegularGrid(const QuadTopology& m, int face, int* grid) {
 // Adds a location's weights to its row: per vertex of the level, its weight and
 // derivatives per unit of the level's sub-face, turned into ptex units.
 struct Output {
+    static constexpr bool kWeighs = true;
     Accumulator& acc;
     const DescentLevel& level;
     const Job& job;
@@ -322,9 +318,22 @@ struct Output {
     }
 };
 
+// The control vertices the evaluation reads.
+struct SourceOutput {
+    static constexpr bool kWeighs = false;
+    Composer& composer;
+    const DescentLevel& level;
+    const Job& job;
+
+    void Add(int v, double, double, double) const {
+        level.ForEachSource(v, [this](int c, double) { composer.Add(c, 0.0); });
+    }
+};
+
 // The same evaluation's first pass: composes the stencils it reads, one thread, since a
 // level composes them on demand.
 struct EnsureOutput {
+    static constexpr bool kWeighs = false;
     Composer& composer;
     DescentLevel& level;
     const Job& job;
@@ -332,18 +341,21 @@ struct EnsureOutput {
     void Add(int v, double, double, double) const { level.Ensure(v, composer); }
 };
 
+// Every vertex is added, weight 0 or not, so that all locations of a sub-face read the
+// same control vertices (Group::sources).
 template <class OUT>
 void EvaluateRegular(const Context& ctx, const int* grid, const OUT& out) {
     double fs[6], ds[6], ft[6], dt[6];
-    for (int i = -2; i <= 3; ++i) {
-        ctx.basis.Evaluate(out.job.s - i, &fs[i + 2], &ds[i + 2]);
-        ctx.basis.Evaluate(out.job.t - i, &ft[i + 2], &dt[i + 2]);
+    if (!OUT::kWeighs) {
+        for (int k = 0; k < 36; ++k) {
+            out.Add(grid[(k % 6 + 1) * kGridSize + k / 6 + 1], 0, 0, 0);
+        }
+        return;
     }
+    ctx.basis.EvaluateShifts(out.job.s, -2, 6, fs, ds);
+    ctx.basis.EvaluateShifts(out.job.t, -2, 6, ft, dt);
     for (int j = 0; j < 6; ++j) {
         for (int i = 0; i < 6; ++i) {
-            if (fs[i] == 0 && ds[i] == 0) {
-                continue;
-            }
             const int v = grid[(i + 1) * kGridSize + j + 1];
             out.Add(v, fs[i] * ft[j], ds[i] * ft[j], fs[i] * dt[j]);
         }
@@ -637,36 +649,6 @@ std::string Where(std::size_t array, int location) {
     return "location array " + std::to_string(array) + ", location " + std::to_string(location);
 }
 
-template <class REAL>
-std::unique_ptr<LimitStencilTableReal<REAL>> MakeTable(int numControl,
-                                                       const std::vector<Row>& rows) {
-    std::vector<int> sizes, offsets, sources;
-    std::vector<REAL> w, du, dv;
-    sizes.reserve(rows.size());
-    offsets.reserve(rows.size());
-    std::size_t entries = 0;
-    for (const Row& row : rows) {
-        entries += row.sources.size();
-    }
-    sources.reserve(entries);
-    for (auto* v : {&w, &du, &dv}) {
-        v->reserve(entries);
-    }
-    for (const Row& row : rows) {
-        offsets.push_back(static_cast<int>(sources.size()));
-        sizes.push_back(static_cast<int>(row.sources.size()));
-        sources.insert(sources.end(), row.sources.begin(), row.sources.end());
-        for (std::size_t k = 0; k < row.sources.size(); ++k) {
-            w.push_back(REAL(row.sums[3 * k]));
-            du.push_back(REAL(row.sums[3 * k + 1]));
-            dv.push_back(REAL(row.sums[3 * k + 2]));
-        }
-    }
-    return std::make_unique<LimitStencilTableReal<REAL>>(
-        numControl, std::move(sizes), std::move(offsets), std::move(sources), std::move(w),
-        std::move(du), std::move(dv));
-}
-
 } // namespace
 
 int LimitStencilTableFactory::GetNumPtexFaces(const Refiner& refiner) {
@@ -740,27 +722,24 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
         refiner.GetDeepestLevelAllowed(),
         std::max(1, static_cast<int>(std::ceil(std::log(1.0 / options.tolerance) /
                                                ((1 + kAssumedAlpha) * std::log(double(n)))))));
-    std::vector<Row> rows(static_cast<std::size_t>(numLocations));
-    std::vector<char> interpolated(std::size_t(numLocations), 0);
-    const Context ctx{scheme,
-                      n,
-                      result.deepestLevel,
-                      mask::BasisFunction(*curve, mask::GetBasisDepth(n, kBasisNodesPerUnit)),
-                      rows,
-                      interpolated};
+    const Context ctx{scheme, n, result.deepestLevel,
+                      mask::BasisFunction(*curve, mask::GetBasisDepth(n, kBasisNodesPerUnit))};
     // Breadth first: at each level, the locations whose sub-face is regular (or at the
-    // deepest level) are evaluated; the others' faces, with 4 rings around them, make one
-    // patch that is refined to the next level.
+    // deepest level) stop; the others' faces, with 4 rings around them, make one patch that
+    // is refined to the next level. The stencils the stopped ones read are composed as
+    // they stop (on one thread: a level composes on demand).
     std::vector<std::unique_ptr<DescentLevel>> levels;
     levels.push_back(std::make_unique<DescentLevel>(level0, refiner.GetControlMap()));
     Composer composer(refiner.GetNumControlVertices());
+    std::vector<Group> groups;
+    std::vector<Job> stopped;
+    stopped.reserve(jobs.size());
     for (int depth = 0; !jobs.empty(); ++depth) {
         DescentLevel& level = *levels.back();
         const QuadTopology& m = level.GetTopology();
         std::sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) {
             return a.face < b.face || (a.face == b.face && a.location < b.location);
         });
-        // Per distinct face: its regular grid, or none.
         std::vector<int> starts;
         for (std::size_t k = 0; k < jobs.size(); ++k) {
             if (k == 0 || jobs[k].face != jobs[k - 1].face) {
@@ -769,77 +748,37 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
         }
         const int numFaces = static_cast<int>(starts.size());
         starts.push_back(static_cast<int>(jobs.size()));
-        std::vector<int> grids(std::size_t(numFaces) * kGridSize * kGridSize);
-        std::vector<char> regular(static_cast<std::size_t>(numFaces));
+        std::vector<Group> faces(static_cast<std::size_t>(numFaces));
 #pragma omp parallel for schedule(dynamic, 64) if (numFaces >= 256)
         for (int g = 0; g < numFaces; ++g) {
-            regular[std::size_t(g)] =
-                GatherRegularGrid(m, jobs[std::size_t(starts[std::size_t(g)])].face,
-                                  &grids[std::size_t(g) * kGridSize * kGridSize])
-                    ? 1
-                    : 0;
+            Group& group = faces[std::size_t(g)];
+            group.level = &level;
+            group.face = jobs[std::size_t(starts[std::size_t(g)])].face;
+            group.regular = GatherRegularGrid(m, group.face, group.grid);
         }
         const bool last = depth == ctx.deepestLevel;
-        // The stencils the evaluations read, composed first on one thread.
-        for (int g = 0; g < numFaces; ++g) {
-            if (!regular[std::size_t(g)] && !last) {
-                continue;
-            }
-            for (int k = starts[std::size_t(g)]; k < starts[std::size_t(g) + 1]; ++k) {
-                const EnsureOutput out{composer, level, jobs[std::size_t(k)]};
-                if (regular[std::size_t(g)]) {
-                    EvaluateRegular(ctx, &grids[std::size_t(g) * kGridSize * kGridSize], out);
-                } else {
-                    EvaluateInterpolant(ctx, m, jobs[std::size_t(k)].face, out);
-                }
-            }
-        }
-        std::exception_ptr error;
-#pragma omp parallel if (jobs.size() >= 256)
-        {
-            Accumulator acc(refiner.GetNumControlVertices());
-#pragma omp for schedule(dynamic, 16)
-            for (int g = 0; g < numFaces; ++g) {
-                if (!regular[std::size_t(g)] && !last) {
-                    continue;
-                }
-                try {
-                    for (int k = starts[std::size_t(g)]; k < starts[std::size_t(g) + 1]; ++k) {
-                        const Job& job = jobs[std::size_t(k)];
-                        const Output out{acc, level, job};
-                        if (regular[std::size_t(g)]) {
-                            EvaluateRegular(ctx, &grids[std::size_t(g) * kGridSize * kGridSize],
-                                            out);
-                        } else {
-                            EvaluateInterpolant(ctx, m, job.face, out);
-                        }
-                        Row& row = rows[std::size_t(job.location)];
-                        acc.Emit(row.sources, row.sums);
-                        interpolated[std::size_t(job.location)] = regular[std::size_t(g)] ? 0 : 1;
-                    }
-                } catch (...) {
-#pragma omp critical(isubdLimitLocations)
-                    if (!error) {
-                        error = std::current_exception();
-                    }
-                }
-            }
-        }
-        if (error) {
-            std::rethrow_exception(error);
-        }
-        if (last) {
-            break;
-        }
-        // The rest descend into one patch of their faces.
         std::vector<int> seeds;
         std::vector<Job> next;
         for (int g = 0; g < numFaces; ++g) {
-            if (!regular[std::size_t(g)]) {
-                seeds.push_back(jobs[std::size_t(starts[std::size_t(g)])].face);
-                next.insert(next.end(), jobs.begin() + starts[std::size_t(g)],
-                            jobs.begin() + starts[std::size_t(g) + 1]);
+            Group& group = faces[std::size_t(g)];
+            const auto begin = jobs.begin() + starts[std::size_t(g)];
+            const auto end = jobs.begin() + starts[std::size_t(g) + 1];
+            if (!group.regular && !last) {
+                seeds.push_back(group.face);
+                next.insert(next.end(), begin, end);
+                continue;
             }
+            group.first = static_cast<int>(stopped.size());
+            group.count = static_cast<int>(end - begin);
+            stopped.insert(stopped.end(), begin, end);
+            // Every location of the group reads the same vertices: the first composes them.
+            const EnsureOutput out{composer, level, *begin};
+            if (group.regular) {
+                EvaluateRegular(ctx, group.grid, out);
+            } else {
+                EvaluateInterpolant(ctx, m, group.face, out);
+            }
+            groups.push_back(std::move(group));
         }
         if (next.empty()) {
             break;
@@ -856,14 +795,104 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
         }
         jobs.swap(next);
     }
-    result.numInterpolated =
-        static_cast<int>(std::count(interpolated.begin(), interpolated.end(), 1));
-    result.numRegular = numLocations - result.numInterpolated;
+
+    // Each group's sources, then each location's place in the table.
     const int numControl = refiner.GetNumControlVertices();
-    if (options.generateDoubleTable) {
-        result.tableDouble = MakeTable<double>(numControl, rows);
+    const int numGroups = static_cast<int>(groups.size());
+#pragma omp parallel if (numGroups >= 64)
+    {
+        Composer marks(numControl);
+        Entries scratch;
+#pragma omp for schedule(dynamic, 64)
+        for (int g = 0; g < numGroups; ++g) {
+            Group& group = groups[std::size_t(g)];
+            const SourceOutput out{marks, *group.level, stopped[std::size_t(group.first)]};
+            if (group.regular) {
+                EvaluateRegular(ctx, group.grid, out);
+            } else {
+                EvaluateInterpolant(ctx, group.level->GetTopology(), group.face, out);
+            }
+            marks.Emit(scratch);
+            group.sources.resize(scratch.size());
+            for (std::size_t k = 0; k < scratch.size(); ++k) {
+                group.sources[k] = scratch[k].first;
+            }
+        }
     }
-    result.table = MakeTable<float>(numControl, rows);
+    std::vector<int> sizes(static_cast<std::size_t>(numLocations)),
+        offsets(static_cast<std::size_t>(numLocations));
+    for (const Group& group : groups) {
+        for (int k = group.first; k < group.first + group.count; ++k) {
+            sizes[std::size_t(stopped[std::size_t(k)].location)] =
+                static_cast<int>(group.sources.size());
+            result.numInterpolated += group.regular ? 0 : 1;
+        }
+    }
+    std::size_t entries = 0;
+    for (int i = 0; i < numLocations; ++i) {
+        offsets[std::size_t(i)] = static_cast<int>(entries);
+        entries += std::size_t(sizes[std::size_t(i)]);
+    }
+    if (entries > std::size_t(std::numeric_limits<int>::max())) {
+        throw std::length_error("the location table would have more than 2^31 entries");
+    }
+    // The weights, written in place.
+    const bool both = options.generateDoubleTable;
+    std::vector<int> sources(entries);
+    std::vector<float> w(entries), du(entries), dv(entries);
+    std::vector<double> wd(both ? entries : 0), dud(both ? entries : 0), dvd(both ? entries : 0);
+    std::exception_ptr error;
+#pragma omp parallel if (numLocations >= 256)
+    {
+        Accumulator acc(numControl);
+        std::vector<double> row[3];
+#pragma omp for schedule(dynamic, 16)
+        for (int g = 0; g < numGroups; ++g) {
+            const Group& group = groups[std::size_t(g)];
+            const std::size_t size = group.sources.size();
+            for (auto& r : row) {
+                r.resize(size);
+            }
+            try {
+                for (int k = group.first; k < group.first + group.count; ++k) {
+                    const Job& job = stopped[std::size_t(k)];
+                    const Output out{acc, *group.level, job};
+                    if (group.regular) {
+                        EvaluateRegular(ctx, group.grid, out);
+                    } else {
+                        EvaluateInterpolant(ctx, group.level->GetTopology(), group.face, out);
+                    }
+                    const std::size_t at = std::size_t(offsets[std::size_t(job.location)]);
+                    std::copy(group.sources.begin(), group.sources.end(), &sources[at]);
+                    acc.Write(group.sources, row[0].data(), row[1].data(), row[2].data());
+                    std::copy(row[0].begin(), row[0].end(), &w[at]);
+                    std::copy(row[1].begin(), row[1].end(), &du[at]);
+                    std::copy(row[2].begin(), row[2].end(), &dv[at]);
+                    if (both) {
+                        std::copy(row[0].begin(), row[0].end(), &wd[at]);
+                        std::copy(row[1].begin(), row[1].end(), &dud[at]);
+                        std::copy(row[2].begin(), row[2].end(), &dvd[at]);
+                    }
+                }
+            } catch (...) {
+#pragma omp critical(isubdLimitLocations)
+                if (!error) {
+                    error = std::current_exception();
+                }
+            }
+        }
+    }
+    if (error) {
+        std::rethrow_exception(error);
+    }
+    result.numRegular = numLocations - result.numInterpolated;
+    if (both) {
+        result.tableDouble = std::make_unique<LimitStencilTableDouble>(
+            numControl, sizes, offsets, sources, std::move(wd), std::move(dud), std::move(dvd));
+    }
+    result.table = std::make_unique<LimitStencilTable>(numControl, std::move(sizes),
+                                                       std::move(offsets), std::move(sources),
+                                                       std::move(w), std::move(du), std::move(dv));
     return result;
 }
 

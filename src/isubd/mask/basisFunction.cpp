@@ -96,6 +96,40 @@ void BasisFunction::Evaluate(double x, double* value, double* derivative) const 
                   _scale;
 }
 
+void BasisFunction::EvaluateShifts(double x, int first, int count, double* values,
+                                   double* derivatives) const {
+    // x - i lies in the same place between nodes for every i: one cell, shifted by
+    // n^depth nodes per unit.
+    const double u = (x - first) * _scale;
+    const double cell = std::floor(u);
+    const double t = u - cell;
+    const double t2 = t * t, t3 = t2 * t;
+    const double h = 1.0 / _scale;
+    const double w[4] = {2 * t3 - 3 * t2 + 1, (t3 - 2 * t2 + t) * h, 3 * t2 - 2 * t3,
+                         (t3 - t2) * h};
+    const double d[4] = {(6 * t2 - 6 * t) * _scale, 3 * t2 - 4 * t + 1, (6 * t - 6 * t2) * _scale,
+                         3 * t2 - 2 * t};
+    const long long step = static_cast<long long>(_scale);
+    long long k = static_cast<long long>(cell) + _numHalf;
+    const long long size = static_cast<long long>(_values.size());
+    for (int i = 0; i < count; ++i, k -= step) {
+        if (k < 0 || k + 1 >= size) {
+            values[i] = derivatives[i] = 0;
+            continue;
+        }
+        const std::size_t at = std::size_t(k);
+        if (t == 0) {
+            values[i] = _values[at];
+            derivatives[i] = _derivatives[at];
+            continue;
+        }
+        values[i] = w[0] * _values[at] + w[1] * _derivatives[at] + w[2] * _values[at + 1] +
+                    w[3] * _derivatives[at + 1];
+        derivatives[i] = d[0] * _values[at] + d[1] * _derivatives[at] + d[2] * _values[at + 1] +
+                         d[3] * _derivatives[at + 1];
+    }
+}
+
 int GetBasisDepth(int arity, long long maxNodesPerUnit) {
     int depth = 1;
     long long nodes = arity;

@@ -32,6 +32,9 @@ public:
     int GetRadius() const { return _radius; }
     /// phi(x) and phi'(x) (0 outside the support).
     void Evaluate(double x, double* value, double* derivative) const;
+    /// phi(x - i) and phi'(x - i) for i = first .. first + count - 1, into values[i - first]
+    /// and derivatives[i - first]: the same as Evaluate, the Hermite weights found once.
+    void EvaluateShifts(double x, int first, int count, double* values, double* derivatives) const;
 
 private:
     int _arity, _depth, _radius;
