@@ -187,7 +187,7 @@ TEST(Cli, HelpExitsZero) {
         std::vector<std::string> names, notNames;
     };
     const Case cases[] = {
-        {"", {"mask", "curve", "refine", "stencils", "apply", "analyze", "--version"}, {}},
+        {"", {"mask", "curve", "refine", "stencils", "apply", "analyze", "limit", "--version"}, {}},
         {"mask",
          {"--arity", "--points", "--tension", "--vertex-parameter", "--format"},
          {"--levels", "--scheme"}},
@@ -207,6 +207,10 @@ TEST(Cli, HelpExitsZero) {
          {"--scheme", "--arity", "--omega", "--vertex-parameter", "--scan-tension", "--order",
           "--max-steps", "--valence", "--format"},
          {"--levels", "--output"}},
+        {"limit",
+         {"IN", "--scheme", "--omega", "--split", "--locations", "--random", "--seed",
+          "--write-locations", "--tolerance", "--output"},
+         {"--levels", "--evaluator"}},
     };
     for (const Case& c : cases) {
         const std::string args = c.command.empty() ? "--help" : c.command + " --help";
@@ -1095,4 +1099,178 @@ TEST(Cli, ApplyRefusesOtherUvIndicesAndJsonTablesAndKeepsNoPaths) {
     const nlohmann::json j = nlohmann::json::parse(Slurp(json));
     EXPECT_EQ(j["metadata"]["input"], "uv-seam.obj");
     EXPECT_EQ(j["metadata"]["uv_topology_hash"].get<std::string>().size(), 16u);
+}
+
+// `isubd limit` output, or its --write-locations: the numbers of each line that is not a
+// comment.
+static std::vector<std::vector<double>> ReadRows(const std::string& path) {
+    std::vector<std::vector<double>> rows;
+    std::istringstream in(Slurp(path));
+    for (std::string line; std::getline(in, line);) {
+        if (line.rfind('#', 0) != 0) {
+            std::istringstream words(line);
+            rows.emplace_back(std::istream_iterator<double>(words),
+                              std::istream_iterator<double>());
+        }
+    }
+    return rows;
+}
+
+// The schemes interpolate: each ptex face's corner (0, 0) is a control vertex exactly (a
+// quad's first, s toward its second, t toward its last; the corner c of another polygon's
+// ptex face c), on quad meshes and on one with triangles and n-gons (ptex faces numbered as
+// Far::PtexIndices numbers them).
+TEST(Cli, LimitAtPtexCornersGivesTheControlVertices) {
+    const std::string out = Temp("limit-corners.txt");
+    for (const char* mesh : {"cube.obj", "closed-valences.obj", "prism-mixed.obj"}) {
+        const ObjNumbers obj = ReadObjNumbers(Asset(mesh));
+        std::string text = "# ptex face, s, t\n\n";
+        std::vector<int> expected; // the control vertex of each location
+        int ptex = 0;
+        for (const auto& face : obj.faces) {
+            if (face.size() == 4) {
+                text += std::to_string(ptex) + " 0 0\n" + std::to_string(ptex) + " 1 0 # second\n" +
+                        std::to_string(ptex) + " 1 1\n" + std::to_string(ptex) + " 0 1\n";
+                for (const auto& corner : face) {
+                    expected.push_back(corner[0]);
+                }
+                ++ptex;
+                continue;
+            }
+            for (const auto& corner : face) {
+                text += std::to_string(ptex++) + " 0 0\n";
+                expected.push_back(corner[0]);
+            }
+        }
+        const std::string locations = Write("corners.txt", text);
+        for (const char* scheme : {"--scheme kobbelt", "--scheme kobbelt --omega 0.5",
+                                   "--scheme kobbelt --split linear"}) {
+            const std::string args = std::string("limit ") + Asset(mesh) + " " + scheme +
+                                     " --locations " + locations + " -o " + out;
+            const Result r = RunIsubd(args);
+            ASSERT_EQ(r.exitCode, 0) << args << "\n" << r.err;
+            const std::vector<std::vector<double>> rows = ReadRows(out);
+            ASSERT_EQ(rows.size(), expected.size()) << args;
+            for (std::size_t i = 0; i < rows.size(); ++i) {
+                ASSERT_EQ(rows[i].size(), 9u) << args << ": line " << i + 1;
+                for (int k = 0; k < 3; ++k) {
+                    EXPECT_NEAR(rows[i][std::size_t(k)],
+                                obj.v[std::size_t(expected[i])][std::size_t(k)], 1e-12)
+                        << args << ": location " << i;
+                }
+            }
+        }
+    }
+}
+
+// --random: the same output for the same seed, another for another; --write-locations
+// gives them back as --locations reads them, and they avoid holes.
+TEST(Cli, LimitRandomLocationsAreReproducible) {
+    const std::string a = Temp("limit-a.txt"), b = Temp("limit-b.txt"), c = Temp("limit-c.txt");
+    const std::string written = Temp("limit-locations.txt");
+    const std::string cube = "limit " + Asset("cube.obj") + " --scheme kobbelt ";
+    Result r = RunIsubd(cube + "--random 100 --seed 3 --write-locations " + written + " -o " + a);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(CountLines(r.err), 1) << r.err;
+    r = RunIsubd(cube + "--random 100 --seed 3 -o " + b);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(CountLines(Slurp(a)), 100);
+    EXPECT_EQ(Slurp(a), Slurp(b));
+    EXPECT_EQ(ReadRows(written).size(), 100u);
+    r = RunIsubd(cube + "--locations " + written + " -o " + c);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_EQ(Slurp(c), Slurp(a));
+    r = RunIsubd(cube + "--random 100 --seed 4 -o " + b);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    EXPECT_NE(Slurp(a), Slurp(b));
+
+    // hole.obj's face 4 is a hole: never drawn.
+    r = RunIsubd("limit " + Asset("hole.obj") + " --scheme kobbelt --random 300 --seed 1 " +
+                 "--write-locations " + written + " -o " + a);
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const std::vector<std::vector<double>> locations = ReadRows(written);
+    ASSERT_EQ(locations.size(), 300u);
+    std::vector<int> seen(9, 0);
+    for (const std::vector<double>& l : locations) {
+        ASSERT_EQ(l.size(), 3u);
+        ASSERT_TRUE(l[0] >= 0 && l[0] < 9) << l[0];
+        seen[std::size_t(l[0])] = 1;
+        EXPECT_TRUE(l[1] >= 0 && l[1] <= 1 && l[2] >= 0 && l[2] <= 1);
+    }
+    EXPECT_EQ(seen, std::vector<int>({1, 1, 1, 1, 0, 1, 1, 1, 1}));
+}
+
+// A bad location is refused naming the file and line; bad options as usage errors. Nothing
+// is written either way.
+TEST(Cli, LimitRefusesBadLocationsNamingTheLine) {
+    const std::string out = Temp("limit-never.txt");
+    struct Case {
+        const char* mesh;
+        const char* line;
+        std::string reason;
+    };
+    const Case cases[] = {
+        {"cube.obj", "0 0.5", "expected 'face s t', got 2 words"},
+        {"cube.obj", "0 0.5 0.5 1", "expected 'face s t', got 4 words"},
+        {"cube.obj", "x 0.5 0.5", "ptex face 'x' is not an integer"},
+        {"cube.obj", "1.0 0.5 0.5", "ptex face '1.0' is not an integer"},
+        {"cube.obj", "6 0.5 0.5", "ptex face 6 is out of range (6 ptex faces)"},
+        {"cube.obj", "-1 0.5 0.5", "ptex face -1 is out of range (6 ptex faces)"},
+        {"cube.obj", "99999999999999999999 0 0",
+         "ptex face 99999999999999999999 is out of range (6 ptex faces)"},
+        {"prism-mixed.obj", "33 0 0", "ptex face 33 is out of range (33 ptex faces)"},
+        {"hole.obj", "4 0.5 0.5", "ptex face 4 is on a hole"},
+        {"cube.obj", "0 1.5 0.5", "s = 1.5 is outside [0, 1]"},
+        {"cube.obj", "0 0.5 -1e-9", "t = -1e-9 is outside [0, 1]"},
+        {"cube.obj", "0 nan 0.5", "s = nan is not finite"},
+        {"cube.obj", "0 0.5 inf", "t = inf is not finite"},
+        {"cube.obj", "0 0.5x 0.5", "s '0.5x' is not a number"},
+    };
+    for (const Case& c : cases) {
+        const std::string locations =
+            Write("bad-locations.txt", "# face s t\n2 0.25 0.75\n" + std::string(c.line) + "\n");
+        ExpectCleanFailure("limit " + Asset(c.mesh) + " --scheme kobbelt --locations " + locations +
+                               " -o " + out,
+                           locations + ":3: " + c.reason, out);
+    }
+    const std::string cube = "limit " + Asset("cube.obj") + " --scheme kobbelt ";
+    const std::string empty = Write("no-locations.txt", "# nothing\n\n");
+    ExpectCleanFailure(cube + "--locations " + empty + " -o " + out, empty + ": no locations", out);
+    ExpectCleanFailure(cube + "--locations " + Temp("missing.txt") + " -o " + out,
+                       "missing.txt: cannot open file", out);
+    ExpectCleanFailure(cube + "-o " + out, "--locations FILE or --random N", out);
+    ExpectCleanFailure(cube + "--random 5 --locations " + empty + " -o " + out, "excludes", out);
+    ExpectCleanFailure(cube + "--seed 3 --locations " + empty + " -o " + out, "requires", out);
+    ExpectCleanFailure(cube + "--random 0 -o " + out, "--random 0: need at least 1", out);
+    ExpectCleanFailure(cube + "--random 5 --tolerance 0 -o " + out,
+                       "--tolerance 0: need a positive finite number", out);
+    // A written location file is not left behind either.
+    ExpectCleanFailure(cube + "--random 5 --tolerance -1 --write-locations " + out + " -o " +
+                           Temp("limit-never-2.txt"),
+                       "--tolerance -1", out);
+}
+
+// du x dv points out of the cube, at random locations.
+TEST(Cli, LimitTangentsOfTheCubeFaceOutward) {
+    const std::string out = Temp("limit-cube.txt");
+    for (const char* scheme : {"", " --omega 0.5"}) {
+        const Result r = RunIsubd("limit " + Asset("cube.obj") + " --scheme kobbelt" + scheme +
+                                  " --random 200 --seed 11 -o " + out);
+        ASSERT_EQ(r.exitCode, 0) << r.err;
+        const std::vector<std::vector<double>> rows = ReadRows(out);
+        ASSERT_EQ(rows.size(), 200u);
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            ASSERT_EQ(rows[i].size(), 9u);
+            const double* p = &rows[i][0];
+            const double* du = p + 3;
+            const double* dv = p + 6;
+            const double n[3] = {du[1] * dv[2] - du[2] * dv[1], du[2] * dv[0] - du[0] * dv[2],
+                                 du[0] * dv[1] - du[1] * dv[0]};
+            double outward = 0;
+            for (int k = 0; k < 3; ++k) {
+                outward += n[k] * (p[k] - 0.5); // the unit cube's centre
+            }
+            EXPECT_GT(outward, 0) << scheme << ": location " << i;
+        }
+    }
 }

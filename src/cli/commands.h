@@ -44,6 +44,7 @@ Command AddRefineCommand(CLI::App& app);
 Command AddStencilsCommand(CLI::App& app);
 Command AddApplyCommand(CLI::App& app);
 Command AddAnalyzeCommand(CLI::App& app);
+Command AddLimitCommand(CLI::App& app);
 
 } // namespace cli
 } // namespace isubd

@@ -28,6 +28,7 @@ int Run(int argc, char** argv) {
         isubd::cli::AddMaskCommand(app),   isubd::cli::AddCurveCommand(app),
         isubd::cli::AddRefineCommand(app), isubd::cli::AddStencilsCommand(app),
         isubd::cli::AddApplyCommand(app),  isubd::cli::AddAnalyzeCommand(app),
+        isubd::cli::AddLimitCommand(app),
     };
 
     try {
