@@ -305,6 +305,10 @@ struct LagrangeGrid::Rules {
     std::vector<double> derivatives[2];
 };
 
+const mask::LagrangeMask* LagrangeGrid::GetRegularCurveMask(int directionClass) const {
+    return _rules->general ? _rules->general->GetRegularCurveMask(directionClass) : nullptr;
+}
+
 LimitTangents LagrangeGrid::GetLimitTangents(const topology::QuadTopology& level,
                                              int vertex) const {
     if (_rules->general && !IsPlainGrid(level)) {

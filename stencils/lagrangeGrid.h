@@ -61,6 +61,8 @@ public:
     /// derivativeMask.h) where the lines reach far enough, one-ring differences near the
     /// sides of an open grid.
     LimitTangents GetLimitTangents(const topology::QuadTopology& level, int vertex) const override;
+    /// With 4 points, the 4-point rules it takes beyond grids (their curve masks); else none.
+    const mask::LagrangeMask* GetRegularCurveMask(int directionClass) const override;
 
 private:
     // The masks and their curve rules (lagrangeGrid.cpp), shared by copies and held by

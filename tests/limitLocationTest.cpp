@@ -13,6 +13,7 @@
 #include "isubd/osd/evaluator.h"
 #include "isubd/stencils/kobbelt.h"
 #include "isubd/stencils/lagrangeFourPoint.h"
+#include "isubd/stencils/lagrangeGrid.h"
 #include "isubd/stencils/limitTangents.h"
 #include "isubd/topology/quadRefinement.h"
 
@@ -192,8 +193,11 @@ void GridLocations(const Refiner& refiner, const Refiner& uniform, const std::ve
 
 std::vector<std::shared_ptr<const isubd::stencils::Scheme>> Schemes() {
     using isubd::stencils::LagrangeFourPoint;
+    // LagrangeGrid: the grid rules on plain grids (with their ends), the 4-point rules of any
+    // topology elsewhere.
     return {std::make_shared<Kobbelt>(1.0),
-            std::make_shared<LagrangeFourPoint>(LagrangeMask(3, 4), LagrangeMask(3, 4))};
+            std::make_shared<LagrangeFourPoint>(LagrangeMask(3, 4), LagrangeMask(3, 4)),
+            std::make_shared<isubd::stencils::LagrangeGrid>(2, 2, 4, 4)};
 }
 
 } // namespace

@@ -655,6 +655,15 @@ int LimitStencilTableFactory::GetNumPtexFaces(const Refiner& refiner) {
     return static_cast<int>(GetPtexFaces(refiner).size());
 }
 
+std::vector<char> LimitStencilTableFactory::GetPtexFaceHoles(const Refiner& refiner) {
+    const QuadTopology& level0 = internal::RefinerAccess::GetLevel(refiner, 0);
+    std::vector<char> holes;
+    for (const PtexFace& p : GetPtexFaces(refiner)) {
+        holes.push_back(level0.IsFaceHole(p.face) ? 1 : 0);
+    }
+    return holes;
+}
+
 template <class REAL>
 LimitStencilTableFactory::LocationResult
 LimitStencilTableFactory::Create(const Refiner& refiner,

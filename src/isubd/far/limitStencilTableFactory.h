@@ -83,6 +83,8 @@ public:
     /// The number of ptex faces: one per quad, one per corner of any other face (as
     /// Far::PtexIndices numbers them, in face order).
     static int GetNumPtexFaces(const Refiner& refiner);
+    /// Per ptex face, whether it lies on a hole (locations there are refused).
+    static std::vector<char> GetPtexFaceHoles(const Refiner& refiner);
 };
 
 /// \brief The same tangents applied directly to the points of the last level (one-shot

@@ -103,21 +103,7 @@ std::string ParseLine(const std::vector<std::string_view>& words,
 } // namespace
 
 std::vector<char> GetPtexHoles(const TableJob& job) {
-    const topology::MeshTopology& topology = job.mesh.topology;
-    std::vector<char> isHole(topology.faceSizes.size(), 0);
-    for (int f : topology.holes) {
-        isHole[std::size_t(f)] = 1;
-    }
-    std::vector<char> ptexHoles;
-    for (std::size_t f = 0; f < topology.faceSizes.size(); ++f) {
-        const int size = topology.faceSizes[f];
-        ptexHoles.insert(ptexHoles.end(), std::size_t(size == 4 ? 1 : size), isHole[f]);
-    }
-    if (ptexHoles.size() !=
-        std::size_t(far::LimitStencilTableFactory::GetNumPtexFaces(*job.refiner))) {
-        throw std::logic_error("the mesh's ptex faces are not the refiner's");
-    }
-    return ptexHoles;
+    return far::LimitStencilTableFactory::GetPtexFaceHoles(*job.refiner);
 }
 
 LimitLocations ReadLimitLocations(const std::string& path, const std::vector<char>& ptexHoles) {
