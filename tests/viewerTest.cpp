@@ -8,8 +8,10 @@
 #include "renderer.h"
 #include "viewerModel.h"
 
+#include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/mask/rational.h"
+#include "isubd/tools/limitJob.h"
 
 #include "testHelpers.h"
 
@@ -336,6 +338,43 @@ TEST(ViewerModel, RefinedMeshInterpolatesTheMovingCage) {
     model.Evaluate(osd::EvaluatorKind::Isubd);
     for (std::size_t i = 0; i < cpu.size(); ++i) {
         ASSERT_NEAR(model.GetPositions()[i], cpu[i], 1e-5);
+    }
+}
+
+TEST(ViewerModel, ScatteredPointsLieOnTheLimitSurface) {
+    // At level 0 and at level 2, with either normal source: the points are the location
+    // table's (evaluated here in double at the same random locations by tools::), lifted
+    // along the limit normal by a 500th of the box's diagonal.
+    for (int level : {0, 2}) {
+        viewer::ViewerSettings settings = Settings(Asset("closed-valences.obj"), "kobbelt", level);
+        settings.scatter = 300;
+        settings.scatterSeed = 7;
+        viewer::ViewerModel model;
+        model.Build(settings);
+        model.Evaluate(osd::EvaluatorKind::Isubd);
+        const std::vector<float>& p = model.GetScatterPositions();
+        ASSERT_EQ(p.size(), 3u * 300);
+        tools::TableJobOptions options = settings.job;
+        options.levels = 1;
+        const tools::TableJob job = tools::PrepareTableJob(options, "test");
+        const tools::LimitLocations locations = tools::GetRandomLocations(
+            300, 7, far::LimitStencilTableFactory::GetPtexFaceHoles(*job.refiner));
+        // The viewer's locations are floats.
+        tools::LimitLocations rounded = locations;
+        for (std::size_t i = 0; i < rounded.GetNumLocations(); ++i) {
+            rounded.s[i] = double(float(rounded.s[i]));
+            rounded.t[i] = double(float(rounded.t[i]));
+        }
+        const tools::LimitValues values = tools::EvaluateLimit(job, rounded, 1e-6);
+        Eigen::Vector3d lo, hi;
+        model.GetBounds(lo, hi);
+        const double lift = (hi - lo).norm() / 500;
+        for (std::size_t i = 0; i < 300; ++i) {
+            const double distance =
+                std::hypot(p[3 * i] - values.positions[i][0], p[3 * i + 1] - values.positions[i][1],
+                           p[3 * i + 2] - values.positions[i][2]);
+            EXPECT_NEAR(distance, lift, 1e-4) << "level " << level << " point " << i;
+        }
     }
 }
 
@@ -696,4 +735,35 @@ TEST(ViewerOptions, NamesParseAndOtherNamesAreRefusedWithTheChoices) {
               "--normals: unknown value 'vertex' (expected limit or faces)");
     EXPECT_EQ(message(viewer::ParseHeadlessBackend, "vulkan"),
               "--gl: unknown value 'vulkan' (expected osmesa or egl)");
+}
+
+TEST(ViewerCli, DrawsScatteredPointsHeadless) {
+    ScratchDir dir;
+    const std::string common = "assets/closed-valences.obj --levels 2 --size 160x120 ";
+    ASSERT_EQ(RunViewer(dir, "", common + "--offscreen '" + (dir / "plain.png") + "'").exitCode, 0);
+    const ViewerRun r =
+        RunViewer(dir, "", common + "--scatter 400 --offscreen '" + (dir / "points.png") + "'");
+    ASSERT_EQ(r.exitCode, 0) << r.err;
+    const viewer::Image plain = viewer::ReadPng(dir / "plain.png");
+    const viewer::Image points = viewer::ReadPng(dir / "points.png");
+    // The points are green (0.05, 0.65, 0.25): the pixels that changed are green ones.
+    int changed = 0, green = 0;
+    for (int y = 0; y < plain.height; ++y) {
+        for (int x = 0; x < plain.width; ++x) {
+            const std::uint8_t* a = plain.GetRow(y) + 4 * x;
+            const std::uint8_t* b = points.GetRow(y) + 4 * x;
+            if (std::abs(int(a[0]) - int(b[0])) + std::abs(int(a[1]) - int(b[1])) +
+                    std::abs(int(a[2]) - int(b[2])) >
+                30) {
+                ++changed;
+                green += b[1] > b[0] + 40 && b[1] > b[2] + 40 ? 1 : 0;
+            }
+        }
+    }
+    EXPECT_GT(changed, 200);
+    EXPECT_GT(green, changed * 8 / 10);
+    const ViewerRun bad =
+        RunViewer(dir, "", common + "--scatter -3 --offscreen '" + (dir / "bad.png") + "'");
+    EXPECT_NE(bad.exitCode, 0);
+    EXPECT_FALSE(fs::exists(dir / "bad.png"));
 }

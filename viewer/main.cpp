@@ -190,6 +190,12 @@ int RunViewer(int argc, char** argv) {
     app.add_option("--stripes", o.stripes, "isophote stripes over 180 degrees")
         ->capture_default_str();
     app.add_flag("--cage", o.cage, "draw the control cage");
+    app.add_option("--scatter", o.settings.scatter,
+                   "draw this many points scattered at random on the limit surface (limit "
+                   "stencils at ptex locations, as OpenSubdiv's glEvalLimit)")
+        ->check(CLI::NonNegativeNumber);
+    app.add_option("--scatter-seed", o.settings.scatterSeed, "the scattered points' seed")
+        ->capture_default_str();
     app.add_flag("--wireframe", o.wireframe, "draw the refined mesh's edges");
     app.add_flag("--animate", o.animate, "move the control points (window: until key A)");
     app.add_option("--frames", o.frames, "window: render this many frames, then exit");

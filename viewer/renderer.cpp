@@ -354,8 +354,8 @@ struct FaceIncidence {
 
 struct Renderer::Impl {
     GLuint surfaceProgram = 0, lineProgram = 0;
-    Geometry surface, wire, cage;
-    GLsizei numCagePoints = 0;
+    Geometry surface, wire, cage, scatter;
+    GLsizei numCagePoints = 0, numScatterPoints = 0;
     int normalSource = 0;
     FaceIncidence incidence;
 };
@@ -375,6 +375,7 @@ Renderer::Renderer()
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, _impl->wire.indices);
     glBindVertexArray(0);
     _impl->cage.Create(false);
+    _impl->scatter.Create(false);
     _impl->incidence.Create();
 }
 
@@ -383,6 +384,7 @@ Renderer::~Renderer() {
     glDeleteBuffers(1, &_impl->wire.indices);
     glDeleteVertexArrays(1, &_impl->wire.vao);
     _impl->cage.Destroy();
+    _impl->scatter.Destroy();
     _impl->incidence.Destroy();
     glDeleteProgram(_impl->surfaceProgram);
     glDeleteProgram(_impl->lineProgram);
@@ -404,6 +406,8 @@ void Renderer::UploadPositions(const ViewerModel& model) {
 void Renderer::UploadCage(const ViewerModel& model) {
     Geometry::SetData(_impl->cage.positions, model.GetCagePositions());
     _impl->numCagePoints = GLsizei(model.GetCagePositions().size() / 3);
+    Geometry::SetData(_impl->scatter.positions, model.GetScatterPositions());
+    _impl->numScatterPoints = GLsizei(model.GetScatterPositions().size() / 3);
 }
 
 void Renderer::BindPositions(unsigned positions, unsigned du, unsigned dv) {
@@ -498,6 +502,14 @@ void Renderer::Draw(const Camera& camera, int width, int height, const RenderSet
         glUniform4f(colorLocation, 0.15f, 0.18f, 0.25f, 1.0f);
         glBindVertexArray(_impl->wire.vao);
         glDrawElements(GL_LINES, _impl->wire.numIndices, GL_UNSIGNED_INT, nullptr);
+    }
+    if (_impl->numScatterPoints > 0) {
+        // Points on the limit surface (limit stencils at locations), hidden where it is.
+        glEnable(GL_DEPTH_TEST);
+        glBindVertexArray(_impl->scatter.vao);
+        glUniform1f(pointSizeLocation, 4.0f);
+        glUniform4f(colorLocation, 0.05f, 0.65f, 0.25f, 1.0f);
+        glDrawArrays(GL_POINTS, 0, _impl->numScatterPoints);
     }
     if (settings.cage) {
         // Hidden parts of the cage faint, visible parts strong: an interpolating surface

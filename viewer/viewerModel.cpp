@@ -5,6 +5,7 @@
 #include "isubd/io/meshIO.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/mask/rational.h"
+#include "isubd/tools/limitJob.h"
 #include "isubd/tools/names.h"
 
 #include <algorithm>
@@ -163,12 +164,18 @@ void ViewerModel::Build(const ViewerSettings& settings) {
     job.scheme = GetScaledSchemeOptions(settings);
     if (next._level == 0) {
         job.scheme.CreateScheme(); // refuse bad options at level 0 too
+        if (settings.scatter > 0) {
+            tools::TableJobOptions unrefined = job;
+            unrefined.levels = 1; // the locations read level 0 only
+            next.BuildScatter(settings, tools::PrepareTableJob(unrefined, "viewer"));
+        }
         control = io::ReadMesh(job.input, nullptr);
         next._faceSizes = control.topology.faceSizes;
         next._faceVertices = control.topology.faceVertices;
     } else if (settings.normals == NormalSource::Limit) {
         // Stencil i of the limit table is emitted vertex i: the faces are over those.
         tools::TableJob prepared = tools::PrepareTableJob(job, "viewer");
+        next.BuildScatter(settings, prepared);
         far::LimitStencilTableFactory::Options options;
         options.maxLevel = prepared.options.maxLevel;
         options.memoryLimit = prepared.options.memoryLimit;
@@ -181,6 +188,7 @@ void ViewerModel::Build(const ViewerSettings& settings) {
         control = std::move(prepared.mesh);
     } else {
         tools::TableJob prepared = tools::PrepareTableJob(job, "viewer");
+        next.BuildScatter(settings, prepared);
         far::StencilTableFactory::Result tables = tools::BuildTable(prepared);
         next._table = std::move(tables.table);
         next._evaluation = std::make_unique<osd::StencilTableEvaluation>(*next._table);
@@ -198,9 +206,33 @@ void ViewerModel::Build(const ViewerSettings& settings) {
     const topology::MeshTopology& cage = control.topology;
     AccumulateNormals(next._rest, cage.faceSizes, cage.faceVertices, next._restNormals);
     next._cageEdges = FindUniqueEdges(cage.faceSizes, cage.faceVertices);
+    Eigen::Vector3d lo, hi;
+    next.GetBounds(lo, hi);
+    next._scatterLift = float((hi - lo).norm() / 500);
     next._triangles = FanTriangulate(next._faceSizes, next._faceVertices);
     next._edges = FindUniqueEdges(next._faceSizes, next._faceVertices);
     *this = std::move(next);
+}
+
+void ViewerModel::BuildScatter(const ViewerSettings& settings, const tools::TableJob& job) {
+    if (settings.scatter <= 0) {
+        return;
+    }
+    const tools::LimitLocations locations =
+        tools::GetRandomLocations(settings.scatter, settings.scatterSeed,
+                                  far::LimitStencilTableFactory::GetPtexFaceHoles(*job.refiner));
+    far::LimitStencilTableFactory::LocationArrayVec arrays;
+    std::vector<float> s(locations.s.begin(), locations.s.end());
+    std::vector<float> t(locations.t.begin(), locations.t.end());
+    for (std::size_t i = 0; i < locations.GetNumLocations(); ++i) {
+        far::LimitStencilTableFactory::LocationArray array;
+        array.ptexIdx = locations.faces[i];
+        array.numLocations = 1;
+        array.s = &s[i];
+        array.t = &t[i];
+        arrays.push_back(array);
+    }
+    _scatterTable = far::LimitStencilTableFactory::Create(*job.refiner, arrays, {}).table;
 }
 
 double ViewerModel::Evaluate(osd::EvaluatorKind evaluator) {
@@ -215,6 +247,21 @@ double ViewerModel::Evaluate(osd::EvaluatorKind evaluator) {
     }
     const auto stop = std::chrono::steady_clock::now();
     ComputeNormals();
+    if (_scatterTable) {
+        const osd::LimitEvaluation scatter =
+            osd::EvaluateLimitStencils(*_scatterTable, evaluator, _control);
+        _scatterPoints = scatter.positions;
+        for (std::size_t i = 0; i + 2 < _scatterPoints.size(); i += 3) {
+            const float* u = &scatter.du[i];
+            const float* v = &scatter.dv[i];
+            const float n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                                u[0] * v[1] - u[1] * v[0]};
+            const float length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            for (std::size_t c = 0; c < 3; ++c) {
+                _scatterPoints[i + c] += length > 0 ? _scatterLift * n[c] / length : 0.0f;
+            }
+        }
+    }
     return std::chrono::duration<double, std::milli>(stop - start).count();
 }
 

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +34,10 @@ struct ViewerSettings {
     osd::EvaluatorKind evaluator = osd::EvaluatorKind::Isubd;
     /// Limit normals need a refined level; the control mesh (level 0) takes the faces'.
     NormalSource normals = NormalSource::Limit;
+    /// Points scattered at random on the limit surface (limit stencils at locations,
+    /// docs/limit.md), as OpenSubdiv's glEvalLimit example scatters particles; 0: none.
+    int scatter = 0;
+    std::uint64_t scatterSeed = 1;
 };
 
 /// The scheme options with the tension scale applied: lagrange tensions (default or given)
@@ -70,6 +75,11 @@ public:
     /// The shown mesh's faces (quads at levels >= 1), by vertex.
     const std::vector<int>& GetFaceVertices() const { return _faceVertices; }
     const std::vector<float>& GetCagePositions() const { return _control; }
+    /// The scattered points, lifted off the surface along its normal by a 500th of the
+    /// bounding box's diagonal so that the surface does not hide them; empty without scatter.
+    const std::vector<float>& GetScatterPositions() const { return _scatterPoints; }
+    /// Their location table (stencil i: scattered point i); null without scatter.
+    const far::LimitStencilTable* GetScatterTable() const { return _scatterTable.get(); }
     const std::vector<unsigned>& GetCageEdges() const { return _cageEdges; }
     int GetNumFaces() const { return _numFaces; }
     int GetLevel() const { return _level; }
@@ -85,12 +95,17 @@ public:
 
 private:
     void ComputeNormals();
+    // The scattered points' table, from the job's refiner (level 0 is all it reads).
+    void BuildScatter(const ViewerSettings& settings, const tools::TableJob& job);
 
     int _level = 0, _numFaces = 0;
     std::unique_ptr<far::StencilTable> _table;                // null at level 0
     std::unique_ptr<osd::StencilTableEvaluation> _evaluation; // of _table, kept across frames
     std::unique_ptr<far::LimitStencilTable> _limitTable;      // with limit normals
     osd::LimitEvaluation _limit;
+    std::unique_ptr<far::LimitStencilTable> _scatterTable;
+    std::vector<float> _scatterPoints;
+    float _scatterLift = 0;
     std::vector<float> _rest, _control, _restNormals;
     std::vector<float> _positions, _normals;
     std::vector<int> _faceSizes, _faceVertices; // of the shown mesh
