@@ -1143,8 +1143,9 @@ TEST(Cli, LimitAtPtexCornersGivesTheControlVertices) {
             }
         }
         const std::string locations = Write("corners.txt", text);
-        for (const char* scheme : {"--scheme kobbelt", "--scheme kobbelt --omega 0.5",
-                                   "--scheme kobbelt --split linear"}) {
+        for (const char* scheme :
+             {"--scheme kobbelt", "--scheme kobbelt --omega 0.5", "--scheme kobbelt --split linear",
+              "--scheme lagrange", "--scheme lagrange --arity 3"}) {
             const std::string args = std::string("limit ") + Asset(mesh) + " " + scheme +
                                      " --locations " + locations + " -o " + out;
             const Result r = RunIsubd(args);
