@@ -329,35 +329,33 @@ void BM_FVarEval(benchmark::State& state, const std::string& pair, const std::st
     state.SetBytesProcessed(static_cast<int64_t>(bytes) * state.iterations());
 }
 
-void BM_LimitEval(benchmark::State& state, const std::string& pair, const std::string& mesh,
-                  int level) {
-    const EvalPair run = SplitPair(pair);
-    const BenchMesh& b = GetMesh(mesh);
-    const LimitTablePtr table =
-        Cached<LimitTablePtr>(run.side + "/" + mesh + "/" + std::to_string(level),
-                              [&] { return BuildLimit(run.side, b, level); });
-    const int n = table->GetNumStencils();
+// Applies a limit table to the mesh's points (float xyz: positions, du, dv) in the
+// benchmark's loop: Osd::CpuEvaluator in one call, or isubd's evaluator one pass per output
+// on `threads` (0: OpenMP's default, as osd::EvaluateLimitStencils runs it).
+void RunLimitEvaluation(benchmark::State& state, const BenchMesh& b,
+                        const Far::LimitStencilTable& t, bool osdCpu, int threads) {
+    const int n = t.GetNumStencils();
     const std::size_t size = 3 * std::size_t(n);
     std::vector<float> src, p(size), du(size), dv(size);
     for (const auto& x : b.mesh.points) {
         src.insert(src.end(), {float(x[0]), float(x[1]), float(x[2])});
     }
     const Osd::BufferDescriptor desc(0, 3, 3);
-    const Far::LimitStencilTable& t = *table;
     const int* sizes = &t.GetSizes()[0];
     const int* offsets = &t.GetOffsets()[0];
     const int* indices = &t.GetControlIndices()[0];
     const float* weights[3] = {&t.GetWeights()[0], &t.GetDuWeights()[0], &t.GetDvWeights()[0]};
     float* out[3] = {p.data(), du.data(), dv.data()};
     for (auto _ : state) {
-        if (run.evaluator == "osdcpu") {
+        if (osdCpu) {
             Osd::CpuEvaluator::EvalStencils(src.data(), desc, out[0], desc, out[1], desc, out[2],
                                             desc, sizes, offsets, indices, weights[0], weights[1],
                                             weights[2], 0, n);
         } else {
             for (int k = 0; k < 3; ++k) {
                 isubd::osd::StencilEvaluator::EvalStencils(src.data(), desc, out[k], desc, sizes,
-                                                           offsets, indices, weights[k], 0, n, 1);
+                                                           offsets, indices, weights[k], 0, n,
+                                                           threads);
             }
         }
         benchmark::DoNotOptimize(out);
@@ -365,6 +363,16 @@ void BM_LimitEval(benchmark::State& state, const std::string& pair, const std::s
     }
     const double bytes = SetCounters(state, t, 3) + n * 36.0;
     state.SetBytesProcessed(static_cast<int64_t>(bytes) * state.iterations());
+}
+
+void BM_LimitEval(benchmark::State& state, const std::string& pair, const std::string& mesh,
+                  int level) {
+    const EvalPair run = SplitPair(pair);
+    const BenchMesh& b = GetMesh(mesh);
+    const LimitTablePtr table =
+        Cached<LimitTablePtr>(run.side + "/" + mesh + "/" + std::to_string(level),
+                              [&] { return BuildLimit(run.side, b, level); });
+    RunLimitEvaluation(state, b, *table, run.evaluator == "osdcpu", 1);
 }
 
 // --- Limit stencils at locations (issue 30) ---
@@ -505,38 +513,8 @@ void BM_LocationEval(benchmark::State& state, const std::string& side, const std
     const BenchMesh& b = GetMesh(mesh);
     const LimitTablePtr table = Cached<LimitTablePtr>(
         "location/" + side + "/" + mesh, [&] { return BuildLocations(side, mesh).table; });
-    const int n = table->GetNumStencils();
-    const std::size_t size = 3 * std::size_t(n);
-    std::vector<float> src, p(size), du(size), dv(size);
-    for (const auto& x : b.mesh.points) {
-        src.insert(src.end(), {float(x[0]), float(x[1]), float(x[2])});
-    }
-    const Osd::BufferDescriptor desc(0, 3, 3);
-    const Far::LimitStencilTable& t = *table;
-    const int* sizes = &t.GetSizes()[0];
-    const int* offsets = &t.GetOffsets()[0];
-    const int* indices = &t.GetControlIndices()[0];
-    const float* weights[3] = {&t.GetWeights()[0], &t.GetDuWeights()[0], &t.GetDvWeights()[0]};
-    float* out[3] = {p.data(), du.data(), dv.data()};
-    for (auto _ : state) {
-        if (evaluator == "osdcpu") {
-            Osd::CpuEvaluator::EvalStencils(src.data(), desc, out[0], desc, out[1], desc, out[2],
-                                            desc, sizes, offsets, indices, weights[0], weights[1],
-                                            weights[2], 0, n);
-        } else {
-            // One pass per output on OpenMP's default threads (OMP_NUM_THREADS), as
-            // osd::EvaluateLimitStencils does.
-            for (int k = 0; k < 3; ++k) {
-                isubd::osd::StencilEvaluator::EvalStencils(src.data(), desc, out[k], desc, sizes,
-                                                           offsets, indices, weights[k], 0, n, 0);
-            }
-        }
-        benchmark::DoNotOptimize(out);
-        benchmark::ClobberMemory();
-    }
-    const double bytes = SetCounters(state, t, 3) + n * 36.0;
-    state.SetBytesProcessed(static_cast<int64_t>(bytes) * state.iterations());
-    state.counters["ns_per_location"] = NsPerLocation(n);
+    RunLimitEvaluation(state, b, *table, evaluator == "osdcpu", 0);
+    state.counters["ns_per_location"] = NsPerLocation(table->GetNumStencils());
 }
 
 } // namespace

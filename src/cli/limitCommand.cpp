@@ -3,13 +3,16 @@
 
 #include "commands.h"
 
+#include "isubd/far/limitStencilTableFactory.h"
 #include "isubd/tools/commandLine.h"
 #include "isubd/tools/limitJob.h"
 #include "isubd/tools/names.h"
 
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 namespace isubd {
 namespace cli {
@@ -25,8 +28,18 @@ struct LimitOptions {
 };
 
 int RunLimit(const LimitOptions& o, bool random) {
+    // The flags' values are refused before the mesh is read.
+    if (random && o.random < 1) {
+        throw tools::UsageError("--random " + std::to_string(o.random) +
+                                ": need at least 1 location");
+    }
+    if (!(o.tolerance > 0) || !std::isfinite(o.tolerance)) {
+        std::ostringstream text;
+        text << "--tolerance " << o.tolerance << ": need a positive finite number";
+        throw tools::UsageError(text.str());
+    }
     TableJob job = tools::PrepareTableJob(o.job, "limit");
-    const std::vector<char> holes = tools::GetPtexHoles(job);
+    const std::vector<char> holes = far::LimitStencilTableFactory::GetPtexFaceHoles(*job.refiner);
     const tools::LimitLocations locations = random
                                                 ? tools::GetRandomLocations(o.random, o.seed, holes)
                                                 : tools::ReadLimitLocations(o.locations, holes);

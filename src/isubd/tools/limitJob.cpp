@@ -22,11 +22,6 @@ char* PutNumber(char* at, double x) {
     return std::to_chars(at, at + 32, x).ptr;
 }
 
-std::string Shortest(double x) {
-    char text[32];
-    return std::string(text, PutNumber(text, x));
-}
-
 // The whitespace-separated words of a line, up to a `#`.
 std::vector<std::string_view> GetWords(std::string_view line) {
     line = line.substr(0, line.find('#'));
@@ -102,10 +97,6 @@ std::string ParseLine(const std::vector<std::string_view>& words,
 
 } // namespace
 
-std::vector<char> GetPtexHoles(const TableJob& job) {
-    return far::LimitStencilTableFactory::GetPtexFaceHoles(*job.refiner);
-}
-
 LimitLocations ReadLimitLocations(const std::string& path, const std::vector<char>& ptexHoles) {
     std::ifstream in(path);
     if (!in) {
@@ -135,8 +126,7 @@ LimitLocations ReadLimitLocations(const std::string& path, const std::vector<cha
 LimitLocations GetRandomLocations(int count, std::uint64_t seed,
                                   const std::vector<char>& ptexHoles) {
     if (count < 1) {
-        throw std::invalid_argument("--random " + std::to_string(count) +
-                                    ": need at least 1 location");
+        throw std::invalid_argument(std::to_string(count) + " random locations: need at least 1");
     }
     std::vector<std::uint64_t> open;
     for (std::size_t p = 0; p < ptexHoles.size(); ++p) {
@@ -145,7 +135,7 @@ LimitLocations GetRandomLocations(int count, std::uint64_t seed,
         }
     }
     if (open.empty()) {
-        throw std::invalid_argument("--random: every ptex face is a hole");
+        throw std::invalid_argument("no random locations: every ptex face is a hole");
     }
     // The engine's output is fixed by the standard, the standard distributions' are not
     // (libstdc++ and libc++ differ): so the bits are mapped here, the same everywhere.
@@ -179,10 +169,6 @@ void WriteLimitLocations(const std::string& path, const LimitLocations& location
 }
 
 LimitValues EvaluateLimit(const TableJob& job, const LimitLocations& locations, double tolerance) {
-    if (!(tolerance > 0) || !std::isfinite(tolerance)) {
-        throw std::invalid_argument("--tolerance " + Shortest(tolerance) +
-                                    ": need a positive finite number");
-    }
     using Factory = far::LimitStencilTableFactory;
     // One array per run of locations on the same ptex face, as Far's callers group them.
     std::vector<Factory::LocationArrayReal<double>> arrays;

@@ -23,14 +23,10 @@ struct LimitLocations {
     std::size_t GetNumLocations() const { return faces.size(); }
 };
 
-/// Per ptex face of the job's mesh (one per quad, one per corner of any other face, in face
-/// order, as Far::PtexIndices and LimitStencilTableFactory::GetNumPtexFaces number them),
-/// whether it lies on a hole.
-std::vector<char> GetPtexHoles(const TableJob& job);
-
 /// Reads `path`: one `face s t` line per location, blank lines and `#` comments allowed.
 /// Throws std::invalid_argument "PATH:LINE: reason" for a malformed line, a ptex face out of
-/// range or on a hole (`ptexHoles`, one entry per ptex face), s or t outside [0, 1] or not
+/// range or on a hole (`ptexHoles`, one entry per ptex face, as
+/// far::LimitStencilTableFactory::GetPtexFaceHoles gives them), s or t outside [0, 1] or not
 /// finite; std::runtime_error if it cannot be read or holds no location.
 LimitLocations ReadLimitLocations(const std::string& path, const std::vector<char>& ptexHoles);
 
@@ -53,9 +49,8 @@ struct LimitValues {
 };
 
 /// Builds the double location table of `job`'s refiner (level 0 only) and applies it to the
-/// mesh's control points. Throws std::invalid_argument naming --tolerance unless it is
-/// positive and finite, and what LimitStencilTableFactory::Create throws (a scheme it cannot
-/// evaluate, a non-manifold mesh).
+/// mesh's control points. Throws what LimitStencilTableFactory::Create throws (a scheme it
+/// cannot evaluate, a tolerance that is not positive and finite).
 LimitValues EvaluateLimit(const TableJob& job, const LimitLocations& locations, double tolerance);
 
 /// Writes one line per location, `px py pz dux duy duz dvx dvy dvz`, each number the
