@@ -215,7 +215,10 @@ struct Group {
     const DescentLevel* level;
     int face;
     bool regular;
-    int grid[kGridSize * kGridSize];
+    int grid[kGridSize * kGridSize]; // if regular
+    // If not: per corner of the face, the limit derivatives along its s and t edges, over
+    // the level's vertices (the interpolant's data, found once for all the locations).
+    Entries tangents[4][2];
     int first, count; // in the stopped jobs
     std::vector<int> sources;
 };
@@ -304,7 +307,6 @@ bool GatherRegularGrid(const QuadTopology& m, int face, int* grid) {
 // Adds a location's weights to its row: per vertex of the level, its weight and
 // derivatives per unit of the level's sub-face, turned into ptex units.
 struct Output {
-    static constexpr bool kWeighs = true;
     Accumulator& acc;
     const DescentLevel& level;
     const Job& job;
@@ -318,47 +320,20 @@ struct Output {
     }
 };
 
-// The control vertices the evaluation reads.
-struct SourceOutput {
-    static constexpr bool kWeighs = false;
-    Composer& composer;
-    const DescentLevel& level;
-    const Job& job;
-
-    void Add(int v, double, double, double) const {
-        level.ForEachSource(v, [this](int c, double) { composer.Add(c, 0.0); });
-    }
-};
-
-// The same evaluation's first pass: composes the stencils it reads, one thread, since a
-// level composes them on demand.
-struct EnsureOutput {
-    static constexpr bool kWeighs = false;
-    Composer& composer;
-    DescentLevel& level;
-    const Job& job;
-
-    void Add(int v, double, double, double) const { level.Ensure(v, composer); }
-};
+// Grid vertex k of a regular group's 36 (i = k % 6 - 2 along s, j = k / 6 - 2 along t).
+int GetGridVertex(const Group& group, int k) {
+    return group.grid[(k % 6 + 1) * kGridSize + k / 6 + 1];
+}
 
 // Every vertex is added, weight 0 or not, so that all locations of a sub-face read the
-// same control vertices (Group::sources).
-template <class OUT>
-void EvaluateRegular(const Context& ctx, const int* grid, const OUT& out) {
+// same control vertices (Group::sources, ForEachReadVertex).
+void EvaluateRegular(const Context& ctx, const Group& group, const Output& out) {
     double fs[6], ds[6], ft[6], dt[6];
-    if (!OUT::kWeighs) {
-        for (int k = 0; k < 36; ++k) {
-            out.Add(grid[(k % 6 + 1) * kGridSize + k / 6 + 1], 0, 0, 0);
-        }
-        return;
-    }
     ctx.basis.EvaluateShifts(out.job.s, -2, 6, fs, ds);
     ctx.basis.EvaluateShifts(out.job.t, -2, 6, ft, dt);
-    for (int j = 0; j < 6; ++j) {
-        for (int i = 0; i < 6; ++i) {
-            const int v = grid[(i + 1) * kGridSize + j + 1];
-            out.Add(v, fs[i] * ft[j], ds[i] * ft[j], fs[i] * dt[j]);
-        }
+    for (int k = 0; k < 36; ++k) {
+        const int i = k % 6, j = k / 6;
+        out.Add(GetGridVertex(group, k), fs[i] * ft[j], ds[i] * ft[j], fs[i] * dt[j]);
     }
 }
 
@@ -411,45 +386,66 @@ void Hermite(double x, double* h, double* d) {
     d[3] = 3 * x2 - 2 * x;
 }
 
+// Corner k of a face: its place (a, b) in the face's grid, its neighbours along s and t, and
+// the signs of those edges' directions in (s, t).
+constexpr int kCornerA[4] = {0, 1, 1, 0}, kCornerB[4] = {0, 0, 1, 1};
+constexpr int kSNeighbour[4] = {1, 0, 3, 2}, kTNeighbour[4] = {3, 2, 1, 0};
+
+// The interpolant's data of a non-regular group (Group::tangents).
+void FindCornerTangents(const stencils::Scheme& scheme, Group& group) {
+    const QuadTopology& m = group.level->GetTopology();
+    const int* fv = m.GetFaceVertices(group.face);
+    for (int k = 0; k < 4; ++k) {
+        AddEdgeTangent(scheme, m, fv[k], fv[kSNeighbour[k]], kCornerA[k] == 0 ? 1.0 : -1.0,
+                       group.tangents[k][0]);
+        AddEdgeTangent(scheme, m, fv[k], fv[kTNeighbour[k]], kCornerB[k] == 0 ? 1.0 : -1.0,
+                       group.tangents[k][1]);
+    }
+}
+
 // The bicubically blended Coons patch of the cubic Hermite curves along the face's edges,
 // from its corners' limit positions and edge tangents (no twists): corner (a, b) weighs
 // h(2a)(s) h(2b)(t), the tangent along s at it h(2a+1)(s) h(2b)(t), along t h(2a)(s)
 // h(2b+1)(t).
-template <class OUT>
-void EvaluateInterpolant(const Context& ctx, const QuadTopology& m, int face, const OUT& out) {
-    double hs[4], dhs[4], ht[4], dht[4];
-    Hermite(out.job.s, hs, dhs);
-    Hermite(out.job.t, ht, dht);
-    const int* fv = m.GetFaceVertices(face);
-    // Corner k of the face is grid corner (a, b); its s-neighbour and t-neighbour, and the
-    // signs of those edges' directions.
-    static constexpr int kA[4] = {0, 1, 1, 0}, kB[4] = {0, 0, 1, 1};
-    std::vector<std::pair<int, double>> ts, tt;
+void EvaluateInterpolant(const Group& group, const Output& out) {
+    double h[2][4], d[2][4]; // [0]: along s, [1]: along t
+    Hermite(out.job.s, h[0], d[0]);
+    Hermite(out.job.t, h[1], d[1]);
+    const int* fv = group.level->GetTopology().GetFaceVertices(group.face);
     for (int k = 0; k < 4; ++k) {
-        const int a = kA[k], b = kB[k];
-        const int sNeighbour = fv[a == 0 ? (k == 0 ? 1 : 2) : (k == 1 ? 0 : 3)];
-        const int tNeighbour = fv[b == 0 ? (k == 0 ? 3 : 2) : (k == 3 ? 0 : 1)];
-        const double sSign = a == 0 ? 1.0 : -1.0, tSign = b == 0 ? 1.0 : -1.0;
-        const double w = hs[2 * a] * ht[2 * b];
-        out.Add(fv[k], w, dhs[2 * a] * ht[2 * b], hs[2 * a] * dht[2 * b]);
-        ts.clear();
-        tt.clear();
-        AddEdgeTangent(ctx.scheme, m, fv[k], sNeighbour, sSign, ts);
-        AddEdgeTangent(ctx.scheme, m, fv[k], tNeighbour, tSign, tt);
-        for (const auto& term : ts) {
-            out.Add(term.first, term.second * hs[2 * a + 1] * ht[2 * b],
-                    term.second * dhs[2 * a + 1] * ht[2 * b],
-                    term.second * hs[2 * a + 1] * dht[2 * b]);
+        const int a = 2 * kCornerA[k], b = 2 * kCornerB[k];
+        out.Add(fv[k], h[0][a] * h[1][b], d[0][a] * h[1][b], h[0][a] * d[1][b]);
+        for (const auto& term : group.tangents[k][0]) {
+            out.Add(term.first, term.second * h[0][a + 1] * h[1][b],
+                    term.second * d[0][a + 1] * h[1][b], term.second * h[0][a + 1] * d[1][b]);
         }
-        for (const auto& term : tt) {
-            out.Add(term.first, term.second * hs[2 * a] * ht[2 * b + 1],
-                    term.second * dhs[2 * a] * ht[2 * b + 1],
-                    term.second * hs[2 * a] * dht[2 * b + 1]);
+        for (const auto& term : group.tangents[k][1]) {
+            out.Add(term.first, term.second * h[0][a] * h[1][b + 1],
+                    term.second * d[0][a] * h[1][b + 1], term.second * h[0][a] * d[1][b + 1]);
         }
     }
 }
 
-// The faces within `rings` vertex rings of `face` with the level's tags and holes.
+// f(v) for every vertex of the group's level that its evaluation reads.
+template <class F>
+void ForEachReadVertex(const Group& group, const F& f) {
+    if (group.regular) {
+        for (int k = 0; k < 36; ++k) {
+            f(GetGridVertex(group, k));
+        }
+        return;
+    }
+    const int* fv = group.level->GetTopology().GetFaceVertices(group.face);
+    for (int k = 0; k < 4; ++k) {
+        f(fv[k]);
+        for (const Entries& terms : group.tangents[k]) {
+            for (const auto& term : terms) {
+                f(term.first);
+            }
+        }
+    }
+}
+
 // Marks over a level's faces or vertices with a value each, cleared in O(1) by a new round
 // (patches are small, the levels they come from are not).
 class Marks {
@@ -477,10 +473,67 @@ private:
     unsigned _current = 0;
 };
 
-Patch ExtractPatch(const QuadTopology& m, const std::vector<int>& seeds, int rings) {
-    thread_local Marks faceMarks, vertexMarks;
+// The level's tags, holes and twins on the patch (vertexMarks: level vertex -> patch vertex).
+void CopyTags(const QuadTopology& m, const std::vector<int>& faces, const Marks& vertexMarks,
+              Patch& patch) {
+    QuadTopology& p = patch.topology;
+    p.SetChaikin(m.IsChaikin());
+    if (m.HasCornerVertices()) {
+        for (int v = 0; v < p.GetNumVertices(); ++v) {
+            const float s = m.GetVertexSharpness(patch.vertices[std::size_t(v)]);
+            if (s > 0.0f) {
+                p.SetVertexSharpness(v, s);
+            }
+        }
+    }
+    if (m.HasSharpEdges()) {
+        for (int e = 0; e < p.GetNumEdges(); ++e) {
+            const auto ev = p.GetEdgeVertices(e);
+            const int levelEdge =
+                m.FindEdge(patch.vertices[std::size_t(ev[0])], patch.vertices[std::size_t(ev[1])]);
+            const float s = m.GetEdgeSharpness(levelEdge);
+            if (s > 0.0f) {
+                p.SetEdgeSharpness(e, s);
+            }
+        }
+    }
+    if (m.HasHoles()) {
+        for (std::size_t i = 0; i < faces.size(); ++i) {
+            if (m.IsFaceHole(faces[i])) {
+                p.SetFaceHole(static_cast<int>(i), true);
+            }
+        }
+    }
+    if (m.HasTwins()) {
+        auto local = [&vertexMarks](int v) { return vertexMarks.Get(v); };
+        std::vector<std::array<int, 2>> vertexTwins, edgeTwins;
+        std::vector<unsigned char> onCrease;
+        for (const auto& t : m.GetVertexTwins()) {
+            if (local(t[0]) >= 0 && local(t[1]) >= 0) {
+                vertexTwins.push_back({local(t[0]), local(t[1])});
+            }
+        }
+        auto localEdge = [&](int edge) {
+            const auto ev = m.GetEdgeVertices(edge);
+            const int a = local(ev[0]), b = local(ev[1]);
+            return a >= 0 && b >= 0 ? p.FindEdge(a, b) : -1;
+        };
+        const auto& twins = m.GetEdgeTwins();
+        for (std::size_t i = 0; i < twins.size(); ++i) {
+            const int e = localEdge(twins[i][0]), o = localEdge(twins[i][1]);
+            if (e >= 0 && o >= 0) {
+                edgeTwins.push_back({e, o});
+                onCrease.push_back(m.IsEdgeTwinOnCrease(i) ? 1 : 0);
+            }
+        }
+        p.SetTwins(std::move(vertexTwins), std::move(edgeTwins), std::move(onCrease));
+    }
+}
+
+// The patch's faces, the seeds first, marked in `faceMarks`.
+std::vector<int> GatherPatchFaces(const QuadTopology& m, const std::vector<int>& seeds, int rings,
+                                  Marks& faceMarks) {
     faceMarks.NewRound(m.GetNumFaces());
-    vertexMarks.NewRound(m.GetNumVertices());
     std::vector<int> faces = seeds;
     for (int f : seeds) {
         faceMarks.Set(f, 0);
@@ -544,6 +597,13 @@ Patch ExtractPatch(const QuadTopology& m, const std::vector<int>& seeds, int rin
             }
         }
     }
+    return faces;
+}
+
+Patch ExtractPatch(const QuadTopology& m, const std::vector<int>& seeds, int rings) {
+    thread_local Marks faceMarks, vertexMarks;
+    const std::vector<int> faces = GatherPatchFaces(m, seeds, rings, faceMarks);
+    vertexMarks.NewRound(m.GetNumVertices());
     Patch patch;
     std::vector<int> faceVerts;
     faceVerts.reserve(faces.size() * 4);
@@ -558,58 +618,7 @@ Patch ExtractPatch(const QuadTopology& m, const std::vector<int>& seeds, int rin
         }
     }
     patch.topology = QuadTopology::Create(static_cast<int>(patch.vertices.size()), faceVerts);
-    QuadTopology& p = patch.topology;
-    p.SetChaikin(m.IsChaikin());
-    if (m.HasCornerVertices()) {
-        for (int v = 0; v < p.GetNumVertices(); ++v) {
-            const float s = m.GetVertexSharpness(patch.vertices[std::size_t(v)]);
-            if (s > 0.0f) {
-                p.SetVertexSharpness(v, s);
-            }
-        }
-    }
-    if (m.HasSharpEdges()) {
-        for (int e = 0; e < p.GetNumEdges(); ++e) {
-            const auto ev = p.GetEdgeVertices(e);
-            const int levelEdge =
-                m.FindEdge(patch.vertices[std::size_t(ev[0])], patch.vertices[std::size_t(ev[1])]);
-            const float s = m.GetEdgeSharpness(levelEdge);
-            if (s > 0.0f) {
-                p.SetEdgeSharpness(e, s);
-            }
-        }
-    }
-    if (m.HasHoles()) {
-        for (std::size_t i = 0; i < faces.size(); ++i) {
-            if (m.IsFaceHole(faces[i])) {
-                p.SetFaceHole(static_cast<int>(i), true);
-            }
-        }
-    }
-    if (m.HasTwins()) {
-        auto local = [](int v) { return vertexMarks.Get(v); };
-        std::vector<std::array<int, 2>> vertexTwins, edgeTwins;
-        std::vector<unsigned char> onCrease;
-        for (const auto& t : m.GetVertexTwins()) {
-            if (local(t[0]) >= 0 && local(t[1]) >= 0) {
-                vertexTwins.push_back({local(t[0]), local(t[1])});
-            }
-        }
-        auto localEdge = [&](int edge) {
-            const auto ev = m.GetEdgeVertices(edge);
-            const int a = local(ev[0]), b = local(ev[1]);
-            return a >= 0 && b >= 0 ? p.FindEdge(a, b) : -1;
-        };
-        const auto& twins = m.GetEdgeTwins();
-        for (std::size_t i = 0; i < twins.size(); ++i) {
-            const int e = localEdge(twins[i][0]), o = localEdge(twins[i][1]);
-            if (e >= 0 && o >= 0) {
-                edgeTwins.push_back({e, o});
-                onCrease.push_back(m.IsEdgeTwinOnCrease(i) ? 1 : 0);
-            }
-        }
-        p.SetTwins(std::move(vertexTwins), std::move(edgeTwins), std::move(onCrease));
-    }
+    CopyTags(m, faces, vertexMarks, patch);
     return patch;
 }
 
@@ -649,45 +658,17 @@ std::string Where(std::size_t array, int location) {
     return "location array " + std::to_string(array) + ", location " + std::to_string(location);
 }
 
-} // namespace
-
-int LimitStencilTableFactory::GetNumPtexFaces(const Refiner& refiner) {
-    return static_cast<int>(GetPtexFaces(refiner).size());
-}
-
-std::vector<char> LimitStencilTableFactory::GetPtexFaceHoles(const Refiner& refiner) {
-    const QuadTopology& level0 = internal::RefinerAccess::GetLevel(refiner, 0);
-    std::vector<char> holes;
-    for (const PtexFace& p : GetPtexFaces(refiner)) {
-        holes.push_back(level0.IsFaceHole(p.face) ? 1 : 0);
-    }
-    return holes;
-}
-
+// The locations as jobs in their level-0 faces, in order; refuses bad ones, naming them.
 template <class REAL>
-LimitStencilTableFactory::LocationResult
-LimitStencilTableFactory::Create(const Refiner& refiner,
-                                 const std::vector<LocationArrayReal<REAL>>& locations,
-                                 const LocationOptions& options) {
-    const stencils::Scheme& scheme = refiner.GetScheme();
-    const mask::LagrangeMask* curve = scheme.GetRegularCurveMask(0);
-    const mask::LagrangeMask* other = scheme.GetRegularCurveMask(1);
-    if (!curve || !other || !scheme.AcceptsAnyPolygons() || other->GetName() != curve->GetName() ||
-        other->GetTensions() != curve->GetTensions()) {
-        throw std::invalid_argument("limit stencils at locations need a scheme of arbitrary "
-                                    "topology with the same rules in both directions, not " +
-                                    scheme.GetName());
-    }
-    if (!(options.tolerance > 0) || !std::isfinite(options.tolerance)) {
-        throw std::invalid_argument("the tolerance must be positive and finite");
-    }
+std::vector<Job>
+MakeJobs(const Refiner& refiner,
+         const std::vector<LimitStencilTableFactory::LocationArrayReal<REAL>>& locations) {
     const QuadTopology& level0 = internal::RefinerAccess::GetLevel(refiner, 0);
-    const int n = scheme.GetArity(0);
     const std::vector<PtexFace> ptex = GetPtexFaces(refiner);
     std::vector<Job> jobs;
     int numLocations = 0;
     for (std::size_t i = 0; i < locations.size(); ++i) {
-        const LocationArrayReal<REAL>& array = locations[i];
+        const auto& array = locations[i];
         if (array.ptexIdx < 0 || array.ptexIdx >= static_cast<int>(ptex.size())) {
             throw std::invalid_argument(Where(i, 0) + ": ptex face " +
                                         std::to_string(array.ptexIdx) + " is out of range (" +
@@ -726,23 +707,30 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
         numLocations += array.numLocations;
     }
 
-    LocationResult result;
-    result.deepestLevel = std::min(
-        refiner.GetDeepestLevelAllowed(),
-        std::max(1, static_cast<int>(std::ceil(std::log(1.0 / options.tolerance) /
-                                               ((1 + kAssumedAlpha) * std::log(double(n)))))));
-    const Context ctx{scheme, n, result.deepestLevel,
-                      mask::BasisFunction(*curve, mask::GetBasisDepth(n, kBasisNodesPerUnit))};
-    // Breadth first: at each level, the locations whose sub-face is regular (or at the
-    // deepest level) stop; the others' faces, with 4 rings around them, make one patch that
-    // is refined to the next level. The stencils the stopped ones read are composed as
-    // they stop (on one thread: a level composes on demand).
+    return jobs;
+}
+
+// What the descent leaves: its levels (the groups read them), the groups of locations that
+// stopped, and their jobs.
+struct Descent {
     std::vector<std::unique_ptr<DescentLevel>> levels;
-    levels.push_back(std::make_unique<DescentLevel>(level0, refiner.GetControlMap()));
-    Composer composer(refiner.GetNumControlVertices());
     std::vector<Group> groups;
     std::vector<Job> stopped;
-    stopped.reserve(jobs.size());
+};
+
+// Breadth first: at each level, the locations whose sub-face is regular (or at the deepest
+// level) stop; the others' faces, with 4 rings around them, make one patch that is refined to
+// the next level. The stencils the stopped ones read are composed as they stop (on one
+// thread: a level composes on demand).
+Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> jobs) {
+    Descent out;
+    std::vector<std::unique_ptr<DescentLevel>>& levels = out.levels;
+    levels.push_back(std::make_unique<DescentLevel>(internal::RefinerAccess::GetLevel(refiner, 0),
+                                                    refiner.GetControlMap()));
+    Composer composer(refiner.GetNumControlVertices()), marks(refiner.GetNumControlVertices());
+    Entries scratch;
+    const int n = ctx.arity;
+    out.stopped.reserve(jobs.size());
     for (int depth = 0; !jobs.empty(); ++depth) {
         DescentLevel& level = *levels.back();
         const QuadTopology& m = level.GetTopology();
@@ -777,22 +765,29 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
                 next.insert(next.end(), begin, end);
                 continue;
             }
-            group.first = static_cast<int>(stopped.size());
+            group.first = static_cast<int>(out.stopped.size());
             group.count = static_cast<int>(end - begin);
-            stopped.insert(stopped.end(), begin, end);
-            // Every location of the group reads the same vertices: the first composes them.
-            const EnsureOutput out{composer, level, *begin};
-            if (group.regular) {
-                EvaluateRegular(ctx, group.grid, out);
-            } else {
-                EvaluateInterpolant(ctx, m, group.face, out);
+            out.stopped.insert(out.stopped.end(), begin, end);
+            if (!group.regular) {
+                FindCornerTangents(ctx.scheme, group);
             }
-            groups.push_back(std::move(group));
+            // Every location of the group reads the same vertices: their stencils are
+            // composed once, and their control vertices are the group's sources.
+            ForEachReadVertex(group, [&](int v) {
+                level.Ensure(v, composer);
+                level.ForEachSource(v, [&marks](int c, double) { marks.Add(c, 0.0); });
+            });
+            marks.Emit(scratch);
+            group.sources.resize(scratch.size());
+            for (std::size_t k = 0; k < scratch.size(); ++k) {
+                group.sources[k] = scratch[k].first;
+            }
+            out.groups.push_back(std::move(group));
         }
         if (next.empty()) {
             break;
         }
-        levels.push_back(std::make_unique<DescentLevel>(level, seeds, scheme, n, kPatchRings));
+        levels.push_back(std::make_unique<DescentLevel>(level, seeds, ctx.scheme, n, kPatchRings));
         const DescentLevel& child = *levels.back();
         for (Job& job : next) {
             const int a = std::min(static_cast<int>(job.s * n), n - 1);
@@ -805,29 +800,15 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
         jobs.swap(next);
     }
 
-    // Each group's sources, then each location's place in the table.
-    const int numControl = refiner.GetNumControlVertices();
+    return out;
+}
+
+// The tables of the stopped locations, each location's weights written in place.
+void WriteTables(const Context& ctx, const Descent& descent, int numLocations, int numControl,
+                 bool both, LimitStencilTableFactory::LocationResult& result) {
+    const std::vector<Group>& groups = descent.groups;
+    const std::vector<Job>& stopped = descent.stopped;
     const int numGroups = static_cast<int>(groups.size());
-#pragma omp parallel if (numGroups >= 64)
-    {
-        Composer marks(numControl);
-        Entries scratch;
-#pragma omp for schedule(dynamic, 64)
-        for (int g = 0; g < numGroups; ++g) {
-            Group& group = groups[std::size_t(g)];
-            const SourceOutput out{marks, *group.level, stopped[std::size_t(group.first)]};
-            if (group.regular) {
-                EvaluateRegular(ctx, group.grid, out);
-            } else {
-                EvaluateInterpolant(ctx, group.level->GetTopology(), group.face, out);
-            }
-            marks.Emit(scratch);
-            group.sources.resize(scratch.size());
-            for (std::size_t k = 0; k < scratch.size(); ++k) {
-                group.sources[k] = scratch[k].first;
-            }
-        }
-    }
     std::vector<int> sizes(static_cast<std::size_t>(numLocations)),
         offsets(static_cast<std::size_t>(numLocations));
     for (const Group& group : groups) {
@@ -846,7 +827,6 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
         throw std::length_error("the location table would have more than 2^31 entries");
     }
     // The weights, written in place.
-    const bool both = options.generateDoubleTable;
     std::vector<int> sources(entries);
     std::vector<float> w(entries), du(entries), dv(entries);
     std::vector<double> wd(both ? entries : 0), dud(both ? entries : 0), dvd(both ? entries : 0);
@@ -867,9 +847,9 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
                     const Job& job = stopped[std::size_t(k)];
                     const Output out{acc, *group.level, job};
                     if (group.regular) {
-                        EvaluateRegular(ctx, group.grid, out);
+                        EvaluateRegular(ctx, group, out);
                     } else {
-                        EvaluateInterpolant(ctx, group.level->GetTopology(), group.face, out);
+                        EvaluateInterpolant(group, out);
                     }
                     const std::size_t at = std::size_t(offsets[std::size_t(job.location)]);
                     std::copy(group.sources.begin(), group.sources.end(), &sources[at]);
@@ -902,6 +882,53 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
     result.table = std::make_unique<LimitStencilTable>(numControl, std::move(sizes),
                                                        std::move(offsets), std::move(sources),
                                                        std::move(w), std::move(du), std::move(dv));
+}
+
+} // namespace
+
+int LimitStencilTableFactory::GetNumPtexFaces(const Refiner& refiner) {
+    return static_cast<int>(GetPtexFaces(refiner).size());
+}
+
+std::vector<char> LimitStencilTableFactory::GetPtexFaceHoles(const Refiner& refiner) {
+    const QuadTopology& level0 = internal::RefinerAccess::GetLevel(refiner, 0);
+    std::vector<char> holes;
+    for (const PtexFace& p : GetPtexFaces(refiner)) {
+        holes.push_back(level0.IsFaceHole(p.face) ? 1 : 0);
+    }
+    return holes;
+}
+
+template <class REAL>
+LimitStencilTableFactory::LocationResult
+LimitStencilTableFactory::Create(const Refiner& refiner,
+                                 const std::vector<LocationArrayReal<REAL>>& locations,
+                                 const LocationOptions& options) {
+    const stencils::Scheme& scheme = refiner.GetScheme();
+    const mask::LagrangeMask* curve = scheme.GetRegularCurveMask(0);
+    const mask::LagrangeMask* other = scheme.GetRegularCurveMask(1);
+    if (!curve || !other || !scheme.AcceptsAnyPolygons() || other->GetName() != curve->GetName() ||
+        other->GetTensions() != curve->GetTensions()) {
+        throw std::invalid_argument("limit stencils at locations need a scheme of arbitrary "
+                                    "topology with the same rules in both directions, not " +
+                                    scheme.GetName());
+    }
+    if (!(options.tolerance > 0) || !std::isfinite(options.tolerance)) {
+        throw std::invalid_argument("the tolerance must be positive and finite");
+    }
+    const int n = scheme.GetArity(0);
+    std::vector<Job> jobs = MakeJobs(refiner, locations);
+    const int numLocations = static_cast<int>(jobs.size());
+    LocationResult result;
+    result.deepestLevel = std::min(
+        refiner.GetDeepestLevelAllowed(),
+        std::max(1, static_cast<int>(std::ceil(std::log(1.0 / options.tolerance) /
+                                               ((1 + kAssumedAlpha) * std::log(double(n)))))));
+    const Context ctx{scheme, n, result.deepestLevel,
+                      mask::BasisFunction(*curve, mask::GetBasisDepth(n, kBasisNodesPerUnit))};
+    const Descent descent = Descend(ctx, refiner, std::move(jobs));
+    WriteTables(ctx, descent, numLocations, refiner.GetNumControlVertices(),
+                options.generateDoubleTable, result);
     return result;
 }
 
