@@ -380,19 +380,14 @@ namespace {
 LocationList RandomLocations(const Refiner& refiner, int count, unsigned seed) {
     std::mt19937 random(seed);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    const int numPtex = LimitStencilTableFactory::GetNumPtexFaces(refiner);
+    const std::vector<char> holes = LimitStencilTableFactory::GetPtexFaceHoles(refiner);
     LocationList list;
     while (static_cast<int>(list.faces.size()) < count) {
-        const int face = static_cast<int>(random() % unsigned(numPtex));
+        const int face = static_cast<int>(random() % unsigned(holes.size()));
         const double s = uniform(random), t = uniform(random);
-        LocationList probe;
-        probe.Add(face, s, t);
-        try {
-            LimitStencilTableFactory::Create(refiner, probe.Arrays(), {});
-        } catch (const std::invalid_argument&) {
-            continue; // a hole
+        if (!holes[std::size_t(face)]) {
+            list.Add(face, s, t);
         }
-        list.Add(face, s, t);
     }
     return list;
 }
