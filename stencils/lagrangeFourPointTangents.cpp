@@ -5,6 +5,7 @@
 #include "isubd/stencils/limitTangents.h"
 #include "isubd/topology/quadTopology.h"
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <shared_mutex>
@@ -36,6 +37,11 @@ using topology::QuadTopology;
 using namespace internal::quad; // the tag view: TagView, IsCurveEdge, EndsCurve, ...
 
 constexpr double kPi = 3.14159265358979323846;
+// How far along a curve the rules that refine a vertex's neighbourhood read (the 4-point
+// rule: two vertices each way).
+constexpr int kCurveReach = 2;
+// Farther than any mask reads along a curve (vertices).
+constexpr int kMaskReach = 8;
 
 // The across tangent of one side of a curve at v: the sector of `wedges` faces from ring
 // edge `first` on, pointing into it.
@@ -65,33 +71,153 @@ void AddAcross(const LagrangeFourPoint& scheme, LagrangeFourPoint::Rules& rules,
     }
 }
 
-// Whether every vertex a mask reads but v is an interior valence-4 vertex off every curve
-// (or on the curve through v), as in the model neighbourhood the mask was derived on.
+// Whether an edge keeps its rule at every finer level: smooth, or a boundary or infinitely
+// sharp curve (a semi-sharp edge changes rules as its sharpness decays).
+bool KeepsItsRule(const TagView& tags, int edge) {
+    const float s = tags.mesh.GetEdgeSharpness(edge);
+    return IsCurveEdge(tags, edge)
+               ? tags.mesh.IsEdgeBoundary(edge) || s >= QuadTopology::kInfiniteSharpness
+               : s == 0;
+}
+
+bool EdgesKeepTheirRules(const TagView& tags, int w) {
+    for (int i = 0; i < tags.mesh.GetNumVertexEdges(w); ++i) {
+        if (!KeepsItsRule(tags, tags.mesh.GetVertexEdge(w, i))) {
+            return false;
+        }
+    }
+    return tags.mesh.GetVertexSharpness(w) == 0;
+}
+
+// Whether the curve through w runs on regularly for kCurveReach vertices both ways: the
+// curve rules that refine w's neighbourhood read that far along it.
+bool CurveRunsOn(const TagView& tags, int w) {
+    const QuadTopology& mesh = tags.mesh;
+    for (int i = 0; i < mesh.GetNumVertexEdges(w); ++i) {
+        int edge = mesh.GetVertexEdge(w, i), x = w;
+        for (int step = 0; step < kCurveReach && IsCurveEdge(tags, edge); ++step) {
+            x = Other(mesh, edge, x);
+            if (EndsCurve(tags, x) || !EdgesKeepTheirRules(tags, x)) {
+                return false;
+            }
+            for (int k = 0; k < mesh.GetNumVertexEdges(x); ++k) {
+                const int e = mesh.GetVertexEdge(x, k);
+                if (e != edge && IsCurveEdge(tags, e)) {
+                    edge = e;
+                    break;
+                }
+            }
+        }
+    }
+    return true;
+}
+
+// Whether vertex w is on the curve through v: reached from v along curve edges within
+// `steps` vertices.
+bool IsOnCurveOf(const TagView& tags, int v, int w, int steps) {
+    const QuadTopology& mesh = tags.mesh;
+    for (int i = 0; i < mesh.GetNumVertexEdges(v); ++i) {
+        int edge = mesh.GetVertexEdge(v, i), x = v;
+        for (int step = 0; step < steps && IsCurveEdge(tags, edge); ++step) {
+            x = Other(mesh, edge, x);
+            if (x == w) {
+                return true;
+            }
+            const int previous = edge;
+            for (int k = 0; k < mesh.GetNumVertexEdges(x); ++k) {
+                const int e = mesh.GetVertexEdge(x, k);
+                if (e != previous && IsCurveEdge(tags, e)) {
+                    edge = e;
+                    break;
+                }
+            }
+            if (edge == previous) {
+                break;
+            }
+        }
+    }
+    return false;
+}
+
+// Whether every vertex a mask reads off the curves is joined to v through such vertices:
+// the mask does not reach across a curve.
+bool IsJoinedOffTheCurves(const TagView& tags, int v, const LimitTangents& t) {
+    const QuadTopology& mesh = tags.mesh;
+    std::vector<int> inside; // the read vertices off every curve
+    for (const TangentTerms* terms : {&t.du, &t.dv}) {
+        for (const auto& term : *terms) {
+            if (term.first != v && CountCurveEdges(tags, term.first) == 0) {
+                inside.push_back(term.first);
+            }
+        }
+    }
+    // Grown from v over edges to inside vertices.
+    std::sort(inside.begin(), inside.end());
+    inside.erase(std::unique(inside.begin(), inside.end()), inside.end());
+    std::vector<char> reached(inside.size(), 0);
+    std::vector<int> front{v};
+    std::size_t count = 0;
+    while (!front.empty()) {
+        const int x = front.back();
+        front.pop_back();
+        for (int i = 0; i < mesh.GetNumVertexEdges(x); ++i) {
+            const int y = Other(mesh, mesh.GetVertexEdge(x, i), x);
+            const auto at = std::lower_bound(inside.begin(), inside.end(), y);
+            if (at != inside.end() && *at == y && !reached[std::size_t(at - inside.begin())]) {
+                reached[std::size_t(at - inside.begin())] = 1;
+                ++count;
+                front.push_back(y);
+            }
+        }
+    }
+    return count == inside.size();
+}
+
+// Whether every vertex a mask reads but v is as in the model neighbourhood the mask was
+// derived on, where the rules that refine them are the model's:
+// - no semi-sharp tag at v or at a vertex read (its rules change as it decays);
+// - off every curve, an interior valence-4 vertex;
+// - on a boundary or sharp curve, a regular vertex of it whose curve runs on regularly
+//   (CurveRunsOn). For v on a curve it must be v's own curve. For v off every curve the
+//   mask may end on a curve (as it ends on a boundary) but not reach across it
+//   (IsJoinedOffTheCurves).
+// (Masks that read across a crease, or curve vertices next to the curve's end, gave normals
+// that moved by up to 0.9 degrees over the next level.)
 bool ReadsModelNeighbourhood(const TagView& tags, int v, const LimitTangents& t) {
     const QuadTopology& mesh = tags.mesh;
+    const bool onCurve = CountCurveEdges(tags, v) != 0;
+    if (!EdgesKeepTheirRules(tags, v) || (onCurve && !CurveRunsOn(tags, v))) {
+        return false;
+    }
+    bool readsCurve = false;
     for (const TangentTerms* terms : {&t.du, &t.dv}) {
         for (const auto& term : *terms) {
             const int w = term.first;
             if (w == v) {
                 continue;
             }
-            // The same tests as regular-inside || regular-on-curve, each edge counted once.
             const int curves = CountCurveEdges(tags, w);
             const bool boundary = mesh.IsVertexBoundary(w);
+            if (!EdgesKeepTheirRules(tags, w)) {
+                return false;
+            }
             if (curves == 0) {
                 if (boundary || mesh.GetNumVertexFaces(w) != 4) {
                     return false;
                 }
                 continue;
             }
-            const bool endsCurve =
-                curves != 2 || tags.IsCorner(w) || (boundary && mesh.GetNumVertexFaces(w) == 1);
-            if (endsCurve || mesh.GetNumVertexEdges(w) != (boundary ? 3 : 4)) {
+            readsCurve = true;
+            if (EndsCurve(tags, w) || mesh.GetNumVertexEdges(w) != (boundary ? 3 : 4) ||
+                !CurveRunsOn(tags, w) || (onCurve && !IsOnCurveOf(tags, v, w, kMaskReach))) {
                 return false;
             }
         }
     }
-    return true;
+    if (onCurve || !readsCurve) {
+        return true;
+    }
+    return IsJoinedOffTheCurves(tags, v, t);
 }
 
 } // namespace

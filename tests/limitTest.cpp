@@ -472,3 +472,44 @@ TEST(LimitStencilTable, EqualsDirectEvaluationAndOsdEvaluatesIt) {
         EXPECT_GT(3 * result.numExact, table.GetNumStencils()) << asset;
     }
 }
+
+// A mask counts as exact only where it gives the limit tangent itself, and the limit
+// tangent plane at a vertex is the same whatever level it is read from: where a mask of
+// level L is flagged exact, the normal equals the same vertex's normal two levels finer
+// (whose masks read other vertices, made by other rules). Before the check of the
+// neighbourhood's tags, masks near creased-grid.obj's crease were flagged exact and their
+// normals moved by 0.9 degrees.
+void ExpectExactMasksKeepTheirNormals(const isubd::stencils::Scheme& scheme, const char* name) {
+    isubd::io::PolygonMesh mesh = isubd::io::ReadMesh(Asset(name));
+    const int levels = scheme.GetArity(0) == 2 ? 2 : 1;
+    auto coarse = Refiner::Create(scheme, mesh.topology);
+    const std::vector<Point3d> normals = EvaluateDirect(*coarse, mesh.points, levels).normals;
+    auto fine = Refiner::Create(scheme, mesh.topology);
+    const std::vector<Point3d> fineNormals = EvaluateDirect(*fine, mesh.points, levels + 2).normals;
+    int exact = 0;
+    for (std::size_t v = 0; v < normals.size(); ++v) {
+        if (scheme.GetLimitTangents(RefinerAccess::GetLevel(*coarse, levels), int(v)).exact) {
+            ++exact;
+            // 1e-4 degrees: acos near 1 resolves about 1e-6 degrees.
+            EXPECT_LT(AngleDegrees(normals[v], fineNormals[v]), 1e-4)
+                << name << ", " << scheme.GetName() << ", vertex " << v;
+        }
+    }
+    EXPECT_GT(exact, 10) << name << ", " << scheme.GetName();
+}
+
+TEST(LimitTangents, ExactMasksGiveTheNormalsOfFinerLevels) {
+    for (const char* name :
+         {"creased-grid.obj", "semisharp-creases.obj", "semisharp-cubes.obj", "closed-valences.obj",
+          "hole.obj", "grid-open.obj", "open-star5.obj", "fin.obj", "torus.obj", "cube.obj"}) {
+        for (const auto& scheme : AnyTopologySchemes()) {
+            ExpectExactMasksKeepTheirNormals(*scheme, name);
+        }
+    }
+    // The grid schemes' masks (GetGridTangents) on the plain grids.
+    for (const char* name : {"grid-open.obj", "torus.obj"}) {
+        for (int arity : {2, 3}) {
+            ExpectExactMasksKeepTheirNormals(*isubd::test::CreateScheme("lagrange", arity), name);
+        }
+    }
+}
