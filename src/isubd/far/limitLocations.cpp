@@ -45,43 +45,28 @@ constexpr long long kBasisNodesPerUnit = 1 << 14;
 // The Hoelder exponent of the derivative that the tolerance's level assumes (docs/limit.md).
 constexpr double kAssumedAlpha = 0.5;
 constexpr double kPi = 3.14159265358979323846;
+// The rows of a group: a regular one's 36 grid vertices, or an interpolant's 4 x 3 data.
+constexpr int kMaxGroupRows = 36;
 
-// One location in a level-0 face: (s, t) in the current sub-face, and the affine map from
-// the ptex face's (s, t) to the level-0 face's (jac[r][c] = d sigma_r / d ptex_c).
+// The linear part of the map from a split polygon's ptex (s, t) to quadrant c's level-0 quad
+// (kQuadrantJac[c][r][k] = d sigma_r / d ptex_k): quad c starts at corner c, s toward
+// corner c + 1 (docs/limit.md).
+constexpr double kQuadrantJac[4][2][2] = {
+    {{2, 0}, {0, 2}}, {{0, 2}, {-2, 0}}, {{-2, 0}, {0, -2}}, {{0, -2}, {2, 0}}};
+constexpr double kQuadrantOrigin[4][2] = {{0, 0}, {0, 2}, {2, 2}, {2, 0}};
+constexpr double kIdentityJac[2][2] = {{1, 0}, {0, 1}};
+
+// One location in a level-0 face: (s, t) in the current sub-face (40 bytes: the descent
+// sorts and moves them at every level).
 struct Job {
     int location;
     int face; // in the current level
     double s, t;
-    double jac[2][2];
     double scale; // arity^level: the level's sub-face per level-0 face
-};
-
-// Dense sums over the control vertices of one thread.
-class Accumulator {
-public:
-    explicit Accumulator(int numControl)
-        : _sums(std::size_t(numControl) * 3, 0.0) {}
-
-    void Add(int c, double w, double du, double dv) {
-        double* sums = &_sums[std::size_t(c) * 3];
-        sums[0] += w;
-        sums[1] += du;
-        sums[2] += dv;
+    int quadrant; // of a split polygon's ptex face; -1 for a quad's
+    const double (&GetJac() const)[2][2] {
+        return quadrant < 0 ? kIdentityJac : kQuadrantJac[quadrant];
     }
-    // The sums of `sources` (every source added to since the last Write), cleared.
-    template <class REAL>
-    void Write(const std::vector<int>& sources, REAL* w, REAL* du, REAL* dv) {
-        for (std::size_t k = 0; k < sources.size(); ++k) {
-            double* sums = &_sums[std::size_t(sources[k]) * 3];
-            w[k] = REAL(sums[0]);
-            du[k] = REAL(sums[1]);
-            dv[k] = REAL(sums[2]);
-            sums[0] = sums[1] = sums[2] = 0;
-        }
-    }
-
-private:
-    std::vector<double> _sums;
 };
 
 // One output's sums over the control vertices: a vertex's stencil being composed.
@@ -304,36 +289,31 @@ bool GatherRegularGrid(const QuadTopology& m, int face, int* grid) {
     return true;
 }
 
-// Adds a location's weights to its row: per vertex of the level, its weight and
-// derivatives per unit of the level's sub-face, turned into ptex units.
-struct Output {
-    Accumulator& acc;
-    const DescentLevel& level;
-    const Job& job;
-
-    void Add(int v, double w, double ds, double dt) const {
-        const double s0 = ds * job.scale, t0 = dt * job.scale;
-        const double du = job.jac[0][0] * s0 + job.jac[1][0] * t0;
-        const double dv = job.jac[0][1] * s0 + job.jac[1][1] * t0;
-        level.ForEachSource(
-            v, [this, w, du, dv](int c, double x) { acc.Add(c, w * x, du * x, dv * x); });
-    }
-};
-
 // Grid vertex k of a regular group's 36 (i = k % 6 - 2 along s, j = k / 6 - 2 along t).
 int GetGridVertex(const Group& group, int k) {
     return group.grid[(k % 6 + 1) * kGridSize + k / 6 + 1];
 }
 
-// Every vertex is added, weight 0 or not, so that all locations of a sub-face read the
-// same control vertices (Group::sources, ForEachReadVertex).
-void EvaluateRegular(const Context& ctx, const Group& group, const Output& out) {
+// A location's weights on the rows of its group (GroupColumns): the weight and the
+// derivatives along the level's sub-face s and t.
+struct RowWeights {
+    double w[kMaxGroupRows], ds[kMaxGroupRows], dt[kMaxGroupRows];
+    void Set(int k, double weight, double alongS, double alongT) {
+        w[k] = weight;
+        ds[k] = alongS;
+        dt[k] = alongT;
+    }
+};
+
+// Row k of a regular group is grid vertex k; every one is read, weight 0 or not, so that all
+// locations of a sub-face read the same control vertices (Group::sources).
+void EvaluateRegular(const Context& ctx, const Job& job, RowWeights& out) {
     double fs[6], ds[6], ft[6], dt[6];
-    ctx.basis.EvaluateShifts(out.job.s, -2, 6, fs, ds);
-    ctx.basis.EvaluateShifts(out.job.t, -2, 6, ft, dt);
+    ctx.basis.EvaluateShifts(job.s, -2, 6, fs, ds);
+    ctx.basis.EvaluateShifts(job.t, -2, 6, ft, dt);
     for (int k = 0; k < 36; ++k) {
         const int i = k % 6, j = k / 6;
-        out.Add(GetGridVertex(group, k), fs[i] * ft[j], ds[i] * ft[j], fs[i] * dt[j]);
+        out.Set(k, fs[i] * ft[j], ds[i] * ft[j], fs[i] * dt[j]);
     }
 }
 
@@ -406,22 +386,37 @@ void FindCornerTangents(const stencils::Scheme& scheme, Group& group) {
 // The bicubically blended Coons patch of the cubic Hermite curves along the face's edges,
 // from its corners' limit positions and edge tangents (no twists): corner (a, b) weighs
 // h(2a)(s) h(2b)(t), the tangent along s at it h(2a+1)(s) h(2b)(t), along t h(2a)(s)
-// h(2b+1)(t).
-void EvaluateInterpolant(const Group& group, const Output& out) {
+// h(2b+1)(t). Rows 3k, 3k + 1 and 3k + 2 are corner k's position and tangents along s and t.
+void EvaluateInterpolant(const Job& job, RowWeights& out) {
     double h[2][4], d[2][4]; // [0]: along s, [1]: along t
-    Hermite(out.job.s, h[0], d[0]);
-    Hermite(out.job.t, h[1], d[1]);
-    const int* fv = group.level->GetTopology().GetFaceVertices(group.face);
+    Hermite(job.s, h[0], d[0]);
+    Hermite(job.t, h[1], d[1]);
     for (int k = 0; k < 4; ++k) {
         const int a = 2 * kCornerA[k], b = 2 * kCornerB[k];
-        out.Add(fv[k], h[0][a] * h[1][b], d[0][a] * h[1][b], h[0][a] * d[1][b]);
-        for (const auto& term : group.tangents[k][0]) {
-            out.Add(term.first, term.second * h[0][a + 1] * h[1][b],
-                    term.second * d[0][a + 1] * h[1][b], term.second * h[0][a + 1] * d[1][b]);
+        const int row = 3 * k;
+        out.Set(row, h[0][a] * h[1][b], d[0][a] * h[1][b], h[0][a] * d[1][b]);
+        out.Set(row + 1, h[0][a + 1] * h[1][b], d[0][a + 1] * h[1][b], h[0][a + 1] * d[1][b]);
+        out.Set(row + 2, h[0][a] * h[1][b + 1], d[0][a] * h[1][b + 1], h[0][a] * d[1][b + 1]);
+    }
+}
+
+// f(row, v, x) for each vertex v of the group's level that row reads, with weight x (rows as
+// EvaluateRegular and EvaluateInterpolant number them).
+template <class F>
+void ForEachRowVertex(const Group& group, const F& f) {
+    if (group.regular) {
+        for (int k = 0; k < 36; ++k) {
+            f(k, GetGridVertex(group, k), 1.0);
         }
-        for (const auto& term : group.tangents[k][1]) {
-            out.Add(term.first, term.second * h[0][a] * h[1][b + 1],
-                    term.second * d[0][a] * h[1][b + 1], term.second * h[0][a] * d[1][b + 1]);
+        return;
+    }
+    const int* fv = group.level->GetTopology().GetFaceVertices(group.face);
+    for (int k = 0; k < 4; ++k) {
+        f(3 * k, fv[k], 1.0);
+        for (int d = 0; d < 2; ++d) {
+            for (const auto& term : group.tangents[k][d]) {
+                f(3 * k + 1 + d, term.first, term.second);
+            }
         }
     }
 }
@@ -429,21 +424,7 @@ void EvaluateInterpolant(const Group& group, const Output& out) {
 // f(v) for every vertex of the group's level that its evaluation reads.
 template <class F>
 void ForEachReadVertex(const Group& group, const F& f) {
-    if (group.regular) {
-        for (int k = 0; k < 36; ++k) {
-            f(GetGridVertex(group, k));
-        }
-        return;
-    }
-    const int* fv = group.level->GetTopology().GetFaceVertices(group.face);
-    for (int k = 0; k < 4; ++k) {
-        f(fv[k]);
-        for (const Entries& terms : group.tangents[k]) {
-            for (const auto& term : terms) {
-                f(term.first);
-            }
-        }
-    }
+    ForEachRowVertex(group, [&f](int, int v, double) { f(v); });
 }
 
 // Marks over a level's faces or vertices with a value each, cleared in O(1) by a new round
@@ -688,19 +669,15 @@ MakeJobs(const Refiner& refiner,
                 throw std::invalid_argument(Where(i, k) + ": (s, t) = (" + std::to_string(s) +
                                             ", " + std::to_string(t) + ") is not in [0, 1]^2");
             }
-            Job job{numLocations + k, where.face, s, t, {{1, 0}, {0, 1}}, 1.0};
+            Job job{numLocations + k, where.face, s, t, 1.0, -1};
             if (where.splitQuad) {
-                // The quadrant's level-0 quad: quad c starts at corner c, s toward corner
-                // c + 1 (docs/limit.md).
                 const bool right = s >= 0.5, top = t >= 0.5;
                 const int c = right ? (top ? 2 : 1) : (top ? 3 : 0);
-                static constexpr double kJac[4][2][2] = {
-                    {{2, 0}, {0, 2}}, {{0, 2}, {-2, 0}}, {{-2, 0}, {0, -2}}, {{0, -2}, {2, 0}}};
-                static constexpr double kOrigin[4][2] = {{0, 0}, {0, 2}, {2, 2}, {2, 0}};
+                const double(&jac)[2][2] = kQuadrantJac[c];
                 job.face = where.face + c;
-                job.s = kJac[c][0][0] * s + kJac[c][0][1] * t + kOrigin[c][0];
-                job.t = kJac[c][1][0] * s + kJac[c][1][1] * t + kOrigin[c][1];
-                std::copy(&kJac[c][0][0], &kJac[c][0][0] + 4, &job.jac[0][0]);
+                job.quadrant = c;
+                job.s = jac[0][0] * s + jac[0][1] * t + kQuadrantOrigin[c][0];
+                job.t = jac[1][0] * s + jac[1][1] * t + kQuadrantOrigin[c][1];
             }
             jobs.push_back(job);
         }
@@ -708,6 +685,23 @@ MakeJobs(const Refiner& refiner,
     }
 
     return jobs;
+}
+
+// Jobs in the order of their faces, stably (a counting sort: each face's jobs stay in the
+// order of their locations, as the jobs of level 0 are and each level keeps them).
+void SortByFace(std::vector<Job>& jobs, int numFaces) {
+    std::vector<int> starts(std::size_t(numFaces) + 1, 0);
+    for (const Job& job : jobs) {
+        ++starts[std::size_t(job.face) + 1];
+    }
+    for (std::size_t f = 0; f < std::size_t(numFaces); ++f) {
+        starts[f + 1] += starts[f];
+    }
+    std::vector<Job> sorted(jobs.size());
+    for (const Job& job : jobs) {
+        sorted[std::size_t(starts[std::size_t(job.face)]++)] = job;
+    }
+    jobs.swap(sorted);
 }
 
 // What the descent leaves: its levels (the groups read them), the groups of locations that
@@ -734,9 +728,7 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
     for (int depth = 0; !jobs.empty(); ++depth) {
         DescentLevel& level = *levels.back();
         const QuadTopology& m = level.GetTopology();
-        std::sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) {
-            return a.face < b.face || (a.face == b.face && a.location < b.location);
-        });
+        SortByFace(jobs, m.GetNumFaces());
         std::vector<int> starts;
         for (std::size_t k = 0; k < jobs.size(); ++k) {
             if (k == 0 || jobs[k].face != jobs[k - 1].face) {
@@ -803,6 +795,90 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
     return out;
 }
 
+// A location's row weights from the level's sub-face units to the ptex face's: the
+// derivatives along s and t become du and dv (Job::GetJac, Job::scale).
+void ToPtexUnits(const Job& job, int numRows, RowWeights& rows) {
+    const double(&jac)[2][2] = job.GetJac();
+    for (int k = 0; k < numRows; ++k) {
+        const double s0 = rows.ds[k] * job.scale, t0 = rows.dt[k] * job.scale;
+        rows.ds[k] = jac[0][0] * s0 + jac[1][0] * t0;
+        rows.dt[k] = jac[0][1] * s0 + jac[1][1] * t0;
+    }
+}
+
+// Where a location's weights go: entry `at` on of each array.
+template <class REAL>
+struct Weights {
+    REAL *w, *du, *dv;
+};
+
+// A group's rows (ForEachRowVertex) over its sources, by source: each entry of a location's
+// stencil is the sum over one column, found and written once (the locations of a group, 10
+// on average in the benchmark, share it).
+class GroupColumns {
+public:
+    explicit GroupColumns(int numControl)
+        : _columnOf(std::size_t(numControl), -1) {}
+
+    void Build(const Group& group) {
+        const std::vector<int>& sources = group.sources;
+        for (std::size_t u = 0; u < sources.size(); ++u) {
+            _columnOf[std::size_t(sources[u])] = static_cast<int>(u);
+        }
+        _starts.assign(sources.size() + 1, 0);
+        auto forEachEntry = [&group, this](const auto& f) {
+            ForEachRowVertex(group, [&](int row, int v, double x) {
+                group.level->ForEachSource(
+                    v, [&](int c, double y) { f(_columnOf[std::size_t(c)], row, x * y); });
+            });
+        };
+        forEachEntry([this](int column, int, double) { ++_starts[std::size_t(column) + 1]; });
+        for (std::size_t u = 0; u < sources.size(); ++u) {
+            _starts[u + 1] += _starts[u];
+        }
+        _rows.resize(std::size_t(_starts.back()));
+        _weights.resize(_rows.size());
+        _fill.assign(_starts.begin(), _starts.end() - 1);
+        forEachEntry([this](int column, int row, double x) {
+            const int at = _fill[std::size_t(column)]++;
+            _rows[std::size_t(at)] = row;
+            _weights[std::size_t(at)] = x;
+        });
+        for (int c : sources) {
+            _columnOf[std::size_t(c)] = -1;
+        }
+    }
+
+    // One location's stencil from its row weights, at entry `at` of `out` (and of `twin`).
+    void Write(const RowWeights& rows, const Weights<float>& out, std::size_t at,
+               const Weights<double>* twin) const {
+        const std::size_t numColumns = _starts.size() - 1;
+        for (std::size_t u = 0; u < numColumns; ++u) {
+            double w = 0, du = 0, dv = 0;
+            for (int e = _starts[u]; e < _starts[u + 1]; ++e) {
+                const int row = _rows[std::size_t(e)];
+                const double x = _weights[std::size_t(e)];
+                w += rows.w[row] * x;
+                du += rows.ds[row] * x;
+                dv += rows.dt[row] * x;
+            }
+            out.w[at + u] = float(w);
+            out.du[at + u] = float(du);
+            out.dv[at + u] = float(dv);
+            if (twin) {
+                twin->w[at + u] = w;
+                twin->du[at + u] = du;
+                twin->dv[at + u] = dv;
+            }
+        }
+    }
+
+private:
+    std::vector<int> _columnOf; // per control vertex, its column in the group being built
+    std::vector<int> _starts, _fill, _rows;
+    std::vector<double> _weights;
+};
+
 // The tables of the stopped locations, each location's weights written in place.
 void WriteTables(const Context& ctx, const Descent& descent, int numLocations, int numControl,
                  bool both, LimitStencilTableFactory::LocationResult& result) {
@@ -830,37 +906,32 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
     std::vector<int> sources(entries);
     std::vector<float> w(entries), du(entries), dv(entries);
     std::vector<double> wd(both ? entries : 0), dud(both ? entries : 0), dvd(both ? entries : 0);
+    const Weights<float> single{w.data(), du.data(), dv.data()};
+    const Weights<double> twin{wd.data(), dud.data(), dvd.data()};
     std::exception_ptr error;
 #pragma omp parallel if (numLocations >= 256)
     {
-        Accumulator acc(numControl);
-        std::vector<double> row[3];
+        GroupColumns columns(numControl);
+        RowWeights rows;
 #pragma omp for schedule(dynamic, 16)
         for (int g = 0; g < numGroups; ++g) {
             const Group& group = groups[std::size_t(g)];
-            const std::size_t size = group.sources.size();
-            for (auto& r : row) {
-                r.resize(size);
-            }
             try {
+                columns.Build(group);
                 for (int k = group.first; k < group.first + group.count; ++k) {
                     const Job& job = stopped[std::size_t(k)];
-                    const Output out{acc, *group.level, job};
                     if (group.regular) {
-                        EvaluateRegular(ctx, group, out);
+                        EvaluateRegular(ctx, job, rows);
                     } else {
-                        EvaluateInterpolant(group, out);
+                        EvaluateInterpolant(job, rows);
                     }
+                    ToPtexUnits(job, group.regular ? 36 : 12, rows);
                     const std::size_t at = std::size_t(offsets[std::size_t(job.location)]);
                     std::copy(group.sources.begin(), group.sources.end(), &sources[at]);
-                    acc.Write(group.sources, row[0].data(), row[1].data(), row[2].data());
-                    std::copy(row[0].begin(), row[0].end(), &w[at]);
-                    std::copy(row[1].begin(), row[1].end(), &du[at]);
-                    std::copy(row[2].begin(), row[2].end(), &dv[at]);
                     if (both) {
-                        std::copy(row[0].begin(), row[0].end(), &wd[at]);
-                        std::copy(row[1].begin(), row[1].end(), &dud[at]);
-                        std::copy(row[2].begin(), row[2].end(), &dvd[at]);
+                        columns.Write(rows, single, at, &twin);
+                    } else {
+                        columns.Write(rows, single, at, nullptr);
                     }
                 }
             } catch (...) {
