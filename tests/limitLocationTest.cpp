@@ -8,6 +8,7 @@
 #include "isubd/far/refiner.h"
 #include "isubd/far/refinerAccess.h"
 #include "isubd/io/meshIO.h"
+#include "isubd/io/shapes.h"
 #include "isubd/mask/basisFunction.h"
 #include "isubd/mask/lagrangeMask.h"
 #include "isubd/osd/evaluator.h"
@@ -315,6 +316,54 @@ TEST(LimitLocations, GridParametersGiveTheRefinedVerticesAndTheirNormals) {
                 ++normalsChecked;
             }
             EXPECT_GT(normalsChecked, 0) << asset;
+        }
+    }
+}
+
+// Along a regular boundary or a straight infinitely sharp crease the rules are the regular
+// ones on the grid extended by point reflection through the line (docs/limit.md), so those
+// locations take the regular basis functions at level 0 instead of descending: on the open
+// grid every location, at its corners too; beside the crease of a 9 x 11 grid (away from
+// where it meets the boundary) the locations on the crease and next to it. Each must be the
+// refined vertex: direct refinement checks the reflection.
+TEST(LimitLocations, BoundariesAndStraightCreasesTakeTheRegularBasis) {
+    isubd::io::PolygonMesh creased = isubd::io::CreateGrid(9, 11);
+    for (int y = 0; y < 11; ++y) {
+        creased.topology.tags.creases.push_back({4 + 10 * y, 4 + 10 * (y + 1), 10.0, 0});
+    }
+    for (auto& p : creased.points) {
+        p[2] += 0.4 * std::abs(p[0] - 4) + 0.05 * p[1] * p[1]; // a kink along the crease
+    }
+    isubd::io::PolygonMesh open = isubd::io::ReadMesh(Asset("grid-open.obj"));
+    for (const auto& scheme : Schemes()) {
+        const int n = scheme->GetArity(0);
+        const int levels = n == 2 ? 3 : 2;
+        for (isubd::io::PolygonMesh* mesh : {&open, &creased}) {
+            auto refiner = Refiner::Create(*scheme, mesh->topology);
+            auto uniform = Refiner::Create(*scheme, mesh->topology);
+            uniform->RefineUniform(levels, true);
+            LocationList all, list;
+            std::vector<int> allExpected, expected;
+            GridLocations(*refiner, *uniform, PtexOfLevel0(*mesh), levels, all, allExpected);
+            for (std::size_t k = 0; k < all.faces.size(); ++k) {
+                // Faces 9 y + 3 and 9 y + 4 are beside the crease.
+                const int f = all.faces[k], x = f % 9, y = f / 9;
+                if (mesh == &open || ((x == 3 || x == 4) && y >= 4 && y <= 6)) {
+                    list.Add(f, all.s[k], all.t[k]);
+                    expected.push_back(allExpected[k]);
+                }
+            }
+            const std::vector<Point3d> points =
+                isubd::test::RefineDirect(*uniform, mesh->points, levels);
+            LimitStencilTableFactory::LocationResult result;
+            const Evaluated e = Evaluate(*refiner, list, mesh->points, 1e-6, &result);
+            EXPECT_EQ(result.numInterpolated, 0) << scheme->GetName();
+            EXPECT_EQ(result.numRegular, int(expected.size()));
+            for (std::size_t k = 0; k < expected.size(); ++k) {
+                ASSERT_LT(Distance(e.p[k], points[std::size_t(expected[k])]), 1e-11)
+                    << scheme->GetName() << " location " << k << " face " << list.faces[k] << " ("
+                    << list.s[k] << ", " << list.t[k] << ")";
+            }
         }
     }
 }

@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <exception>
 #include <limits>
 #include <stdexcept>
@@ -193,6 +194,21 @@ private:
     std::vector<char> _done;
 };
 
+// The vertices around a regular sub-face (GatherRegularGrid): vertex[(i + kGridRadius) *
+// kGridSize + j + kGridRadius] at grid point (i, j), the face's corners at (0, 0), (1, 0),
+// (1, 1), (0, 1). Where a boundary or an infinitely sharp crease bounds the grid, along a
+// grid line lo[d] or hi[d] (d = 0: lines of constant i; -kGridRadius and kGridRadius + 1
+// when unbounded), the points beyond are -1: the rules there are the regular ones on the
+// grid extended by point reflection through that line (docs/limit.md).
+struct Grid {
+    int vertex[kGridSize * kGridSize];
+    int lo[2], hi[2];
+    bool bounded; // by some line
+
+    int& At(int i, int j) { return vertex[(i + kGridRadius) * kGridSize + j + kGridRadius]; }
+    int At(int i, int j) const { return vertex[(i + kGridRadius) * kGridSize + j + kGridRadius]; }
+};
+
 // The locations that stop in one sub-face: where, how, and the control vertices their
 // stencils read (the same for all of them: every vertex the evaluation names is added,
 // whatever its weight).
@@ -200,7 +216,7 @@ struct Group {
     const DescentLevel* level;
     int face;
     bool regular;
-    int grid[kGridSize * kGridSize]; // if regular
+    Grid grid; // if regular
     // If not: per corner of the face, the limit derivatives along its s and t edges, over
     // the level's vertices (the interpolant's data, found once for all the locations).
     Entries tangents[4][2];
@@ -230,68 +246,214 @@ bool IsRegularVertex(const QuadTopology& m, int v) {
     return true;
 }
 
-// The kGridSize^2 vertices around `face`, grid[i + radius][j + radius] the vertex at grid
-// point (i, j) with the face's corner 0 at (0, 0), corner 1 at (1, 0) and corner 3 at (0,
-// 1); false unless every one is regular. Cells are walked as (face, rot): grid corner c
-// of the cell ((0,0), (1,0), (1,1), (0,1)) is the face's corner (rot + c) & 3, and cell
-// edge e (between grid corners e and e + 1) its local edge (rot + e) & 3.
-bool GatherRegularGrid(const QuadTopology& m, int face, int* grid) {
-    std::fill(grid, grid + kGridSize * kGridSize, -1);
+// A vertex on one bounding line of a grid: a regular boundary vertex (three edges), or a
+// vertex of a straight infinitely sharp crease (four edges, the sharp two opposite), with no
+// other tag.
+bool IsRegularCurveVertex(const QuadTopology& m, int v) {
+    if (m.GetVertexSharpness(v) > 0.0f) {
+        return false;
+    }
+    const bool boundary = m.IsVertexBoundary(v);
+    const int valence = m.GetNumVertexEdges(v);
+    if (valence != (boundary ? 3 : 4) || m.GetNumVertexFaces(v) != (boundary ? 2 : 4)) {
+        return false;
+    }
+    int sharp[2], numSharp = 0;
+    for (int i = 0; i < valence; ++i) {
+        const int e = m.GetVertexEdge(v, i);
+        const float s = m.GetEdgeSharpness(e);
+        if (m.IsEdgeBoundary(e) || s == 0.0f) {
+            continue;
+        }
+        if (boundary || s < QuadTopology::kInfiniteSharpness || numSharp == 2) {
+            return false;
+        }
+        sharp[numSharp++] = i;
+    }
+    return boundary || (numSharp == 2 && sharp[1] - sharp[0] == 2);
+}
+
+// Whether v may stand at grid point (i, j): inside the bounding lines a regular vertex
+// (`regular`: IsRegularVertex), on one a regular curve vertex, on two a corner of a boundary
+// (one face).
+bool IsRegularGridPoint(const QuadTopology& m, const Grid& grid, int i, int j, int v,
+                        bool regular) {
+    const int lines =
+        int((i == grid.lo[0] && i > -kGridRadius) || (i == grid.hi[0] && i < kGridRadius + 1)) +
+        int((j == grid.lo[1] && j > -kGridRadius) || (j == grid.hi[1] && j < kGridRadius + 1));
+    if (lines == 0) {
+        return regular;
+    }
+    if (lines == 1) {
+        return IsRegularCurveVertex(m, v);
+    }
+    return m.IsVertexBoundary(v) && m.GetNumVertexFaces(v) == 1 && m.GetNumVertexEdges(v) == 2;
+}
+
+// The grid around `face` (Grid), walked as cells (face, rot): grid corner c of the cell
+// ((0,0), (1,0), (1,1), (0,1)) is the face's corner (rot + c) & 3, and cell edge e (between
+// grid corners e and e + 1) its local edge (rot + e) & 3. False unless every point is
+// regular, the bounding lines are straight and run through the whole grid, and every point
+// the central 6 x 6 reflects is in it.
+bool GatherRegularGrid(const QuadTopology& m, int face, Grid& grid) {
+    std::fill(grid.vertex, grid.vertex + kGridSize * kGridSize, -1);
+    grid.lo[0] = grid.lo[1] = -kGridRadius;
+    grid.hi[0] = grid.hi[1] = kGridRadius + 1;
+    std::uint64_t regular = 0; // per slot, whether IsRegularVertex
+    static_assert(kGridSize * kGridSize <= 64, "one bit per slot");
     static constexpr int kCorner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     auto place = [&](int f, int rot, int ci, int cj) {
         const int* fv = m.GetFaceVertices(f);
         for (int c = 0; c < 4; ++c) {
+            int& slot = grid.At(ci + kCorner[c][0], cj + kCorner[c][1]);
             const int v = fv[(rot + c) & 3];
-            int& slot = grid[(ci + kCorner[c][0] + kGridRadius) * kGridSize + cj + kCorner[c][1] +
-                             kGridRadius];
-            if (slot >= 0 && slot != v) {
-                return false;
+            if (slot >= 0) {
+                if (slot != v) {
+                    return false;
+                }
+                continue;
             }
-            if (slot < 0 && !IsRegularVertex(m, v)) {
+            // Refused at once if it may stand nowhere (IsRegularGridPoint decides later).
+            const int at = int(&slot - grid.vertex);
+            if (IsRegularVertex(m, v)) {
+                regular |= std::uint64_t(1) << at;
+            } else if (!IsRegularCurveVertex(m, v) &&
+                       !(m.IsVertexBoundary(v) && m.GetNumVertexFaces(v) == 1)) {
                 return false;
             }
             slot = v;
         }
         return true;
     };
-    // Steps across cell edge e; false at a boundary.
+    // Across cell edge e: kCrossed, kBounded at a boundary or an infinitely sharp crease
+    // (without edge twins: non-manifold edges have rules of their own), else kRefused.
+    enum Step { kCrossed, kBounded, kRefused };
     auto step = [&m](int& f, int& rot, int e) {
         const int local = (rot + e) & 3;
-        if (!m.HasFaceNeighbor(f, local)) {
-            return false;
+        const float sharpness = m.GetEdgeSharpness(m.GetFaceEdges(f)[local]);
+        if (!m.HasFaceNeighbor(f, local) || sharpness >= QuadTopology::kInfiniteSharpness) {
+            return m.HasTwins() ? kRefused : kBounded;
+        }
+        if (sharpness > 0.0f) {
+            return kRefused;
         }
         const int k = m.GetFaceNeighborEdge(f, local);
         f = m.GetFaceNeighbor(f, local);
         rot = (k - ((e + 2) & 3)) & 3;
-        return true;
+        return kCrossed;
     };
-    for (int dir : {2, 0}) { // up the column i = 0 from the face, then down from below it
+    // The column i = 0 from the face up, then down: its cells, and the lines bounding it.
+    struct Cell {
+        int f, rot, cj;
+    };
+    std::array<Cell, 2 * kGridRadius + 1> column;
+    std::size_t numCells = 0;
+    column[numCells++] = {face, 0, 0};
+    for (int dir : {2, 0}) {
         int f = face, rot = 0;
-        for (int cj = dir == 2 ? 0 : -1; cj >= -kGridRadius && cj <= kGridRadius;
-             cj += dir == 2 ? 1 : -1) {
-            if (cj != 0 && !step(f, rot, dir)) {
+        for (int k = 1; k <= kGridRadius; ++k) {
+            const Step crossed = step(f, rot, dir);
+            if (crossed == kRefused) {
                 return false;
             }
-            if (!place(f, rot, 0, cj)) {
-                return false;
+            if (crossed == kBounded) {
+                (dir == 2 ? grid.hi[1] : grid.lo[1]) = dir == 2 ? k : 1 - k;
+                break;
             }
-            for (int side : {1, 3}) { // along the row to the right, then to the left
-                int g = f, grot = rot;
-                for (int ci = side == 1 ? 1 : -1; ci >= -kGridRadius && ci <= kGridRadius;
-                     ci += side == 1 ? 1 : -1) {
-                    if (!step(g, grot, side) || !place(g, grot, ci, cj)) {
+            column[numCells++] = {f, rot, dir == 2 ? k : -k};
+        }
+    }
+    // Each row out to both sides; every row ends at the same lines, and the cells along a
+    // bounding line of the column are bounded there too.
+    bool first = true;
+    for (std::size_t c = 0; c < numCells; ++c) {
+        const Cell& start = column[c];
+        int ends[2];
+        for (int side : {1, 3}) {
+            int g = start.f, grot = start.rot, ci = 0;
+            for (;;) {
+                if (!place(g, grot, ci, start.cj)) {
+                    return false;
+                }
+                for (int dir : {0, 2}) {
+                    const int line = dir == 2 ? grid.hi[1] : grid.lo[1];
+                    const bool bounded = dir == 2 ? start.cj + 1 == line && line <= kGridRadius
+                                                  : start.cj == line && line > -kGridRadius;
+                    int h = g, hrot = grot;
+                    if (bounded && step(h, hrot, dir) != kBounded) {
                         return false;
                     }
                 }
+                if (std::abs(ci) == kGridRadius) {
+                    ends[side == 1 ? 1 : 0] = side == 1 ? kGridRadius + 1 : -kGridRadius;
+                    break;
+                }
+                const Step crossed = step(g, grot, side);
+                if (crossed == kRefused) {
+                    return false;
+                }
+                if (crossed == kBounded) {
+                    ends[side == 1 ? 1 : 0] = side == 1 ? ci + 1 : ci;
+                    break;
+                }
+                ci += side == 1 ? 1 : -1;
+            }
+        }
+        if (first) {
+            grid.lo[0] = ends[0];
+            grid.hi[0] = ends[1];
+            first = false;
+        } else if (ends[0] != grid.lo[0] || ends[1] != grid.hi[0]) {
+            return false;
+        }
+    }
+    grid.bounded = grid.lo[0] > -kGridRadius || grid.lo[1] > -kGridRadius ||
+                   grid.hi[0] <= kGridRadius || grid.hi[1] <= kGridRadius;
+    if (!grid.bounded) {
+        return regular == ~std::uint64_t(0); // every point placed, and regular
+    }
+    for (int d = 0; d < 2; ++d) {
+        // The central points (-2 .. 3) reflect to 2 line - x: in the grid.
+        if (2 * grid.hi[d] - 3 < grid.lo[d] || 2 * grid.lo[d] + 2 > grid.hi[d]) {
+            return false;
+        }
+    }
+    for (int i = grid.lo[0]; i <= grid.hi[0]; ++i) {
+        for (int j = grid.lo[1]; j <= grid.hi[1]; ++j) {
+            const int at = (i + kGridRadius) * kGridSize + j + kGridRadius;
+            if (!IsRegularGridPoint(m, grid, i, j, grid.At(i, j), (regular >> at) & 1)) {
+                return false;
             }
         }
     }
     return true;
 }
 
-// Grid vertex k of a regular group's 36 (i = k % 6 - 2 along s, j = k / 6 - 2 along t).
-int GetGridVertex(const Group& group, int k) {
-    return group.grid[(k % 6 + 1) * kGridSize + k / 6 + 1];
+// Grid point (i, j) of a regular group as f(vertex, weight) over the vertices: itself, or
+// beyond a bounding line its point reflection, 2 p(line) - p(mirror), per direction.
+template <class F>
+void ForEachGridTerm(const Grid& grid, int i, int j, double weight, const F& f) {
+    if (!grid.bounded) {
+        f(grid.At(i, j), weight);
+        return;
+    }
+    int at[2][2];
+    double w[2][2];
+    int count[2];
+    const int x[2] = {i, j};
+    for (int d = 0; d < 2; ++d) {
+        const int line = x[d] > grid.hi[d] ? grid.hi[d] : x[d] < grid.lo[d] ? grid.lo[d] : x[d];
+        count[d] = line == x[d] ? 1 : 2;
+        at[d][0] = line;
+        w[d][0] = count[d] == 1 ? 1.0 : 2.0;
+        at[d][1] = 2 * line - x[d];
+        w[d][1] = -1.0;
+    }
+    for (int a = 0; a < count[0]; ++a) {
+        for (int b = 0; b < count[1]; ++b) {
+            f(grid.At(at[0][a], at[1][b]), weight * w[0][a] * w[1][b]);
+        }
+    }
 }
 
 // A location's weights on the rows of its group (GroupColumns): the weight and the
@@ -405,8 +567,10 @@ void EvaluateInterpolant(const Job& job, RowWeights& out) {
 template <class F>
 void ForEachRowVertex(const Group& group, const F& f) {
     if (group.regular) {
+        // Row k: grid point (k % 6 - 2, k / 6 - 2).
         for (int k = 0; k < 36; ++k) {
-            f(k, GetGridVertex(group, k), 1.0);
+            ForEachGridTerm(group.grid, k % 6 - 2, k / 6 - 2, 1.0,
+                            [&f, k](int v, double x) { f(k, v, x); });
         }
         return;
     }
