@@ -335,7 +335,9 @@ TEST(LimitLocations, BoundariesAndStraightCreasesTakeTheRegularBasis) {
         p[2] += 0.4 * std::abs(p[0] - 4) + 0.05 * p[1] * p[1]; // a kink along the crease
     }
     isubd::io::PolygonMesh open = isubd::io::ReadMesh(Asset("grid-open.obj"));
-    for (const auto& scheme : Schemes()) {
+    auto schemes = Schemes();
+    schemes.push_back(std::make_shared<isubd::stencils::LagrangeGrid>(3, 3, 4, 4));
+    for (const auto& scheme : schemes) {
         const int n = scheme->GetArity(0);
         const int levels = n == 2 ? 3 : 2;
         for (isubd::io::PolygonMesh* mesh : {&open, &creased}) {
