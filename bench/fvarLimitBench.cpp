@@ -11,7 +11,9 @@
 //   BM_LimitEval/<table>-<evaluator>/<mesh>/<level>  one evaluation of xyz, du and dv
 //   BM_LocationBuild/<isubd|osd>/<mesh>        limit stencils at 100k random (face, s, t),
 //                                              the same on both sides (issue 30), refiners
-//                                              included; isubd at tolerance 1e-6
+//                                              included; isubd at tolerance 1e-6 (on grid316
+//                                              about one location per face, next to
+//                                              boundaries too)
 //   BM_LocationEval/<table>/<mesh>/<evaluator>  one evaluation of their xyz, du and dv
 //
 // <table> is isubd or osd, <evaluator> osdcpu (Osd::CpuEvaluator; limits: one pass with its
@@ -549,19 +551,21 @@ void RegisterFVarLimitBenchmarks() {
         }
     }
     // Real time: isubd's location build and evaluator use OpenMP's threads.
-    const std::string m = "valences1k";
-    for (const char* side : {"isubd", "osd"}) {
-        const std::string s = side;
-        benchmark::RegisterBenchmark(("BM_LocationBuild/" + s + "/" + m).c_str(), BM_LocationBuild,
-                                     s, m)
-            ->Unit(benchmark::kMillisecond)
-            ->UseRealTime();
-        for (const char* evaluator : {"osdcpu", "isubd"}) {
-            const std::string e = evaluator;
-            benchmark::RegisterBenchmark(("BM_LocationEval/" + s + "/" + m + "/" + e).c_str(),
-                                         BM_LocationEval, s, m, e)
+    for (const char* mesh : {"valences1k", "grid316"}) {
+        const std::string m = mesh;
+        for (const char* side : {"isubd", "osd"}) {
+            const std::string s = side;
+            benchmark::RegisterBenchmark(("BM_LocationBuild/" + s + "/" + m).c_str(),
+                                         BM_LocationBuild, s, m)
                 ->Unit(benchmark::kMillisecond)
                 ->UseRealTime();
+            for (const char* evaluator : {"osdcpu", "isubd"}) {
+                const std::string e = evaluator;
+                benchmark::RegisterBenchmark(("BM_LocationEval/" + s + "/" + m + "/" + e).c_str(),
+                                             BM_LocationEval, s, m, e)
+                    ->Unit(benchmark::kMillisecond)
+                    ->UseRealTime();
+            }
         }
     }
 }

@@ -11,7 +11,7 @@ import json
 import statistics
 import sys
 
-MESH = "valences1k"
+MESHES = ("valences1k", "grid316")  # those in the runs
 
 
 def load(path):
@@ -38,32 +38,35 @@ def fmt(t):
 
 
 def main(args):
-    print("| run | side | build ms | eval ms, osd-cpu | eval ms, isubd evaluator "
+    print("| run | mesh | side | build ms | eval ms, osd-cpu | eval ms, isubd evaluator "
           "| ns per location: build, evals | stencils | entries per stencil | table MB |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     ratios = []
     for arg in args:
         label, path = arg.split("=", 1)
         runs = load(path)
-        medians = {}
-        for side in ("isubd", "osd"):
-            build = ms(runs, f"BM_LocationBuild/{side}/{MESH}")
-            cpu = ms(runs, f"BM_LocationEval/{side}/{MESH}/osdcpu")
-            own = ms(runs, f"BM_LocationEval/{side}/{MESH}/isubd")
-            b = runs[f"BM_LocationBuild/{side}/{MESH}"][0]
-            medians[side] = (build[0], cpu[0], own[0])
-            ns = ", ".join(f"{t[0] * 1e6 / b['stencils']:.0f}" for t in (build, cpu, own))
-            print(f"| {label} | {side} | {fmt(build)} | {fmt(cpu)} | {fmt(own)} | {ns} "
-                  f"| {b['stencils']:,.0f} | {b['weights_per_stencil']:.1f} "
-                  f"| {b['table_bytes'] / 1e6:.1f} |")
-        i, o = medians["isubd"], medians["osd"]
-        ratios.append((label, i[0] / o[0], i[1] / o[1], i[2] / o[1], i[2] / o[2]))
+        for mesh in MESHES:
+            if f"BM_LocationBuild/isubd/{mesh}" not in runs:
+                continue
+            medians = {}
+            for side in ("isubd", "osd"):
+                build = ms(runs, f"BM_LocationBuild/{side}/{mesh}")
+                cpu = ms(runs, f"BM_LocationEval/{side}/{mesh}/osdcpu")
+                own = ms(runs, f"BM_LocationEval/{side}/{mesh}/isubd")
+                b = runs[f"BM_LocationBuild/{side}/{mesh}"][0]
+                medians[side] = (build[0], cpu[0], own[0])
+                ns = ", ".join(f"{t[0] * 1e6 / b['stencils']:.0f}" for t in (build, cpu, own))
+                print(f"| {label} | {mesh} | {side} | {fmt(build)} | {fmt(cpu)} | {fmt(own)} "
+                      f"| {ns} | {b['stencils']:,.0f} | {b['weights_per_stencil']:.1f} "
+                      f"| {b['table_bytes'] / 1e6:.1f} |")
+            i, o = medians["isubd"], medians["osd"]
+            ratios.append((label, mesh, i[0] / o[0], i[1] / o[1], i[2] / o[1], i[2] / o[2]))
     print()
-    print("| run | build isubd / osd | eval isubd / osd, osd-cpu both "
+    print("| run | mesh | build isubd / osd | eval isubd / osd, osd-cpu both "
           "| eval isubd (own evaluator) / osd (osd-cpu) | eval isubd / osd, isubd evaluator both |")
-    print("|---|---|---|---|---|")
-    for label, build, cpu, mixed, own in ratios:
-        print(f"| {label} | {build:.1f} | {cpu:.2f} | {mixed:.2f} | {own:.2f} |")
+    print("|---|---|---|---|---|---|")
+    for label, mesh, build, cpu, mixed, own in ratios:
+        print(f"| {label} | {mesh} | {build:.1f} | {cpu:.2f} | {mixed:.2f} | {own:.2f} |")
 
 
 if __name__ == "__main__":

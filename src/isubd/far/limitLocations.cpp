@@ -12,6 +12,7 @@
 #include "isubd/stencils/refineLevel.h"
 #include "isubd/stencils/scheme.h"
 #include "isubd/stencils/sparseStencil.h"
+#include "isubd/topology/parallel.h"
 #include "isubd/topology/quadRefinement.h"
 
 #include <algorithm>
@@ -194,34 +195,39 @@ private:
     std::vector<char> _done;
 };
 
-// The vertices around a regular sub-face (GatherRegularGrid): vertex[(i + kGridRadius) *
-// kGridSize + j + kGridRadius] at grid point (i, j), the face's corners at (0, 0), (1, 0),
-// (1, 1), (0, 1). Where a boundary or an infinitely sharp crease bounds the grid, along a
-// grid line lo[d] or hi[d] (d = 0: lines of constant i; -kGridRadius and kGridRadius + 1
-// when unbounded), the points beyond are -1: the rules there are the regular ones on the
-// grid extended by point reflection through that line (docs/limit.md).
+// The vertices around a regular sub-face that its locations read (GatherRegularGrid):
+// At(i, j) at grid point (i, j) = -2 .. 3, the face's corners at (0, 0), (1, 0), (1, 1),
+// (0, 1). Where a boundary or an infinitely sharp crease bounds the grid along a grid line
+// lo[d] or hi[d] (d = 0: lines of constant i; -kGridRadius and kGridRadius + 1 when
+// unbounded), the points beyond are -1: the rules there are the regular ones on the grid
+// extended by point reflection through that line (docs/limit.md).
 struct Grid {
-    int vertex[kGridSize * kGridSize];
-    int lo[2], hi[2];
+    static constexpr int kSize = 6, kFirst = -2;
+    int vertex[kSize * kSize];
+    signed char lo[2], hi[2];
     bool bounded; // by some line
 
-    int& At(int i, int j) { return vertex[(i + kGridRadius) * kGridSize + j + kGridRadius]; }
-    int At(int i, int j) const { return vertex[(i + kGridRadius) * kGridSize + j + kGridRadius]; }
+    int At(int i, int j) const { return vertex[(i - kFirst) * kSize + j - kFirst]; }
 };
 
 // The locations that stop in one sub-face: where, how, and the control vertices their
 // stencils read (the same for all of them: every vertex the evaluation names is added,
 // whatever its weight).
 struct Group {
+    // If not regular: per corner of the face, the limit derivatives along its s and t
+    // edges, over the level's vertices (the interpolant's data, found once for all the
+    // locations).
+    struct Tangents {
+        Entries t[4][2];
+    };
+
     const DescentLevel* level;
     int face;
     bool regular;
-    Grid grid; // if regular
-    // If not: per corner of the face, the limit derivatives along its s and t edges, over
-    // the level's vertices (the interpolant's data, found once for all the locations).
-    Entries tangents[4][2];
-    int first, count; // in the stopped jobs
-    std::vector<int> sources;
+    Grid grid;                          // if regular
+    std::unique_ptr<Tangents> tangents; // if not
+    int first, count;                   // in the stopped jobs
+    int firstSource, numSources;        // in Descent::sources
 };
 
 // What every location of a build shares.
@@ -245,6 +251,16 @@ bool IsRegularVertex(const QuadTopology& m, int v) {
     }
     return true;
 }
+
+// The whole kGridSize^2 grid of GatherRegularGrid (the central 6 x 6 and the ring whose
+// rules reach them), with its bounding lines as Grid's.
+struct FullGrid {
+    int vertex[kGridSize * kGridSize];
+    int lo[2], hi[2];
+
+    int& At(int i, int j) { return vertex[(i + kGridRadius) * kGridSize + j + kGridRadius]; }
+    int At(int i, int j) const { return vertex[(i + kGridRadius) * kGridSize + j + kGridRadius]; }
+};
 
 // A vertex on one bounding line of a grid: a regular boundary vertex (three edges), or a
 // vertex of a straight infinitely sharp crease (four edges, the sharp two opposite), with no
@@ -273,21 +289,33 @@ bool IsRegularCurveVertex(const QuadTopology& m, int v) {
     return boundary || (numSharp == 2 && sharp[1] - sharp[0] == 2);
 }
 
-// Whether v may stand at grid point (i, j): inside the bounding lines a regular vertex
-// (`regular`: IsRegularVertex), on one a regular curve vertex, on two a corner of a boundary
-// (one face).
-bool IsRegularGridPoint(const QuadTopology& m, const Grid& grid, int i, int j, int v,
-                        bool regular) {
+// What a vertex may be in a grid (GatherRegularGrid), found once per level.
+enum VertexKind : unsigned char {
+    kRegular = 1,    // IsRegularVertex
+    kCurve = 2,      // IsRegularCurveVertex
+    kGridCorner = 4, // a boundary vertex of one face and two edges
+};
+
+std::vector<unsigned char> GetVertexKinds(const QuadTopology& m) {
+    std::vector<unsigned char> kinds(std::size_t(m.GetNumVertices()));
+#pragma omp parallel for schedule(static) if (m.GetNumVertices() >= topology::kMinParallelItems)
+    for (int v = 0; v < m.GetNumVertices(); ++v) {
+        const bool corner =
+            m.IsVertexBoundary(v) && m.GetNumVertexFaces(v) == 1 && m.GetNumVertexEdges(v) == 2;
+        kinds[std::size_t(v)] = static_cast<unsigned char>(
+            (IsRegularVertex(m, v) ? kRegular : 0) | (IsRegularCurveVertex(m, v) ? kCurve : 0) |
+            (corner ? kGridCorner : 0));
+    }
+    return kinds;
+}
+
+// Whether a vertex of kind `kind` may stand at grid point (i, j): inside the bounding lines
+// a regular vertex, on one a regular curve vertex, on two a corner of a boundary.
+bool IsRegularGridPoint(const FullGrid& grid, int i, int j, unsigned char kind) {
     const int lines =
         int((i == grid.lo[0] && i > -kGridRadius) || (i == grid.hi[0] && i < kGridRadius + 1)) +
         int((j == grid.lo[1] && j > -kGridRadius) || (j == grid.hi[1] && j < kGridRadius + 1));
-    if (lines == 0) {
-        return regular;
-    }
-    if (lines == 1) {
-        return IsRegularCurveVertex(m, v);
-    }
-    return m.IsVertexBoundary(v) && m.GetNumVertexFaces(v) == 1 && m.GetNumVertexEdges(v) == 2;
+    return (kind & (lines == 0 ? kRegular : lines == 1 ? kCurve : kGridCorner)) != 0;
 }
 
 // The grid around `face` (Grid), walked as cells (face, rot): grid corner c of the cell
@@ -295,7 +323,8 @@ bool IsRegularGridPoint(const QuadTopology& m, const Grid& grid, int i, int j, i
 // grid corners e and e + 1) its local edge (rot + e) & 3. False unless every point is
 // regular, the bounding lines are straight and run through the whole grid, and every point
 // the central 6 x 6 reflects is in it.
-bool GatherRegularGrid(const QuadTopology& m, int face, Grid& grid) {
+bool GatherRegularGrid(const QuadTopology& m, const unsigned char* kinds, int face, Grid& out) {
+    FullGrid grid;
     std::fill(grid.vertex, grid.vertex + kGridSize * kGridSize, -1);
     grid.lo[0] = grid.lo[1] = -kGridRadius;
     grid.hi[0] = grid.hi[1] = kGridRadius + 1;
@@ -314,11 +343,10 @@ bool GatherRegularGrid(const QuadTopology& m, int face, Grid& grid) {
                 continue;
             }
             // Refused at once if it may stand nowhere (IsRegularGridPoint decides later).
-            const int at = int(&slot - grid.vertex);
-            if (IsRegularVertex(m, v)) {
-                regular |= std::uint64_t(1) << at;
-            } else if (!IsRegularCurveVertex(m, v) &&
-                       !(m.IsVertexBoundary(v) && m.GetNumVertexFaces(v) == 1)) {
+            const unsigned char kind = kinds[v];
+            if (kind & kRegular) {
+                regular |= std::uint64_t(1) << int(&slot - grid.vertex);
+            } else if (kind == 0) {
                 return false;
             }
             slot = v;
@@ -407,9 +435,18 @@ bool GatherRegularGrid(const QuadTopology& m, int face, Grid& grid) {
             return false;
         }
     }
-    grid.bounded = grid.lo[0] > -kGridRadius || grid.lo[1] > -kGridRadius ||
-                   grid.hi[0] <= kGridRadius || grid.hi[1] <= kGridRadius;
-    if (!grid.bounded) {
+    for (int i = Grid::kFirst; i < Grid::kFirst + Grid::kSize; ++i) {
+        for (int j = Grid::kFirst; j < Grid::kFirst + Grid::kSize; ++j) {
+            out.vertex[(i - Grid::kFirst) * Grid::kSize + j - Grid::kFirst] = grid.At(i, j);
+        }
+    }
+    for (int d = 0; d < 2; ++d) {
+        out.lo[d] = static_cast<signed char>(grid.lo[d]);
+        out.hi[d] = static_cast<signed char>(grid.hi[d]);
+    }
+    out.bounded = grid.lo[0] > -kGridRadius || grid.lo[1] > -kGridRadius ||
+                  grid.hi[0] <= kGridRadius || grid.hi[1] <= kGridRadius;
+    if (!out.bounded) {
         return regular == ~std::uint64_t(0); // every point placed, and regular
     }
     for (int d = 0; d < 2; ++d) {
@@ -420,8 +457,7 @@ bool GatherRegularGrid(const QuadTopology& m, int face, Grid& grid) {
     }
     for (int i = grid.lo[0]; i <= grid.hi[0]; ++i) {
         for (int j = grid.lo[1]; j <= grid.hi[1]; ++j) {
-            const int at = (i + kGridRadius) * kGridSize + j + kGridRadius;
-            if (!IsRegularGridPoint(m, grid, i, j, grid.At(i, j), (regular >> at) & 1)) {
+            if (!IsRegularGridPoint(grid, i, j, kinds[grid.At(i, j)])) {
                 return false;
             }
         }
@@ -536,12 +572,13 @@ constexpr int kSNeighbour[4] = {1, 0, 3, 2}, kTNeighbour[4] = {3, 2, 1, 0};
 // The interpolant's data of a non-regular group (Group::tangents).
 void FindCornerTangents(const stencils::Scheme& scheme, Group& group) {
     const QuadTopology& m = group.level->GetTopology();
+    group.tangents = std::make_unique<Group::Tangents>();
     const int* fv = m.GetFaceVertices(group.face);
     for (int k = 0; k < 4; ++k) {
         AddEdgeTangent(scheme, m, fv[k], fv[kSNeighbour[k]], kCornerA[k] == 0 ? 1.0 : -1.0,
-                       group.tangents[k][0]);
+                       group.tangents->t[k][0]);
         AddEdgeTangent(scheme, m, fv[k], fv[kTNeighbour[k]], kCornerB[k] == 0 ? 1.0 : -1.0,
-                       group.tangents[k][1]);
+                       group.tangents->t[k][1]);
     }
 }
 
@@ -578,7 +615,7 @@ void ForEachRowVertex(const Group& group, const F& f) {
     for (int k = 0; k < 4; ++k) {
         f(3 * k, fv[k], 1.0);
         for (int d = 0; d < 2; ++d) {
-            for (const auto& term : group.tangents[k][d]) {
+            for (const auto& term : group.tangents->t[k][d]) {
                 f(3 * k + 1 + d, term.first, term.second);
             }
         }
@@ -874,6 +911,11 @@ struct Descent {
     std::vector<std::unique_ptr<DescentLevel>> levels;
     std::vector<Group> groups;
     std::vector<Job> stopped;
+    std::vector<int> sources; // of the groups, one after the other
+
+    const int* GetSources(const Group& group) const {
+        return &sources[std::size_t(group.firstSource)];
+    }
 };
 
 // Breadth first: at each level, the locations whose sub-face is regular (or at the deepest
@@ -902,12 +944,13 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
         const int numFaces = static_cast<int>(starts.size());
         starts.push_back(static_cast<int>(jobs.size()));
         std::vector<Group> faces(static_cast<std::size_t>(numFaces));
+        const std::vector<unsigned char> kinds = GetVertexKinds(m);
 #pragma omp parallel for schedule(dynamic, 64) if (numFaces >= 256)
         for (int g = 0; g < numFaces; ++g) {
             Group& group = faces[std::size_t(g)];
             group.level = &level;
             group.face = jobs[std::size_t(starts[std::size_t(g)])].face;
-            group.regular = GatherRegularGrid(m, group.face, group.grid);
+            group.regular = GatherRegularGrid(m, kinds.data(), group.face, group.grid);
         }
         const bool last = depth == ctx.deepestLevel;
         std::vector<int> seeds;
@@ -934,9 +977,10 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
                 level.ForEachSource(v, [&marks](int c, double) { marks.Add(c, 0.0); });
             });
             marks.Emit(scratch);
-            group.sources.resize(scratch.size());
-            for (std::size_t k = 0; k < scratch.size(); ++k) {
-                group.sources[k] = scratch[k].first;
+            group.firstSource = static_cast<int>(out.sources.size());
+            group.numSources = static_cast<int>(scratch.size());
+            for (const auto& entry : scratch) {
+                out.sources.push_back(entry.first);
             }
             out.groups.push_back(std::move(group));
         }
@@ -984,12 +1028,12 @@ public:
     explicit GroupColumns(int numControl)
         : _columnOf(std::size_t(numControl), -1) {}
 
-    void Build(const Group& group) {
-        const std::vector<int>& sources = group.sources;
-        for (std::size_t u = 0; u < sources.size(); ++u) {
+    void Build(const Group& group, const int* sources) {
+        const std::size_t numSources = std::size_t(group.numSources);
+        for (std::size_t u = 0; u < numSources; ++u) {
             _columnOf[std::size_t(sources[u])] = static_cast<int>(u);
         }
-        _starts.assign(sources.size() + 1, 0);
+        _starts.assign(numSources + 1, 0);
         auto forEachEntry = [&group, this](const auto& f) {
             ForEachRowVertex(group, [&](int row, int v, double x) {
                 group.level->ForEachSource(
@@ -997,7 +1041,7 @@ public:
             });
         };
         forEachEntry([this](int column, int, double) { ++_starts[std::size_t(column) + 1]; });
-        for (std::size_t u = 0; u < sources.size(); ++u) {
+        for (std::size_t u = 0; u < numSources; ++u) {
             _starts[u + 1] += _starts[u];
         }
         _rows.resize(std::size_t(_starts.back()));
@@ -1008,8 +1052,8 @@ public:
             _rows[std::size_t(at)] = row;
             _weights[std::size_t(at)] = x;
         });
-        for (int c : sources) {
-            _columnOf[std::size_t(c)] = -1;
+        for (std::size_t u = 0; u < numSources; ++u) {
+            _columnOf[std::size_t(sources[u])] = -1;
         }
     }
 
@@ -1053,8 +1097,7 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
         offsets(static_cast<std::size_t>(numLocations));
     for (const Group& group : groups) {
         for (int k = group.first; k < group.first + group.count; ++k) {
-            sizes[std::size_t(stopped[std::size_t(k)].location)] =
-                static_cast<int>(group.sources.size());
+            sizes[std::size_t(stopped[std::size_t(k)].location)] = group.numSources;
             result.numInterpolated += group.regular ? 0 : 1;
         }
     }
@@ -1081,7 +1124,8 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
         for (int g = 0; g < numGroups; ++g) {
             const Group& group = groups[std::size_t(g)];
             try {
-                columns.Build(group);
+                const int* groupSources = descent.GetSources(group);
+                columns.Build(group, groupSources);
                 for (int k = group.first; k < group.first + group.count; ++k) {
                     const Job& job = stopped[std::size_t(k)];
                     if (group.regular) {
@@ -1091,7 +1135,7 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
                     }
                     ToPtexUnits(job, group.regular ? 36 : 12, rows);
                     const std::size_t at = std::size_t(offsets[std::size_t(job.location)]);
-                    std::copy(group.sources.begin(), group.sources.end(), &sources[at]);
+                    std::copy(groupSources, groupSources + group.numSources, &sources[at]);
                     if (both) {
                         columns.Write(rows, single, at, &twin);
                     } else {
