@@ -39,8 +39,8 @@ using Entries = std::vector<std::pair<int, double>>;
 // refinement at grid parameters, tests/limitLocationTest.cpp).
 constexpr int kPatchRings = 4;
 // The regular test's grid: the basis functions read the 6 x 6 vertices -2 .. 3 around the
-// face, the rules that refine them one ring more.
-constexpr int kGridRadius = 3;
+// face, and the rules that make the children's 6 x 6 read those same vertices (docs/limit.md).
+constexpr int kGridRadius = 2;
 constexpr int kGridSize = 2 * kGridRadius + 2;
 // The basis tables' resolution: 2^14 nodes per unit for binary schemes.
 constexpr long long kBasisNodesPerUnit = 1 << 14;
@@ -329,7 +329,7 @@ bool GatherRegularGrid(const QuadTopology& m, const unsigned char* kinds, int fa
     grid.lo[0] = grid.lo[1] = -kGridRadius;
     grid.hi[0] = grid.hi[1] = kGridRadius + 1;
     std::uint64_t regular = 0; // per slot, whether IsRegularVertex
-    static_assert(kGridSize * kGridSize <= 64, "one bit per slot");
+    static_assert(kGridSize * kGridSize < 64, "one bit per slot");
     static constexpr int kCorner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
     auto place = [&](int f, int rot, int ci, int cj) {
         const int* fv = m.GetFaceVertices(f);
@@ -447,7 +447,8 @@ bool GatherRegularGrid(const QuadTopology& m, const unsigned char* kinds, int fa
     out.bounded = grid.lo[0] > -kGridRadius || grid.lo[1] > -kGridRadius ||
                   grid.hi[0] <= kGridRadius || grid.hi[1] <= kGridRadius;
     if (!out.bounded) {
-        return regular == ~std::uint64_t(0); // every point placed, and regular
+        // Every point placed, and regular.
+        return regular == (std::uint64_t(1) << (kGridSize * kGridSize)) - 1;
     }
     for (int d = 0; d < 2; ++d) {
         // The central points (-2 .. 3) reflect to 2 line - x: in the grid.
