@@ -510,9 +510,10 @@ void EvaluateRegular(const Context& ctx, const Job& job, RowWeights& out) {
     double fs[6], ds[6], ft[6], dt[6];
     ctx.basis.EvaluateShifts(job.s, -2, 6, fs, ds);
     ctx.basis.EvaluateShifts(job.t, -2, 6, ft, dt);
-    for (int k = 0; k < 36; ++k) {
-        const int i = k % 6, j = k / 6;
-        out.Set(k, fs[i] * ft[j], ds[i] * ft[j], fs[i] * dt[j]);
+    for (int j = 0; j < 6; ++j) {
+        for (int i = 0; i < 6; ++i) {
+            out.Set(i + 6 * j, fs[i] * ft[j], ds[i] * ft[j], fs[i] * dt[j]);
+        }
     }
 }
 
@@ -605,10 +606,12 @@ void EvaluateInterpolant(const Job& job, RowWeights& out) {
 template <class F>
 void ForEachRowVertex(const Group& group, const F& f) {
     if (group.regular) {
-        // Row k: grid point (k % 6 - 2, k / 6 - 2).
-        for (int k = 0; k < 36; ++k) {
-            ForEachGridTerm(group.grid, k % 6 - 2, k / 6 - 2, 1.0,
-                            [&f, k](int v, double x) { f(k, v, x); });
+        // Row i + 6 j: grid point (i - 2, j - 2).
+        for (int j = 0; j < 6; ++j) {
+            for (int i = 0; i < 6; ++i) {
+                ForEachGridTerm(group.grid, i - 2, j - 2, 1.0,
+                                [&f, k = i + 6 * j](int v, double x) { f(k, v, x); });
+            }
         }
         return;
     }
@@ -1004,16 +1007,19 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
     return out;
 }
 
-// A location's row weights from the level's sub-face units to the ptex face's: the
-// derivatives along s and t become du and dv (Job::GetJac, Job::scale).
-void ToPtexUnits(const Job& job, int numRows, RowWeights& rows) {
-    const double(&jac)[2][2] = job.GetJac();
-    for (int k = 0; k < numRows; ++k) {
-        const double s0 = rows.ds[k] * job.scale, t0 = rows.dt[k] * job.scale;
-        rows.ds[k] = jac[0][0] * s0 + jac[1][0] * t0;
-        rows.dt[k] = jac[0][1] * s0 + jac[1][1] * t0;
+// The map from a location's derivatives along its level's sub-face (s, t) to its ptex
+// face's (du, dv): m[r][k] weighs the sub-face's derivative k in ptex derivative r.
+struct ToPtex {
+    double m[2][2];
+    explicit ToPtex(const Job& job) {
+        const double(&jac)[2][2] = job.GetJac();
+        for (int r = 0; r < 2; ++r) {
+            for (int k = 0; k < 2; ++k) {
+                m[r][k] = jac[k][r] * job.scale;
+            }
+        }
     }
-}
+};
 
 // Where a location's weights go: entry `at` on of each array.
 template <class REAL>
@@ -1059,18 +1065,20 @@ public:
     }
 
     // One location's stencil from its row weights, at entry `at` of `out` (and of `twin`).
-    void Write(const RowWeights& rows, const Weights<float>& out, std::size_t at,
-               const Weights<double>* twin) const {
+    void Write(const RowWeights& rows, const ToPtex& toPtex, const Weights<float>& out,
+               std::size_t at, const Weights<double>* twin) const {
+        const double(&m)[2][2] = toPtex.m;
         const std::size_t numColumns = _starts.size() - 1;
         for (std::size_t u = 0; u < numColumns; ++u) {
-            double w = 0, du = 0, dv = 0;
+            double w = 0, ds = 0, dt = 0;
             for (int e = _starts[u]; e < _starts[u + 1]; ++e) {
                 const int row = _rows[std::size_t(e)];
                 const double x = _weights[std::size_t(e)];
                 w += rows.w[row] * x;
-                du += rows.ds[row] * x;
-                dv += rows.dt[row] * x;
+                ds += rows.ds[row] * x;
+                dt += rows.dt[row] * x;
             }
+            const double du = m[0][0] * ds + m[0][1] * dt, dv = m[1][0] * ds + m[1][1] * dt;
             out.w[at + u] = float(w);
             out.du[at + u] = float(du);
             out.dv[at + u] = float(dv);
@@ -1134,13 +1142,12 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
                     } else {
                         EvaluateInterpolant(job, rows);
                     }
-                    ToPtexUnits(job, group.regular ? 36 : 12, rows);
                     const std::size_t at = std::size_t(offsets[std::size_t(job.location)]);
                     std::copy(groupSources, groupSources + group.numSources, &sources[at]);
                     if (both) {
-                        columns.Write(rows, single, at, &twin);
+                        columns.Write(rows, ToPtex(job), single, at, &twin);
                     } else {
-                        columns.Write(rows, single, at, nullptr);
+                        columns.Write(rows, ToPtex(job), single, at, nullptr);
                     }
                 }
             } catch (...) {
