@@ -103,6 +103,33 @@ private:
     std::vector<int> _touched;
 };
 
+// A set of control vertices, its members listed in order (a group's sources).
+class SourceSet {
+public:
+    explicit SourceSet(int numControl)
+        : _in(std::size_t(numControl), 0) {}
+
+    void Add(int c) {
+        if (!_in[std::size_t(c)]) {
+            _in[std::size_t(c)] = 1;
+            _members.push_back(c);
+        }
+    }
+    // Appends the members to `out`, sorted, and empties the set.
+    void MoveTo(std::vector<int>& out) {
+        std::sort(_members.begin(), _members.end());
+        for (int c : _members) {
+            _in[std::size_t(c)] = 0;
+        }
+        out.insert(out.end(), _members.begin(), _members.end());
+        _members.clear();
+    }
+
+private:
+    std::vector<char> _in;
+    std::vector<int> _members;
+};
+
 // The faces within `rings` vertex rings of some faces of a level (the seeds, sorted and
 // unique: patch face k is seed k), as a topology of their own.
 struct Patch {
@@ -931,8 +958,8 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
     std::vector<std::unique_ptr<DescentLevel>>& levels = out.levels;
     levels.push_back(std::make_unique<DescentLevel>(internal::RefinerAccess::GetLevel(refiner, 0),
                                                     refiner.GetControlMap()));
-    Composer composer(refiner.GetNumControlVertices()), marks(refiner.GetNumControlVertices());
-    Entries scratch;
+    Composer composer(refiner.GetNumControlVertices());
+    SourceSet sources(refiner.GetNumControlVertices());
     const int n = ctx.arity;
     out.stopped.reserve(jobs.size());
     for (int depth = 0; !jobs.empty(); ++depth) {
@@ -978,14 +1005,11 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
             // composed once, and their control vertices are the group's sources.
             ForEachReadVertex(group, [&](int v) {
                 level.Ensure(v, composer);
-                level.ForEachSource(v, [&marks](int c, double) { marks.Add(c, 0.0); });
+                level.ForEachSource(v, [&sources](int c, double) { sources.Add(c); });
             });
-            marks.Emit(scratch);
             group.firstSource = static_cast<int>(out.sources.size());
-            group.numSources = static_cast<int>(scratch.size());
-            for (const auto& entry : scratch) {
-                out.sources.push_back(entry.first);
-            }
+            sources.MoveTo(out.sources);
+            group.numSources = static_cast<int>(out.sources.size()) - group.firstSource;
             out.groups.push_back(std::move(group));
         }
         if (next.empty()) {
@@ -1064,6 +1088,42 @@ public:
         }
     }
 
+    // The stencil of a group's only location, summed as the rows' entries come (no
+    // columns built: they would be read once).
+    void WriteOne(const Group& group, const int* sources, const RowWeights& rows,
+                  const ToPtex& toPtex, const Weights<float>& out, std::size_t at,
+                  const Weights<double>* twin) {
+        const std::size_t numSources = std::size_t(group.numSources);
+        for (std::size_t u = 0; u < numSources; ++u) {
+            _columnOf[std::size_t(sources[u])] = static_cast<int>(u);
+        }
+        _sums.assign(3 * numSources, 0.0);
+        ForEachRowVertex(group, [&](int row, int v, double x) {
+            const double w = rows.w[row] * x, ds = rows.ds[row] * x, dt = rows.dt[row] * x;
+            group.level->ForEachSource(v, [&](int c, double y) {
+                double* sum = &_sums[3 * std::size_t(_columnOf[std::size_t(c)])];
+                sum[0] += w * y;
+                sum[1] += ds * y;
+                sum[2] += dt * y;
+            });
+        });
+        const double(&m)[2][2] = toPtex.m;
+        for (std::size_t u = 0; u < numSources; ++u) {
+            _columnOf[std::size_t(sources[u])] = -1;
+            const double* sum = &_sums[3 * u];
+            const double du = m[0][0] * sum[1] + m[0][1] * sum[2];
+            const double dv = m[1][0] * sum[1] + m[1][1] * sum[2];
+            out.w[at + u] = float(sum[0]);
+            out.du[at + u] = float(du);
+            out.dv[at + u] = float(dv);
+            if (twin) {
+                twin->w[at + u] = sum[0];
+                twin->du[at + u] = du;
+                twin->dv[at + u] = dv;
+            }
+        }
+    }
+
     // One location's stencil from its row weights, at entry `at` of `out` (and of `twin`).
     void Write(const RowWeights& rows, const ToPtex& toPtex, const Weights<float>& out,
                std::size_t at, const Weights<double>* twin) const {
@@ -1093,7 +1153,7 @@ public:
 private:
     std::vector<int> _columnOf; // per control vertex, its column in the group being built
     std::vector<int> _starts, _fill, _rows;
-    std::vector<double> _weights;
+    std::vector<double> _weights, _sums;
 };
 
 // The tables of the stopped locations, each location's weights written in place.
@@ -1134,7 +1194,12 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
             const Group& group = groups[std::size_t(g)];
             try {
                 const int* groupSources = descent.GetSources(group);
-                columns.Build(group, groupSources);
+                // A group of one location sums its rows' entries as they come; larger ones
+                // build the columns once and read them per location.
+                const bool one = group.count == 1;
+                if (!one) {
+                    columns.Build(group, groupSources);
+                }
                 for (int k = group.first; k < group.first + group.count; ++k) {
                     const Job& job = stopped[std::size_t(k)];
                     if (group.regular) {
@@ -1144,7 +1209,11 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
                     }
                     const std::size_t at = std::size_t(offsets[std::size_t(job.location)]);
                     std::copy(groupSources, groupSources + group.numSources, &sources[at]);
-                    if (both) {
+                    // (Each call with a constant last argument: the compiler drops the test.)
+                    if (one) {
+                        columns.WriteOne(group, groupSources, rows, ToPtex(job), single, at,
+                                         both ? &twin : nullptr);
+                    } else if (both) {
                         columns.Write(rows, ToPtex(job), single, at, &twin);
                     } else {
                         columns.Write(rows, ToPtex(job), single, at, nullptr);
