@@ -89,23 +89,37 @@ bool EdgesKeepTheirRules(const TagView& tags, int w) {
     return tags.mesh.GetVertexSharpness(w) == 0;
 }
 
+// The edge by which the curve through w goes on from `edge` (WalkLine's next), or -1 where
+// it ends.
+int GetNextCurveEdge(const TagView& tags, int w, int edge) {
+    if (EndsCurve(tags, w)) {
+        return -1;
+    }
+    for (int i = 0; i < tags.mesh.GetNumVertexEdges(w); ++i) {
+        const int e = tags.mesh.GetVertexEdge(w, i);
+        if (e != edge && IsCurveEdge(tags, e)) {
+            return e;
+        }
+    }
+    return -1;
+}
+
+// The vertices along the curve through v from ring edge i (a curve edge), `count` at most.
+std::vector<int> WalkCurve(const TagView& tags, int v, int i, int count) {
+    return WalkLine(tags.mesh, v, i, count,
+                    [&tags](int w, int edge) { return GetNextCurveEdge(tags, w, edge); });
+}
+
 // Whether the curve through w runs on regularly for kCurveReach vertices both ways: the
 // curve rules that refine w's neighbourhood read that far along it.
 bool CurveRunsOn(const TagView& tags, int w) {
-    const QuadTopology& mesh = tags.mesh;
-    for (int i = 0; i < mesh.GetNumVertexEdges(w); ++i) {
-        int edge = mesh.GetVertexEdge(w, i), x = w;
-        for (int step = 0; step < kCurveReach && IsCurveEdge(tags, edge); ++step) {
-            x = Other(mesh, edge, x);
+    for (int i = 0; i < tags.mesh.GetNumVertexEdges(w); ++i) {
+        if (!IsCurveEdge(tags, tags.mesh.GetVertexEdge(w, i))) {
+            continue;
+        }
+        for (int x : WalkCurve(tags, w, i, kCurveReach)) {
             if (EndsCurve(tags, x) || !EdgesKeepTheirRules(tags, x)) {
                 return false;
-            }
-            for (int k = 0; k < mesh.GetNumVertexEdges(x); ++k) {
-                const int e = mesh.GetVertexEdge(x, k);
-                if (e != edge && IsCurveEdge(tags, e)) {
-                    edge = e;
-                    break;
-                }
             }
         }
     }
@@ -115,24 +129,11 @@ bool CurveRunsOn(const TagView& tags, int w) {
 // Whether vertex w is on the curve through v: reached from v along curve edges within
 // `steps` vertices.
 bool IsOnCurveOf(const TagView& tags, int v, int w, int steps) {
-    const QuadTopology& mesh = tags.mesh;
-    for (int i = 0; i < mesh.GetNumVertexEdges(v); ++i) {
-        int edge = mesh.GetVertexEdge(v, i), x = v;
-        for (int step = 0; step < steps && IsCurveEdge(tags, edge); ++step) {
-            x = Other(mesh, edge, x);
-            if (x == w) {
+    for (int i = 0; i < tags.mesh.GetNumVertexEdges(v); ++i) {
+        if (IsCurveEdge(tags, tags.mesh.GetVertexEdge(v, i))) {
+            const std::vector<int> line = WalkCurve(tags, v, i, steps);
+            if (std::find(line.begin(), line.end(), w) != line.end()) {
                 return true;
-            }
-            const int previous = edge;
-            for (int k = 0; k < mesh.GetNumVertexEdges(x); ++k) {
-                const int e = mesh.GetVertexEdge(x, k);
-                if (e != previous && IsCurveEdge(tags, e)) {
-                    edge = e;
-                    break;
-                }
-            }
-            if (edge == previous) {
-                break;
             }
         }
     }
@@ -259,25 +260,13 @@ LimitTangents LagrangeFourPoint::GetLimitTangents(const QuadTopology& mesh, int 
     }
     LimitTangents t;
     t.exact = true;
-    auto along = [&](int w, int edge) {
-        if (EndsCurve(tags, w)) {
-            return -1;
-        }
-        for (int i = 0; i < mesh.GetNumVertexEdges(w); ++i) {
-            const int e = mesh.GetVertexEdge(w, i);
-            if (e != edge && IsCurveEdge(tags, e)) {
-                return e;
-            }
-        }
-        return -1;
-    };
     const int curveClass = mesh.GetEdgeDirection(mesh.GetVertexEdge(v, first));
     t.duClass = curveClass;
     t.dvClass = 1 - curveClass;
     const std::vector<double>& derivative = _rules->derivatives[curveClass];
     const int h = static_cast<int>(derivative.size() - 1) / 2;
-    if (!AddLineMask(derivative, WalkLine(mesh, v, second, h, along), v,
-                     WalkLine(mesh, v, first, h, along), 1.0, t.du)) {
+    if (!AddLineMask(derivative, WalkCurve(tags, v, second, h), v, WalkCurve(tags, v, first, h),
+                     1.0, t.du)) {
         t.exact = false;
         t.du.clear();
         t.du.emplace_back(Other(mesh, mesh.GetVertexEdge(v, first), v), 0.5);
