@@ -229,11 +229,12 @@ private:
 // unbounded), the points beyond are -1: the rules there are the regular ones on the grid
 // extended by point reflection through that line (docs/limit.md).
 struct Grid {
-    static constexpr int kSize = 6, kFirst = -2;
+    static constexpr int kSize = kGridSize, kFirst = -kGridRadius;
     int vertex[kSize * kSize];
-    signed char lo[2], hi[2];
+    int lo[2], hi[2];
     bool bounded; // by some line
 
+    int& At(int i, int j) { return vertex[(i - kFirst) * kSize + j - kFirst]; }
     int At(int i, int j) const { return vertex[(i - kFirst) * kSize + j - kFirst]; }
 };
 
@@ -278,16 +279,6 @@ bool IsRegularVertex(const QuadTopology& m, int v) {
     }
     return true;
 }
-
-// The whole kGridSize^2 grid of GatherRegularGrid (the central 6 x 6 and the ring whose
-// rules reach them), with its bounding lines as Grid's.
-struct FullGrid {
-    int vertex[kGridSize * kGridSize];
-    int lo[2], hi[2];
-
-    int& At(int i, int j) { return vertex[(i + kGridRadius) * kGridSize + j + kGridRadius]; }
-    int At(int i, int j) const { return vertex[(i + kGridRadius) * kGridSize + j + kGridRadius]; }
-};
 
 // A vertex on one bounding line of a grid: a regular boundary vertex (three edges), or a
 // vertex of a straight infinitely sharp crease (four edges, the sharp two opposite), with no
@@ -338,159 +329,188 @@ std::vector<unsigned char> GetVertexKinds(const QuadTopology& m) {
 
 // Whether a vertex of kind `kind` may stand at grid point (i, j): inside the bounding lines
 // a regular vertex, on one a regular curve vertex, on two a corner of a boundary.
-bool IsRegularGridPoint(const FullGrid& grid, int i, int j, unsigned char kind) {
+bool IsRegularGridPoint(const Grid& grid, int i, int j, unsigned char kind) {
     const int lines =
         int((i == grid.lo[0] && i > -kGridRadius) || (i == grid.hi[0] && i < kGridRadius + 1)) +
         int((j == grid.lo[1] && j > -kGridRadius) || (j == grid.hi[1] && j < kGridRadius + 1));
     return (kind & (lines == 0 ? kRegular : lines == 1 ? kCurve : kGridCorner)) != 0;
 }
 
-// The grid around `face` (Grid), walked as cells (face, rot): grid corner c of the cell
-// ((0,0), (1,0), (1,1), (0,1)) is the face's corner (rot + c) & 3, and cell edge e (between
-// grid corners e and e + 1) its local edge (rot + e) & 3. False unless every point is
-// regular, the bounding lines are straight and run through the whole grid, and every point
-// the central 6 x 6 reflects is in it.
-bool GatherRegularGrid(const QuadTopology& m, const unsigned char* kinds, int face, Grid& out) {
-    FullGrid grid;
-    std::fill(grid.vertex, grid.vertex + kGridSize * kGridSize, -1);
-    grid.lo[0] = grid.lo[1] = -kGridRadius;
-    grid.hi[0] = grid.hi[1] = kGridRadius + 1;
-    std::uint64_t regular = 0; // per slot, whether IsRegularVertex
-    static_assert(kGridSize * kGridSize < 64, "one bit per slot");
-    static constexpr int kCorner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-    auto place = [&](int f, int rot, int ci, int cj) {
-        const int* fv = m.GetFaceVertices(f);
-        for (int c = 0; c < 4; ++c) {
-            int& slot = grid.At(ci + kCorner[c][0], cj + kCorner[c][1]);
-            const int v = fv[(rot + c) & 3];
-            if (slot >= 0) {
-                if (slot != v) {
-                    return false;
-                }
-                continue;
-            }
-            // Refused at once if it may stand nowhere (IsRegularGridPoint decides later).
-            const unsigned char kind = kinds[v];
-            if (kind & kRegular) {
-                regular |= std::uint64_t(1) << int(&slot - grid.vertex);
-            } else if (kind == 0) {
+// The walk of GatherRegularGrid over the cells (face, rot) around a face: grid corner c of
+// a cell ((0,0), (1,0), (1,1), (0,1)) is the face's corner (rot + c) & 3, and cell edge e
+// (between grid corners e and e + 1) its local edge (rot + e) & 3.
+class GridWalk {
+public:
+    GridWalk(const QuadTopology& m, const unsigned char* kinds, Grid& grid)
+        : _m(m)
+        , _kinds(kinds)
+        , _grid(grid) {}
+
+    // False unless every point is regular, the bounding lines are straight and run through
+    // the whole grid, and every point the grid reflects is in it.
+    bool Run(int face) {
+        std::fill(_grid.vertex, _grid.vertex + kGridSize * kGridSize, -1);
+        _grid.lo[0] = _grid.lo[1] = -kGridRadius;
+        _grid.hi[0] = _grid.hi[1] = kGridRadius + 1;
+        if (!WalkColumn(face)) {
+            return false;
+        }
+        // Each row out to both sides; every row ends at the same lines.
+        for (std::size_t c = 0; c < _numCells; ++c) {
+            int ends[2];
+            if (!WalkRow(_column[c], ends) ||
+                (c > 0 && (ends[0] != _grid.lo[0] || ends[1] != _grid.hi[0]))) {
                 return false;
             }
-            slot = v;
+            _grid.lo[0] = ends[0];
+            _grid.hi[0] = ends[1];
         }
-        return true;
+        return IsRegular();
+    }
+
+private:
+    struct Cell {
+        int f, rot, cj;
     };
     // Across cell edge e: kCrossed, kBounded at a boundary or an infinitely sharp crease
     // (without edge twins: non-manifold edges have rules of their own), else kRefused.
     enum Step { kCrossed, kBounded, kRefused };
-    auto step = [&m](int& f, int& rot, int e) {
+
+    Step Cross(int& f, int& rot, int e) const {
         const int local = (rot + e) & 3;
-        const float sharpness = m.GetEdgeSharpness(m.GetFaceEdges(f)[local]);
-        if (!m.HasFaceNeighbor(f, local) || sharpness >= QuadTopology::kInfiniteSharpness) {
-            return m.HasTwins() ? kRefused : kBounded;
+        const float sharpness = _m.GetEdgeSharpness(_m.GetFaceEdges(f)[local]);
+        if (!_m.HasFaceNeighbor(f, local) || sharpness >= QuadTopology::kInfiniteSharpness) {
+            return _m.HasTwins() ? kRefused : kBounded;
         }
         if (sharpness > 0.0f) {
             return kRefused;
         }
-        const int k = m.GetFaceNeighborEdge(f, local);
-        f = m.GetFaceNeighbor(f, local);
+        const int k = _m.GetFaceNeighborEdge(f, local);
+        f = _m.GetFaceNeighbor(f, local);
         rot = (k - ((e + 2) & 3)) & 3;
         return kCrossed;
-    };
-    // The column i = 0 from the face up, then down: its cells, and the lines bounding it.
-    struct Cell {
-        int f, rot, cj;
-    };
-    std::array<Cell, 2 * kGridRadius + 1> column;
-    std::size_t numCells = 0;
-    column[numCells++] = {face, 0, 0};
-    for (int dir : {2, 0}) {
-        int f = face, rot = 0;
-        for (int k = 1; k <= kGridRadius; ++k) {
-            const Step crossed = step(f, rot, dir);
-            if (crossed == kRefused) {
+    }
+
+    // The cell's corners into the grid; false if a point would take two vertices, or a
+    // vertex that may stand nowhere (IsRegularGridPoint decides the rest in IsRegular).
+    bool Place(int f, int rot, int ci, int cj) {
+        static constexpr int kCorner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        const int* fv = _m.GetFaceVertices(f);
+        for (int c = 0; c < 4; ++c) {
+            int& slot = _grid.At(ci + kCorner[c][0], cj + kCorner[c][1]);
+            const int v = fv[(rot + c) & 3];
+            if (slot >= 0 && slot != v) {
                 return false;
             }
-            if (crossed == kBounded) {
-                (dir == 2 ? grid.hi[1] : grid.lo[1]) = dir == 2 ? k : 1 - k;
-                break;
-            }
-            column[numCells++] = {f, rot, dir == 2 ? k : -k};
-        }
-    }
-    // Each row out to both sides; every row ends at the same lines, and the cells along a
-    // bounding line of the column are bounded there too.
-    bool first = true;
-    for (std::size_t c = 0; c < numCells; ++c) {
-        const Cell& start = column[c];
-        int ends[2];
-        for (int side : {1, 3}) {
-            int g = start.f, grot = start.rot, ci = 0;
-            for (;;) {
-                if (!place(g, grot, ci, start.cj)) {
+            if (slot < 0) {
+                const unsigned char kind = _kinds[v];
+                if (kind == 0) {
                     return false;
                 }
-                for (int dir : {0, 2}) {
-                    const int line = dir == 2 ? grid.hi[1] : grid.lo[1];
-                    const bool bounded = dir == 2 ? start.cj + 1 == line && line <= kGridRadius
-                                                  : start.cj == line && line > -kGridRadius;
-                    int h = g, hrot = grot;
-                    if (bounded && step(h, hrot, dir) != kBounded) {
-                        return false;
-                    }
-                }
-                if (std::abs(ci) == kGridRadius) {
-                    ends[side == 1 ? 1 : 0] = side == 1 ? kGridRadius + 1 : -kGridRadius;
-                    break;
-                }
-                const Step crossed = step(g, grot, side);
+                _regular |= std::uint64_t(kind & kRegular) << int(&slot - _grid.vertex);
+                slot = v;
+            }
+        }
+        return true;
+    }
+
+    // The column i = 0 from the face up, then down: its cells, and the lines bounding it.
+    bool WalkColumn(int face) {
+        _numCells = 0;
+        _column[_numCells++] = {face, 0, 0};
+        for (int dir : {2, 0}) {
+            int f = face, rot = 0;
+            for (int k = 1; k <= kGridRadius; ++k) {
+                const Step crossed = Cross(f, rot, dir);
                 if (crossed == kRefused) {
                     return false;
                 }
                 if (crossed == kBounded) {
-                    ends[side == 1 ? 1 : 0] = side == 1 ? ci + 1 : ci;
+                    (dir == 2 ? _grid.hi[1] : _grid.lo[1]) = dir == 2 ? k : 1 - k;
                     break;
                 }
-                ci += side == 1 ? 1 : -1;
+                _column[_numCells++] = {f, rot, dir == 2 ? k : -k};
             }
         }
-        if (first) {
-            grid.lo[0] = ends[0];
-            grid.hi[0] = ends[1];
-            first = false;
-        } else if (ends[0] != grid.lo[0] || ends[1] != grid.hi[0]) {
-            return false;
+        return true;
+    }
+
+    // Row start.cj out to both sides, its cells placed; ends: the lines that bound it. The
+    // cells along a bounding line of the column must be bounded there too.
+    bool WalkRow(const Cell& start, int ends[2]) {
+        for (int side : {1, 3}) {
+            const int sign = side == 1 ? 1 : -1;
+            int g = start.f, grot = start.rot, ci = 0;
+            for (;;) {
+                if (!Place(g, grot, ci, start.cj) || !IsBoundedAlongTheColumn(g, grot, start.cj)) {
+                    return false;
+                }
+                if (std::abs(ci) == kGridRadius) {
+                    ends[side == 1] = side == 1 ? kGridRadius + 1 : -kGridRadius;
+                    break;
+                }
+                const Step crossed = Cross(g, grot, side);
+                if (crossed == kRefused) {
+                    return false;
+                }
+                if (crossed == kBounded) {
+                    ends[side == 1] = side == 1 ? ci + 1 : ci;
+                    break;
+                }
+                ci += sign;
+            }
         }
+        return true;
     }
-    for (int i = Grid::kFirst; i < Grid::kFirst + Grid::kSize; ++i) {
-        for (int j = Grid::kFirst; j < Grid::kFirst + Grid::kSize; ++j) {
-            out.vertex[(i - Grid::kFirst) * Grid::kSize + j - Grid::kFirst] = grid.At(i, j);
-        }
-    }
-    for (int d = 0; d < 2; ++d) {
-        out.lo[d] = static_cast<signed char>(grid.lo[d]);
-        out.hi[d] = static_cast<signed char>(grid.hi[d]);
-    }
-    out.bounded = grid.lo[0] > -kGridRadius || grid.lo[1] > -kGridRadius ||
-                  grid.hi[0] <= kGridRadius || grid.hi[1] <= kGridRadius;
-    if (!out.bounded) {
-        // Every point placed, and regular.
-        return regular == (std::uint64_t(1) << (kGridSize * kGridSize)) - 1;
-    }
-    for (int d = 0; d < 2; ++d) {
-        // The central points (-2 .. 3) reflect to 2 line - x: in the grid.
-        if (2 * grid.hi[d] - 3 < grid.lo[d] || 2 * grid.lo[d] + 2 > grid.hi[d]) {
-            return false;
-        }
-    }
-    for (int i = grid.lo[0]; i <= grid.hi[0]; ++i) {
-        for (int j = grid.lo[1]; j <= grid.hi[1]; ++j) {
-            if (!IsRegularGridPoint(grid, i, j, kinds[grid.At(i, j)])) {
+
+    bool IsBoundedAlongTheColumn(int g, int grot, int cj) const {
+        for (int dir : {0, 2}) {
+            const int line = dir == 2 ? _grid.hi[1] : _grid.lo[1];
+            const bool bounded = dir == 2 ? cj + 1 == line && line <= kGridRadius
+                                          : cj == line && line > -kGridRadius;
+            int h = g, hrot = grot;
+            if (bounded && Cross(h, hrot, dir) != kBounded) {
                 return false;
             }
         }
+        return true;
     }
-    return true;
+
+    // The checks once the grid is placed.
+    bool IsRegular() {
+        _grid.bounded = _grid.lo[0] > -kGridRadius || _grid.lo[1] > -kGridRadius ||
+                        _grid.hi[0] <= kGridRadius || _grid.hi[1] <= kGridRadius;
+        if (!_grid.bounded) {
+            // Every point placed, and regular.
+            return _regular == (std::uint64_t(1) << (kGridSize * kGridSize)) - 1;
+        }
+        for (int d = 0; d < 2; ++d) {
+            // The points -2 .. 3 reflect to 2 line - x: in the grid.
+            if (2 * _grid.hi[d] - 3 < _grid.lo[d] || 2 * _grid.lo[d] + 2 > _grid.hi[d]) {
+                return false;
+            }
+        }
+        for (int i = _grid.lo[0]; i <= _grid.hi[0]; ++i) {
+            for (int j = _grid.lo[1]; j <= _grid.hi[1]; ++j) {
+                if (!IsRegularGridPoint(_grid, i, j, _kinds[_grid.At(i, j)])) {
+                    return false;
+                }
+            }
+        }
+        return true;
+    }
+
+    static_assert(kGridSize * kGridSize < 64, "one bit per slot");
+    const QuadTopology& _m;
+    const unsigned char* _kinds;
+    Grid& _grid;
+    std::uint64_t _regular = 0; // per slot, whether its vertex is IsRegularVertex
+    std::array<Cell, 2 * kGridRadius + 1> _column;
+    std::size_t _numCells = 0;
+};
+
+bool GatherRegularGrid(const QuadTopology& m, const unsigned char* kinds, int face, Grid& grid) {
+    return GridWalk(m, kinds, grid).Run(face);
 }
 
 // Grid point (i, j) of a regular group as f(vertex, weight) over the vertices: itself, or
