@@ -8,6 +8,7 @@
 //   BM_LimitBuild/<isubd|osd>/<mesh>/<level>   limit stencils (position, du, dv): isubd one per
 //                                              vertex of the level, OpenSubdiv one per point
 //                                              of the same (u,v) grid on every ptex face
+//   BM_LimitBuild/isubdloc/<mesh>/<level>      isubd's location factory at OpenSubdiv's points
 //   BM_LimitEval/<table>-<evaluator>/<mesh>/<level>  one evaluation of xyz, du and dv
 //   BM_LocationBuild/<isubd|osd>/<mesh>        limit stencils at 100k random (face, s, t),
 //                                              the same on both sides (issue 30), refiners
@@ -16,8 +17,8 @@
 //                                              boundaries too)
 //   BM_LocationEval/<table>/<mesh>/<evaluator>  one evaluation of their xyz, du and dv
 //
-// <table> is isubd or osd, <evaluator> osdcpu (Osd::CpuEvaluator; limits: one pass with its
-// du/dv outputs) or isubd (osd::StencilEvaluator, one pass per output; on one thread, but on
+// <table> is isubd, isubdloc or osd, <evaluator> osdcpu (Osd::CpuEvaluator; limits: one pass with
+// its du/dv outputs) or isubd (osd::StencilEvaluator, one pass per output; on one thread, but on
 // OpenMP's default threads in BM_LocationEval, which like BM_LocationBuild is in real time).
 // Meshes: valences1k (assets/closed-valences-1k.obj, Kobbelt; UVs generated per face corner
 // in six cube-map charts, with seams between them) and grid316 (316 x 316 open quads, the
@@ -64,6 +65,8 @@ namespace {
 // OpenSubdiv's adaptive isolation level for its limit tables (Gregory end caps at the
 // irregular vertices, as Far::LimitStencilTableFactory makes them when given no patch table).
 constexpr int kIsolationLevel = 2;
+// isubd's location tables' tolerance, in units of the ptex face's size.
+constexpr double kLocationTolerance = 1e-6;
 
 struct BenchMesh {
     PolygonMesh mesh; // with uvs and topology.fvarChannels[0]
@@ -200,34 +203,60 @@ TablePtr BuildFVar(const std::string& side, const BenchMesh& b, int level) {
     return TablePtr(isubd::far::StencilTableFactory::Create(*refiner, options).table);
 }
 
-LimitTablePtr BuildLimit(const std::string& side, const BenchMesh& b, int level) {
-    if (side == "osd") {
-        std::unique_ptr<Far::TopologyRefiner> refiner = CreateCatmark(b.mesh, false);
-        refiner->RefineAdaptive(Far::TopologyRefiner::AdaptiveOptions(kIsolationLevel));
-        // The vertices of a uniform level L inside each quad: (i, j) / 2^L, i, j < 2^L.
+// The vertices of a uniform level L inside each quad, (i, j) / 2^L for i, j < 2^L: one
+// location array per face of an all-quad mesh (ptex face f is face f on both sides).
+struct GridPoints {
+    std::vector<float> s, t;
+    explicit GridPoints(int level) {
         const int n = 1 << level;
-        std::vector<float> s, t;
         for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
                 s.push_back(float(i) / float(n));
                 t.push_back(float(j) / float(n));
             }
         }
-        const Far::PtexIndices ptex(*refiner);
-        Far::LimitStencilTableFactory::LocationArrayVec locations;
-        for (int f = 0; f < b.mesh.GetNumFaces(); ++f) {
-            Far::LimitStencilTableFactory::LocationArray a;
-            a.ptexIdx = ptex.GetFaceId(f); // quads: one ptex face each
-            a.numLocations = n * n;
+    }
+    template <class ARRAY>
+    std::vector<ARRAY> GetArrays(int numFaces) const {
+        std::vector<ARRAY> arrays(static_cast<std::size_t>(numFaces));
+        for (int f = 0; f < numFaces; ++f) {
+            ARRAY& a = arrays[std::size_t(f)];
+            a.ptexIdx = f;
+            a.numLocations = static_cast<int>(s.size());
             a.s = s.data();
             a.t = t.data();
-            locations.push_back(a);
         }
-        return LimitTablePtr(Far::LimitStencilTableFactory::Create(*refiner, locations));
+        return arrays;
+    }
+};
+
+// side: osd (Far's factory at the grid points), isubd (isubd's one stencil per vertex of
+// the level) or isubdloc (isubd's location factory at Far's grid points).
+LimitTablePtr BuildLimit(const std::string& side, const BenchMesh& b, int level) {
+    const GridPoints points(level);
+    const int numFaces = b.mesh.GetNumFaces();
+    if (side == "osd") {
+        std::unique_ptr<Far::TopologyRefiner> refiner = CreateCatmark(b.mesh, false);
+        refiner->RefineAdaptive(Far::TopologyRefiner::AdaptiveOptions(kIsolationLevel));
+        if (Far::PtexIndices(*refiner).GetNumFaces() != numFaces) {
+            throw std::runtime_error("OpenSubdiv's ptex faces are not the mesh's faces");
+        }
+        return LimitTablePtr(Far::LimitStencilTableFactory::Create(
+            *refiner, points.GetArrays<Far::LimitStencilTableFactory::LocationArray>(numFaces)));
     }
     std::unique_ptr<isubd::stencils::Scheme> scheme = isubd::stencils::CreateScheme(b.scheme);
     std::unique_ptr<isubd::far::Refiner> refiner =
         isubd::far::Refiner::Create(*scheme, b.mesh.topology);
+    if (side == "isubdloc") {
+        isubd::far::LimitStencilTableFactory::LocationOptions options;
+        options.tolerance = kLocationTolerance;
+        return LimitTablePtr(
+            isubd::far::LimitStencilTableFactory::Create(
+                *refiner,
+                points.GetArrays<isubd::far::LimitStencilTableFactory::LocationArray>(numFaces),
+                options)
+                .table);
+    }
     isubd::far::LimitStencilTableFactory::Options options;
     options.maxLevel = level;
     return LimitTablePtr(isubd::far::LimitStencilTableFactory::Create(*refiner, options).table);
@@ -380,7 +409,6 @@ void BM_LimitEval(benchmark::State& state, const std::string& pair, const std::s
 // --- Limit stencils at locations (issue 30) ---
 
 constexpr int kNumLocations = 100000;
-constexpr double kLocationTolerance = 1e-6; // isubd's, in units of the ptex face's size
 
 // Random locations grouped by face, one location array per face that has any (as a renderer
 // hands them over); the same floats for both sides. The mesh must be all quads, so that a
@@ -535,6 +563,9 @@ void RegisterFVarLimitBenchmarks() {
                 benchmark::RegisterBenchmark(("BM_FVarBuild/" + s + tail).c_str(), BM_FVarBuild, s,
                                              m, level)
                     ->Unit(benchmark::kMillisecond);
+            }
+            for (const char* side : {"isubd", "isubdloc", "osd"}) {
+                const std::string s = side;
                 benchmark::RegisterBenchmark(("BM_LimitBuild/" + s + tail).c_str(), BM_LimitBuild,
                                              s, m, level)
                     ->Unit(benchmark::kMillisecond);
@@ -544,6 +575,12 @@ void RegisterFVarLimitBenchmarks() {
                 benchmark::RegisterBenchmark(("BM_FVarEval/" + e + tail).c_str(), BM_FVarEval, e, m,
                                              level)
                     ->Unit(benchmark::kMillisecond);
+                benchmark::RegisterBenchmark(("BM_LimitEval/" + e + tail).c_str(), BM_LimitEval, e,
+                                             m, level)
+                    ->Unit(benchmark::kMillisecond);
+            }
+            for (const char* pair : {"isubdloc-osdcpu", "isubdloc-isubd"}) {
+                const std::string e = pair;
                 benchmark::RegisterBenchmark(("BM_LimitEval/" + e + tail).c_str(), BM_LimitEval, e,
                                              m, level)
                     ->Unit(benchmark::kMillisecond);

@@ -241,6 +241,7 @@ LimitTangents LagrangeFourPoint::GetLimitTangents(const QuadTopology& mesh, int 
             Compact(t.du);
             Compact(t.dv);
             t.exact = curves == 0 && fan.converged && ReadsModelNeighbourhood(tags, v, t);
+            t.lambda = t.exact ? fan.lambda : 0.0;
             return t;
         }
         return GetRingTangents(mesh, v, kPi);

@@ -31,6 +31,9 @@ struct LimitTangents {
     /// How they were made: exact for the neighbourhood (a mask of docs/limit.md applied
     /// where its derivation holds) or a consistent approximation.
     bool exact = false;
+    /// Where both are one closed fan's exact eigenvectors: their eigenvalue, the factor by
+    /// which they shrink from one level to the next at the same vertex; 0 elsewhere.
+    double lambda = 0;
 };
 
 /// The left eigenvectors of a scheme's local subdivision matrix at the centre of a model

@@ -99,6 +99,17 @@ Point3d Cross(const Point3d& a, const Point3d& b) {
     return {{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}};
 }
 
+// A tangent mask applied to a level's points.
+Point3d Apply(const isubd::stencils::TangentTerms& terms, const std::vector<Point3d>& points) {
+    Point3d out{};
+    for (const auto& term : terms) {
+        for (int d = 0; d < 3; ++d) {
+            out[d] += term.second * points[std::size_t(term.first)][d];
+        }
+    }
+    return out;
+}
+
 Point3d Unit(const Point3d& a) {
     const double l = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
     return {{a[0] / l, a[1] / l, a[2] / l}};
@@ -299,17 +310,7 @@ TEST(LimitLocations, GridParametersGiveTheRefinedVerticesAndTheirNormals) {
                 if (!t.exact || curve) {
                     continue;
                 }
-                Point3d du{}, dv{};
-                for (const auto& term : t.du) {
-                    for (int d = 0; d < 3; ++d) {
-                        du[d] += term.second * finePoints[std::size_t(term.first)][d];
-                    }
-                }
-                for (const auto& term : t.dv) {
-                    for (int d = 0; d < 3; ++d) {
-                        dv[d] += term.second * finePoints[std::size_t(term.first)][d];
-                    }
-                }
+                const Point3d du = Apply(t.du, finePoints), dv = Apply(t.dv, finePoints);
                 const Point3d a = Unit(Cross(du, dv)), b = Unit(Cross(e.du[k], e.dv[k]));
                 EXPECT_GT(a[0] * b[0] + a[1] * b[1] + a[2] * b[2], 1 - 1e-10)
                     << scheme->GetName() << " " << asset << " location " << k << " vertex " << v;
@@ -360,12 +361,64 @@ TEST(LimitLocations, BoundariesAndStraightCreasesTakeTheRegularBasis) {
             LimitStencilTableFactory::LocationResult result;
             const Evaluated e = Evaluate(*refiner, list, mesh->points, 1e-6, &result);
             EXPECT_EQ(result.numInterpolated, 0) << scheme->GetName();
-            EXPECT_EQ(result.numRegular, int(expected.size()));
+            EXPECT_EQ(result.numRegular + result.numAtVertices, int(expected.size()));
             for (std::size_t k = 0; k < expected.size(); ++k) {
                 ASSERT_LT(Distance(e.p[k], points[std::size_t(expected[k])]), 1e-11)
                     << scheme->GetName() << " location " << k << " face " << list.faces[k] << " ("
                     << list.s[k] << ", " << list.t[k] << ")";
             }
+        }
+    }
+}
+
+// A location exactly at a vertex of a sub-face that is not regular stops there when the
+// vertex's tangent masks are exact, instead of descending to the deepest level D, whose
+// interpolant would give the vertex's own tangents at level D. So its derivatives must be
+// those: with the ptex directions along two of the vertex's edges, a turn of 2 pi / k apart
+// in the characteristic map, |du x dv| of the location is sin(2 pi / k) n^(2 D) times the
+// level-D masks' |du x dv| on the directly refined points. At an irregular vertex the
+// masks shrink by lambda a level, so this checks the factor (n lambda)^(D - level) too.
+TEST(LimitLocations, VerticesTakeTheDeepestLevelsTangents) {
+    const isubd::io::PolygonMesh mesh = isubd::io::ReadMesh(Asset("closed-valences.obj"));
+    ASSERT_TRUE(mesh.topology.IsAllQuads());
+    for (const auto& scheme : Schemes()) {
+        const int n = scheme->GetArity(0);
+        auto refiner = Refiner::Create(*scheme, mesh.topology);
+        LocationList list;
+        std::vector<int> expected;
+        GridLocations(*refiner, *refiner, PtexOfLevel0(mesh), 0, list, expected);
+        // A tolerance whose deepest level is small enough to refine uniformly.
+        const double tolerance = std::pow(double(n), -4.5);
+        LimitStencilTableFactory::LocationResult result;
+        const Evaluated e = Evaluate(*refiner, list, mesh.points, tolerance, &result);
+        const int deepest = result.deepestLevel;
+        ASSERT_GE(deepest, 2) << scheme->GetName();
+        ASSERT_LE(deepest, 4) << scheme->GetName();
+        auto uniform = Refiner::Create(*scheme, mesh.topology);
+        uniform->RefineUniform(deepest, true);
+        const std::vector<Point3d> fine = isubd::test::RefineDirect(*uniform, mesh.points, deepest);
+        const isubd::topology::QuadTopology& level = RefinerAccess::GetLevel(*uniform, deepest);
+        const double scale = std::pow(double(n), 2 * deepest);
+        int irregular = 0;
+        for (std::size_t k = 0; k < expected.size(); ++k) {
+            const int v = expected[k]; // a vertex keeps its index in finer levels
+            const isubd::stencils::LimitTangents t = scheme->GetLimitTangents(level, v);
+            if (!t.exact || level.IsVertexBoundary(v)) {
+                continue;
+            }
+            const Point3d du = Apply(t.du, fine), dv = Apply(t.dv, fine);
+            const int valence = level.GetNumVertexEdges(v);
+            const Point3d a = Cross(du, dv), b = Cross(e.du[k], e.dv[k]);
+            const double want =
+                std::sin(2 * 3.14159265358979323846 / valence) * scale * Distance(a, Point3d{});
+            EXPECT_NEAR(Distance(b, Point3d{}), want, 1e-9 * want)
+                << scheme->GetName() << " location " << k << " vertex " << v << " valence "
+                << valence;
+            irregular += valence != 4 ? 1 : 0;
+        }
+        EXPECT_GT(irregular, 0) << scheme->GetName();
+        if (n == 2) {
+            EXPECT_GT(result.numAtVertices, 0) << scheme->GetName();
         }
     }
 }
@@ -540,7 +593,7 @@ TEST(LimitLocations, EvaluatorsAgreeOnTheTable) {
     LimitStencilTableFactory::LocationResult result;
     const Evaluated reference = Evaluate(*refiner, list, mesh.points, 1e-6, &result);
     EXPECT_GT(result.numRegular, 0);
-    EXPECT_EQ(result.numRegular + result.numInterpolated, 300);
+    EXPECT_EQ(result.numRegular + result.numAtVertices + result.numInterpolated, 300);
     const std::vector<float> control = isubd::test::Flatten(mesh.points);
     for (auto kind : {isubd::osd::EvaluatorKind::OsdCpu, isubd::osd::EvaluatorKind::OsdOmp,
                       isubd::osd::EvaluatorKind::Isubd}) {

@@ -53,9 +53,10 @@ int RunLimit(const LimitOptions& o, bool random) {
     const std::size_t n = locations.GetNumLocations();
     std::cerr << "isubd limit: " << job.scheme->GetName() << ", " << n << " location(s)"
               << (random ? " at random" : "") << ", tolerance " << o.tolerance << ": "
-              << n - std::size_t(values.numInterpolated) << " from the regular basis functions, "
-              << values.numInterpolated << " interpolated at level " << values.deepestLevel
-              << "; wrote " << o.output
+              << n - std::size_t(values.numInterpolated + values.numAtVertices)
+              << " from the regular basis functions, " << values.numAtVertices
+              << " at vertices from their exact tangent masks, " << values.numInterpolated
+              << " interpolated at level " << values.deepestLevel << "; wrote " << o.output
               << (o.writeLocations.empty() ? "" : " and " + o.writeLocations) << "\n";
     return 0;
 }

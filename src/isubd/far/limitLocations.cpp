@@ -254,8 +254,11 @@ struct Group {
     bool regular;
     Grid grid;                          // if regular
     std::unique_ptr<Tangents> tangents; // if not
-    int first, count;                   // in the stopped jobs
-    int firstSource, numSources;        // in Descent::sources
+    // If not regular and all its locations are at one corner of the face: that corner
+    // (its data alone, FindExactCornerTangents), else -1.
+    int corner = -1;
+    int first, count;            // in the stopped jobs
+    int firstSource, numSources; // in Descent::sources
 };
 
 // What every location of a build shares.
@@ -567,9 +570,10 @@ void EvaluateRegular(const Context& ctx, const Job& job, RowWeights& out) {
 // The limit derivative at v along its edge toward w, per edge of the level, added to
 // `terms` times `weight`: the tangent masks turned to the edge's angle in the
 // characteristic map where the vertex is smooth inside or on a smooth boundary; the chord
-// (first order) at corners, creases and other curve vertices.
-void AddEdgeTangent(const stencils::Scheme& scheme, const QuadTopology& m, int v, int w,
-                    double weight, std::vector<std::pair<int, double>>& terms) {
+// (first order) at corners, creases and other curve vertices. Returns the masks'
+// LimitTangents::lambda (0 unless they are exact eigenvectors of a closed fan).
+double AddEdgeTangent(const stencils::Scheme& scheme, const QuadTopology& m, int v, int w,
+                      double weight, std::vector<std::pair<int, double>>& terms) {
     const int valence = m.GetNumVertexEdges(v);
     const int edge = m.FindEdge(v, w);
     int ring = 0;
@@ -588,7 +592,7 @@ void AddEdgeTangent(const stencils::Scheme& scheme, const QuadTopology& m, int v
     } else {
         terms.emplace_back(w, weight);
         terms.emplace_back(v, -weight);
-        return;
+        return 0.0;
     }
     const stencils::LimitTangents t = scheme.GetLimitTangents(m, v);
     const double c = std::cos(angle), s = std::sin(angle);
@@ -598,6 +602,7 @@ void AddEdgeTangent(const stencils::Scheme& scheme, const QuadTopology& m, int v
     for (const auto& term : t.dv) {
         terms.emplace_back(term.first, weight * s * term.second);
     }
+    return t.lambda;
 }
 
 // Cubic Hermite basis h0..h3 at x (values, then derivatives).
@@ -629,6 +634,42 @@ void FindCornerTangents(const stencils::Scheme& scheme, Group& group) {
         AddEdgeTangent(scheme, m, fv[k], fv[kTNeighbour[k]], kCornerB[k] == 0 ? 1.0 : -1.0,
                        group.tangents->t[k][1]);
     }
+}
+
+// The corner of a face that a location is exactly at, or -1.
+int GetCorner(const Job& job) {
+    if ((job.s != 0 && job.s != 1) || (job.t != 0 && job.t != 1)) {
+        return -1;
+    }
+    return job.s == 0 ? (job.t == 0 ? 0 : 3) : (job.t == 0 ? 1 : 2);
+}
+
+// A location exactly at corner k of a sub-face that is not regular need not descend if the
+// corner's tangent masks are exact eigenvectors (LimitTangents::lambda): what the
+// interpolant of the deepest level D would give there is the corner vertex itself and its
+// tangents at level D, which are these times (n lambda)^(D - depth) (docs/limit.md). Sets
+// the group's data for that corner and returns true if so.
+bool FindExactCornerTangents(const Context& ctx, int depth, Group& group, int k) {
+    const QuadTopology& m = group.level->GetTopology();
+    const int* fv = m.GetFaceVertices(group.face);
+    auto tangents = std::make_unique<Group::Tangents>();
+    Entries(&t)[2] = tangents->t[k];
+    const double alongS = AddEdgeTangent(ctx.scheme, m, fv[k], fv[kSNeighbour[k]],
+                                         kCornerA[k] == 0 ? 1.0 : -1.0, t[0]);
+    const double alongT = AddEdgeTangent(ctx.scheme, m, fv[k], fv[kTNeighbour[k]],
+                                         kCornerB[k] == 0 ? 1.0 : -1.0, t[1]);
+    if (!(alongS > 0) || alongT != alongS) {
+        return false;
+    }
+    const double factor = std::pow(ctx.arity * alongS, ctx.deepestLevel - depth);
+    for (Entries& terms : t) {
+        for (auto& term : terms) {
+            term.second *= factor;
+        }
+    }
+    group.tangents = std::move(tangents);
+    group.corner = k;
+    return true;
 }
 
 // The bicubically blended Coons patch of the cubic Hermite curves along the face's edges,
@@ -664,6 +705,9 @@ void ForEachRowVertex(const Group& group, const F& f) {
     }
     const int* fv = group.level->GetTopology().GetFaceVertices(group.face);
     for (int k = 0; k < 4; ++k) {
+        if (group.corner >= 0 && k != group.corner) {
+            continue; // its rows weigh 0 at the group's corner
+        }
         f(3 * k, fv[k], 1.0);
         for (int d = 0; d < 2; ++d) {
             for (const auto& term : group.tangents->t[k][d]) {
@@ -1006,23 +1050,12 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
         const bool last = depth == ctx.deepestLevel;
         std::vector<int> seeds;
         std::vector<Job> next;
-        for (int g = 0; g < numFaces; ++g) {
-            Group& group = faces[std::size_t(g)];
-            const auto begin = jobs.begin() + starts[std::size_t(g)];
-            const auto end = jobs.begin() + starts[std::size_t(g) + 1];
-            if (!group.regular && !last) {
-                seeds.push_back(group.face);
-                next.insert(next.end(), begin, end);
-                continue;
-            }
+        // Stops a group with these jobs: every location of it reads the same vertices, so
+        // their stencils are composed once, and their control vertices are its sources.
+        auto stop = [&](Group&& group, auto begin, auto end) {
             group.first = static_cast<int>(out.stopped.size());
             group.count = static_cast<int>(end - begin);
             out.stopped.insert(out.stopped.end(), begin, end);
-            if (!group.regular) {
-                FindCornerTangents(ctx.scheme, group);
-            }
-            // Every location of the group reads the same vertices: their stencils are
-            // composed once, and their control vertices are the group's sources.
             ForEachReadVertex(group, [&](int v) {
                 level.Ensure(v, composer);
                 level.ForEachSource(v, [&sources](int c, double) { sources.Add(c); });
@@ -1031,6 +1064,46 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
             sources.MoveTo(out.sources);
             group.numSources = static_cast<int>(out.sources.size()) - group.firstSource;
             out.groups.push_back(std::move(group));
+        };
+        std::vector<Job> atCorner[4];
+        for (int g = 0; g < numFaces; ++g) {
+            Group& group = faces[std::size_t(g)];
+            const auto begin = jobs.begin() + starts[std::size_t(g)];
+            const auto end = jobs.begin() + starts[std::size_t(g) + 1];
+            if (group.regular || last) {
+                if (!group.regular) {
+                    FindCornerTangents(ctx.scheme, group);
+                }
+                stop(std::move(group), begin, end);
+                continue;
+            }
+            int exact[4] = {0, 0, 0, 0}; // per corner: 0 not asked yet, 1 exact, -1 not
+            Group corners[4];
+            bool descends = false;
+            for (auto job = begin; job != end; ++job) {
+                const int k = GetCorner(*job);
+                if (k >= 0 && exact[k] == 0) {
+                    corners[k].level = &level;
+                    corners[k].face = group.face;
+                    corners[k].regular = false;
+                    exact[k] = FindExactCornerTangents(ctx, depth, corners[k], k) ? 1 : -1;
+                }
+                if (k >= 0 && exact[k] > 0) {
+                    atCorner[k].push_back(*job);
+                } else {
+                    next.push_back(*job);
+                    descends = true;
+                }
+            }
+            for (int k = 0; k < 4; ++k) {
+                if (!atCorner[k].empty()) {
+                    stop(std::move(corners[k]), atCorner[k].begin(), atCorner[k].end());
+                    atCorner[k].clear();
+                }
+            }
+            if (descends) {
+                seeds.push_back(group.face);
+            }
         }
         if (next.empty()) {
             break;
@@ -1187,7 +1260,8 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
     for (const Group& group : groups) {
         for (int k = group.first; k < group.first + group.count; ++k) {
             sizes[std::size_t(stopped[std::size_t(k)].location)] = group.numSources;
-            result.numInterpolated += group.regular ? 0 : 1;
+            result.numInterpolated += group.regular || group.corner >= 0 ? 0 : 1;
+            result.numAtVertices += group.corner >= 0 ? 1 : 0;
         }
     }
     std::size_t entries = 0;
@@ -1250,7 +1324,7 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
     if (error) {
         std::rethrow_exception(error);
     }
-    result.numRegular = numLocations - result.numInterpolated;
+    result.numRegular = numLocations - result.numInterpolated - result.numAtVertices;
     if (both) {
         result.tableDouble = std::make_unique<LimitStencilTableDouble>(
             numControl, sizes, offsets, sources, std::move(wd), std::move(dud), std::move(dvd));

@@ -65,6 +65,7 @@ public:
         std::unique_ptr<LimitStencilTableDouble> tableDouble;
         int deepestLevel = 0;    ///< the level the descent stops at, if not before
         int numRegular = 0;      ///< locations evaluated from the regular basis functions
+        int numAtVertices = 0;   ///< exactly at a vertex, from its exact tangent masks
         int numInterpolated = 0; ///< the others: the interpolant at deepestLevel
     };
     /// Limit stencils (position, du, dv per ptex unit) at arbitrary locations (docs/limit.md,

@@ -196,6 +196,7 @@ LimitValues EvaluateLimit(const TableJob& job, const LimitLocations& locations, 
     table.UpdateValues(job.mesh.points.data(), values.positions.data());
     table.UpdateDerivs(job.mesh.points.data(), values.du.data(), values.dv.data());
     values.deepestLevel = result.deepestLevel;
+    values.numAtVertices = result.numAtVertices;
     values.numInterpolated = result.numInterpolated;
     return values;
 }

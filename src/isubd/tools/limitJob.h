@@ -45,6 +45,7 @@ void WriteLimitLocations(const std::string& path, const LimitLocations& location
 struct LimitValues {
     std::vector<stencils::Point3d> positions, du, dv;
     int deepestLevel = 0;    ///< LocationResult's
+    int numAtVertices = 0;   ///< locations at a vertex of some level, from its exact masks
     int numInterpolated = 0; ///< locations the interpolant stood in for the limit at
 };
 
