@@ -19,17 +19,19 @@ namespace isubd {
 namespace stencils {
 namespace internal {
 
+/// Everything that determines a curve mask: its name, vertex parameter and tensions.
+inline std::string GetMaskKey(const mask::LagrangeMask& m) {
+    std::string key = m.GetName() + ' ' + mask::ToString(m.GetVertexParameter());
+    for (const mask::Rational& t : m.GetTensions()) {
+        key += ' ' + mask::ToString(t);
+    }
+    return key;
+}
+
 /// Everything that determines the rules of two curve masks and an end mode.
 inline std::string GetRulesKey(const mask::LagrangeMask& u, const mask::LagrangeMask& v,
                                EndMode ends) {
-    std::string key = std::to_string(static_cast<int>(ends));
-    for (const mask::LagrangeMask* m : {&u, &v}) {
-        key += '|' + m->GetName() + ' ' + mask::ToString(m->GetVertexParameter());
-        for (const mask::Rational& t : m->GetTensions()) {
-            key += ' ' + mask::ToString(t);
-        }
-    }
-    return key;
+    return std::to_string(static_cast<int>(ends)) + '|' + GetMaskKey(u) + '|' + GetMaskKey(v);
 }
 
 /// The rules for `key`, made by make() the first time (outside the lock: it is slow and may

@@ -10,6 +10,7 @@
 #include "isubd/mask/basisFunction.h"
 #include "isubd/stencils/limitTangents.h"
 #include "isubd/stencils/refineLevel.h"
+#include "isubd/stencils/rulesCache.h"
 #include "isubd/stencils/scheme.h"
 #include "isubd/stencils/sparseStencil.h"
 #include "isubd/topology/parallel.h"
@@ -21,6 +22,7 @@
 #include <cstdint>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -266,8 +268,18 @@ struct Context {
     const stencils::Scheme& scheme;
     int arity;
     int deepestLevel;
-    mask::BasisFunction basis;
+    const mask::BasisFunction& basis;
 };
+
+// The basis function of a curve mask, shared by every build with the same mask: tabulating
+// it takes about 14 M instructions, a few milliseconds that a small build would pay each
+// time.
+std::shared_ptr<const mask::BasisFunction> GetBasis(const mask::LagrangeMask& curve) {
+    const int depth = mask::GetBasisDepth(curve.GetArity(), kBasisNodesPerUnit);
+    return stencils::internal::GetCachedRules<const mask::BasisFunction>(
+        "basis " + std::to_string(depth) + '|' + stencils::internal::GetMaskKey(curve),
+        [&] { return std::make_shared<const mask::BasisFunction>(curve, depth); });
+}
 
 // Whether vertex v takes the regular rules: inside, valence 4, no tag on it or its edges.
 bool IsRegularVertex(const QuadTopology& m, int v) {
@@ -1436,8 +1448,8 @@ LimitStencilTableFactory::Create(const Refiner& refiner,
         refiner.GetDeepestLevelAllowed(),
         std::max(1, static_cast<int>(std::ceil(std::log(1.0 / options.tolerance) /
                                                ((1 + kAssumedAlpha) * std::log(double(n)))))));
-    const Context ctx{scheme, n, result.deepestLevel,
-                      mask::BasisFunction(*curve, mask::GetBasisDepth(n, kBasisNodesPerUnit))};
+    const std::shared_ptr<const mask::BasisFunction> basis = GetBasis(*curve);
+    const Context ctx{scheme, n, result.deepestLevel, *basis};
     const Descent descent = Descend(ctx, refiner, std::move(jobs));
     WriteTables(ctx, descent, numLocations, refiner.GetNumControlVertices(),
                 options.generateDoubleTable, result);
