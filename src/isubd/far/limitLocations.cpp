@@ -1329,30 +1329,43 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
         throw std::length_error("the location table would have more than 2^31 entries");
     }
     // The weights, written in place. Zeroing the arrays is their pages' first touch, most of
-    // the time of a large table: one array per thread.
+    // the time of a large table: one array per thread (a failed allocation is thrown after).
     std::vector<int> sources;
     std::vector<float> w, du, dv;
     std::vector<double> wd, dud, dvd;
+    std::exception_ptr error;
+    auto allocate = [&error](auto& array, std::size_t size) {
+        try {
+            array.resize(size);
+        } catch (...) {
+#pragma omp critical(isubdLimitLocations)
+            if (!error) {
+                error = std::current_exception();
+            }
+        }
+    };
 #pragma omp parallel sections if (numLocations >= topology::kMinParallelItems)
     {
 #pragma omp section
-        sources.resize(entries);
+        allocate(sources, entries);
 #pragma omp section
-        w.resize(entries);
+        allocate(w, entries);
 #pragma omp section
-        du.resize(entries);
+        allocate(du, entries);
 #pragma omp section
-        dv.resize(entries);
+        allocate(dv, entries);
 #pragma omp section
-        wd.resize(both ? entries : 0);
+        allocate(wd, both ? entries : 0);
 #pragma omp section
-        dud.resize(both ? entries : 0);
+        allocate(dud, both ? entries : 0);
 #pragma omp section
-        dvd.resize(both ? entries : 0);
+        allocate(dvd, both ? entries : 0);
+    }
+    if (error) {
+        std::rethrow_exception(error);
     }
     const Weights<float> single{w.data(), du.data(), dv.data()};
     const Weights<double> twin{wd.data(), dud.data(), dvd.data()};
-    std::exception_ptr error;
 #pragma omp parallel if (numLocations >= 256)
     {
         GroupColumns columns(numControl);
