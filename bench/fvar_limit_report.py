@@ -43,14 +43,18 @@ def main(path):
     print("| table | mesh | level | stencils isubd / osd | weights per stencil isubd / osd |"
           " table MB isubd / osd | build ms isubd | build ms osd | isubd / osd |")
     print("|---|---|---|---|---|---|---|---|---|")
+    # "limit, locations": isubd's location factory at OpenSubdiv's points (isubdloc).
     for kind, mesh, level in CASES:
-        i, o = get(kind, "Build/isubd", mesh, level), get(kind, "Build/osd", mesh, level)
-        if i is None or o is None:
-            continue
-        print(f"| {kind.lower()} | {mesh} | {level} | {i['stencils']:,.0f} / {o['stencils']:,.0f}"
-              f" | {i['weights_per_stencil']:.1f} / {o['weights_per_stencil']:.1f}"
-              f" | {i['table_bytes'] / 1e6:.1f} / {o['table_bytes'] / 1e6:.1f}"
-              f" | {fmt(ms(i))} | {fmt(ms(o))} | {ratio(ms(i), ms(o))} |")
+        o = get(kind, "Build/osd", mesh, level)
+        for side, name in (("isubd", kind.lower()), ("isubdloc", kind.lower() + ", locations")):
+            i = get(kind, "Build/" + side, mesh, level)
+            if i is None or o is None:
+                continue
+            print(f"| {name} | {mesh} | {level}"
+                  f" | {i['stencils']:,.0f} / {o['stencils']:,.0f}"
+                  f" | {i['weights_per_stencil']:.1f} / {o['weights_per_stencil']:.1f}"
+                  f" | {i['table_bytes'] / 1e6:.1f} / {o['table_bytes'] / 1e6:.1f}"
+                  f" | {fmt(ms(i))} | {fmt(ms(o))} | {ratio(ms(i), ms(o))} |")
     print()
     print("| table | mesh | level | isubd table, osd-cpu ms | osd table, osd-cpu ms |"
           " isubd / osd (same evaluator) | isubd table, isubd ms | osd table, isubd ms |"
