@@ -5,7 +5,6 @@
 #include "isubd/topology/parallel.h"
 #include "isubd/topology/quadRefinement.h"
 
-#include <exception>
 #include <type_traits>
 #include <vector>
 
@@ -102,7 +101,7 @@ private:
             _sharpValues.resize(std::size_t(_numChildren));
             _kept.assign(std::size_t(_numChildren), 0);
         }
-        std::exception_ptr error;
+        topology::FirstException error;
 #pragma omp parallel if (parallel)
         {
             Scratch scratch{_masks.CreateScratch(), {}, {}, {}, {}};
@@ -118,16 +117,11 @@ private:
                         EvaluateFromKept(phase, g, s, scratch);
                     }
                 } catch (...) {
-#pragma omp critical
-                    if (!error) {
-                        error = std::current_exception();
-                    }
+                    error.Keep();
                 }
             }
         }
-        if (error) {
-            std::rethrow_exception(error);
-        }
+        error.Rethrow();
     }
 
     struct Scratch {

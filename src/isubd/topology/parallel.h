@@ -1,6 +1,8 @@
 #ifndef ISUBD_TOPOLOGY_PARALLEL_H
 #define ISUBD_TOPOLOGY_PARALLEL_H
 
+#include <exception>
+
 namespace isubd {
 namespace topology {
 
@@ -10,6 +12,24 @@ namespace topology {
 /// another build ran: `isubd refine assets/cube.obj --levels 4` took 97 ms (median of 15,
 /// 24-374) with a team for every loop, 26 ms (11-50) with OMP_WAIT_POLICY=passive.
 constexpr int kMinParallelItems = 2048;
+
+/// The first exception any thread of a parallel region threw: an exception must not leave
+/// an OpenMP region, so each thread keeps it (Keep, in its catch block) and the caller
+/// rethrows it once the region is done.
+class FirstException {
+public:
+    /// Keeps std::current_exception() unless one is kept already (thread-safe).
+    void Keep() noexcept;
+    /// Rethrows the kept exception, if any.
+    void Rethrow() const {
+        if (_error) {
+            std::rethrow_exception(_error);
+        }
+    }
+
+private:
+    std::exception_ptr _error;
+};
 
 } // namespace topology
 } // namespace isubd
