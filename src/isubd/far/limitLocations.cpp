@@ -20,7 +20,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <exception>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -579,44 +578,6 @@ void EvaluateRegular(const Context& ctx, const Job& job, RowWeights& out) {
     }
 }
 
-// The limit derivative at v along its edge toward w, per edge of the level, added to
-// `terms` times `weight`: the tangent masks turned to the edge's angle in the
-// characteristic map where the vertex is smooth inside or on a smooth boundary; the chord
-// (first order) at corners, creases and other curve vertices. Returns the masks'
-// LimitTangents::lambda (0 unless they are exact eigenvectors of a closed fan).
-double AddEdgeTangent(const stencils::Scheme& scheme, const QuadTopology& m, int v, int w,
-                      double weight, std::vector<std::pair<int, double>>& terms) {
-    const int valence = m.GetNumVertexEdges(v);
-    const int edge = m.FindEdge(v, w);
-    int ring = 0;
-    bool curves = m.GetVertexSharpness(v) >= 1.0f;
-    for (int i = 0; i < valence; ++i) {
-        const int e = m.GetVertexEdge(v, i);
-        ring = e == edge ? i : ring;
-        curves = curves || m.IsEdgeSharp(e);
-    }
-    const bool boundary = m.IsVertexBoundary(v);
-    double angle = 0;
-    if (!curves && !boundary) {
-        angle = 2 * kPi * ring / valence;
-    } else if (!curves && boundary && m.GetNumVertexFaces(v) >= 2) {
-        angle = kPi * ring / (valence - 1);
-    } else {
-        terms.emplace_back(w, weight);
-        terms.emplace_back(v, -weight);
-        return 0.0;
-    }
-    const stencils::LimitTangents t = scheme.GetLimitTangents(m, v);
-    const double c = std::cos(angle), s = std::sin(angle);
-    for (const auto& term : t.du) {
-        terms.emplace_back(term.first, weight * c * term.second);
-    }
-    for (const auto& term : t.dv) {
-        terms.emplace_back(term.first, weight * s * term.second);
-    }
-    return t.lambda;
-}
-
 // Cubic Hermite basis h0..h3 at x (values, then derivatives).
 void Hermite(double x, double* h, double* d) {
     const double x2 = x * x, x3 = x2 * x;
@@ -635,16 +596,55 @@ void Hermite(double x, double* h, double* d) {
 constexpr int kCornerA[4] = {0, 1, 1, 0}, kCornerB[4] = {0, 0, 1, 1};
 constexpr int kSNeighbour[4] = {1, 0, 3, 2}, kTNeighbour[4] = {3, 2, 1, 0};
 
+// The limit derivatives at corner k of `face` along its s and t edges, per edge of the
+// level, into t[0] and t[1]: the tangent masks of the corner's vertex (found once) turned
+// to each edge's angle in the characteristic map where the vertex is smooth inside or on a
+// smooth boundary; the edge's chord (first order) at corners, creases and other curve
+// vertices. Returns the masks' LimitTangents::lambda if both derivatives come from them,
+// else 0.
+double AddCornerTangents(const stencils::Scheme& scheme, const QuadTopology& m, int face, int k,
+                         Entries (&t)[2]) {
+    const int* fv = m.GetFaceVertices(face);
+    const int v = fv[k], valence = m.GetNumVertexEdges(v);
+    bool curves = m.GetVertexSharpness(v) >= 1.0f;
+    for (int i = 0; i < valence; ++i) {
+        curves = curves || m.IsEdgeSharp(m.GetVertexEdge(v, i));
+    }
+    const bool boundary = m.IsVertexBoundary(v);
+    const bool turned = !curves && (!boundary || m.GetNumVertexFaces(v) >= 2);
+    const int ends[2] = {fv[kSNeighbour[k]], fv[kTNeighbour[k]]};
+    const double signs[2] = {kCornerA[k] == 0 ? 1.0 : -1.0, kCornerB[k] == 0 ? 1.0 : -1.0};
+    if (!turned) {
+        for (int d = 0; d < 2; ++d) {
+            t[d].emplace_back(ends[d], signs[d]);
+            t[d].emplace_back(v, -signs[d]);
+        }
+        return 0.0;
+    }
+    const stencils::LimitTangents masks = scheme.GetLimitTangents(m, v);
+    for (int d = 0; d < 2; ++d) {
+        const int edge = m.FindEdge(v, ends[d]);
+        int ring = 0;
+        for (int i = 0; i < valence; ++i) {
+            ring = m.GetVertexEdge(v, i) == edge ? i : ring;
+        }
+        const double angle = boundary ? kPi * ring / (valence - 1) : 2 * kPi * ring / valence;
+        const double c = std::cos(angle), sine = std::sin(angle);
+        for (const auto& term : masks.du) {
+            t[d].emplace_back(term.first, signs[d] * c * term.second);
+        }
+        for (const auto& term : masks.dv) {
+            t[d].emplace_back(term.first, signs[d] * sine * term.second);
+        }
+    }
+    return masks.lambda;
+}
+
 // The interpolant's data of a non-regular group (Group::tangents).
 void FindCornerTangents(const stencils::Scheme& scheme, Group& group) {
-    const QuadTopology& m = group.level->GetTopology();
     group.tangents = std::make_unique<Group::Tangents>();
-    const int* fv = m.GetFaceVertices(group.face);
     for (int k = 0; k < 4; ++k) {
-        AddEdgeTangent(scheme, m, fv[k], fv[kSNeighbour[k]], kCornerA[k] == 0 ? 1.0 : -1.0,
-                       group.tangents->t[k][0]);
-        AddEdgeTangent(scheme, m, fv[k], fv[kTNeighbour[k]], kCornerB[k] == 0 ? 1.0 : -1.0,
-                       group.tangents->t[k][1]);
+        AddCornerTangents(scheme, group.level->GetTopology(), group.face, k, group.tangents->t[k]);
     }
 }
 
@@ -662,18 +662,14 @@ int GetCorner(const Job& job) {
 // tangents at level D, which are these times (n lambda)^(D - depth) (docs/limit.md). Sets
 // the group's data for that corner and returns true if so.
 bool FindExactCornerTangents(const Context& ctx, int depth, Group& group, int k) {
-    const QuadTopology& m = group.level->GetTopology();
-    const int* fv = m.GetFaceVertices(group.face);
     auto tangents = std::make_unique<Group::Tangents>();
     Entries(&t)[2] = tangents->t[k];
-    const double alongS = AddEdgeTangent(ctx.scheme, m, fv[k], fv[kSNeighbour[k]],
-                                         kCornerA[k] == 0 ? 1.0 : -1.0, t[0]);
-    const double alongT = AddEdgeTangent(ctx.scheme, m, fv[k], fv[kTNeighbour[k]],
-                                         kCornerB[k] == 0 ? 1.0 : -1.0, t[1]);
-    if (!(alongS > 0) || alongT != alongS) {
+    const double lambda =
+        AddCornerTangents(ctx.scheme, group.level->GetTopology(), group.face, k, t);
+    if (!(lambda > 0)) {
         return false;
     }
-    const double factor = std::pow(ctx.arity * alongS, ctx.deepestLevel - depth);
+    const double factor = std::pow(ctx.arity * lambda, ctx.deepestLevel - depth);
     for (Entries& terms : t) {
         for (auto& term : terms) {
             term.second *= factor;
@@ -1025,6 +1021,40 @@ struct Descent {
     }
 };
 
+// The jobs [begin, end) of a sub-face `face` of `level` that is not regular, above the
+// deepest level: those exactly at a corner whose tangent masks are exact stop there, one
+// group per corner (stop(group, begin, end)); the others go on to `next`. Returns whether
+// any does.
+template <class JOBS, class STOP>
+bool StopAtExactCorners(const Context& ctx, int depth, const DescentLevel& level, int face,
+                        JOBS begin, JOBS end, const STOP& stop, std::vector<Job>& next) {
+    int exact[4] = {0, 0, 0, 0}; // per corner: 0 not asked yet, 1 exact, -1 not
+    Group corners[4];
+    std::vector<Job> atCorner[4];
+    bool descends = false;
+    for (auto job = begin; job != end; ++job) {
+        const int k = GetCorner(*job);
+        if (k >= 0 && exact[k] == 0) {
+            corners[k].level = &level;
+            corners[k].face = face;
+            corners[k].regular = false;
+            exact[k] = FindExactCornerTangents(ctx, depth, corners[k], k) ? 1 : -1;
+        }
+        if (k >= 0 && exact[k] > 0) {
+            atCorner[k].push_back(*job);
+        } else {
+            next.push_back(*job);
+            descends = true;
+        }
+    }
+    for (int k = 0; k < 4; ++k) {
+        if (!atCorner[k].empty()) {
+            stop(std::move(corners[k]), atCorner[k].begin(), atCorner[k].end());
+        }
+    }
+    return descends;
+}
+
 // Breadth first: at each level, the locations whose sub-face is regular (or at the deepest
 // level) stop; the others' faces, with 4 rings around them, make one patch that is refined to
 // the next level. The stencils the stopped ones read are composed as they stop (on one
@@ -1077,7 +1107,6 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
             group.numSources = static_cast<int>(out.sources.size()) - group.firstSource;
             out.groups.push_back(std::move(group));
         };
-        std::vector<Job> atCorner[4];
         for (int g = 0; g < numFaces; ++g) {
             Group& group = faces[std::size_t(g)];
             const auto begin = jobs.begin() + starts[std::size_t(g)];
@@ -1089,31 +1118,7 @@ Descent Descend(const Context& ctx, const Refiner& refiner, std::vector<Job> job
                 stop(std::move(group), begin, end);
                 continue;
             }
-            int exact[4] = {0, 0, 0, 0}; // per corner: 0 not asked yet, 1 exact, -1 not
-            Group corners[4];
-            bool descends = false;
-            for (auto job = begin; job != end; ++job) {
-                const int k = GetCorner(*job);
-                if (k >= 0 && exact[k] == 0) {
-                    corners[k].level = &level;
-                    corners[k].face = group.face;
-                    corners[k].regular = false;
-                    exact[k] = FindExactCornerTangents(ctx, depth, corners[k], k) ? 1 : -1;
-                }
-                if (k >= 0 && exact[k] > 0) {
-                    atCorner[k].push_back(*job);
-                } else {
-                    next.push_back(*job);
-                    descends = true;
-                }
-            }
-            for (int k = 0; k < 4; ++k) {
-                if (!atCorner[k].empty()) {
-                    stop(std::move(corners[k]), atCorner[k].begin(), atCorner[k].end());
-                    atCorner[k].clear();
-                }
-            }
-            if (descends) {
+            if (StopAtExactCorners(ctx, depth, level, group.face, begin, end, stop, next)) {
                 seeds.push_back(group.face);
             }
         }
@@ -1156,6 +1161,22 @@ struct Weights {
     REAL *w, *du, *dv;
 };
 
+// Entry `at` of a location's stencil from its sums: the weight, and the derivatives along the
+// sub-face's s and t turned into the ptex face's du and dv.
+inline void Store(double w, double ds, double dt, const ToPtex& toPtex, const Weights<float>& out,
+                  std::size_t at, const Weights<double>* twin) {
+    const double(&m)[2][2] = toPtex.m;
+    const double du = m[0][0] * ds + m[0][1] * dt, dv = m[1][0] * ds + m[1][1] * dt;
+    out.w[at] = float(w);
+    out.du[at] = float(du);
+    out.dv[at] = float(dv);
+    if (twin) {
+        twin->w[at] = w;
+        twin->du[at] = du;
+        twin->dv[at] = dv;
+    }
+}
+
 // A group's columns (GroupColumns): column u's entries are e = starts[u] .. starts[u + 1],
 // each a row and a weight.
 struct ColumnSums {
@@ -1173,7 +1194,6 @@ template <bool VECTOR>
 inline __attribute__((always_inline)) void
 SumColumns(const ColumnSums& c, const RowWeights& rows, const ToPtex& toPtex,
            const Weights<float>& out, std::size_t at, const Weights<double>* twin) {
-    const double(&m)[2][2] = toPtex.m;
     for (std::size_t u = 0; u < c.numColumns; ++u) {
         double w = 0, ds = 0, dt = 0;
         if (VECTOR) {
@@ -1193,20 +1213,12 @@ SumColumns(const ColumnSums& c, const RowWeights& rows, const ToPtex& toPtex,
                 dt += r[2] * x;
             }
         }
-        const double du = m[0][0] * ds + m[0][1] * dt, dv = m[1][0] * ds + m[1][1] * dt;
-        out.w[at + u] = float(w);
-        out.du[at + u] = float(du);
-        out.dv[at + u] = float(dv);
-        if (twin) {
-            twin->w[at + u] = w;
-            twin->du[at + u] = du;
-            twin->dv[at + u] = dv;
-        }
+        Store(w, ds, dt, toPtex, out, at + u, twin);
     }
 }
 
 // The vector sums where the CPU has AVX2 (checked at run time; the build stays portable):
-// 12 % fewer instructions for a build at grid points, measured.
+// 9 % fewer instructions for a build at grid points (cachegrind, docs/performance.md).
 __attribute__((target("avx2"))) void SumColumnsAvx2(const ColumnSums& c, const RowWeights& rows,
                                                     const ToPtex& toPtex, const Weights<float>& out,
                                                     std::size_t at, const Weights<double>* twin) {
@@ -1270,20 +1282,10 @@ public:
                 sum[2] += dt * y;
             });
         });
-        const double(&m)[2][2] = toPtex.m;
         for (std::size_t u = 0; u < numSources; ++u) {
             _columnOf[std::size_t(sources[u])] = -1;
             const double* sum = &_sums[3 * u];
-            const double du = m[0][0] * sum[1] + m[0][1] * sum[2];
-            const double dv = m[1][0] * sum[1] + m[1][1] * sum[2];
-            out.w[at + u] = float(sum[0]);
-            out.du[at + u] = float(du);
-            out.dv[at + u] = float(dv);
-            if (twin) {
-                twin->w[at + u] = sum[0];
-                twin->du[at + u] = du;
-                twin->dv[at + u] = dv;
-            }
+            Store(sum[0], sum[1], sum[2], toPtex, out, at + u, twin);
         }
     }
 
@@ -1303,6 +1305,45 @@ private:
     std::vector<int> _columnOf; // per control vertex, its column in the group being built
     std::vector<int> _starts, _fill, _rows;
     std::vector<double> _weights, _sums;
+};
+
+// A location table's arrays (the double ones if asked for).
+struct TableArrays {
+    std::vector<int> sources;
+    std::vector<float> w, du, dv;
+    std::vector<double> wd, dud, dvd;
+
+    // Zeroing the arrays is their pages' first touch, most of the time of a large table:
+    // one array per thread (a failed allocation is thrown after).
+    void Allocate(std::size_t entries, bool both, bool parallel) {
+        topology::FirstException error;
+        auto allocate = [&error](auto& array, std::size_t size) {
+            try {
+                array.resize(size);
+            } catch (...) {
+                error.Keep();
+            }
+        };
+        const std::size_t doubles = both ? entries : 0;
+#pragma omp parallel sections if (parallel)
+        {
+#pragma omp section
+            allocate(sources, entries);
+#pragma omp section
+            allocate(w, entries);
+#pragma omp section
+            allocate(du, entries);
+#pragma omp section
+            allocate(dv, entries);
+#pragma omp section
+            allocate(wd, doubles);
+#pragma omp section
+            allocate(dud, doubles);
+#pragma omp section
+            allocate(dvd, doubles);
+        }
+        error.Rethrow();
+    }
 };
 
 // The tables of the stopped locations, each location's weights written in place.
@@ -1328,44 +1369,13 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
     if (entries > std::size_t(std::numeric_limits<int>::max())) {
         throw std::length_error("the location table would have more than 2^31 entries");
     }
-    // The weights, written in place. Zeroing the arrays is their pages' first touch, most of
-    // the time of a large table: one array per thread (a failed allocation is thrown after).
-    std::vector<int> sources;
-    std::vector<float> w, du, dv;
-    std::vector<double> wd, dud, dvd;
-    std::exception_ptr error;
-    auto allocate = [&error](auto& array, std::size_t size) {
-        try {
-            array.resize(size);
-        } catch (...) {
-#pragma omp critical(isubdLimitLocations)
-            if (!error) {
-                error = std::current_exception();
-            }
-        }
-    };
-#pragma omp parallel sections if (numLocations >= topology::kMinParallelItems)
-    {
-#pragma omp section
-        allocate(sources, entries);
-#pragma omp section
-        allocate(w, entries);
-#pragma omp section
-        allocate(du, entries);
-#pragma omp section
-        allocate(dv, entries);
-#pragma omp section
-        allocate(wd, both ? entries : 0);
-#pragma omp section
-        allocate(dud, both ? entries : 0);
-#pragma omp section
-        allocate(dvd, both ? entries : 0);
-    }
-    if (error) {
-        std::rethrow_exception(error);
-    }
-    const Weights<float> single{w.data(), du.data(), dv.data()};
-    const Weights<double> twin{wd.data(), dud.data(), dvd.data()};
+    // The weights, written in place.
+    TableArrays a;
+    a.Allocate(entries, both, numLocations >= topology::kMinParallelItems);
+    std::vector<int>& sources = a.sources;
+    topology::FirstException error;
+    const Weights<float> single{a.w.data(), a.du.data(), a.dv.data()};
+    const Weights<double> twin{a.wd.data(), a.dud.data(), a.dvd.data()};
 #pragma omp parallel if (numLocations >= 256)
     {
         GroupColumns columns(numControl);
@@ -1401,24 +1411,20 @@ void WriteTables(const Context& ctx, const Descent& descent, int numLocations, i
                     }
                 }
             } catch (...) {
-#pragma omp critical(isubdLimitLocations)
-                if (!error) {
-                    error = std::current_exception();
-                }
+                error.Keep();
             }
         }
     }
-    if (error) {
-        std::rethrow_exception(error);
-    }
+    error.Rethrow();
     result.numRegular = numLocations - result.numInterpolated - result.numAtVertices;
     if (both) {
         result.tableDouble = std::make_unique<LimitStencilTableDouble>(
-            numControl, sizes, offsets, sources, std::move(wd), std::move(dud), std::move(dvd));
+            numControl, sizes, offsets, sources, std::move(a.wd), std::move(a.dud),
+            std::move(a.dvd));
     }
-    result.table = std::make_unique<LimitStencilTable>(numControl, std::move(sizes),
-                                                       std::move(offsets), std::move(sources),
-                                                       std::move(w), std::move(du), std::move(dv));
+    result.table = std::make_unique<LimitStencilTable>(
+        numControl, std::move(sizes), std::move(offsets), std::move(sources), std::move(a.w),
+        std::move(a.du), std::move(a.dv));
 }
 
 } // namespace
