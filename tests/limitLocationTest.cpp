@@ -322,11 +322,13 @@ TEST(LimitLocations, GridParametersGiveTheRefinedVerticesAndTheirNormals) {
 }
 
 // Along a regular boundary or a straight infinitely sharp crease the rules are the regular
-// ones on the grid extended by point reflection through the line (docs/limit.md), so those
-// locations take the regular basis functions at level 0 instead of descending: on the open
-// grid every location, at its corners too; beside the crease of a 9 x 11 grid (away from
-// where it meets the boundary) the locations on the crease and next to it. Each must be the
-// refined vertex: direct refinement checks the reflection.
+// ones on the grid extended by point reflection through the line (docs/limit.md), so none
+// of those locations is interpolated: they take the regular basis functions (at level 0, or
+// some of the small 8 x 6 open grid's after descending), or stop at a vertex with exact
+// masks: on the open grid every location, at
+// its corners too; beside the crease of a 9 x 11 grid (away from where it meets the
+// boundary) the locations on the crease and next to it. Each must be the refined vertex:
+// direct refinement checks the reflection.
 TEST(LimitLocations, BoundariesAndStraightCreasesTakeTheRegularBasis) {
     isubd::io::PolygonMesh creased = isubd::io::CreateGrid(9, 11);
     for (int y = 0; y < 11; ++y) {
